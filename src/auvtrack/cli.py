@@ -1,0 +1,138 @@
+"""The ``auvtrack`` command.
+
+Exit status: 0 success; 2 bad input (one line ``error: ...`` on stderr, no
+traceback); 3 the run failed part-way (what was computed is written, status
+"failed"); 130 interrupted with Ctrl-C (what was computed is written).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+from . import __version__
+from .errors import ConfigError
+
+EXIT_BAD_INPUT = 2
+EXIT_FAILED = 3
+EXIT_INTERRUPTED = 130
+DEFAULT_SCENARIO = "exercise3"
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # one line, exit status 2
+        self.exit(EXIT_BAD_INPUT, f"error: {message} (see '{self.prog} --help')\n")
+
+
+def _positive(name: str):
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
+        if not math.isfinite(value) or value <= 0:
+            raise argparse.ArgumentTypeError(f"{name} must be a finite number > 0, got {text!r}")
+        return value
+
+    return parse
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="auvtrack", description="Trajectory-tracking control of AUVs (kinematic model).")
+    parser.add_argument("--version", action="version", version=f"auvtrack {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    sub.add_parser("list", help="list the built-in scenarios")
+
+    run = sub.add_parser("run", help="simulate a scenario and write its results")
+    run.add_argument("scenario", nargs="?", default=DEFAULT_SCENARIO, help=f"scenario (default {DEFAULT_SCENARIO})")
+    run.add_argument("--out", metavar="DIR", help="output folder (default out/SCENARIO)")
+    run.add_argument("--t-final", type=_positive("--t-final"), metavar="S", help="end time, s")
+    run.add_argument("--rtol", type=_positive("--rtol"), metavar="R", help="relative tolerance")
+    run.add_argument("--atol", type=_positive("--atol"), metavar="A", help="absolute tolerance")
+    run.add_argument("--sample", type=_positive("--sample"), metavar="DT", help="output interval, s (default 0.1)")
+    run.add_argument("--method", metavar="NAME", help="solve_ivp method (RK45, DOP853, Radau, ...)")
+
+    show = sub.add_parser("show", help="print a built-in scenario's TOML (a starting point to copy)")
+    show.add_argument("scenario")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``auvtrack`` command; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        if args.command == "list":
+            return _list()
+        if args.command == "show":
+            from .scenario import builtin_text
+
+            sys.stdout.write(builtin_text(args.scenario))
+            return 0
+        if args.command == "run":
+            return _run(args)
+        parser.print_help()
+        return EXIT_BAD_INPUT
+    except ConfigError as exc:
+        where = getattr(args, "scenario", None)
+        prefix = f"{where}: " if where and where.endswith(".toml") else ""
+        print(f"error: {prefix}{exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+def _list() -> int:
+    from .scenario import builtin_names, load
+
+    names = builtin_names()
+    width = max(map(len, names))
+    for name in names:
+        print(f"{name:<{width}}  {load(name).description}")
+    return 0
+
+
+def _run(args) -> int:
+    from .outputs import staged_folder
+    from .plotting import save_all
+    from .progress import progress_bar
+    from .scenario import load
+    from .simulate import simulate
+
+    scenario = load(args.scenario).with_simulation(
+        t_final=args.t_final, rtol=args.rtol, atol=args.atol, sample=args.sample, method=args.method
+    )
+    out = Path(args.out) if args.out else Path("out") / scenario.name
+    with progress_bar(scenario.simulation.t_final, "simulating", unit="s") as update:
+        result = simulate(scenario, progress=update)
+    with staged_folder(out) as stage:
+        result.to_csv(stage / "trajectory.csv")
+        result.to_json(stage / "summary.json")
+        written = ["trajectory.csv", "summary.json"] + [p.name for p in save_all(result, stage)]
+    _print_summary(result, out, written)
+    if result.status == "interrupted":
+        return EXIT_INTERRUPTED
+    return 0 if result.ok else EXIT_FAILED
+
+
+def _print_summary(result, out: Path, written: list[str]) -> None:
+    s = result.summary()
+    print(
+        f"{result.scenario}: {result.status} ({result.message}); t = 0 .. {s['t_end']:g} s, "
+        f"{result.nfev} evaluations in {result.wall_time * 1e3:.1f} ms"
+    )
+    for key, m in s["metrics"].items():
+        if key == "position_error_m":
+            label, unit = f"position error of E ({', '.join(m['components'])})", "m"
+        else:
+            label, unit = f"{key.split('_')[0]} error", "rad"
+        print(f"  {label}: final {m['final']:.3g} {unit}, max over the last 90 %: {m['max_last_90pct']:.3g} {unit}")
+    print(f"wrote {out}/: {', '.join(written)}")
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,121 @@
+"""Step-by-step integration with SciPy's ODE solvers, stoppable and interruptible.
+
+This is the loop of :func:`scipy.integrate.solve_ivp` (same solver classes,
+same tolerances, same dense output), driven here so that a run can report
+progress, stop at gimbal lock with the exact time, and keep what it computed
+when it fails or is interrupted with Ctrl-C, which ``solve_ivp`` cannot.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import BDF, DOP853, LSODA, RK23, RK45, OdeSolution, Radau
+from scipy.optimize import brentq
+
+from .errors import SimulationFailed
+
+__all__ = ["METHODS", "Integration", "integrate"]
+
+METHODS = {"RK45": RK45, "RK23": RK23, "DOP853": DOP853, "Radau": Radau, "BDF": BDF, "LSODA": LSODA}
+
+
+@dataclass
+class Integration:
+    """Outcome of :func:`integrate`.
+
+    Attributes
+    ----------
+    solution : scipy.integrate.OdeSolution or None
+        Dense output over ``[t0, t_end]``; None if not one step was taken.
+    t_end : float
+        Last time with a valid state, s.
+    status : str
+        ``"ok"``, ``"failed"`` or ``"interrupted"``.
+    message : str
+        Why the run stopped, for humans.
+    nfev, steps : int
+        Right-hand-side evaluations and accepted steps.
+    """
+
+    solution: OdeSolution | None
+    t_end: float
+    status: str
+    message: str
+    nfev: int
+    steps: int
+
+
+def _past_limit(t, piece, sign, limit):
+    return sign * piece(t)[4] - limit
+
+
+def integrate(
+    fun: Callable,
+    t_span: tuple[float, float],
+    x0,
+    *,
+    method: str = "RK45",
+    rtol: float = 1e-3,
+    atol: float = 1e-6,
+    pitch_limit: float = math.radians(89.9),
+    progress: Callable[[float], None] | None = None,
+) -> Integration:
+    """Integrate ``dx/dt = fun(t, x)`` for a 6-state pose with pitch at index 4.
+
+    Parameters
+    ----------
+    fun : callable ``fun(t, x) -> array_like, shape (6,)``
+    t_span : (float, float)
+        Start and end time, s.
+    x0 : array_like, shape (6,)
+        Initial CG pose.
+    method : str
+        A :data:`METHODS` key (the methods of ``solve_ivp``).
+    rtol, atol : float
+        Solver tolerances, as in ``solve_ivp``.
+    pitch_limit : float
+        |theta| (rad) at which the run stops: J2 is singular at +-90 deg.
+    progress : callable, optional
+        Called with the current time after each accepted step.
+
+    Returns
+    -------
+    Integration
+    """
+    t0, tf = float(t_span[0]), float(t_span[1])
+    solver = METHODS[method](fun, t0, np.asarray(x0, dtype=float), tf, rtol=rtol, atol=atol)
+    ts = [t0]
+    pieces = []
+    status, message, t_end = "ok", "completed", t0
+    try:
+        while solver.status == "running":
+            t_prev = solver.t
+            step_message = solver.step()
+            if solver.status == "failed":
+                status, message = "failed", f"solver failed at t = {solver.t:.6g} s: {step_message}"
+                break
+            piece = solver.dense_output()
+            ts.append(solver.t)
+            pieces.append(piece)
+            t_end = solver.t
+            if abs(solver.y[4]) >= pitch_limit:
+                sign = math.copysign(1.0, solver.y[4])
+                t_end = brentq(_past_limit, t_prev, solver.t, args=(piece, sign, pitch_limit), xtol=1e-12)
+                status = "failed"
+                message = (
+                    f"gimbal lock: theta reached {math.degrees(sign * pitch_limit):.4g} deg at "
+                    f"t = {t_end:.6g} s (J2 is singular at theta = +-90 deg)"
+                )
+                break
+            if progress is not None:
+                progress(solver.t)
+    except SimulationFailed as exc:
+        status, message = "failed", str(exc)
+    except KeyboardInterrupt:
+        status, message = "interrupted", f"interrupted by the user at t = {t_end:.6g} s"
+    solution = OdeSolution(ts, pieces) if pieces else None
+    return Integration(solution, t_end, status, message, solver.nfev, len(pieces))

@@ -1,0 +1,208 @@
+"""Reference trajectories eta_Ed(t) of the control point E, with exact derivatives.
+
+A reference is a *path* (the position of E, inertial NED axes, m) and an
+*attitude* rule (Euler angles, rad). Each returns its values and exact time
+derivatives; the path also its second derivative, which the "tangent" attitude
+needs for its feedforward (Exercise 2).
+
+Every call accepts a float ``t`` (returns floats: the fast path used inside the
+integrator) or an array ``t`` of shape (n,) (returns arrays of shape (n,)).
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = [
+    "Path",
+    "Spiral",
+    "Attitude",
+    "LookAt",
+    "Tangent",
+    "Reference",
+    "LectureProgramSpiral",
+]
+
+Vec3 = tuple  # three floats, or three arrays of shape (n,)
+
+
+def _xp(t):
+    """The math namespace fitting ``t``: :mod:`math` for scalars, NumPy for arrays."""
+    return math if isinstance(t, (float, int)) else np
+
+
+class Path(ABC):
+    """Position of E over time, inertial NED axes."""
+
+    @abstractmethod
+    def __call__(self, t) -> tuple[Vec3, Vec3, Vec3]:
+        """Return ``(p, dp, ddp)``: position (m), velocity (m/s), acceleration (m/s^2)."""
+
+
+@dataclass(frozen=True)
+class Spiral(Path):
+    """The lecture's spiral (page 11): a helix about a vertical axis.
+
+    ``x = cx + r sin(w t)``, ``y = cy - r cos(w t)``, ``z = cz + c t``.
+
+    Parameters
+    ----------
+    radius : float
+        r, m.
+    omega : float
+        Angular rate w (the lecture's ``wmin``), rad/s.
+    center : sequence of 3 float
+        pc, the centre at t = 0 (inertial, m).
+    climb_rate : float
+        dz/dt, m/s (NED: positive is downwards). The lecture uses 0.25 w.
+    """
+
+    radius: float = 2.0
+    omega: float = 0.1
+    center: tuple[float, float, float] = (0.0, 0.0, -3.0)
+    climb_rate: float = 0.025
+
+    def __call__(self, t):
+        m = _xp(t)
+        r, w, (cx, cy, cz), c = self.radius, self.omega, self.center, self.climb_rate
+        s, co = m.sin(w * t), m.cos(w * t)
+        zero = 0.0 * t
+        p = (cx + r * s, cy - r * co, cz + c * t)
+        dp = (r * w * co, r * w * s, c + zero)
+        ddp = (-r * w * w * s, r * w * w * co, zero)
+        return p, dp, ddp
+
+
+class Attitude(ABC):
+    """A rule giving the reference Euler angles of E from time and the path."""
+
+    @abstractmethod
+    def __call__(self, t, p: Vec3, dp: Vec3, ddp: Vec3) -> tuple[Vec3, Vec3]:
+        """Return ``(angles, rates)``: (phi, theta, psi) in rad and their time derivatives."""
+
+
+@dataclass(frozen=True)
+class LookAt(Attitude):
+    """The lecture's attitude "looking at the point pa" (page 11).
+
+    ``phi = atan2(rho, z - pa_z)`` with ``rho`` the horizontal distance from
+    ``pa``; ``theta = 0``; ``psi`` the heading of the horizontal path tangent
+    (``w t`` on the spiral). For a point abeam, as on the spiral, this turns
+    the top of the vehicle (body -z axis) towards ``pa``.
+
+    The rate of phi is the exact derivative (errata, bug 3):
+    ``dphi = (dz drho - rho dz_r) / (rho^2 + dz^2)``, with ``dz = z - pa_z``.
+    Undefined where the path passes over ``pa`` (rho = 0) or moves vertically.
+    """
+
+    point: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def __call__(self, t, p, dp, ddp):
+        m = _xp(t)
+        ax, ay, az = self.point
+        rx, ry, dz = p[0] - ax, p[1] - ay, p[2] - az
+        rho = m.sqrt(rx * rx + ry * ry)
+        drho = (rx * dp[0] + ry * dp[1]) / rho
+        phi = m.atan2(rho, dz) if m is math else np.arctan2(rho, dz)
+        dphi = (dz * drho - rho * dp[2]) / (rho * rho + dz * dz)
+        psi, dpsi = _heading(m, dp, ddp)
+        zero = 0.0 * phi
+        return (phi, zero, psi), (dphi, zero, dpsi)
+
+
+def _heading(m, dp, ddp):
+    """Heading of the horizontal tangent and its exact rate."""
+    vx, vy = dp[0], dp[1]
+    psi = m.atan2(vy, vx) if m is math else np.arctan2(vy, vx)
+    dpsi = (vx * ddp[1] - vy * ddp[0]) / (vx * vx + vy * vy)
+    return psi, dpsi
+
+
+@dataclass(frozen=True)
+class Tangent(Attitude):
+    """Looking straight ahead (Exercise 2): body x axis along the path tangent.
+
+    ``psi = atan2(dy, dx)``, ``theta = atan2(-dz, sqrt(dx^2 + dy^2))`` (NED: a
+    descending path pitches the nose down), ``phi = 0``. The rates use the
+    path's exact second derivative.
+    """
+
+    def __call__(self, t, p, dp, ddp):
+        m = _xp(t)
+        vx, vy, vz = dp
+        h2 = vx * vx + vy * vy
+        h = m.sqrt(h2)
+        dh = (vx * ddp[0] + vy * ddp[1]) / h
+        theta = m.atan2(-vz, h) if m is math else np.arctan2(-vz, h)
+        dtheta = (-h * ddp[2] + vz * dh) / (h2 + vz * vz)
+        psi, dpsi = _heading(m, dp, ddp)
+        zero = 0.0 * psi
+        return (zero, theta, psi), (zero, dtheta, dpsi)
+
+
+@dataclass(frozen=True)
+class Reference:
+    """A reference pose of E: a path and an attitude rule.
+
+    Calling it returns ``(eta_d, deta_d)``, two 6-tuples ordered
+    (x, y, z, phi, theta, psi), exact values and exact first derivatives.
+    """
+
+    path: Path
+    attitude: Attitude
+
+    def __call__(self, t):
+        p, dp, ddp = self.path(t)
+        ang, dang = self.attitude(t, p, dp, ddp)
+        return p + ang, dp + dang
+
+    def sample(self, t: Sequence[float] | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Vectorised evaluation.
+
+        Parameters
+        ----------
+        t : array_like, shape (n,)
+            Times, s.
+
+        Returns
+        -------
+        eta_d, deta_d : ndarray, shape (n, 6)
+        """
+        t = np.asarray(t, dtype=float)
+        eta, deta = self(t)
+        bc = lambda cols: np.stack(np.broadcast_arrays(t, *cols)[1:], axis=-1)  # noqa: E731
+        return bc(eta), bc(deta)
+
+
+@dataclass(frozen=True)
+class LectureProgramSpiral(Reference):
+    """The lecture program's ``ref_traj`` exactly as printed (page 25), bugs included.
+
+    Values are those of the spiral looking at ``pa`` with ``psi = wmin t``; the
+    derivatives are the printed ones, which are wrong (errata, bugs 2 and 3):
+    ``dxr = r cos(w t)`` and ``dyr = r sin(w t)`` miss the factor w, and
+    ``dphir = 1 / (1 + phir^2)`` is not the derivative of phir. Only the
+    ``lecture-program`` scenario uses it, to compare with MATLAB.
+    """
+
+    path: Spiral = Spiral()
+    attitude: LookAt = LookAt()
+
+    def __call__(self, t):
+        m = _xp(t)
+        sp = self.path
+        w, r, (cx, cy, cz) = sp.omega, sp.radius, sp.center
+        s, c = m.sin(w * t), m.cos(w * t)
+        x, y, z = cx + r * s, cy - r * c, cz + sp.climb_rate * t
+        ax, ay, az = self.attitude.point
+        rho = m.sqrt((x - ax) ** 2 + (y - ay) ** 2)
+        phi = m.atan2(rho, z - az) if m is math else np.arctan2(rho, z - az)
+        zero = 0.0 * t
+        eta = (x, y, z, phi, zero, w * t)
+        deta = (r * c, r * s, sp.climb_rate + zero, 1.0 / (1.0 + phi * phi), zero, w + zero)
+        return eta, deta

@@ -1,0 +1,178 @@
+"""The result of a run: named arrays over time, a summary, CSV and JSON export."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .actuation import OUTPUT_NAMES
+
+__all__ = ["Result", "COLUMNS", "read_csv"]
+
+#: Column names of ``trajectory.csv``, in order (see the README for meanings and frames).
+COLUMNS = (
+    ("t",)
+    + ("x", "y", "z", "phi", "theta", "psi")
+    + ("xe", "ye", "ze")
+    + ("xe_ref", "ye_ref", "ze_ref", "phi_ref", "theta_ref", "psi_ref")
+    + ("u", "v", "w", "p", "q", "r")
+    + ("u_c", "v_c", "w_c")
+    + tuple(f"err_{n}" for n in OUTPUT_NAMES)
+)
+
+
+@dataclass
+class Result:
+    """Named signals of one run, sampled at t = 0, DT, 2 DT, ...
+
+    Attributes
+    ----------
+    scenario : str
+        Scenario name.
+    data : dict of str to ndarray, shape (n,)
+        One array per column of :data:`COLUMNS`: CG pose (inertial), E
+        position (inertial), the reference of E (angles on the branch nearest
+        the vehicle's), CG velocities relative to the water (body axes; V_adr
+        on the actuated entries), the current in body axes, and the errors
+        ``eta_d - eta_E`` (angles wrapped to [-pi, pi]).
+    controlled : tuple of str
+        Names of the controlled outputs of E.
+    status : str
+        ``"ok"``, ``"failed"`` or ``"interrupted"``.
+    message : str
+    nfev, steps : int
+        Right-hand-side evaluations and accepted steps of the integrator.
+    wall_time : float
+        Seconds spent integrating.
+    settings : dict
+        The scenario document and effective simulation settings.
+    """
+
+    scenario: str
+    data: dict[str, NDArray]
+    controlled: tuple[str, ...]
+    status: str = "ok"
+    message: str = "completed"
+    nfev: int = 0
+    steps: int = 0
+    wall_time: float = 0.0
+    settings: dict = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> NDArray:
+        return self.data[name]
+
+    @property
+    def t(self) -> NDArray:
+        return self.data["t"]
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+    def columns(self, names: Iterable[str]) -> NDArray:
+        """Stack some columns: shape (n, len(names))."""
+        return np.column_stack([self.data[n] for n in names])
+
+    # ----------------------------------------------------------- metrics
+    def metrics(self) -> dict:
+        """Error metrics of E: final value and maximum over the last 90 % of the run.
+
+        Position: Euclidean norm over the controlled position components, m.
+        Angles: absolute error of each controlled angle, rad.
+        """
+        t = self.t
+        if t.size == 0:
+            return {}
+        tail = t >= 0.1 * t[-1]
+        out: dict = {}
+        pos = [n for n in self.controlled if n in ("x", "y", "z")]
+        if pos:
+            norm = np.linalg.norm(self.columns([f"err_{n}" for n in pos]), axis=1)
+            out["position_error_m"] = {
+                "components": pos,
+                "final": float(norm[-1]),
+                "max_last_90pct": float(norm[tail].max()),
+            }
+        for n in self.controlled:
+            if n in ("phi", "theta", "psi"):
+                e = np.abs(self.data[f"err_{n}"])
+                out[f"{n}_error_rad"] = {"final": float(e[-1]), "max_last_90pct": float(e[tail].max())}
+        return out
+
+    def summary(self) -> dict:
+        """Everything ``summary.json`` holds."""
+        return {
+            "scenario": self.scenario,
+            "status": self.status,
+            "message": self.message,
+            "t_end": float(self.t[-1]) if self.t.size else 0.0,
+            "samples": int(self.t.size),
+            "controlled": list(self.controlled),
+            "integration": {"nfev": self.nfev, "steps": self.steps, "wall_time_s": self.wall_time},
+            "metrics": self.metrics(),
+            "settings": self.settings,
+        }
+
+    # ------------------------------------------------------------ export
+    def to_csv(self, path: str | Path) -> None:
+        """Write ``trajectory.csv``: header then one row per sample.
+
+        Floats are written with ``repr`` (shortest round-trip), so they read
+        back bit for bit.
+        """
+        rows = np.column_stack([self.data[c] for c in COLUMNS]).tolist()
+        with open(path, "w", newline="", encoding="utf-8") as fh:
+            w = csv.writer(fh, lineterminator="\n")
+            w.writerow(COLUMNS)
+            w.writerows([repr(v) for v in row] for row in rows)
+
+    def to_json(self, path: str | Path) -> None:
+        """Write ``summary.json``."""
+        Path(path).write_text(json.dumps(_jsonable(self.summary()), indent=2) + "\n", encoding="utf-8")
+
+    @classmethod
+    def load(cls, folder: str | Path) -> Result:
+        """Read back a run saved by :meth:`to_csv` and :meth:`to_json` in ``folder``."""
+        folder = Path(folder)
+        summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
+        integ = summary.get("integration", {})
+        return cls(
+            scenario=summary.get("scenario", folder.name),
+            data=read_csv(folder / "trajectory.csv"),
+            controlled=tuple(summary.get("controlled", ())),
+            status=summary.get("status", "ok"),
+            message=summary.get("message", ""),
+            nfev=integ.get("nfev", 0),
+            steps=integ.get("steps", 0),
+            wall_time=integ.get("wall_time_s", 0.0),
+            settings=summary.get("settings", {}),
+        )
+
+
+def read_csv(path: str | Path) -> dict[str, NDArray]:
+    """Read a ``trajectory.csv`` into a dict of float arrays."""
+    with open(path, newline="", encoding="utf-8") as fh:
+        reader = csv.reader(fh)
+        header = next(reader)
+        values = np.array([[float(v) for v in row] for row in reader], dtype=float).reshape(-1, len(header))
+    return {name: values[:, i].copy() for i, name in enumerate(header)}
+
+
+def _jsonable(obj):
+    if isinstance(obj, dict):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, (np.floating, float)):
+        v = float(obj)
+        return v if math.isfinite(v) else None
+    if isinstance(obj, np.integer):
+        return int(obj)
+    return obj

@@ -1,0 +1,112 @@
+"""Reading one TOML table with checks: types, lengths, finiteness, unknown keys.
+
+Every problem becomes a :class:`~auvtrack.errors.ConfigError` naming the
+dotted key, so that the command line can print ``error: FILE: key: what``.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+from .errors import ConfigError
+
+__all__ = ["Table"]
+
+_MISSING = object()
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+class Table:
+    """A view of one TOML table that records which keys were read.
+
+    Parameters
+    ----------
+    data : mapping
+        The table's content.
+    prefix : str
+        Its dotted name (``"reference"``) for messages.
+    """
+
+    def __init__(self, data: Any, prefix: str):
+        if not isinstance(data, Mapping):
+            raise ConfigError(prefix, f"expected a table, got {type(data).__name__}")
+        self.data = data
+        self.prefix = prefix
+        self.used: set[str] = set()
+
+    def key(self, name: str) -> str:
+        return f"{self.prefix}.{name}" if self.prefix else name
+
+    def has(self, name: str) -> bool:
+        return name in self.data
+
+    def raw(self, name: str, default=_MISSING):
+        self.used.add(name)
+        if name not in self.data:
+            if default is _MISSING:
+                raise ConfigError(self.key(name), "missing")
+            return default
+        return self.data[name]
+
+    def table(self, name: str, required: bool = False) -> Table:
+        value = self.raw(name, _MISSING if required else {})
+        return Table(value, self.key(name))
+
+    def number(self, name: str, default=_MISSING, *, positive: bool = False, minimum: float | None = None) -> float:
+        v = self.raw(name, default)
+        if not _is_number(v):
+            raise ConfigError(self.key(name), f"expected a number, got {v!r}")
+        v = float(v)
+        if not math.isfinite(v):
+            raise ConfigError(self.key(name), f"must be finite, got {v}")
+        if positive and v <= 0:
+            raise ConfigError(self.key(name), f"must be > 0, got {v:g}")
+        if minimum is not None and v < minimum:
+            raise ConfigError(self.key(name), f"must be >= {minimum:g}, got {v:g}")
+        return v
+
+    def vector(self, name: str, n: int, default=_MISSING) -> tuple[float, ...]:
+        v = self.raw(name, default)
+        if not isinstance(v, (list, tuple)) or len(v) != n:
+            raise ConfigError(self.key(name), f"expected a list of {n} numbers, got {v!r}")
+        out = []
+        for i, item in enumerate(v):
+            if not _is_number(item) or not math.isfinite(float(item)):
+                raise ConfigError(f"{self.key(name)}[{i}]", f"expected a finite number, got {item!r}")
+            out.append(float(item))
+        return tuple(out)
+
+    def string(self, name: str, default=_MISSING, *, choices: Iterable[str] | None = None) -> str:
+        v = self.raw(name, default)
+        if not isinstance(v, str):
+            raise ConfigError(self.key(name), f"expected a string, got {v!r}")
+        if choices is not None:
+            choices = list(choices)
+            if v not in choices:
+                valid = ", ".join(choices)
+                raise ConfigError(self.key(name), f"unknown value {v!r}{_suggest(v, choices)} (valid: {valid})")
+        return v
+
+    def boolean(self, name: str, default=_MISSING) -> bool:
+        v = self.raw(name, default)
+        if not isinstance(v, bool):
+            raise ConfigError(self.key(name), f"expected true or false, got {v!r}")
+        return v
+
+    def finish(self, extra_allowed: Iterable[str] = ()) -> None:
+        """Refuse keys that were never read, suggesting the nearest valid one."""
+        known = self.used | set(extra_allowed)
+        for name in self.data:
+            if name not in known:
+                raise ConfigError(self.key(name), f"unknown key{_suggest(name, sorted(known))}")
+
+
+def _suggest(word: str, options: list[str]) -> str:
+    close = difflib.get_close_matches(str(word), options, n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""

@@ -1,0 +1,128 @@
+"""The auvtrack command: files it writes, exit statuses, one-line errors."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import auvtrack
+from auvtrack.result import COLUMNS, read_csv
+
+REQUIRED = ("t x y z phi theta psi xe ye ze xe_ref ye_ref ze_ref phi_ref theta_ref psi_ref "
+            "u v w p q r u_c v_c w_c").split()
+
+
+def cli(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "auvtrack", *args], capture_output=True, text=True, cwd=cwd,
+                          timeout=300)
+
+
+def test_list_names_every_builtin_with_a_description():
+    out = cli("list")
+    assert out.returncode == 0
+    lines = out.stdout.strip().splitlines()
+    assert [ln.split()[0] for ln in lines] == auvtrack.builtin_names()
+    assert all(len(ln.split()) > 3 for ln in lines)
+
+
+def test_run_default_writes_results_in_out_scenario(tmp_path):
+    out = cli("run", "--t-final", "5", cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    folder = tmp_path / "out" / "exercise3"
+    for name in ("trajectory.csv", "summary.json", "trajectory.png"):
+        assert (folder / name).stat().st_size > 0
+    assert "exercise3: ok" in out.stdout and "position error of E" in out.stdout
+
+
+def test_csv_columns_rows_and_exact_round_trip(tmp_path):
+    out = cli("run", "exercise1", "--out", str(tmp_path / "r"), "--t-final", "3", "--sample", "0.25")
+    assert out.returncode == 0, out.stderr
+    header = (tmp_path / "r" / "trajectory.csv").read_text().splitlines()[0].split(",")
+    assert header[: len(REQUIRED)] == REQUIRED and tuple(header) == COLUMNS
+    data = read_csv(tmp_path / "r" / "trajectory.csv")
+    np.testing.assert_allclose(data["t"], np.arange(13) * 0.25, rtol=0, atol=1e-15)
+    # The same run in-process gives bit-identical numbers: the CSV reads back exactly.
+    res = auvtrack.simulate(auvtrack.load("exercise1").with_simulation(t_final=3.0, sample=0.25))
+    for c in COLUMNS:
+        np.testing.assert_array_equal(data[c], res[c], err_msg=c)
+
+
+def test_summary_json_contents(tmp_path):
+    cli("run", "exercise3", "--out", str(tmp_path), "--t-final", "20", "--rtol", "1e-9", "--atol", "1e-9")
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["scenario"] == "exercise3" and s["status"] == "ok"
+    assert s["settings"]["simulation"]["t_final"] == 20.0 and s["settings"]["simulation"]["rtol"] == 1e-9
+    assert s["integration"]["nfev"] > 0 and s["integration"]["wall_time_s"] > 0
+    m = s["metrics"]["position_error_m"]
+    assert m["final"] < 1e-7 and m["max_last_90pct"] >= m["final"]
+
+
+def test_lecture_program_run(tmp_path):
+    out = cli("run", "lecture-program", "--out", str(tmp_path))
+    assert out.returncode == 0
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["metrics"]["position_error_m"]["final"] == pytest.approx(0.18, rel=0.02)
+    assert s["metrics"]["phi_error_rad"]["final"] == pytest.approx(0.062, abs=0.002)
+
+
+@pytest.mark.parametrize("args, text", [
+    (["run", "exercise9"], "unknown scenario 'exercise9'"),
+    (["run", "--rtol", "-1"], "--rtol must be a finite number > 0"),
+    (["run", "--t-final", "abc"], "--t-final must be a number"),
+    (["run", "--t-final", "nan"], "--t-final must be a finite number > 0"),
+    (["run", "--sample", "500"], "simulation.sample: must not exceed t_final"),
+    (["run", "--method", "Euler"], "simulation.method: unknown method 'Euler'"),
+    (["frobnicate"], "invalid choice"),
+])
+def test_bad_input_is_one_line_exit_2_no_traceback(tmp_path, args, text):
+    out = cli(*args, cwd=tmp_path)
+    assert out.returncode == 2
+    assert "Traceback" not in out.stderr
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: ") and text in lines[0], out.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def _write(path: Path, text: str) -> Path:
+    path.write_text(text)
+    return path
+
+
+def test_not_realizable_file_is_refused(tmp_path):
+    doc = auvtrack.scenario.builtin_text("exercise3").replace("control_point = [0.5, 0.0, 0.0]",
+                                                               "control_point = [0.0, 0.0, 0.0]")
+    f = _write(tmp_path / "cg.toml", doc)
+    out = cli("run", str(f), "--out", str(tmp_path / "o"))
+    assert out.returncode == 2 and "Traceback" not in out.stderr
+    assert out.stderr.startswith(f"error: {f}: vehicle: not realizable: x, y, z of E cannot be controlled with u, q, r")
+    assert "det = 0" in out.stderr
+
+
+def test_gimbal_lock_keeps_what_was_computed_and_exits_3(tmp_path):
+    # A near-vertical descent looking straight ahead asks for theta -> -89.94 deg.
+    doc = (auvtrack.scenario.builtin_text("exercise2").replace("radius = 2.0", "radius = 0.01")
+           .replace("climb_rate = 0.025", "climb_rate = 1.0").replace("position = [-0.5, 0.0, 0.0]",
+                                                                        "position = [-0.5, -0.01, -3.0]"))
+    f = _write(tmp_path / "dive.toml", doc)
+    # An earlier complete run in the folder is replaced only by a complete new one.
+    out = cli("run", str(f), "--out", str(tmp_path / "o"), "--t-final", "10")
+    assert out.returncode == 3, out.stderr
+    s = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert s["status"] == "failed" and "gimbal lock" in s["message"] and "deg at t =" in s["message"]
+    data = read_csv(tmp_path / "o" / "trajectory.csv")
+    assert 0 < data["t"][-1] <= s["t_end"] < 10
+    assert np.all(np.abs(data["theta"]) < np.radians(89.9) + 1e-9)
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".o.")]
+
+
+def test_show_prints_a_loadable_scenario(tmp_path):
+    out = cli("show", "exercise3")
+    assert out.returncode == 0
+    f = _write(tmp_path / "copy.toml", out.stdout)
+    sc = auvtrack.load(str(f))
+    assert sc.actuation.actuated_names == "u, q, r" and sc.current.velocity == (0.1, 0.05, 0.0)
