@@ -5,7 +5,7 @@ from __future__ import annotations
 import csv
 import json
 import math
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -64,6 +64,7 @@ class Result:
     steps: int = 0
     wall_time: float = 0.0
     settings: dict = field(default_factory=dict)
+    dense: Callable[[NDArray], dict[str, NDArray]] | None = field(default=None, repr=False, compare=False)
 
     def __getitem__(self, name: str) -> NDArray:
         return self.data[name]
@@ -75,6 +76,18 @@ class Result:
     @property
     def ok(self) -> bool:
         return self.status == "ok"
+
+    def at(self, times: NDArray) -> dict[str, NDArray]:
+        """Every column at arbitrary times within the run, shape (m,) each.
+
+        Exact, from the integrator's dense output, for a run made in this
+        process; interpolated linearly between samples for a run read back
+        with :meth:`load`.
+        """
+        times = np.clip(np.asarray(times, dtype=float), self.t[0], self.t[-1])
+        if self.dense is not None:
+            return self.dense(times)
+        return {name: np.interp(times, self.t, values) for name, values in self.data.items()}
 
     def columns(self, names: Iterable[str]) -> NDArray:
         """Stack some columns: shape (n, len(names))."""

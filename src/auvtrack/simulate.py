@@ -8,7 +8,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .actuation import OUTPUT_NAMES
+from .actuation import OUTPUT_NAMES, VELOCITY_NAMES
 from .integrate import integrate
 from .plant import ClosedLoop
 from .result import Result
@@ -55,14 +55,21 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     wall = time.perf_counter() - start
 
     if run.solution is None:
+        solution = _constant(np.asarray(scenario.initial_pose, dtype=float))
         t = np.zeros(1)
-        states = np.asarray(scenario.initial_pose, dtype=float)[:, None]
     else:
+        solution = run.solution
         t = sample_times(run.t_end, sim.sample)
-        states = run.solution(t)
-    data = sample_signals(scenario, plant, t, states.T)
+    data = sample_signals(scenario, plant, t, solution(t).T)
+    act = scenario.actuation
     settings = {
         "description": scenario.description,
+        "actuated": [n for n, a in zip(VELOCITY_NAMES, act.ha) if a],
+        "controlled": [n for n, c in zip(OUTPUT_NAMES, act.he) if c],
+        "control_point": list(act.control_point),
+        "gain": list(scenario.gain),
+        "current_inertial": list(scenario.current.velocity),
+        "initial_pose": list(scenario.initial_pose),
         "document": scenario.document,
         "simulation": {
             "t_final": sim.t_final,
@@ -82,7 +89,12 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
         steps=run.steps,
         wall_time=wall,
         settings=settings,
+        dense=lambda times: sample_signals(scenario, plant, times, solution(times).T),
     )
+
+
+def _constant(pose: np.ndarray):
+    return lambda times: np.repeat(pose[:, None], np.size(times), axis=1)
 
 
 def sample_signals(scenario: Scenario, plant: ClosedLoop, t: np.ndarray, states: np.ndarray) -> dict:
