@@ -34,13 +34,14 @@ def test_run_default_writes_results_in_out_scenario(tmp_path):
     out = cli("run", "--t-final", "5", cwd=tmp_path)
     assert out.returncode == 0, out.stderr
     folder = tmp_path / "out" / "exercise3"
-    for name in ("trajectory.csv", "summary.json", "trajectory.png"):
+    for name in ("trajectory.csv", "summary.json", "trajectory.png", "errors.png", "velocities.png", "report.html",
+                 "animation.mp4"):
         assert (folder / name).stat().st_size > 0
     assert "exercise3: ok" in out.stdout and "position error of E" in out.stdout
 
 
 def test_csv_columns_rows_and_exact_round_trip(tmp_path):
-    out = cli("run", "exercise1", "--out", str(tmp_path / "r"), "--t-final", "3", "--sample", "0.25")
+    out = cli("run", "exercise1", "--out", str(tmp_path / "r"), "--t-final", "3", "--sample", "0.25", "--no-video")
     assert out.returncode == 0, out.stderr
     header = (tmp_path / "r" / "trajectory.csv").read_text().splitlines()[0].split(",")
     assert header[: len(REQUIRED)] == REQUIRED and tuple(header) == COLUMNS
@@ -53,7 +54,7 @@ def test_csv_columns_rows_and_exact_round_trip(tmp_path):
 
 
 def test_summary_json_contents(tmp_path):
-    cli("run", "exercise3", "--out", str(tmp_path), "--t-final", "20", "--rtol", "1e-9", "--atol", "1e-9")
+    cli("run", "exercise3", "--out", str(tmp_path), "--t-final", "20", "--rtol", "1e-9", "--atol", "1e-9", "--no-video")
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["scenario"] == "exercise3" and s["status"] == "ok"
     assert s["settings"]["simulation"]["t_final"] == 20.0 and s["settings"]["simulation"]["rtol"] == 1e-9
@@ -63,7 +64,7 @@ def test_summary_json_contents(tmp_path):
 
 
 def test_lecture_program_run(tmp_path):
-    out = cli("run", "lecture-program", "--out", str(tmp_path))
+    out = cli("run", "lecture-program", "--out", str(tmp_path), "--no-video")
     assert out.returncode == 0
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["metrics"]["position_error_m"]["final"] == pytest.approx(0.18, rel=0.02)
@@ -110,7 +111,7 @@ def test_gimbal_lock_keeps_what_was_computed_and_exits_3(tmp_path):
                                                                         "position = [-0.5, -0.01, -3.0]"))
     f = _write(tmp_path / "dive.toml", doc)
     # An earlier complete run in the folder is replaced only by a complete new one.
-    out = cli("run", str(f), "--out", str(tmp_path / "o"), "--t-final", "10")
+    out = cli("run", str(f), "--out", str(tmp_path / "o"), "--t-final", "10", "--no-video")
     assert out.returncode == 3, out.stderr
     s = json.loads((tmp_path / "o" / "summary.json").read_text())
     assert s["status"] == "failed" and "gimbal lock" in s["message"] and "deg at t =" in s["message"]

@@ -54,10 +54,26 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--atol", type=_positive("--atol"), metavar="A", help="absolute tolerance")
     run.add_argument("--sample", type=_positive("--sample"), metavar="DT", help="output interval, s (default 0.1)")
     run.add_argument("--method", metavar="NAME", help="solve_ivp method (RK45, DOP853, Radau, ...)")
+    _video_options(run)
+
+    for name, text in (("plot", "re-make the PNG figures of a saved run"),
+                       ("animate", "re-make the animation of a saved run"),
+                       ("report", "re-make report.html of a saved run")):
+        cmd = sub.add_parser(name, help=text)
+        cmd.add_argument("folder", metavar="DIR", help="folder of a run (trajectory.csv, summary.json)")
+        if name == "animate":
+            cmd.add_argument("--video", choices=("mp4", "gif"), default="mp4", help="format (default mp4)")
 
     show = sub.add_parser("show", help="print a built-in scenario's TOML (a starting point to copy)")
     show.add_argument("scenario")
     return parser
+
+
+def _video_options(cmd) -> None:
+    group = cmd.add_mutually_exclusive_group()
+    group.add_argument("--video", choices=("mp4", "gif"), default="mp4",
+                       help="animation format: mp4 (H.264, default) or gif")
+    group.add_argument("--no-video", action="store_true", help="skip the animation")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -74,6 +90,8 @@ def main(argv: list[str] | None = None) -> int:
             return 0
         if args.command == "run":
             return _run(args)
+        if args.command in ("plot", "animate", "report"):
+            return _remake(args)
         parser.print_help()
         return EXIT_BAD_INPUT
     except ConfigError as exc:
@@ -100,6 +118,7 @@ def _run(args) -> int:
     from .outputs import staged_folder
     from .plotting import save_all
     from .progress import progress_bar
+    from .report import write_report
     from .scenario import load
     from .simulate import simulate
 
@@ -113,10 +132,49 @@ def _run(args) -> int:
         result.to_csv(stage / "trajectory.csv")
         result.to_json(stage / "summary.json")
         written = ["trajectory.csv", "summary.json"] + [p.name for p in save_all(result, stage)]
+        written.append(write_report(result, stage / "report.html").name)
+        if not args.no_video and result.t.size > 1:
+            written.append(_animate(result, stage / f"animation.{args.video}").name)
     _print_summary(result, out, written)
     if result.status == "interrupted":
         return EXIT_INTERRUPTED
     return 0 if result.ok else EXIT_FAILED
+
+
+def _animate(result, path: Path) -> Path:
+    from .animation import animation_for
+    from .progress import progress_bar
+
+    animation = animation_for(result, path.suffix.lstrip("."))
+    with progress_bar(len(animation), f"rendering {path.name}", unit="frames") as update:
+        return animation.write(path, progress=update)
+
+
+def _remake(args) -> int:
+    from .outputs import replaced_file
+    from .plotting import FIGURES
+    from .report import write_report
+    from .result import Result
+
+    folder = Path(args.folder)
+    missing = [n for n in ("trajectory.csv", "summary.json") if not (folder / n).is_file()]
+    if missing:
+        raise ConfigError("", f"{folder}: not a saved run ({', '.join(missing)} missing)")
+    try:
+        result = Result.load(folder)
+    except (ValueError, KeyError, OSError) as exc:
+        raise ConfigError("", f"{folder}: cannot read the saved run: {exc}") from None
+    if args.command == "plot":
+        targets = [(name, lambda p, make=make: make(result).savefig(p)) for name, make in FIGURES.items()]
+    elif args.command == "report":
+        targets = [("report.html", lambda p: write_report(result, p))]
+    else:
+        targets = [(f"animation.{args.video}", lambda p: _animate(result, p))]
+    for name, make in targets:
+        with replaced_file(folder / name) as tmp:
+            make(tmp)
+    print(f"wrote {folder}/: {', '.join(name for name, _ in targets)}")
+    return 0
 
 
 def _print_summary(result, out: Path, written: list[str]) -> None:
