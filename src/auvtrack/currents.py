@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["ConstantCurrent"]
+__all__ = ["ConstantCurrent", "ExpressionCurrent"]
 
 
 @dataclass(frozen=True)
@@ -38,6 +38,33 @@ class ConstantCurrent:
         zero = np.zeros_like(np.asarray(t, dtype=float))
         return tuple(zero + c for c in self.velocity)
 
-    @property
-    def is_zero(self) -> bool:
-        return not any(self.velocity)
+    def describe(self) -> list:
+        """The velocity as written in a scenario file."""
+        return list(self.velocity)
+
+
+class ExpressionCurrent:
+    """A current whose inertial components are expressions of t (numbers allowed).
+
+    Parameters
+    ----------
+    components : sequence of 3 sympy.Expr
+        (vx, vy, vz) of the water, inertial NED, m/s.
+    texts : sequence of 3
+        The entries as written, for the summary.
+    """
+
+    def __init__(self, components, texts):
+        from .expressions import CompiledVector
+
+        self.texts = list(texts)
+        self._f = CompiledVector(components, 0, [f"current.velocity[{i}]" for i in range(3)])
+
+    def __call__(self, t) -> tuple:
+        return self._f(t)
+
+    def check(self, times) -> None:
+        self._f.check_finite(times, [f"current.velocity[{i}]" for i in range(3)])
+
+    def describe(self) -> list:
+        return self.texts

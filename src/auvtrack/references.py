@@ -26,6 +26,14 @@ __all__ = [
     "Tangent",
     "Reference",
     "LectureProgramSpiral",
+    "ExpressionPath",
+    "Waypoints",
+    "Fixed",
+    "ExpressionAttitude",
+    "helix",
+    "circle",
+    "lemniscate",
+    "line",
 ]
 
 Vec3 = tuple  # three floats, or three arrays of shape (n,)
@@ -206,3 +214,141 @@ class LectureProgramSpiral(Reference):
         eta = (x, y, z, phi, zero, w * t)
         deta = (r * c, r * s, sp.climb_rate + zero, 1.0 / (1.0 + phi * phi), zero, w + zero)
         return eta, deta
+
+
+class ExpressionPath(Path):
+    """A path given by three expressions of t (SymPy), derivatives exact and compiled once.
+
+    Parameters
+    ----------
+    x, y, z : sympy.Expr
+        Position of E, inertial NED, m, as expressions of :data:`auvtrack.expressions.T`.
+    keys : sequence of 3 str
+        Setting names for messages.
+    """
+
+    def __init__(self, x, y, z, keys=("reference.x", "reference.y", "reference.z")):
+        from .expressions import CompiledVector
+
+        self.exprs = (x, y, z)
+        self._f = CompiledVector(self.exprs, 2, keys)
+        self.keys = tuple(keys)
+
+    def __call__(self, t):
+        v = self._f(t)
+        return v[0:3], v[3:6], v[6:9]
+
+    def check(self, times) -> None:
+        """Refuse a path that is not finite at some of ``times``."""
+        self._f.check_finite(times, self.keys)
+
+
+def helix(radius: float, pitch: float, omega: float, center=(0.0, 0.0, 0.0), phase: float = 0.0) -> ExpressionPath:
+    """Helix about a vertical axis: radius (m), pitch (m of depth per turn, + downwards), rate omega (rad/s)."""
+    import sympy as sp
+
+    from .expressions import T
+
+    a = omega * T + phase
+    cx, cy, cz = center
+    return ExpressionPath(cx + radius * sp.cos(a), cy + radius * sp.sin(a), cz + pitch * omega / (2 * sp.pi) * T)
+
+
+def circle(radius: float, omega: float, center=(0.0, 0.0, 0.0), phase: float = 0.0) -> ExpressionPath:
+    """Horizontal circle at the depth of ``center``."""
+    return helix(radius, 0.0, omega, center, phase)
+
+
+def lemniscate(size: float, omega: float, center=(0.0, 0.0, 0.0), phase: float = 0.0) -> ExpressionPath:
+    """Lemniscate of Bernoulli (a horizontal figure eight): half-length ``size`` (m), one loop pair per 2 pi/omega."""
+    import sympy as sp
+
+    from .expressions import T
+
+    s = omega * T + phase
+    d = 1 + sp.sin(s) ** 2
+    cx, cy, cz = center
+    return ExpressionPath(cx + size * sp.cos(s) / d, cy + size * sp.sin(s) * sp.cos(s) / d, cz + 0 * T)
+
+
+def line(start, velocity) -> ExpressionPath:
+    """Straight line from ``start`` (m) at constant ``velocity`` (m/s), inertial."""
+    from .expressions import T
+
+    return ExpressionPath(*(p + v * T for p, v in zip(start, velocity)))
+
+
+class Waypoints(Path):
+    """A C2 cubic spline through waypoints, travelled at a nominal speed.
+
+    Knot times follow the chord lengths: ``t_i = sum |p_k - p_(k-1)| / speed``.
+    The spline has natural ends (zero acceleration at both ends, so the vehicle
+    never comes to rest and the tangent attitude stays defined); after the last
+    point it continues in a straight line with the end velocity. Derivatives
+    are the spline's own, exact.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 3)
+        Waypoints, inertial NED, m (n >= 2, consecutive points distinct).
+    speed : float
+        Nominal speed along the path, m/s.
+    """
+
+    def __init__(self, points, speed: float):
+        from scipy.interpolate import CubicSpline
+
+        pts = np.asarray(points, dtype=float)
+        steps = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+        self.points = pts
+        self.speed = float(speed)
+        self.knots = np.concatenate([[0.0], np.cumsum(steps) / speed])
+        self.spline = CubicSpline(self.knots, pts, bc_type="natural" if len(pts) > 2 else "not-a-knot")
+        self._d1 = self.spline.derivative(1)
+        self._d2 = self.spline.derivative(2)
+        self.t_end = float(self.knots[-1])
+        self._p_end = self.spline(self.t_end)
+        self._v_end = self._d1(self.t_end)
+
+    def __call__(self, t):
+        scalar = isinstance(t, (float, int))
+        tt = np.atleast_1d(np.asarray(t, dtype=float))
+        inside = np.minimum(tt, self.t_end)
+        p, dp, ddp = self.spline(inside), self._d1(inside), self._d2(inside)
+        after = tt > self.t_end
+        if after.any():
+            p[after] = self._p_end + np.outer(tt[after] - self.t_end, self._v_end)
+            dp[after] = self._v_end
+            ddp[after] = 0.0
+        if scalar:
+            return tuple(p[0].tolist()), tuple(dp[0].tolist()), tuple(ddp[0].tolist())
+        return tuple(p.T), tuple(dp.T), tuple(ddp.T)
+
+
+@dataclass(frozen=True)
+class Fixed(Attitude):
+    """Constant Euler angles (phi, theta, psi), rad."""
+
+    angles: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def __call__(self, t, p, dp, ddp):
+        zero = 0.0 * t
+        return tuple(a + zero for a in self.angles), (zero, zero, zero)
+
+
+class ExpressionAttitude(Attitude):
+    """Euler angles given by three expressions of t, rates exact."""
+
+    def __init__(self, phi, theta, psi, keys=("reference.phi", "reference.theta", "reference.psi")):
+        from .expressions import CompiledVector
+
+        self.exprs = (phi, theta, psi)
+        self._f = CompiledVector(self.exprs, 1, keys)
+        self.keys = tuple(keys)
+
+    def __call__(self, t, p, dp, ddp):
+        v = self._f(t)
+        return v[0:3], v[3:6]
+
+    def check(self, times) -> None:
+        self._f.check_finite(times, self.keys)

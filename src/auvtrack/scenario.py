@@ -13,18 +13,33 @@ from importlib import resources
 from pathlib import Path as FsPath
 from typing import Any
 
+import numpy as np
+
 from .actuation import OUTPUT_NAMES, VELOCITY_NAMES, Actuation, parse_mask
 from .control import KinematicController
-from .currents import ConstantCurrent
-from .errors import ConfigError
+from .currents import ConstantCurrent, ExpressionCurrent
+from .errors import ConfigError, NotRealizableError
+from .expressions import CONSTANTS, FUNCTIONS, parse
 from .integrate import METHODS
-from .references import LectureProgramSpiral, LookAt, Reference, Spiral, Tangent
+from .references import (
+    ExpressionAttitude,
+    ExpressionPath,
+    Fixed,
+    LectureProgramSpiral,
+    LookAt,
+    Reference,
+    Spiral,
+    Tangent,
+    Waypoints,
+    circle,
+    helix,
+    lemniscate,
+    line,
+)
 from .schema import Table
+from .thrusters import PRESETS, ThrustAnalysis, Thruster, analyse
 
 __all__ = ["Scenario", "SimulationSettings", "load", "builtin_names", "builtin_text", "from_document"]
-
-PATHS = ("spiral",)
-ATTITUDES = ("look-at", "tangent")
 
 
 @dataclass(frozen=True)
@@ -48,6 +63,7 @@ class SimulationSettings:
     atol: float = 1e-6
     sample: float = 0.1
     method: str = "RK45"
+    max_steps: int = 500_000
 
     def __post_init__(self):
         for name in ("t_final", "rtol", "atol", "sample"):
@@ -95,12 +111,35 @@ class Scenario:
     simulation: SimulationSettings = SimulationSettings()
     as_printed: bool = False
     document: dict = field(default_factory=dict, compare=False, repr=False)
+    thrusters: ThrustAnalysis | None = field(default=None, compare=False, repr=False)
 
     def controller(self) -> KinematicController:
         """The kinematic law of this scenario."""
         return KinematicController(
             self.actuation, self.gain, self.reference, self.current, as_printed=self.as_printed
         )
+
+    def check_signals(self, n: int = 11) -> None:
+        """Refuse a reference or current that is undefined or infinite somewhere on [0, t_final].
+
+        Evaluated at ``n`` evenly spaced times, values and the derivatives the
+        law uses, so that a bad expression is caught before the integration.
+        """
+        times = np.linspace(0.0, self.simulation.t_final, n)
+        for t in times.tolist():
+            try:
+                eta, deta = self.reference(t)
+                current = self.current(t)
+            except ConfigError:
+                raise
+            except (ArithmeticError, ValueError) as exc:
+                raise ConfigError("reference", f"cannot be evaluated at t = {t:g} s: {exc}") from None
+            for i, v in enumerate(eta + deta):
+                if not math.isfinite(v):
+                    what = ("value of " if i < 6 else "rate of ") + OUTPUT_NAMES[i % 6]
+                    raise ConfigError("reference", f"{what} is not finite at t = {t:g} s")
+            if not all(math.isfinite(c) for c in current):
+                raise ConfigError("current.velocity", f"not finite at t = {t:g} s")
 
     def with_simulation(self, **overrides: Any) -> Scenario:
         """A copy with some simulation settings replaced (None values are ignored)."""
@@ -147,31 +186,63 @@ def load(name_or_path: str) -> Scenario:
     return from_document(document, name)
 
 
+TOP_KEYS = ("description", "vehicle", "controller", "reference", "current", "initial", "simulation")
+PATHS = ("spiral", "helix", "circle", "lemniscate", "line", "waypoints", "expression")
+ATTITUDES = ("look-at", "tangent", "fixed", "expression")
+#: Keys of [reference] that each path and attitude reads (for "not used with ..." messages).
+PATH_KEYS = {
+    "spiral": ("radius", "omega", "center", "climb_rate"),
+    "helix": ("radius", "pitch", "omega", "center", "phase"),
+    "circle": ("radius", "omega", "center", "phase"),
+    "lemniscate": ("size", "omega", "center", "phase"),
+    "line": ("start", "velocity"),
+    "waypoints": ("points", "speed"),
+    "expression": ("x", "y", "z"),
+}
+ATTITUDE_KEYS = {"look-at": ("look_at",), "tangent": (), "fixed": ("fixed",), "expression": ("phi", "theta", "psi")}
+
+
 def from_document(document: dict, name: str = "scenario") -> Scenario:
-    """Validate a TOML document (as a dict) and build the :class:`Scenario`."""
+    """Validate a TOML document (as a dict) and build the :class:`Scenario`.
+
+    Raises
+    ------
+    ConfigError
+        The first problem found, naming its key.
+    """
     top = Table(document, "")
+    top.used.update(TOP_KEYS)
+    top.finish()
     description = top.string("description", "")
 
     veh = top.table("vehicle", required=True)
     r_e = veh.vector("control_point", 3, [0.0, 0.0, 0.0])
-    ha = parse_mask(veh.raw("actuated"), VELOCITY_NAMES, "vehicle.actuated")
     he = parse_mask(veh.raw("controlled"), OUTPUT_NAMES, "vehicle.controlled")
+    ha, thrust = _actuated(veh)
     veh.finish()
-    actuation = Actuation(ha, he, r_e)
+    try:
+        actuation = Actuation(ha, he, r_e)
+    except NotRealizableError as exc:
+        if thrust is not None and thrust.coupled:
+            exc.message += " (the thrusters also act on coupled DOF combinations, which the kinematic law cannot use)"
+        raise
 
     ctl = top.table("controller", required=True)
     gain_raw = ctl.raw("gain")
     gains = gain_raw if isinstance(gain_raw, list) else [gain_raw]
-    for g in gains:
+    for i, g in enumerate(gains):
         if not isinstance(g, (int, float)) or isinstance(g, bool) or not math.isfinite(g) or g <= 0:
-            raise ConfigError("controller.gain", f"each gain must be a finite number > 0, got {g!r}")
+            where = f"controller.gain[{i}]" if isinstance(gain_raw, list) else "controller.gain"
+            raise ConfigError(where, f"each gain must be a finite number > 0, got {g!r}")
     as_printed = ctl.boolean("as_printed", False)
     ctl.finish()
 
-    reference = _reference(top.table("reference", required=True), as_printed)
+    ref = top.table("reference", required=True)
+    parameters = _parameters(ref)
+    reference = _reference(ref, as_printed, parameters, any(he[3:]))
 
     cur = top.table("current")
-    current = ConstantCurrent(cur.vector("velocity", 3, [0.0, 0.0, 0.0]))
+    current = _current(cur, parameters)
     cur.finish()
 
     ini = top.table("initial")
@@ -182,15 +253,18 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
 
     sim = top.table("simulation")
     d = SimulationSettings()
+    steps = sim.raw("max_steps", d.max_steps)
+    if not isinstance(steps, int) or isinstance(steps, bool) or steps < 1:
+        raise ConfigError("simulation.max_steps", f"expected a whole number >= 1, got {steps!r}")
     simulation = SimulationSettings(
         t_final=sim.number("t_final", d.t_final, positive=True),
         rtol=sim.number("rtol", d.rtol, positive=True),
         atol=sim.number("atol", d.atol, positive=True),
         sample=sim.number("sample", d.sample, positive=True),
         method=sim.string("method", d.method, choices=METHODS),
+        max_steps=steps,
     )
     sim.finish()
-    top.finish()
 
     scenario = Scenario(
         name=name,
@@ -203,30 +277,127 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
         simulation=simulation,
         as_printed=as_printed,
         document=document,
+        thrusters=thrust,
     )
     scenario.controller()  # checks gain counts and the law's preconditions
+    scenario.check_signals()
     return scenario
 
 
-def _reference(ref: Table, as_printed: bool) -> Reference:
+def _actuated(veh: Table):
+    """ha from ``actuated`` names, a ``thrusters`` preset, or ``[[vehicle.thruster]]`` tables."""
+    given = [k for k in ("actuated", "thrusters", "thruster") if veh.has(k)]
+    if len(given) != 1:
+        what = "none of" if not given else "more than one of"
+        raise ConfigError("vehicle", f"{what} actuated, thrusters, thruster: give exactly one")
+    if given[0] == "actuated":
+        return parse_mask(veh.raw("actuated"), VELOCITY_NAMES, "vehicle.actuated"), None
+    if given[0] == "thrusters":
+        preset = veh.string("thrusters", choices=PRESETS)
+        thrusters = PRESETS[preset]
+    else:
+        items = veh.raw("thruster")
+        if not isinstance(items, list) or not items:
+            raise ConfigError("vehicle.thruster", "expected one or more [[vehicle.thruster]] tables")
+        thrusters = []
+        for i, item in enumerate(items):
+            tab = Table(item, f"vehicle.thruster[{i}]")
+            position = tab.vector("position", 3)
+            direction = tab.vector("direction", 3)
+            if not any(direction):
+                raise ConfigError(f"vehicle.thruster[{i}].direction", "must not be the zero vector")
+            max_thrust = tab.number("max_thrust", None, positive=True) if tab.has("max_thrust") else None
+            tab.finish()
+            thrusters.append(Thruster(position, direction, max_thrust))
+    analysis = analyse(thrusters)
+    return analysis.ha, analysis
+
+
+def _parameters(ref: Table) -> dict[str, float]:
+    table = ref.table("parameters")
+    out = {}
+    for key in list(table.data):
+        if not key.isidentifier() or key == "t" or key in FUNCTIONS or key in CONSTANTS:
+            raise ConfigError(table.key(key), "a parameter name must be an identifier other than t, "
+                              "the function names and pi, e")
+        out[key] = table.number(key)
+    return out
+
+
+def _expr(table: Table, key: str, parameters):
+    return parse(table.raw(key), table.key(key), parameters)
+
+
+def _reference(ref: Table, as_printed: bool, parameters: dict, angles_controlled: bool) -> Reference:
     kind = ref.string("path", choices=PATHS)
-    spiral = Spiral(
-        radius=ref.number("radius", 2.0, positive=True),
-        omega=ref.number("omega", 0.1, positive=True),
-        center=ref.vector("center", 3, [0.0, 0.0, -3.0]),
-        climb_rate=ref.number("climb_rate", 0.025),
-    )
-    assert kind == "spiral"
-    mode = ref.string("attitude", choices=ATTITUDES)
+    if kind == "spiral":
+        path = Spiral(
+            radius=ref.number("radius", 2.0, positive=True),
+            omega=ref.number("omega", 0.1),
+            center=ref.vector("center", 3, [0.0, 0.0, -3.0]),
+            climb_rate=ref.number("climb_rate", 0.025),
+        )
+    elif kind == "helix":
+        path = helix(ref.number("radius", positive=True), ref.number("pitch"), ref.number("omega"),
+                     ref.vector("center", 3, [0.0, 0.0, 0.0]), ref.number("phase", 0.0))
+    elif kind == "circle":
+        path = circle(ref.number("radius", positive=True), ref.number("omega"),
+                      ref.vector("center", 3, [0.0, 0.0, 0.0]), ref.number("phase", 0.0))
+    elif kind == "lemniscate":
+        path = lemniscate(ref.number("size", positive=True), ref.number("omega"),
+                          ref.vector("center", 3, [0.0, 0.0, 0.0]), ref.number("phase", 0.0))
+    elif kind == "line":
+        path = line(ref.vector("start", 3), ref.vector("velocity", 3))
+    elif kind == "waypoints":
+        path = _waypoints(ref)
+    else:
+        path = ExpressionPath(*(_expr(ref, k, parameters) for k in ("x", "y", "z")),
+                              keys=tuple(ref.key(k) for k in ("x", "y", "z")))
+
+    default = "tangent" if angles_controlled else "fixed"
+    mode = ref.string("attitude", default, choices=ATTITUDES)
     if mode == "look-at":
         attitude = LookAt(ref.vector("look_at", 3, [0.0, 0.0, 0.0]))
-    else:
+    elif mode == "tangent":
         attitude = Tangent()
-    ref.finish()
+    elif mode == "fixed":
+        attitude = Fixed(ref.vector("fixed", 3, [0.0, 0.0, 0.0]))
+    else:
+        attitude = ExpressionAttitude(*(_expr(ref, k, parameters) for k in ("phi", "theta", "psi")),
+                                      keys=tuple(ref.key(k) for k in ("phi", "theta", "psi")))
+    others = {k: f"not used with path = {kind!r}" for keys in PATH_KEYS.values() for k in keys}
+    others.update({k: f"not used with attitude = {mode!r}" for keys in ATTITUDE_KEYS.values() for k in keys})
+    ref.finish(others)
     if as_printed:
-        if mode != "look-at":
+        if kind != "spiral" or mode != "look-at":
             raise ConfigError(
-                "controller.as_printed", "the lecture program's ref_traj is the spiral with attitude = 'look-at'"
+                "controller.as_printed", "the lecture program's ref_traj is path = 'spiral' with attitude = 'look-at'"
             )
-        return LectureProgramSpiral(spiral, attitude)
-    return Reference(spiral, attitude)
+        return LectureProgramSpiral(path, attitude)
+    return Reference(path, attitude)
+
+
+def _waypoints(ref: Table) -> Waypoints:
+    raw = ref.raw("points")
+    if not isinstance(raw, list) or len(raw) < 2:
+        raise ConfigError(ref.key("points"), "expected a list of at least 2 points [x, y, z]")
+    pts = []
+    for i, p in enumerate(raw):
+        if not isinstance(p, list) or len(p) != 3 or not all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in p
+        ):
+            raise ConfigError(f"{ref.key('points')}[{i}]", f"expected [x, y, z] of finite numbers, got {p!r}")
+        if pts and p == pts[-1]:
+            raise ConfigError(f"{ref.key('points')}[{i}]", "repeats the previous point")
+        pts.append([float(v) for v in p])
+    return Waypoints(pts, ref.number("speed", positive=True))
+
+
+def _current(cur: Table, parameters: dict):
+    raw = cur.raw("velocity", [0.0, 0.0, 0.0])
+    if not isinstance(raw, list) or len(raw) != 3:
+        raise ConfigError("current.velocity", f"expected a list of 3 numbers or expressions in t, got {raw!r}")
+    if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in raw):
+        return ConstantCurrent(cur.vector("velocity", 3))
+    exprs = [parse(v, f"current.velocity[{i}]", parameters) for i, v in enumerate(raw)]
+    return ExpressionCurrent(exprs, raw)

@@ -99,12 +99,22 @@ class Table:
             raise ConfigError(self.key(name), f"expected true or false, got {v!r}")
         return v
 
-    def finish(self, extra_allowed: Iterable[str] = ()) -> None:
-        """Refuse keys that were never read, suggesting the nearest valid one."""
-        known = self.used | set(extra_allowed)
+    def finish(self, elsewhere: Mapping[str, str] | None = None) -> None:
+        """Refuse keys that were never read.
+
+        Parameters
+        ----------
+        elsewhere : mapping of str to str, optional
+            Keys valid in other variants of this table, with the reason they
+            do not apply here (``"not used with path = 'circle'"``).
+        """
+        elsewhere = elsewhere or {}
         for name in self.data:
-            if name not in known:
-                raise ConfigError(self.key(name), f"unknown key{_suggest(name, sorted(known))}")
+            if name in self.used:
+                continue
+            if name in elsewhere:
+                raise ConfigError(self.key(name), elsewhere[name])
+            raise ConfigError(self.key(name), f"unknown key{_suggest(name, sorted(self.used | set(elsewhere)))}")
 
 
 def _suggest(word: str, options: list[str]) -> str:

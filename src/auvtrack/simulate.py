@@ -68,7 +68,7 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
         "controlled": [n for n, c in zip(OUTPUT_NAMES, act.he) if c],
         "control_point": list(act.control_point),
         "gain": list(scenario.gain),
-        "current_inertial": list(scenario.current.velocity),
+        "current_inertial": scenario.current.describe(),
         "initial_pose": list(scenario.initial_pose),
         "document": scenario.document,
         "simulation": {
