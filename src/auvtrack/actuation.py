@@ -12,7 +12,7 @@ controlled outputs and its columns for the actuated (unactuated) velocities.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import InitVar, dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -79,6 +79,9 @@ class Actuation:
         Controlled outputs (x, y, z, phi, theta, psi) of E.
     control_point : array_like, shape (3,)
         Position r_E = (ex, ey, ez) of E in body axes, m.
+    validate : bool, optional
+        Check realizability on construction (default); False only to analyse
+        a vehicle that may not be realizable (``auvtrack check``).
 
     Raises
     ------
@@ -90,9 +93,10 @@ class Actuation:
     ha: tuple[bool, ...]
     he: tuple[bool, ...]
     control_point: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    validate: InitVar[bool] = True
     s: NDArray = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self):
+    def __post_init__(self, validate: bool = True):
         r = np.asarray(self.control_point, dtype=float)
         if r.shape != (3,) or not np.all(np.isfinite(r)):
             raise ConfigError("vehicle.control_point", f"expected 3 finite numbers, got {self.control_point!r}")
@@ -100,7 +104,8 @@ class Actuation:
         object.__setattr__(self, "ha", tuple(bool(b) for b in self.ha))
         object.__setattr__(self, "he", tuple(bool(b) for b in self.he))
         object.__setattr__(self, "s", point_velocity_matrix(r))
-        self.check()
+        if validate:
+            self.check()
 
     @classmethod
     def from_names(
@@ -186,6 +191,15 @@ class Actuation:
                 f"{self.actuated_names}{where}: Sh is singular (det = {det:.3g}, rank {rank} of {ne})",
             )
 
+    def verdict(self) -> str:
+        """``"realizable: ..."`` or the reason it is not, in one line."""
+        try:
+            self.check()
+        except NotRealizableError as exc:
+            return exc.message
+        return (f"realizable: {self.controlled_names} of E can be controlled with {self.actuated_names} "
+                f"(det Sh = {np.linalg.det(self.sh):.6g})")
+
     def describe(self) -> str:
         """A few lines for humans: masks, Sh, its determinant and condition number."""
         sh = self.sh
@@ -194,7 +208,12 @@ class Actuation:
             f"hu (unactuated) = {list(map(int, self.hu))}  {self.unactuated_names}",
             f"he (controlled) = {list(map(int, self.he))}  {self.controlled_names} of E",
             f"r_E = {list(self.control_point)} m (body axes)",
-            "Sh = " + np.array2string(sh + 0.0, precision=4, suppress_small=True).replace("\n", "\n     "),
-            f"det Sh = {np.linalg.det(sh):.6g}, cond Sh = {np.linalg.cond(sh):.6g}",
         ]
+        if sh.size:
+            lines += [
+                "Sh = S[he, ha] = "
+                + np.array2string(sh + 0.0, precision=4, suppress_small=True).replace("\n", "\n                 "),
+            ]
+            if sh.shape[0] == sh.shape[1]:
+                lines.append(f"det Sh = {np.linalg.det(sh) + 0.0:.6g}, cond Sh = {np.linalg.cond(sh):.6g}")
         return "\n".join(lines)

@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 
 from . import __version__
-from .errors import ConfigError
+from .errors import ConfigError, NotRealizableError
 
 EXIT_BAD_INPUT = 2
 EXIT_FAILED = 3
@@ -66,6 +66,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     show = sub.add_parser("show", help="print a built-in scenario's TOML (a starting point to copy)")
     show.add_argument("scenario")
+
+    check = sub.add_parser("check", help="validate a scenario and print its actuation analysis, without simulating")
+    check.add_argument("scenario", help="built-in name or FILE.toml")
     return parser
 
 
@@ -92,16 +95,52 @@ def main(argv: list[str] | None = None) -> int:
             return _run(args)
         if args.command in ("plot", "animate", "report"):
             return _remake(args)
+        if args.command == "check":
+            return _check(args)
         parser.print_help()
         return EXIT_BAD_INPUT
     except ConfigError as exc:
-        where = getattr(args, "scenario", None)
-        prefix = f"{where}: " if where and where.endswith(".toml") else ""
-        print(f"error: {prefix}{exc}", file=sys.stderr)
+        print(error_line(getattr(args, "scenario", None), exc), file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+
+
+def error_line(source: str | None, exc: ConfigError) -> str:
+    """``error: FILE: key: what is wrong`` on one line (FILE when the scenario is a file)."""
+    text = " ".join(str(exc).split())
+    if source and (source.endswith(".toml") or Path(source).exists()):
+        return f"error: {source}: {text}"
+    return f"error: {text}"
+
+
+def _check(args) -> int:
+    import tomllib
+
+    from .scenario import builtin_names, builtin_text, load, vehicle_analysis
+
+    try:
+        scenario = load(args.scenario)
+    except NotRealizableError as exc:
+        text = builtin_text(args.scenario) if args.scenario in builtin_names() else Path(args.scenario).read_text()
+        actuation, thrust = vehicle_analysis(tomllib.loads(text))
+        _print_analysis(actuation, thrust)
+        print(error_line(args.scenario, exc), file=sys.stderr)
+        return EXIT_BAD_INPUT
+    print(f"{args.scenario}: valid scenario: {scenario.description or scenario.name}")
+    _print_analysis(scenario.actuation, scenario.thrusters)
+    sim = scenario.simulation
+    print(f"simulation: t = 0 .. {sim.t_final:g} s, {sim.method} rtol {sim.rtol:g} atol {sim.atol:g}, "
+          f"samples every {sim.sample:g} s")
+    return 0
+
+
+def _print_analysis(actuation, thrust) -> None:
+    if thrust is not None:
+        print(thrust.describe())
+    print(actuation.describe())
+    print(f"verdict: {actuation.verdict()}")
 
 
 def _list() -> int:
@@ -133,10 +172,18 @@ def _run(args) -> int:
         result.to_json(stage / "summary.json")
         written = ["trajectory.csv", "summary.json"] + [p.name for p in save_all(result, stage)]
         written.append(write_report(result, stage / "report.html").name)
-        if not args.no_video and result.t.size > 1:
-            written.append(_animate(result, stage / f"animation.{args.video}").name)
+        video_interrupted = False
+        if not args.no_video and result.t.size > 1 and result.status != "interrupted":
+            video = stage / f"animation.{args.video}"
+            try:
+                written.append(_animate(result, video).name)
+            except KeyboardInterrupt:  # keep the complete files, drop the partial video
+                video.unlink(missing_ok=True)
+                video_interrupted = True
     _print_summary(result, out, written)
-    if result.status == "interrupted":
+    if video_interrupted:
+        print("the animation was interrupted; the other files are complete", file=sys.stderr)
+    if result.status == "interrupted" or video_interrupted:
         return EXIT_INTERRUPTED
     return 0 if result.ok else EXIT_FAILED
 

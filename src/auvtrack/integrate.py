@@ -62,6 +62,7 @@ def integrate(
     rtol: float = 1e-3,
     atol: float = 1e-6,
     pitch_limit: float = math.radians(89.9),
+    max_steps: int = 500_000,
     progress: Callable[[float], None] | None = None,
 ) -> Integration:
     """Integrate ``dx/dt = fun(t, x)`` for a 6-state pose with pitch at index 4.
@@ -79,6 +80,9 @@ def integrate(
         Solver tolerances, as in ``solve_ivp``.
     pitch_limit : float
         |theta| (rad) at which the run stops: J2 is singular at +-90 deg.
+    max_steps : int
+        Stop (status "failed") after this many steps: a guard against a stiff
+        problem (a huge gain) taking for ever with an explicit method.
     progress : callable, optional
         Called with the current time after each accepted step.
 
@@ -87,11 +91,12 @@ def integrate(
     Integration
     """
     t0, tf = float(t_span[0]), float(t_span[1])
-    solver = METHODS[method](fun, t0, np.asarray(x0, dtype=float), tf, rtol=rtol, atol=atol)
     ts = [t0]
     pieces = []
     status, message, t_end = "ok", "completed", t0
+    solver = None
     try:
+        solver = METHODS[method](fun, t0, np.asarray(x0, dtype=float), tf, rtol=rtol, atol=atol)
         while solver.status == "running":
             t_prev = solver.t
             step_message = solver.step()
@@ -111,11 +116,18 @@ def integrate(
                     f"t = {t_end:.6g} s (J2 is singular at theta = +-90 deg)"
                 )
                 break
+            if len(pieces) >= max_steps and solver.status == "running":
+                status = "failed"
+                message = (f"step limit reached: {max_steps} steps by t = {t_end:.6g} s (a stiff problem? try a "
+                           "smaller gain, looser tolerances or method = 'Radau')")
+                break
             if progress is not None:
                 progress(solver.t)
     except SimulationFailed as exc:
         status, message = "failed", str(exc)
+    except (ArithmeticError, ValueError) as exc:  # e.g. a reference expression out of its domain
+        status, message = "failed", f"evaluation failed after t = {t_end:.6g} s: {exc}"
     except KeyboardInterrupt:
         status, message = "interrupted", f"interrupted by the user at t = {t_end:.6g} s"
     solution = OdeSolution(ts, pieces) if pieces else None
-    return Integration(solution, t_end, status, message, solver.nfev, len(pieces))
+    return Integration(solution, t_end, status, message, solver.nfev if solver else 0, len(pieces))

@@ -294,7 +294,7 @@ def _actuated(veh: Table):
         return parse_mask(veh.raw("actuated"), VELOCITY_NAMES, "vehicle.actuated"), None
     if given[0] == "thrusters":
         preset = veh.string("thrusters", choices=PRESETS)
-        thrusters = PRESETS[preset]
+        return _preset(preset)
     else:
         items = veh.raw("thruster")
         if not isinstance(items, list) or not items:
@@ -311,6 +311,20 @@ def _actuated(veh: Table):
             thrusters.append(Thruster(position, direction, max_thrust))
     analysis = analyse(thrusters)
     return analysis.ha, analysis
+
+
+def _preset(preset: str):
+    analysis = replace(analyse(PRESETS[preset]), preset=preset)
+    return analysis.ha, analysis
+
+
+def vehicle_analysis(document: dict) -> tuple[Actuation, ThrustAnalysis | None]:
+    """Masks, control point and thrust analysis of a document's [vehicle], not checked for realizability."""
+    veh = Table(document, "").table("vehicle", required=True)
+    r_e = veh.vector("control_point", 3, [0.0, 0.0, 0.0])
+    he = parse_mask(veh.raw("controlled"), OUTPUT_NAMES, "vehicle.controlled")
+    ha, thrust = _actuated(veh)
+    return Actuation(ha, he, r_e, validate=False), thrust
 
 
 def _parameters(ref: Table) -> dict[str, float]:

@@ -50,6 +50,7 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
         method=sim.method,
         rtol=sim.rtol,
         atol=sim.atol,
+        max_steps=sim.max_steps,
         progress=progress,
     )
     wall = time.perf_counter() - start
@@ -77,6 +78,7 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
             "atol": sim.atol,
             "sample": sim.sample,
             "method": sim.method,
+            "max_steps": sim.max_steps,
         },
     }
     return Result(

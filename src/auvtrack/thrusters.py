@@ -89,20 +89,27 @@ class ThrustAnalysis:
     rank: int
     ha: tuple[bool, ...]
     coupled: bool
+    preset: str | None = None
 
     @property
     def actuated_names(self) -> list[str]:
         return [n for n, a in zip(VELOCITY_NAMES, self.ha) if a]
 
     def describe(self) -> str:
-        b = np.array2string(self.matrix + 0.0, precision=3, suppress_small=True).replace("\n", "\n     ")
+        b = np.array2string(self.matrix + 0.0, precision=3, suppress_small=True).replace("\n", "\n    ")
         missing = [n for n, a in zip(VELOCITY_NAMES, self.ha) if not a]
-        lines = [
+        lines = [f"thrusters: preset {self.preset!r}"] if self.preset else []
+        lines += [
             f"thrust configuration matrix B (6 x {self.matrix.shape[1]}), rows u v w p q r, rank {self.rank}:",
             f"B = {b}",
             f"actuated (coordinate directions in the range of B): {', '.join(self.actuated_names) or 'none'}",
             f"not actuated: {', '.join(missing) or 'none'}",
         ]
+        if self.preset == "six-thruster":
+            lines.append(
+                "note: the lecture's Exercise 1 treats this AUV (Figure 5) as fully actuated, ha = u v w p q r: "
+                "an ideal assumption; with these thrusters nothing pushes sideways, so v is not actuated"
+            )
         if self.coupled:
             lines.append(
                 f"coupled: B has rank {self.rank} but only {sum(self.ha)} coordinate directions lie in its range; "
