@@ -185,13 +185,21 @@ class CompiledVector:
         with np.errstate(all="ignore"):
             return tuple(np.broadcast_to(np.asarray(v, dtype=float), t.shape) for v in self._array(t))
 
+    def _culprit(self, t: float) -> int:
+        """Index (mod size) of the first expression that is not finite at ``t``, found symbolically."""
+        for i, expr in enumerate(self.exprs):
+            value = expr.subs(T, t).evalf()
+            if not (value.is_real and value.is_finite):
+                return i % self.size
+        return 0
+
     def check_finite(self, times: Sequence[float], keys: Sequence[str]) -> None:
         """Refuse expressions that are not finite (or not defined) at some of ``times``."""
         for t in times:
             try:
                 values = self(float(t))
             except (ValueError, OverflowError, ZeroDivisionError, TypeError) as exc:
-                raise ConfigError(keys[0], f"cannot be evaluated at t = {t:g}: {exc}") from None
+                raise ConfigError(keys[self._culprit(t)], f"cannot be evaluated at t = {t:g}: {exc}") from None
             for i, v in enumerate(values):
                 if not math.isfinite(v):
                     order = i // self.size

@@ -63,6 +63,7 @@ def integrate(
     atol: float = 1e-6,
     pitch_limit: float = math.radians(89.9),
     max_steps: int = 500_000,
+    max_step: float = math.inf,
     progress: Callable[[float], None] | None = None,
 ) -> Integration:
     """Integrate ``dx/dt = fun(t, x)`` for a 6-state pose with pitch at index 4.
@@ -80,6 +81,8 @@ def integrate(
         Solver tolerances, as in ``solve_ivp``.
     pitch_limit : float
         |theta| (rad) at which the run stops: J2 is singular at +-90 deg.
+    max_step : float
+        Largest step, s (as in ``solve_ivp``).
     max_steps : int
         Stop (status "failed") after this many steps: a guard against a stiff
         problem (a huge gain) taking for ever with an explicit method.
@@ -96,7 +99,7 @@ def integrate(
     status, message, t_end = "ok", "completed", t0
     solver = None
     try:
-        solver = METHODS[method](fun, t0, np.asarray(x0, dtype=float), tf, rtol=rtol, atol=atol)
+        solver = METHODS[method](fun, t0, np.asarray(x0, dtype=float), tf, rtol=rtol, atol=atol, max_step=max_step)
         while solver.status == "running":
             t_prev = solver.t
             step_message = solver.step()

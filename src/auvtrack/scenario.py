@@ -56,14 +56,26 @@ class SimulationSettings:
         Output interval DT, s: rows at 0, DT, 2 DT, ... up to t_final.
     method : str
         A ``solve_ivp`` method name.
+    max_steps : int
+        Step limit (a guard against stiff problems taking for ever).
+    max_step : float or None
+        Largest step, s. None (the default) means 1 / max(Lambda): the error
+        dynamics de/dt = -Lambda e then stay inside the stability region of
+        the explicit methods, so that the tracking error decays to the
+        tolerance instead of being amplified by steps too long for it. ``inf``
+        lets the solver choose freely, as MATLAB's ode45 does (lecture-program).
+
+    The defaults are accurate (DOP853, 1e-9): the kinematic model is cheap. The
+    lecture's own settings (RK45, 1e-3, 1e-6) are those of ``lecture-program``.
     """
 
     t_final: float = 200.0
-    rtol: float = 1e-3
-    atol: float = 1e-6
+    rtol: float = 1e-9
+    atol: float = 1e-9
     sample: float = 0.1
-    method: str = "RK45"
+    method: str = "DOP853"
     max_steps: int = 500_000
+    max_step: float | None = None
 
     def __post_init__(self):
         for name in ("t_final", "rtol", "atol", "sample"):
@@ -126,6 +138,9 @@ class Scenario:
         law uses, so that a bad expression is caught before the integration.
         """
         times = np.linspace(0.0, self.simulation.t_final, n)
+        for part in (getattr(self.reference, "path", None), getattr(self.reference, "attitude", None), self.current):
+            if hasattr(part, "check"):
+                part.check(times.tolist())  # expressions: the message names the key
         for t in times.tolist():
             try:
                 eta, deta = self.reference(t)
@@ -263,6 +278,7 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
         sample=sim.number("sample", d.sample, positive=True),
         method=sim.string("method", d.method, choices=METHODS),
         max_steps=steps,
+        max_step=_max_step(sim),
     )
     sim.finish()
 
@@ -282,6 +298,15 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
     scenario.controller()  # checks gain counts and the law's preconditions
     scenario.check_signals()
     return scenario
+
+
+def _max_step(sim: Table) -> float | None:
+    if not sim.has("max_step"):
+        return None
+    value = sim.raw("max_step")
+    if isinstance(value, float) and value == math.inf:
+        return math.inf
+    return sim.number("max_step", positive=True)
 
 
 def _actuated(veh: Table):
@@ -412,6 +437,6 @@ def _current(cur: Table, parameters: dict):
     if not isinstance(raw, list) or len(raw) != 3:
         raise ConfigError("current.velocity", f"expected a list of 3 numbers or expressions in t, got {raw!r}")
     if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in raw):
-        return ConstantCurrent(cur.vector("velocity", 3))
+        return ConstantCurrent(cur.vector("velocity", 3, [0.0, 0.0, 0.0]))
     exprs = [parse(v, f"current.velocity[{i}]", parameters) for i, v in enumerate(raw)]
     return ExpressionCurrent(exprs, raw)

@@ -9,6 +9,7 @@ from collections.abc import Callable
 import numpy as np
 
 from .actuation import OUTPUT_NAMES, VELOCITY_NAMES
+from .errors import ConfigError
 from .integrate import integrate
 from .plant import ClosedLoop
 from .result import Result
@@ -42,6 +43,10 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     controller = scenario.controller()
     plant = ClosedLoop(controller)
     sim = scenario.simulation
+    max_step = sim.max_step if sim.max_step is not None else 1.0 / max(scenario.gain)
+    if sim.t_final / max_step > sim.max_steps:
+        raise ConfigError("simulation", f"t_final / max_step = {sim.t_final / max_step:.3g} steps exceeds max_steps = "
+                          f"{sim.max_steps} (max_step is 1 / max(gain) unless set): shorten the run or lower the gain")
     start = time.perf_counter()
     run = integrate(
         plant,
@@ -51,6 +56,7 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
         rtol=sim.rtol,
         atol=sim.atol,
         max_steps=sim.max_steps,
+        max_step=max_step,
         progress=progress,
     )
     wall = time.perf_counter() - start
@@ -79,6 +85,7 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
             "sample": sim.sample,
             "method": sim.method,
             "max_steps": sim.max_steps,
+            "max_step": max_step,
         },
     }
     return Result(

@@ -1,0 +1,92 @@
+"""The other paths and attitudes: exact derivatives against finite differences, hand values."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from auvtrack.expressions import parse
+from auvtrack.references import ExpressionAttitude, ExpressionPath, Fixed, Waypoints, circle, helix, lemniscate, line
+
+PATHS = {
+    "helix": helix(1.5, 0.8, 0.3, (1.0, -2.0, 5.0), 0.4),
+    "circle": circle(2.0, -0.2, (0.0, 0.0, 3.0)),
+    "lemniscate": lemniscate(4.0, 0.15, (1.0, 1.0, 2.0), 0.3),
+    "line": line((1.0, 2.0, 3.0), (0.5, -0.2, 0.1)),
+    "waypoints": Waypoints([[0, 0, 0], [5, 0, 1], [5, 5, 2], [0, 5, 1], [-3, 2, 0]], speed=0.5),
+    "expression": ExpressionPath(parse("a*sin(t/3)", "x", {"a": 2.0}), parse("t**2/40", "y"), parse("cos(t)", "z")),
+}
+
+
+@pytest.mark.parametrize("name", PATHS)
+@pytest.mark.parametrize("t", [0.3, 4.1, 17.7, 33.0, 61.0])
+def test_derivatives_match_central_differences(name, t):
+    path = PATHS[name]
+    h = 1e-5
+    p, dp, ddp = path(t)
+    (pp, dpp, _), (pm, dpm, _) = path(t + h), path(t - h)
+    np.testing.assert_allclose(dp, (np.array(pp) - pm) / (2 * h), rtol=1e-6, atol=1e-8)
+    np.testing.assert_allclose(ddp, (np.array(dpp) - dpm) / (2 * h), rtol=1e-6, atol=1e-7)
+
+
+@pytest.mark.parametrize("name", PATHS)
+def test_vectorised_equals_scalar(name):
+    path = PATHS[name]
+    t = np.linspace(0.0, 70.0, 9)
+    arrays = path(t)
+    for i, ti in enumerate(t):
+        for got, want in zip(arrays, path(float(ti))):
+            np.testing.assert_allclose([g[i] for g in got], want, atol=1e-12)
+
+
+def test_helix_hand_values():
+    p, dp, _ = PATHS["helix"](0.0)
+    np.testing.assert_allclose(p, [1.0 + 1.5 * math.cos(0.4), -2.0 + 1.5 * math.sin(0.4), 5.0])
+    # One turn (2 pi / omega) descends by the pitch.
+    p1, _, _ = PATHS["helix"](2 * math.pi / 0.3)
+    assert p1[2] - 5.0 == pytest.approx(0.8)
+    np.testing.assert_allclose(dp[2], 0.8 * 0.3 / (2 * math.pi))
+
+
+def test_lemniscate_is_a_figure_eight():
+    path = PATHS["lemniscate"]
+    t = np.linspace(0, 2 * math.pi / 0.15, 2001)
+    x, y, z = path(t)[0]
+    assert np.ptp(x) == pytest.approx(8.0, rel=1e-3)  # from -a to a around the centre
+    assert np.all(z == 2.0)
+    # Passes through its centre twice per period, crossing itself.
+    near = np.hypot(x - 1.0, y - 1.0) < 0.05
+    assert near.any()
+
+
+def test_waypoints_pass_through_the_points_and_are_c2():
+    wp = PATHS["waypoints"]
+    for knot, point in zip(wp.knots, wp.points):
+        np.testing.assert_allclose(wp(float(knot))[0], point, atol=1e-12)
+    eps = 1e-9
+    for knot in wp.knots[1:-1]:
+        _, d_l, dd_l = wp(float(knot) - eps)
+        _, d_r, dd_r = wp(float(knot) + eps)
+        np.testing.assert_allclose(dd_l, dd_r, atol=1e-6)  # second derivative continuous
+        np.testing.assert_allclose(d_l, d_r, atol=1e-6)
+    # Mean speed along the way is the requested one (chord-length knots).
+    t = np.linspace(0, wp.t_end, 20001)
+    p = np.column_stack(wp(t)[0])
+    length = np.linalg.norm(np.diff(p, axis=0), axis=1).sum()
+    assert length / wp.t_end == pytest.approx(0.5, rel=0.1)
+    # After the last point: straight on with the end velocity.
+    p_end, v_end, _ = wp(wp.t_end)
+    p_after, v_after, a_after = wp(wp.t_end + 10)
+    np.testing.assert_allclose(p_after, np.array(p_end) + 10 * np.array(v_end), atol=1e-9)
+    np.testing.assert_allclose(a_after, 0.0)
+
+
+def test_fixed_and_expression_attitudes():
+    ang, rate = Fixed((0.1, -0.2, 3.0))(5.0, None, None, None)
+    assert ang == (0.1, -0.2, 3.0) and rate == (0.0, 0.0, 0.0)
+    att = ExpressionAttitude(parse("0.1*sin(t)", "phi"), parse("0", "theta"), parse("0.05*t", "psi"))
+    ang, rate = att(2.0, None, None, None)
+    np.testing.assert_allclose(ang, [0.1 * math.sin(2.0), 0.0, 0.1])
+    np.testing.assert_allclose(rate, [0.1 * math.cos(2.0), 0.0, 0.05])
