@@ -265,6 +265,13 @@ def _documents():
                 d[table].pop(key, None)
             else:
                 d[table][key] = value
+        if draw(st.integers(0, 9)) == 0:  # now and then a whole table replaced or removed
+            table = draw(st.sampled_from(["vehicle", "controller", "reference", "initial", "simulation"]))
+            value = draw(BAD_VALUES)
+            if value is None:
+                d.pop(table)
+            else:
+                d[table] = value
         return d
 
     return build()
@@ -295,7 +302,7 @@ def _dump(d: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(_documents())
 def test_any_document_runs_or_ends_in_a_one_line_error(tmp_path, capsys, document):
     f = tmp_path / "gen.toml"

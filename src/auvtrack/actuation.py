@@ -44,6 +44,8 @@ def parse_mask(value, names: Sequence[str], key: str) -> tuple[bool, ...]:
     """
     if isinstance(value, str):
         value = value.replace(",", " ").split()
+    if not isinstance(value, (list, tuple)):
+        raise ConfigError(key, f"expected names from {' '.join(names)} or six 0/1 flags, got {value!r}")
     values = list(value)
     if values and all(isinstance(v, str) for v in values):
         unknown = [v for v in values if v not in names]
@@ -55,7 +57,7 @@ def parse_mask(value, names: Sequence[str], key: str) -> tuple[bool, ...]:
         if dup:
             raise ConfigError(key, f"{dup[0]!r} is listed twice")
         return tuple(n in values for n in names)
-    if len(values) == 6 and all(v in (0, 1) and not isinstance(v, str) for v in values):
+    if len(values) == 6 and all(isinstance(v, (int, bool)) and v in (0, 1) for v in values):
         return tuple(bool(v) for v in values)
     raise ConfigError(
         key, f"expected names from {' '.join(names)} or six 0/1 flags, got {value!r}"
