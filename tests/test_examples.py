@@ -33,3 +33,17 @@ def test_lecture_program_script():
     text = run("lecture_program.py")
     assert "lecture-program  lag of E at t = 200 s: 0.18" in text
 
+
+
+@pytest.mark.parametrize("path", sorted((EXAMPLES / "scenarios").glob("*.toml")), ids=lambda p: p.stem)
+def test_example_scenario_files_check_and_track(path, tmp_path):
+    import json
+
+    out = subprocess.run([sys.executable, "-m", "auvtrack", "check", str(path)], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0 and "verdict: realizable" in out.stdout, out.stderr
+    out = subprocess.run([sys.executable, "-m", "auvtrack", "run", str(path), "--out", str(tmp_path),
+                          "--no-video", "--t-final", "40"], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["metrics"]["position_error_m"]["final"] < 1e-6
