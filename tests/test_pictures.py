@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import io
+import os
 import shutil
 import subprocess
 import sys
@@ -149,6 +151,8 @@ def test_report_is_self_contained(short_run):
 def _browser():
     chromium, driver = shutil.which("chromium"), shutil.which("chromedriver")
     if not (chromium and driver):
+        if os.environ.get("AUVTRACK_REQUIRE_BROWSER"):
+            pytest.fail("AUVTRACK_REQUIRE_BROWSER is set but chromium or chromedriver is missing")
         pytest.skip("no headless browser: install Debian's chromium and chromium-driver (.ci/run does)")
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
@@ -195,3 +199,22 @@ def test_report_in_a_real_browser_offline(saved, tmp_path):
         assert pixels.std() > 10, "the 3D plot is blank"
     finally:
         browser.quit()
+
+
+def test_progress_bar_only_on_a_terminal(monkeypatch):
+    from auvtrack import progress
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    monkeypatch.setattr(sys, "stderr", io.StringIO())
+    with progress.progress_bar(10, "frames") as update:
+        update(5)
+    assert sys.stderr.getvalue() == ""
+    term = Terminal()
+    monkeypatch.setattr(sys, "stderr", term)
+    with progress.progress_bar(10, "rendering", unit="frames") as update:
+        for i in range(11):
+            update(i)
+    assert "rendering" in term.getvalue() and "frames" in term.getvalue()
