@@ -170,7 +170,7 @@ class KinematicController:
             combine[: len(self._ctrl), len(self._ctrl) :] = -sh_inv @ a.shu
         self._combine = _matvec(combine)
         self._j2_inv_times = _j2_transpose_times if as_printed else _j2_inv_times
-        # Which unactuated velocities carry current (the linear ones); angular drift is zero.
+        # (index in eta, gain, is an angle) per controlled output.
         self._outputs = tuple(zip(self._ctrl, self.gain, self._angle))
         # nu[j] = (V_a + V_u)[scatter[j]]: from actuated-then-unactuated order to u..r order.
         order = self._act + self._unact

@@ -64,11 +64,6 @@ def j2_inv_entries(cf, sf, ct, st):
     )
 
 
-def j2_transpose_entries(cf, sf, ct, st):
-    """Entries of J2^T: what the lecture program uses in place of J2^-1 (errata, bug 1)."""
-    return tuple(zip(*j2_entries(cf, sf, ct, st)))
-
-
 def _trig(attitude: ArrayLike) -> tuple[NDArray, ...]:
     a = np.asarray(attitude, dtype=float)
     if a.shape[-1:] != (3,):

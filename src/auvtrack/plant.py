@@ -12,8 +12,6 @@ current on the unactuated linear ones, zero on the unactuated angular ones.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -57,8 +55,3 @@ class ClosedLoop:
         """Position of E, inertial, for states of shape (..., 6): shape (..., 3)."""
         x = np.asarray(x, dtype=float)
         return x[..., :3] + j1(x[..., 3:]) @ np.asarray(self.controller.actuation.control_point)
-
-    @staticmethod
-    def pitch_margin(x: NDArray) -> float:
-        """cos(theta): reaches 0 at gimbal lock."""
-        return math.cos(x[4])
