@@ -168,7 +168,7 @@ def velocities_figure(result: Result) -> Figure:
         ax.set_ylabel(f"V_adr ({unit})")
         ax.set_title(f"commanded {'linear' if unit == 'm/s' else 'angular'} velocities relative to the water "
                      "(eq. 38)", fontsize=10, loc="left")
-        ax.legend(loc="upper right", fontsize=8, ncol=4)
+        ax.legend(loc="best", fontsize=8, ncol=4)
         ax.grid(alpha=0.3)
     if free:
         ax = axes[len(groups)]
