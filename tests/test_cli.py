@@ -127,3 +127,25 @@ def test_show_prints_a_loadable_scenario(tmp_path):
     f = _write(tmp_path / "copy.toml", out.stdout)
     sc = auvtrack.load(str(f))
     assert sc.actuation.actuated_names == "u, q, r" and sc.current.velocity == (0.1, 0.05, 0.0)
+
+
+@pytest.mark.parametrize("csv, summary, text", [
+    (None, None, "not a saved run (trajectory.csv, summary.json missing)"),
+    ("t,x\n", "{}", "not a saved run of auvtrack (columns y, z"),
+    ("garbage\n1,2\n3\n", "{}", "cannot read the saved run"),
+    ("t,x\n0,1\n", "{", "cannot read the saved run"),
+])
+def test_remaking_from_something_that_is_not_a_run(tmp_path, csv, summary, text):
+    if csv is not None:
+        (tmp_path / "trajectory.csv").write_text(csv)
+        (tmp_path / "summary.json").write_text(summary)
+    for command in ("plot", "report", "animate"):
+        out = cli(command, str(tmp_path))
+        assert out.returncode == 2 and "Traceback" not in out.stderr
+        assert len(out.stderr.strip().splitlines()) == 1 and text in out.stderr, out.stderr
+
+
+def test_unwritable_output_is_one_line(tmp_path):
+    (tmp_path / "file").write_text("")
+    out = cli("run", "exercise3", "--t-final", "1", "--no-video", "--out", str(tmp_path / "file" / "x"))
+    assert out.returncode == 2 and "Traceback" not in out.stderr and out.stderr.startswith("error: ")

@@ -105,6 +105,10 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except OSError as exc:  # e.g. --out in a folder one cannot write to
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
 
 
 def error_line(source: str | None, exc: ConfigError) -> str:
@@ -201,7 +205,7 @@ def _remake(args) -> int:
     from .outputs import replaced_file
     from .plotting import FIGURES
     from .report import write_report
-    from .result import Result
+    from .result import COLUMNS, Result
 
     folder = Path(args.folder)
     missing = [n for n in ("trajectory.csv", "summary.json") if not (folder / n).is_file()]
@@ -211,6 +215,10 @@ def _remake(args) -> int:
         result = Result.load(folder)
     except (ValueError, KeyError, OSError) as exc:
         raise ConfigError("", f"{folder}: cannot read the saved run: {exc}") from None
+    absent = [c for c in COLUMNS if c not in result.data]
+    if absent or result.t.size == 0:
+        what = f"columns {', '.join(absent[:4])} missing" if absent else "no rows"
+        raise ConfigError("", f"{folder}/trajectory.csv: not a saved run of auvtrack ({what})")
     if args.command == "plot":
         targets = [(name, lambda p, make=make: make(result).savefig(p)) for name, make in FIGURES.items()]
     elif args.command == "report":
