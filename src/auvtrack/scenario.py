@@ -231,16 +231,16 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
     description = top.string("description", "")
 
     veh = top.table("vehicle", required=True)
-    r_e = veh.vector("control_point", 3, [0.0, 0.0, 0.0])
-    he = parse_mask(veh.raw("controlled"), OUTPUT_NAMES, "vehicle.controlled")
-    ha, thrust = _actuated(veh)
+    actuation, thrust = _vehicle(veh)
     veh.finish()
+    he = actuation.he
     try:
-        actuation = Actuation(ha, he, r_e)
+        actuation.check()
     except NotRealizableError as exc:
-        if thrust is not None and thrust.coupled:
-            exc.message += " (the thrusters also act on coupled DOF combinations, which the kinematic law cannot use)"
-        raise
+        if thrust is None or not thrust.coupled:
+            raise
+        raise NotRealizableError(exc.key, exc.message + " (the thrusters also act on coupled DOF combinations, "
+                                 "which the kinematic law cannot use)") from None
 
     ctl = top.table("controller", required=True)
     gain_raw = ctl.raw("gain")
@@ -345,7 +345,10 @@ def _preset(preset: str):
 
 def vehicle_analysis(document: dict) -> tuple[Actuation, ThrustAnalysis | None]:
     """Masks, control point and thrust analysis of a document's [vehicle], not checked for realizability."""
-    veh = Table(document, "").table("vehicle", required=True)
+    return _vehicle(Table(document, "").table("vehicle", required=True))
+
+
+def _vehicle(veh: Table) -> tuple[Actuation, ThrustAnalysis | None]:
     r_e = veh.vector("control_point", 3, [0.0, 0.0, 0.0])
     he = parse_mask(veh.raw("controlled"), OUTPUT_NAMES, "vehicle.controlled")
     ha, thrust = _actuated(veh)
