@@ -73,9 +73,9 @@ def test_lecture_program_run(tmp_path):
 
 @pytest.mark.parametrize("args, text", [
     (["run", "exercise9"], "unknown scenario 'exercise9'"),
-    (["run", "--rtol", "-1"], "--rtol must be a finite number > 0"),
-    (["run", "--t-final", "abc"], "--t-final must be a number"),
-    (["run", "--t-final", "nan"], "--t-final must be a finite number > 0"),
+    (["run", "--rtol", "-1"], "argument --rtol: must be a finite number > 0, got '-1'"),
+    (["run", "--t-final", "abc"], "argument --t-final: must be a number, got 'abc'"),
+    (["run", "--t-final", "nan"], "argument --t-final: must be a finite number > 0, got 'nan'"),
     (["run", "--sample", "500"], "simulation.sample: must not exceed t_final"),
     (["run", "--method", "Euler"], "simulation.method: unknown method 'Euler'"),
     (["frobnicate"], "invalid choice"),

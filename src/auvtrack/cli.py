@@ -26,17 +26,15 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_BAD_INPUT, f"error: {message} (see '{self.prog} --help')\n")
 
 
-def _positive(name: str):
-    def parse(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
-        if not math.isfinite(value) or value <= 0:
-            raise argparse.ArgumentTypeError(f"{name} must be a finite number > 0, got {text!r}")
-        return value
-
-    return parse
+def _positive(text: str) -> float:
+    """An option value that must be a finite number > 0 (argparse names the option)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    if not math.isfinite(value) or value <= 0:
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
+    return value
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -49,10 +47,10 @@ def build_parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="simulate a scenario and write its results")
     run.add_argument("scenario", nargs="?", default=DEFAULT_SCENARIO, help=f"scenario (default {DEFAULT_SCENARIO})")
     run.add_argument("--out", metavar="DIR", help="output folder (default out/SCENARIO)")
-    run.add_argument("--t-final", type=_positive("--t-final"), metavar="S", help="end time, s")
-    run.add_argument("--rtol", type=_positive("--rtol"), metavar="R", help="relative tolerance")
-    run.add_argument("--atol", type=_positive("--atol"), metavar="A", help="absolute tolerance")
-    run.add_argument("--sample", type=_positive("--sample"), metavar="DT", help="output interval, s (default 0.1)")
+    run.add_argument("--t-final", type=_positive, metavar="S", help="end time, s")
+    run.add_argument("--rtol", type=_positive, metavar="R", help="relative tolerance")
+    run.add_argument("--atol", type=_positive, metavar="A", help="absolute tolerance")
+    run.add_argument("--sample", type=_positive, metavar="DT", help="output interval, s (default 0.1)")
     run.add_argument("--method", metavar="NAME", help="solve_ivp method (RK45, DOP853, Radau, ...)")
     _video_options(run)
 
