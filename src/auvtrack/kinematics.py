@@ -21,6 +21,7 @@ __all__ = [
     "j1",
     "j2",
     "j2_inv",
+    "j2_rate",
     "jacobian",
     "jacobian_inv",
     "skew",
@@ -194,3 +195,26 @@ def point_velocity_matrix(r_e: ArrayLike) -> NDArray:
     s = np.eye(6)
     s[:3, 3:] = -skew(r_e)
     return s
+
+
+def j2_rate(attitude: ArrayLike, attitude_rate: ArrayLike) -> NDArray:
+    """Exact time derivative of J2 along a motion, shape (3, 3).
+
+    ``dJ2/dt = dJ2/dphi * dphi/dt + dJ2/dtheta * dtheta/dt`` in closed form
+    (psi does not enter J2). Used by the feedforward of the dynamic law, which
+    differentiates the kinematic law (eq. 37) along the closed loop.
+
+    Parameters
+    ----------
+    attitude : array_like, shape (3,)
+        Euler angles (phi, theta, psi), rad.
+    attitude_rate : array_like, shape (3,)
+        Their time derivatives, rad/s (``J2 @ omega`` for body rates omega).
+    """
+    phi, theta = float(attitude[0]), float(attitude[1])
+    dphi, dtheta = float(attitude_rate[0]), float(attitude_rate[1])
+    cf, sf, ct, st = np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta)
+    tt, sec2 = st / ct, 1.0 / (ct * ct)
+    by_phi = np.array([[0.0, cf * tt, -sf * tt], [0.0, -sf, -cf], [0.0, cf / ct, -sf / ct]])
+    by_theta = np.array([[0.0, sf * sec2, cf * sec2], [0.0, 0.0, 0.0], [0.0, sf * st * sec2, cf * st * sec2]])
+    return by_phi * dphi + by_theta * dtheta
