@@ -142,3 +142,28 @@ def test_too_few_thruster_forces_is_refused():
     a = Actuation.from_names("u v w p q r", "x y z phi theta psi", R_E)
     with pytest.raises(NotRealizableError, match="span 5 independent forces but 6"):
         ComputedTorque(a, 1.0, np.eye(6), force_basis(configuration_matrix(PRESETS["six-thruster"])))
+
+
+@pytest.mark.parametrize("masks", MASKS, ids=lambda m: f"{m[0]}/{m[1]}")
+def test_float_kernel_equals_the_numpy_statement(masks):
+    """velocity_kernel.DynamicLawKernel computes the same tau, V_adr and error as the NumPy law."""
+    from auvtrack.velocity_kernel import DynamicLawKernel
+
+    rng = np.random.default_rng(2)
+    a = Actuation.from_names(*masks, R_E)
+    k = len(a.actuated)
+    lam, kv = rng.uniform(0.5, 3, size=k), rng.uniform(0.5, 3, size=k)
+    mass = _random_spd(rng)
+    basis = np.linalg.qr(rng.normal(size=(6, k)))[0] if k < 6 else np.eye(6)
+    kernel = DynamicLawKernel(a, lam, kv, np.linalg.inv(mass), basis)
+    ct = ComputedTorque(a, kv, mass, basis)
+    for _ in range(20):
+        t = rng.uniform(0, 30)
+        eta, nu_r, bias = rng.normal(size=6) * 0.6, rng.normal(size=6), rng.normal(size=6) * 10
+        ref, cur = reference(t), current(t)
+        r = kinematic_law_rate(a, lam, eta, nu_r, *ref, *cur)
+        tau, v_adr, err = kernel(eta.tolist(), nu_r.tolist(), *(x.tolist() for x in ref), *(x.tolist() for x in cur),
+                                 bias.tolist())
+        np.testing.assert_allclose(v_adr, r.v_adr, rtol=1e-11, atol=1e-11)
+        np.testing.assert_allclose(err, r.error, rtol=1e-11, atol=1e-12)
+        np.testing.assert_allclose(tau, ct(r, nu_r, bias), rtol=1e-9, atol=1e-9)
