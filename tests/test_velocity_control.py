@@ -167,3 +167,58 @@ def test_float_kernel_equals_the_numpy_statement(masks):
         np.testing.assert_allclose(v_adr, r.v_adr, rtol=1e-11, atol=1e-11)
         np.testing.assert_allclose(err, r.error, rtol=1e-11, atol=1e-12)
         np.testing.assert_allclose(tau, ct(r, nu_r, bias), rtol=1e-9, atol=1e-9)
+
+
+# ------------------------------------------------------------------ closed loop with a known model
+def _model():
+    """A REMUS-like hull about O with the CG below it (numbers of dynamics.md, rounded)."""
+    from auvtrack.vehicles.rigid_body import coriolis_from_mass, restoring_forces, rigid_body_mass
+
+    m, r_g = 31.0, np.array([0.0, 0.0, 0.02])
+    mass = rigid_body_mass(m, [0.11, 3.45, 3.45], r_g) + np.diag([0.9, 29.0, 29.0, 0.03, 4.9, 4.9])
+    d_lin, d_quad = np.diag([1.5, 2.0, 40.0, 0.5, 10.0, 5.0]), np.diag([3.0, 60.0, 60.0, 0.1, 5.0, 5.0])
+    weight = m * 9.81
+
+    def bias(eta, nu_r):
+        return (coriolis_from_mass(mass, nu_r) @ nu_r + (d_lin + d_quad * np.abs(nu_r)) @ nu_r
+                + restoring_forces(eta[3:], weight, weight, r_g, np.zeros(3)))
+
+    return mass, bias
+
+
+def test_closed_loop_velocity_error_decays_at_kv_and_e_converges():
+    """Exact model, no limits: V_adr - nu_r[ha] = z(0) exp(-K_v t) (fit within 1 %) and E's error -> 0."""
+    from scipy.integrate import solve_ivp
+
+    from auvtrack.velocity_kernel import DynamicLawKernel
+
+    a = Actuation.from_names("u q r", "x y z", (0.5, 0.0, 0.0))
+    mass, bias = _model()
+    lam, kv = np.array([1.0, 1.0, 1.0]), np.array([2.0, 1.5, 3.0])
+    kernel = DynamicLawKernel(a, lam, kv, np.linalg.inv(mass), np.eye(6)[:, [0, 4, 5]])
+
+    def tau_of(t, x):
+        eta, nu_r = x[:6], x[6:]
+        ref, cur = reference(t), current(t)
+        return kernel(eta.tolist(), nu_r.tolist(), *(v.tolist() for v in ref), *(v.tolist() for v in cur),
+                      bias(eta, nu_r).tolist())
+
+    def f(t, x):
+        eta, nu_r = x[:6], x[6:]
+        tau = np.asarray(tau_of(t, x)[0])
+        nu = nu_r + np.concatenate([jacobian(eta[3:])[:3, :3].T @ current(t)[0], np.zeros(3)])
+        return np.concatenate([jacobian(eta[3:]) @ nu, np.linalg.solve(mass, tau - bias(eta, nu_r))])
+
+    x0 = np.array([0.5, 0.3, -0.2, 0.1, -0.1, 0.2, 0.8, 0.05, -0.05, 0.0, 0.1, -0.1])
+    t = np.linspace(0, 20, 201)
+    sol = solve_ivp(f, (0, 20), x0, t_eval=t, rtol=1e-9, atol=1e-10, method="DOP853")
+    assert sol.success
+    z = np.array([np.asarray(tau_of(tk, xk)[1]) - xk[6:][[0, 4, 5]] for tk, xk in zip(t, sol.y.T)])
+    err = np.array([tau_of(tk, xk)[2] for tk, xk in zip(t, sol.y.T)])
+    window = (t > 1) & (t < 6)
+    for i in range(3):
+        assert abs(z[0, i]) > 1e-2
+        rate = -np.polyfit(t[window], np.log(np.abs(z[window, i])), 1)[0]
+        assert rate == pytest.approx(kv[i], rel=0.01)
+    assert np.linalg.norm(err[-1]) < 1e-6
+    assert np.linalg.norm(err[0]) > 0.1
