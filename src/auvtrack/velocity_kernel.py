@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from operator import mul
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -20,24 +21,17 @@ from numpy.typing import ArrayLike
 from .actuation import Actuation
 from .kinematics import j1_entries
 
-__all__ = ["DynamicLawKernel", "solve_small"]
+__all__ = ["DynamicLawKernel", "invert_small"]
 
 _TWO_PI = 2.0 * math.pi
 
 
-def solve_small(a: list[list[float]], b: list[list[float]]) -> list[list[float]]:
-    """Solve ``a x = b`` by Gaussian elimination with partial pivoting, on lists.
+def _dot(a, b) -> float:
+    return sum(map(mul, a, b))
 
-    Parameters
-    ----------
-    a : list of k lists of k floats
-        Square matrix (copied, not modified).
-    b : list of k lists of c floats
-        Right-hand sides, one column each.
 
-    Returns
-    -------
-    list of k lists of c floats
+def invert_small(a: list[list[float]]) -> list[list[float]]:
+    """Inverse of a k x k matrix given as lists (k <= 6): closed form up to 3 x 3, else Gauss-Jordan.
 
     Raises
     ------
@@ -45,33 +39,33 @@ def solve_small(a: list[list[float]], b: list[list[float]]) -> list[list[float]]
         If ``a`` is singular to working precision.
     """
     k = len(a)
-    m = [list(a[i]) + list(b[i]) for i in range(k)]
-    width = len(m[0]) if k else 0
+    if k == 1:
+        return [[1.0 / a[0][0]]]
+    if k == 2:
+        (p, q), (r, s) = a
+        d = 1.0 / (p * s - q * r)
+        return [[s * d, -q * d], [-r * d, p * d]]
+    if k == 3:
+        (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = a
+        m0, m1, m2 = b1 * c2 - b2 * c1, b2 * c0 - b0 * c2, b0 * c1 - b1 * c0
+        d = 1.0 / (a0 * m0 + a1 * m1 + a2 * m2)
+        return [[m0 * d, (a2 * c1 - a1 * c2) * d, (a1 * b2 - a2 * b1) * d],
+                [m1 * d, (a0 * c2 - a2 * c0) * d, (a2 * b0 - a0 * b2) * d],
+                [m2 * d, (a1 * c0 - a0 * c1) * d, (a0 * b1 - a1 * b0) * d]]
+    m = [list(row) + [1.0 if i == j else 0.0 for j in range(k)] for i, row in enumerate(a)]
     for col in range(k):
         piv = max(range(col, k), key=lambda i: abs(m[i][col]))
         if m[piv][col] == 0.0:
             raise ZeroDivisionError("singular matrix")
-        if piv != col:
-            m[col], m[piv] = m[piv], m[col]
-        row = m[col]
-        inv = 1.0 / row[col]
-        for i in range(col + 1, k):
-            r = m[i]
-            f = r[col] * inv
-            if f != 0.0:
-                for j in range(col, width):
-                    r[j] -= f * row[j]
-    x = [[0.0] * (width - k) for _ in range(k)]
-    for i in range(k - 1, -1, -1):
-        row = m[i]
-        inv = 1.0 / row[i]
-        xi = x[i]
-        for c in range(width - k):
-            acc = row[k + c]
-            for j in range(i + 1, k):
-                acc -= row[j] * x[j][c]
-            xi[c] = acc * inv
-    return x
+        m[col], m[piv] = m[piv], m[col]
+        inv = 1.0 / m[col][col]
+        row = [x * inv for x in m[col]]
+        m[col] = row
+        for i in range(k):
+            if i != col and m[i][col] != 0.0:
+                f = m[i][col]
+                m[i] = [x - f * y for x, y in zip(m[i], row)]
+    return [row[k:] for row in m]
 
 
 class DynamicLawKernel:
@@ -105,6 +99,7 @@ class DynamicLawKernel:
         self.m_inv_a = m_inv[list(self.act)].tolist()
         self.m_inv_u = m_inv[list(self.un)].tolist()
         self.basis = g.tolist()
+        self._basis_cols = g.T.tolist()
         self.k = len(self.act)
         # Without unactuated velocities L = I: L M^-1 G is constant, factor it once.
         self._fixed = None
@@ -153,34 +148,29 @@ class DynamicLawKernel:
                 e = math.remainder(e, _TWO_PI)
             err.append(e)
             wv.append(deta_d[i] + lam * e)
-            row = P[i]
-            wdot.append(ddeta_d[i] + lam * (deta_d[i] - sum(row[j] * nu[j] for j in range(6))))
+            wdot.append(ddeta_d[i] + lam * (deta_d[i] - _dot(P[i], nu)))
         rows = [P[i] for i in ctl]
-        a_mat = [[row[j] for j in act] for row in rows]
+        a_inv = invert_small([[row[j] for j in act] for row in rows])
         b_mat = [[row[j] for j in un] for row in rows]
         vu = [nu[j] for j in un]
-        rhs = [[wv[i] - sum(b_mat[i][c] * vu[c] for c in range(len(un)))] + [-x for x in b_mat[i]]
-               for i in range(len(ctl))]
-        sol = solve_small(a_mat, rhs)
-        v_adt = [s[0] for s in sol]
-        coupling = [s[1:] for s in sol]  # B_u = -A^-1 B
+        resid = [wi - _dot(brow, vu) for wi, brow in zip(wv, b_mat)]
+        v_adt = [_dot(arow, resid) for arow in a_inv]  # eq. (37)
+        # B_u = -A^-1 B, shape (k, m).
+        b_cols = list(zip(*b_mat))
+        coupling = [[-_dot(arow, bc) for bc in b_cols] for arow in a_inv]
         # d/dt P = (R S(omega), -R S(omega) S(r_E); 0, dJ2/dt).
         ro = [(row[1] * r - row[2] * q, row[2] * p - row[0] * r, row[0] * q - row[1] * p) for row in R]
         ros = [(row[1] * ez - row[2] * ey, row[2] * ex - row[0] * ez, row[0] * ey - row[1] * ex) for row in ro]
         dphi = p + t01 * q + t02 * r
         dth = cf * q - sf * r
         sec2 = ic * ic
-        d01 = cf * tt * dphi + sf * sec2 * dth
-        d02 = -sf * tt * dphi + cf * sec2 * dth
-        d21 = cf * ic * dphi + sf * st * sec2 * dth
-        d22 = -sf * ic * dphi + cf * st * sec2 * dth
         pdot = (
             ro[0] + (-ros[0][0], -ros[0][1], -ros[0][2]),
             ro[1] + (-ros[1][0], -ros[1][1], -ros[1][2]),
             ro[2] + (-ros[2][0], -ros[2][1], -ros[2][2]),
-            (0.0, 0.0, 0.0, 0.0, d01, d02),
+            (0.0, 0.0, 0.0, 0.0, cf * tt * dphi + sf * sec2 * dth, -sf * tt * dphi + cf * sec2 * dth),
             (0.0, 0.0, 0.0, 0.0, -sf * dphi, -cf * dphi),
-            (0.0, 0.0, 0.0, 0.0, d21, d22),
+            (0.0, 0.0, 0.0, 0.0, cf * ic * dphi + sf * st * sec2 * dth, -sf * ic * dphi + cf * st * sec2 * dth),
         )
         nu_hat = list(nu)
         for j, val in zip(act, v_adt):
@@ -190,42 +180,22 @@ class DynamicLawKernel:
         ncd = (r * c1 - q * c2 + r00 * dx + r10 * dy + r20 * dz,
                p * c2 - r * c0 + r01 * dx + r11 * dy + r21 * dz,
                q * c0 - p * c1 + r02 * dx + r12 * dy + r22 * dz, 0.0, 0.0, 0.0)
-        g = []
-        for n, i in enumerate(ctl):
-            prow = pdot[i]
-            acc = wdot[n] - sum(prow[j] * nu_hat[j] for j in range(6))
-            brow = b_mat[n]
-            for c, j in enumerate(un):
-                acc -= brow[c] * ncd[j]
-            g.append(acc)
-        # drift = A^-1 g - nu_c_dot[ha]
-        ag = solve_small(a_mat, [[x] for x in g])
-        drift = [ag[n][0] - ncd[j] for n, j in enumerate(act)]
-        v_adr = [v_adt[n] - (nu[j] - nu_r[j]) for n, j in enumerate(act)]
+        ncd_u = [ncd[j] for j in un]
+        g = [wd - _dot(pdot[i], nu_hat) - _dot(brow, ncd_u) for wd, i, brow in zip(wdot, ctl, b_mat)]
+        drift = [_dot(arow, g) - ncd[j] for arow, j in zip(a_inv, act)]  # (D2)
+        v_adr = [va - (nu[j] - nu_r[j]) for va, j in zip(v_adt, act)]  # eq. (38)
         # (D3): L M^-1 G w_f = drift + K_v (V_adr - nu_r[ha]) + L M^-1 n, L = E_a - B_u E_u.
-        k = self.k
-        lm = [list(row) for row in self.m_inv_a]
         if un:
-            mu = self.m_inv_u
-            for n in range(k):
-                cn = coupling[n]
-                row = lm[n]
-                for c in range(len(un)):
-                    f = cn[c]
-                    if f != 0.0:
-                        murow = mu[c]
-                        for j in range(6):
-                            row[j] -= f * murow[j]
-        basis = self.basis
-        rhs2 = []
-        for n, j in enumerate(act):
-            row = lm[n]
-            rhs2.append(drift[n] + self.kv[n] * (v_adr[n] - nu_r[j]) + sum(row[i] * bias[i] for i in range(6)))
-        if self._fixed is not None:
-            fixed = self._fixed
-            wf = [sum(fixed[n][i] * rhs2[i] for i in range(k)) for n in range(k)]
+            mu_cols = list(zip(*self.m_inv_u))
+            lm = [[x - _dot(cn, mc) for x, mc in zip(row, mu_cols)] for row, cn in zip(self.m_inv_a, coupling)]
         else:
-            lmg = [[sum(row[i] * basis[i][c] for i in range(6)) for c in range(k)] for row in lm]
-            wf = [x[0] for x in solve_small(lmg, [[x] for x in rhs2])]
-        tau = [sum(basis[i][c] * wf[c] for c in range(k)) for i in range(6)]
+            lm = self.m_inv_a
+        rhs = [dr + kv * (va - nu_r[j]) + _dot(row, bias)
+               for dr, kv, va, j, row in zip(drift, self.kv, v_adr, act, lm)]
+        if self._fixed is not None:
+            lmg_inv = self._fixed
+        else:
+            lmg_inv = invert_small([[_dot(row, gc) for gc in self._basis_cols] for row in lm])
+        wf = [_dot(row, rhs) for row in lmg_inv]
+        tau = [_dot(row, wf) for row in self.basis]
         return tau, v_adr, err
