@@ -34,6 +34,12 @@ def test_lecture_program_script():
     assert "lecture-program  lag of E at t = 200 s: 0.18" in text
 
 
+def test_batch_script_sweeps_in_worker_processes():
+    text = run("batch.py", "40", "2")
+    assert "batch: 40 runs, 40 ok" in text
+    worst = float(text.split("worst ")[1].split(" m")[0])
+    assert worst < 1e-8  # 5 s = 50 time constants of Lambda = 10: down to the integrator tolerance
+
 
 @pytest.mark.parametrize("path", sorted((EXAMPLES / "scenarios").glob("*.toml")), ids=lambda p: p.stem)
 def test_example_scenario_files_check_and_track(path, tmp_path):

@@ -90,3 +90,31 @@ def test_fixed_and_expression_attitudes():
     ang, rate = att(2.0, None, None, None)
     np.testing.assert_allclose(ang, [0.1 * math.sin(2.0), 0.0, 0.1])
     np.testing.assert_allclose(rate, [0.1 * math.cos(2.0), 0.0, 0.05])
+
+
+@pytest.mark.parametrize("name", PATHS)
+@pytest.mark.parametrize("t", [0.3, 4.1, 17.7, 33.0, 61.0])
+def test_third_derivative_matches_central_differences_of_the_second(name, t):
+    path = PATHS[name]
+    h = 1e-5
+    p, dp, ddp, dddp = path.jet(t, 3)
+    assert (p, dp, ddp) == path(t)
+    fd = (np.array(path.jet(t + h, 3)[2]) - path.jet(t - h, 3)[2]) / (2 * h)
+    np.testing.assert_allclose(dddp, fd, rtol=1e-6, atol=1e-8)
+
+
+@pytest.mark.parametrize("name", PATHS)
+def test_third_derivative_vectorised_equals_scalar(name):
+    path = PATHS[name]
+    t = np.linspace(0.0, 70.0, 9)
+    arrays = path.jet(t, 3)[3]
+    for i, ti in enumerate(t):
+        np.testing.assert_allclose([a[i] for a in arrays], path.jet(float(ti), 3)[3], atol=1e-12)
+
+
+def test_spiral_jerk_hand_values():
+    from auvtrack.references import Spiral
+
+    r, w = 2.0, 0.1
+    jx, jy, jz = Spiral(radius=r, omega=w, center=(0.0, 0.0, -3.0), climb_rate=0.025).jet(7.0, 3)[3]
+    assert (jx, jy, jz) == pytest.approx((-r * w**3 * math.cos(0.7), -r * w**3 * math.sin(0.7), 0.0), abs=1e-15)

@@ -100,3 +100,49 @@ def test_lecture_program_spiral_has_the_printed_derivatives():
         assert d_p[0] == pytest.approx(2 * math.cos(0.1 * t))  # missing the factor wmin
         assert d_p[3] == pytest.approx(1 / (1 + e_p[3] ** 2))
         assert d_p[0] == pytest.approx(d_x[0] / 0.1)
+
+
+ATTITUDES = [LookAt((0.0, 0.0, 0.0)), LookAt((0.3, -0.4, 1.0)), Tangent()]
+
+
+@pytest.mark.parametrize("attitude", ATTITUDES + ["fixed", "expression"], ids=str)
+@pytest.mark.parametrize("t", [0.0, 7.3, 31.4, 77.0, 119.0, 180.0])
+def test_second_derivatives_of_the_pose_match_central_differences_of_the_rates(attitude, t):
+    from auvtrack.expressions import parse
+    from auvtrack.references import ExpressionAttitude, Fixed
+
+    if attitude == "fixed":
+        attitude = Fixed((0.1, -0.2, 0.3))
+    elif attitude == "expression":
+        attitude = ExpressionAttitude(parse("0.1*sin(t/5)", "phi"), parse("atan(t/50)", "theta"),
+                                      parse("0.01*t**2", "psi"))
+    ref = Reference(LECTURE, attitude)
+    eta, deta, ddeta = ref.jet(t)
+    assert (eta, deta) == ref(t)
+    h = 1e-5
+    fd = (np.array(ref.jet(t + h)[1]) - ref.jet(t - h)[1]) / (2 * h)
+    np.testing.assert_allclose(ddeta, fd, rtol=1e-6, atol=1e-9)
+
+
+def test_look_at_roll_acceleration_has_the_closed_form():
+    """d/dt of the errata's dphi = -80 / (t^2 - 240 t + 20800): 80 (2 t - 240) / (...)^2."""
+    ref = Reference(LECTURE, LookAt((0.0, 0.0, 0.0)))
+    for t in (0.0, 50.0, 120.0, 200.0):
+        q = t * t - 240 * t + 20800
+        assert ref.jet(t)[2][3] == pytest.approx(80 * (2 * t - 240) / q**2, rel=1e-10, abs=1e-18)
+
+
+def test_tangent_on_the_spiral_has_constant_pitch_and_heading_acceleration_zero():
+    ref = Reference(LECTURE, Tangent())
+    for t in (3.0, 90.0):
+        _, deta, ddeta = ref.jet(t)
+        assert deta[5] == pytest.approx(0.1) and ddeta[4] == pytest.approx(0.0, abs=1e-15)
+        assert ddeta[5] == pytest.approx(0.0, abs=1e-15)
+
+
+def test_lecture_program_second_derivative_is_that_of_its_printed_rates():
+    printed = LectureProgramSpiral(LECTURE, LookAt((0.0, 0.0, 0.0)))
+    h = 1e-5
+    for t in (0.0, 33.0, 200.0):
+        fd = (np.array(printed(t + h)[1]) - printed(t - h)[1]) / (2 * h)
+        np.testing.assert_allclose(printed.jet(t)[2], fd, rtol=1e-6, atol=1e-9)

@@ -198,9 +198,13 @@ def test_a_new_run_replaces_an_old_one_only_when_complete(tmp_path):
 def test_ctrl_c_keeps_what_was_computed(tmp_path):
     f = tmp_path / "long.toml"
     f.write_text(doc().replace("t_final = 8.0", "t_final = 100000.0"))
+    # Interrupt once the run is integrating: after the imports, whose time depends on the machine's load.
+    start = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "import auvtrack.cli, auvtrack.simulate"], check=True, timeout=120)
+    imports = time.perf_counter() - start
     proc = subprocess.Popen([sys.executable, "-m", "auvtrack", "run", str(f), "--out", str(tmp_path / "o")],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(4.0)
+    time.sleep(max(4.0, 2.0 * imports + 2.0))
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, out + err

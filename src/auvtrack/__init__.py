@@ -16,7 +16,7 @@ from .actuation import OUTPUT_NAMES, VELOCITY_NAMES, Actuation
 from .control import Command, KinematicController
 from .currents import ConstantCurrent
 from .errors import AuvtrackError, ConfigError, NotRealizableError
-from .plant import ClosedLoop
+from .loop import ClosedLoop
 from .references import LookAt, Reference, Spiral, Tangent
 from .result import Result
 from .scenario import Scenario, SimulationSettings, builtin_names, load

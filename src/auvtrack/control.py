@@ -28,15 +28,17 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .actuation import Actuation
+from .actuation import OUTPUT_NAMES, Actuation
 from .currents import ConstantCurrent
 from .errors import ConfigError, SimulationFailed
-from .kinematics import j1_entries, jacobian
+from .kinematics import j1, j1_entries, jacobian
 from .references import Reference
+from .signals import signals_for
 
 __all__ = ["KinematicController", "Command"]
 
 _TWO_PI = 2.0 * math.pi
+_ZERO6 = (0.0,) * 6
 
 
 class Command(NamedTuple):
@@ -51,7 +53,8 @@ class Command(NamedTuple):
         for a dynamic control law.
     nu_water : ndarray, shape (6,)
         (u, v, w, p, q, r) relative to the water: V_adr on the actuated
-        entries, zero on the unactuated ones (kinematic model).
+        entries, the plant's own on the unactuated ones (zero for the
+        kinematic plant).
     nu_ground : ndarray, shape (6,)
         CG velocities over ground, body axes: ``nu_water + (v_c^B, 0, 0, 0)``.
     error : ndarray, shape (k,)
@@ -180,8 +183,12 @@ class KinematicController:
         self._s = a.s
 
     # ------------------------------------------------------------------ core
-    def _law(self, t: float, pose: Sequence[float]):
+    def _law(self, t: float, pose: Sequence[float], nu_r: Sequence[float] = _ZERO6):
         """Scalar core shared by the integrator and :meth:`command`.
+
+        ``nu_r`` holds the CG velocities relative to the water that the plant
+        reports (body axes); only its unactuated entries are read: they and the
+        current make the drift ``V_u`` of eq. (37).
 
         Returns ``(nu_ground, error, R, trig, vcb)`` as Python floats/tuples.
         """
@@ -209,8 +216,9 @@ class KinematicController:
                 e = math.remainder(e, _TWO_PI)
             err.append(e)
             u.append(deta_d[i] + lam * e)
-        # Unactuated CG velocities over ground: the current on the linear ones, 0 on the angular.
-        vu = [vcb[j] if j < 3 else 0.0 for j in self._unact]
+        # Unactuated CG velocities over ground: the current plus the plant's own velocity relative to the
+        # water (zero for the kinematic plant: the lecture's assumption).
+        vu = [vcb[j] + nu_r[j] if j < 3 else nu_r[j] for j in self._unact]
         if self._block:
             # w = J[he, he]^-1 u: J1^T on the position block, J2^-1 (or J2^T as printed) on the angles.
             w = []
@@ -245,7 +253,36 @@ class KinematicController:
         return np.linalg.solve(ma, rhs).tolist()
 
     # ---------------------------------------------------------------- public
-    def command(self, t: float, pose: ArrayLike) -> Command:
+    #: The signals :meth:`outputs` returns.
+    signals = signals_for(("xe", "ye", "ze", "xe_ref", "ye_ref", "ze_ref", "phi_ref", "theta_ref", "psi_ref")
+                          + tuple(f"err_{n}" for n in OUTPUT_NAMES))
+
+    def head_position(self, pose: ArrayLike) -> NDArray:
+        """Position of E, inertial, for CG poses of shape (..., 6): shape (..., 3) (eq. 5)."""
+        pose = np.asarray(pose, dtype=float)
+        return pose[..., :3] + j1(pose[..., 3:]) @ np.asarray(self.actuation.control_point)
+
+    def outputs(self, t: NDArray, poses: NDArray) -> dict[str, NDArray]:
+        """E, its reference and the errors at samples: ``t`` (n,), ``poses`` (n, 6) -> arrays (n,).
+
+        The reference angles are put on the 2 pi branch nearest the vehicle's,
+        the errors ``eta_d - eta_E`` (eq. 22) wrapped to [-pi, pi].
+        """
+        data = {}
+        head = self.head_position(poses)
+        data["xe"], data["ye"], data["ze"] = head.T
+        eta_d, _ = self.reference.sample(t)
+        eta_e = np.column_stack([head, poses[:, 3:]])
+        err = eta_d - eta_e
+        err[:, 3:] = np.remainder(err[:, 3:] + np.pi, 2 * np.pi) - np.pi
+        ref = eta_e + err  # angles on the branch nearest the vehicle's own
+        for i, name in enumerate(("xe_ref", "ye_ref", "ze_ref", "phi_ref", "theta_ref", "psi_ref")):
+            data[name] = ref[:, i]
+        for i, name in enumerate(OUTPUT_NAMES):
+            data[f"err_{name}"] = err[:, i]
+        return data
+
+    def command(self, t: float, pose: ArrayLike, nu_r: ArrayLike | None = None) -> Command:
         """Evaluate the law at time ``t`` for the CG pose ``pose``.
 
         Parameters
@@ -254,16 +291,23 @@ class KinematicController:
             Time, s.
         pose : array_like, shape (6,)
             CG pose (x, y, z, phi, theta, psi), inertial, m and rad.
+        nu_r : array_like, shape (6,), optional
+            CG velocities relative to the water, body axes, as the plant has
+            them; the law reads the unactuated entries (the drift of eq. 37).
+            Default zeros: the kinematic plant, where the vehicle holds its
+            unactuated velocities at zero relative to the water.
 
         Returns
         -------
         Command
         """
         pose = [float(v) for v in np.asarray(pose, dtype=float).ravel()]
-        nu, err, _, _, vcb = self._law(float(t), pose)
+        water = _ZERO6 if nu_r is None else [float(v) for v in np.asarray(nu_r, dtype=float).ravel()]
+        nu, err, _, _, vcb = self._law(float(t), pose, water)
         nu_ground = np.asarray(nu)
         nu_water = nu_ground - np.concatenate([vcb, np.zeros(3)])
-        nu_water[list(self._unact)] = 0.0
+        unact = list(self._unact)
+        nu_water[unact] = 0.0 if nu_r is None else np.asarray(water)[unact]
         act = list(self._act)
         return Command(
             v_adt=nu_ground[act],

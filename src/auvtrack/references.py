@@ -5,6 +5,12 @@ A reference is a *path* (the position of E, inertial NED axes, m) and an
 derivatives; the path also its second derivative, which the "tangent" attitude
 needs for its feedforward (Exercise 2).
 
+``jet(t, order)`` gives more: :meth:`Reference.jet` the pose and its first
+and second derivatives (the dynamic law needs V_adr_dot, hence d^2 eta_d/dt^2),
+for which :meth:`Path.jet` gives up to the third derivative of the path (the
+attitude rules differentiate the path's tangent once more). All exact: closed
+forms, the spline's own derivatives, or SymPy's for expressions.
+
 Every call accepts a float ``t`` (returns floats: the fast path used inside the
 integrator) or an array ``t`` of shape (n,) (returns arrays of shape (n,)).
 """
@@ -51,6 +57,19 @@ class Path(ABC):
     def __call__(self, t) -> tuple[Vec3, Vec3, Vec3]:
         """Return ``(p, dp, ddp)``: position (m), velocity (m/s), acceleration (m/s^2)."""
 
+    def jet(self, t, order: int = 3) -> tuple[Vec3, ...]:
+        """``(p, dp, ..., d^order p / dt^order)``, exact; ``order`` up to 3 (jerk, m/s^3).
+
+        A subclass gives order 3 by overriding :meth:`_jerk`.
+        """
+        p, dp, ddp = self(t)
+        if order <= 2:
+            return (p, dp, ddp)[: order + 1]
+        return p, dp, ddp, self._jerk(t)
+
+    def _jerk(self, t) -> Vec3:
+        raise NotImplementedError(f"{type(self).__name__} gives no third derivative")
+
 
 @dataclass(frozen=True)
 class Spiral(Path):
@@ -85,6 +104,11 @@ class Spiral(Path):
         ddp = (-r * w * w * s, r * w * w * co, zero)
         return p, dp, ddp
 
+    def _jerk(self, t):
+        m = _xp(t)
+        r, w = self.radius, self.omega
+        return (-r * w**3 * m.cos(w * t), -r * w**3 * m.sin(w * t), 0.0 * t)
+
 
 class Attitude(ABC):
     """A rule giving the reference Euler angles of E from time and the path."""
@@ -92,6 +116,10 @@ class Attitude(ABC):
     @abstractmethod
     def __call__(self, t, p: Vec3, dp: Vec3, ddp: Vec3) -> tuple[Vec3, Vec3]:
         """Return ``(angles, rates)``: (phi, theta, psi) in rad and their time derivatives."""
+
+    def jet(self, t, path_jet: Sequence[Vec3]) -> tuple[Vec3, Vec3, Vec3]:
+        """``(angles, rates, accelerations)`` (rad, rad/s, rad/s^2) from the path's jet up to order 3."""
+        raise NotImplementedError(f"{type(self).__name__} gives no second derivative")
 
 
 @dataclass(frozen=True)
@@ -122,6 +150,21 @@ class LookAt(Attitude):
         zero = 0.0 * phi
         return (phi, zero, psi), (dphi, zero, dpsi)
 
+    def jet(self, t, path_jet):
+        p, dp, ddp, dddp = path_jet
+        (phi, zero, psi), (dphi, _, dpsi) = self(t, p, dp, ddp)
+        m = _xp(t)
+        ax, ay, az = self.point
+        rx, ry, dz = p[0] - ax, p[1] - ay, p[2] - az
+        rho = m.sqrt(rx * rx + ry * ry)
+        drho = (rx * dp[0] + ry * dp[1]) / rho
+        ddrho = (dp[0] * dp[0] + dp[1] * dp[1] + rx * ddp[0] + ry * ddp[1] - drho * drho) / rho
+        # dphi = N / D with N = dz drho - rho dz', D = rho^2 + dz^2.
+        num, den = dz * drho - rho * dp[2], rho * rho + dz * dz
+        dnum, dden = dz * ddrho - rho * ddp[2], 2.0 * (rho * drho + dz * dp[2])
+        ddphi = (dnum * den - num * dden) / (den * den)
+        return (phi, zero, psi), (dphi, zero, dpsi), (ddphi, zero, _heading_acceleration(dp, ddp, dddp))
+
 
 def _heading(m, dp, ddp):
     """Heading of the horizontal tangent and its exact rate."""
@@ -129,6 +172,14 @@ def _heading(m, dp, ddp):
     psi = m.atan2(vy, vx) if m is math else np.arctan2(vy, vx)
     dpsi = (vx * ddp[1] - vy * ddp[0]) / (vx * vx + vy * vy)
     return psi, dpsi
+
+
+def _heading_acceleration(dp, ddp, dddp):
+    """Second derivative of the heading atan2(dy, dx): d/dt of (vx ay - vy ax) / (vx^2 + vy^2)."""
+    vx, vy = dp[0], dp[1]
+    num, den = vx * ddp[1] - vy * ddp[0], vx * vx + vy * vy
+    dnum, dden = vx * dddp[1] - vy * dddp[0], 2.0 * (vx * ddp[0] + vy * ddp[1])
+    return (dnum * den - num * dden) / (den * den)
 
 
 @dataclass(frozen=True)
@@ -152,6 +203,21 @@ class Tangent(Attitude):
         zero = 0.0 * psi
         return (zero, theta, psi), (zero, dtheta, dpsi)
 
+    def jet(self, t, path_jet):
+        p, dp, ddp, dddp = path_jet
+        (zero, theta, psi), (_, dtheta, dpsi) = self(t, p, dp, ddp)
+        m = _xp(t)
+        vx, vy, vz = dp
+        h2 = vx * vx + vy * vy
+        h = m.sqrt(h2)
+        dh = (vx * ddp[0] + vy * ddp[1]) / h
+        ddh = (ddp[0] * ddp[0] + ddp[1] * ddp[1] + vx * dddp[0] + vy * dddp[1] - dh * dh) / h
+        # dtheta = N / D with N = -h vz' + vz h', D = h^2 + vz^2.
+        num, den = -h * ddp[2] + vz * dh, h2 + vz * vz
+        dnum, dden = -h * dddp[2] + vz * ddh, 2.0 * (h * dh + vz * ddp[2])
+        ddtheta = (dnum * den - num * dden) / (den * den)
+        return (zero, theta, psi), (zero, dtheta, dpsi), (zero, ddtheta, _heading_acceleration(dp, ddp, dddp))
+
 
 @dataclass(frozen=True)
 class Reference:
@@ -168,6 +234,17 @@ class Reference:
         p, dp, ddp = self.path(t)
         ang, dang = self.attitude(t, p, dp, ddp)
         return p + ang, dp + dang
+
+    def jet(self, t) -> tuple[tuple, tuple, tuple]:
+        """``(eta_d, deta_d, ddeta_d)``: the pose of E and its first and second time derivatives, exact.
+
+        Six-tuples ordered (x, y, z, phi, theta, psi); m, m/s, m/s^2 and rad,
+        rad/s, rad/s^2. The second derivative is the feedforward of a dynamic
+        law (V_adr_dot).
+        """
+        pj = self.path.jet(t, 3)
+        ang, dang, ddang = self.attitude.jet(t, pj)
+        return pj[0] + ang, pj[1] + dang, pj[2] + ddang
 
     def sample(self, t: Sequence[float] | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Vectorised evaluation.
@@ -215,6 +292,19 @@ class LectureProgramSpiral(Reference):
         deta = (r * c, r * s, sp.climb_rate + zero, 1.0 / (1.0 + phi * phi), zero, w + zero)
         return eta, deta
 
+    def jet(self, t):
+        """Values, the printed first derivatives and the exact derivatives of those (what a law would use)."""
+        eta, deta = self(t)
+        m = _xp(t)
+        sp = self.path
+        w, r = sp.omega, sp.radius
+        phi = eta[3]
+        dphi_true = Reference(sp, self.attitude)(t)[1][3]
+        zero = 0.0 * t
+        dd = (-r * w * m.sin(w * t), r * w * m.cos(w * t), zero, -2.0 * phi * dphi_true / (1.0 + phi * phi) ** 2,
+              zero, zero)
+        return eta, deta, dd
+
 
 class ExpressionPath(Path):
     """A path given by three expressions of t (SymPy), derivatives exact and compiled once.
@@ -228,19 +318,46 @@ class ExpressionPath(Path):
     """
 
     def __init__(self, x, y, z, keys=("reference.x", "reference.y", "reference.z")):
-        from .expressions import CompiledVector
-
         self.exprs = (x, y, z)
-        self._f = CompiledVector(self.exprs, 2, keys)
         self.keys = tuple(keys)
+        self._compiled = _Compiled(self.exprs, self.keys, 2)
 
     def __call__(self, t):
-        v = self._f(t)
+        v = self._compiled.get(2)(t)
         return v[0:3], v[3:6], v[6:9]
+
+    def _jerk(self, t):
+        v = self._compiled.get(3)(t)
+        return v[9:12]
 
     def check(self, times) -> None:
         """Refuse a path that is not finite at some of ``times``."""
-        self._f.check_finite(times, self.keys)
+        self._compiled.get(2).check_finite(times, self.keys)
+
+
+class _Compiled:
+    """Expressions compiled on first use, per derivative order; pickles as the expressions alone.
+
+    A lambdified function cannot be pickled; SymPy expressions can. So a
+    scenario sent to a worker process carries the expressions and compiles
+    them again there, once.
+    """
+
+    def __init__(self, exprs, keys, order: int):
+        self.exprs, self.keys = tuple(exprs), tuple(keys)
+        self._cache: dict = {}
+        self.get(order)  # compile now: a bad expression is refused where it is written
+
+    def get(self, order: int):
+        f = self._cache.get(order)
+        if f is None:
+            from .expressions import CompiledVector
+
+            f = self._cache[order] = CompiledVector(self.exprs, order, self.keys)
+        return f
+
+    def __getstate__(self):
+        return {"exprs": self.exprs, "keys": self.keys, "_cache": {}}
 
 
 def helix(radius: float, pitch: float, omega: float, center=(0.0, 0.0, 0.0), phase: float = 0.0) -> ExpressionPath:
@@ -306,6 +423,7 @@ class Waypoints(Path):
         self.spline = CubicSpline(self.knots, pts, bc_type="natural" if len(pts) > 2 else "not-a-knot")
         self._d1 = self.spline.derivative(1)
         self._d2 = self.spline.derivative(2)
+        self._d3 = self.spline.derivative(3)
         self.t_end = float(self.knots[-1])
         self._p_end = self.spline(self.t_end)
         self._v_end = self._d1(self.t_end)
@@ -324,6 +442,14 @@ class Waypoints(Path):
             return tuple(p[0].tolist()), tuple(dp[0].tolist()), tuple(ddp[0].tolist())
         return tuple(p.T), tuple(dp.T), tuple(ddp.T)
 
+    def _jerk(self, t):
+        """Third derivative: piecewise constant inside (the spline's own), zero on the straight run after."""
+        scalar = isinstance(t, (float, int))
+        tt = np.atleast_1d(np.asarray(t, dtype=float))
+        j = self._d3(np.minimum(tt, self.t_end))
+        j[tt > self.t_end] = 0.0
+        return tuple(j[0].tolist()) if scalar else tuple(j.T)
+
 
 @dataclass(frozen=True)
 class Fixed(Attitude):
@@ -335,20 +461,26 @@ class Fixed(Attitude):
         zero = 0.0 * t
         return tuple(a + zero for a in self.angles), (zero, zero, zero)
 
+    def jet(self, t, path_jet):
+        angles, rates = self(t, None, None, None)
+        return angles, rates, rates
+
 
 class ExpressionAttitude(Attitude):
     """Euler angles given by three expressions of t, rates exact."""
 
     def __init__(self, phi, theta, psi, keys=("reference.phi", "reference.theta", "reference.psi")):
-        from .expressions import CompiledVector
-
         self.exprs = (phi, theta, psi)
-        self._f = CompiledVector(self.exprs, 1, keys)
         self.keys = tuple(keys)
+        self._compiled = _Compiled(self.exprs, self.keys, 1)
 
     def __call__(self, t, p, dp, ddp):
-        v = self._f(t)
+        v = self._compiled.get(1)(t)
         return v[0:3], v[3:6]
 
+    def jet(self, t, path_jet):
+        v = self._compiled.get(2)(t)
+        return v[0:3], v[3:6], v[6:9]
+
     def check(self, times) -> None:
-        self._f.check_finite(times, self.keys)
+        self._compiled.get(1).check_finite(times, self.keys)

@@ -1,4 +1,11 @@
-"""The result of a run: named arrays over time, a summary, CSV and JSON export."""
+"""The result of a run: named signals over time that describe themselves, a summary, CSV, JSON, pandas.
+
+A :class:`Result` carries its own tuple of :class:`~auvtrack.signals.Signal`
+(name, unit, frame), so a plant or a stage that adds signals adds columns
+without a global list. It pickles (the integrator's dense output, which is not
+data, is dropped on the way: :meth:`Result.at` then interpolates the
+samples), so a batch of runs can come back from worker processes.
+"""
 
 from __future__ import annotations
 
@@ -12,20 +19,13 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from .actuation import OUTPUT_NAMES
+from .signals import KINEMATIC_COLUMNS, Signal, signals_for
 
 __all__ = ["Result", "COLUMNS", "read_csv"]
 
-#: Column names of ``trajectory.csv``, in order (see the README for meanings and frames).
-COLUMNS = (
-    ("t",)
-    + ("x", "y", "z", "phi", "theta", "psi")
-    + ("xe", "ye", "ze")
-    + ("xe_ref", "ye_ref", "ze_ref", "phi_ref", "theta_ref", "psi_ref")
-    + ("u", "v", "w", "p", "q", "r")
-    + ("u_c", "v_c", "w_c")
-    + tuple(f"err_{n}" for n in OUTPUT_NAMES)
-)
+#: Column names of a kinematic run's ``trajectory.csv``, in order (meanings, units and frames:
+#: :data:`auvtrack.signals.KNOWN`). A run's own columns are ``[s.name for s in result.signals]``.
+COLUMNS = KINEMATIC_COLUMNS
 
 
 @dataclass
@@ -37,7 +37,7 @@ class Result:
     scenario : str
         Scenario name.
     data : dict of str to ndarray, shape (n,)
-        One array per column of :data:`COLUMNS`: CG pose (inertial), E
+        One array per signal. For the kinematic plant: CG pose (inertial), E
         position (inertial), the reference of E (angles on the branch nearest
         the vehicle's), CG velocities relative to the water (body axes; V_adr
         on the actuated entries), the current in body axes, and the errors
@@ -53,6 +53,12 @@ class Result:
         Seconds spent integrating.
     settings : dict
         The scenario document and effective simulation settings.
+    signals : tuple of Signal
+        What each column of ``data`` is (unit, frame), in column order;
+        derived from the names in ``data`` when not given.
+    dense : callable, optional
+        ``dense(times) -> dict`` from the integrator's dense output (a run
+        made in this process); not pickled.
     """
 
     scenario: str
@@ -64,7 +70,41 @@ class Result:
     steps: int = 0
     wall_time: float = 0.0
     settings: dict = field(default_factory=dict)
+    signals: tuple[Signal, ...] = ()
     dense: Callable[[NDArray], dict[str, NDArray]] | None = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self):
+        if not self.signals:
+            self.signals = signals_for(list(self.data))
+        missing = [s.name for s in self.signals if s.name not in self.data]
+        if missing:
+            raise ValueError(f"signals without data: {', '.join(missing)}")
+
+    def __getstate__(self) -> dict:
+        state = dict(self.__dict__)
+        state["dense"] = None  # a closure over the integrator's solution: not data, not picklable
+        return state
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Result):
+            return NotImplemented
+        # wall_time is a measurement of the machine, not of the run: two equal runs differ in it.
+        fields = ("scenario", "controlled", "status", "message", "nfev", "steps", "signals", "settings")
+        same = all(getattr(self, f) == getattr(other, f) for f in fields)
+        return same and self.data.keys() == other.data.keys() and all(
+            np.array_equal(v, other.data[k], equal_nan=True) for k, v in self.data.items())
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """Column names, in order."""
+        return tuple(s.name for s in self.signals)
+
+    def signal(self, name: str) -> Signal:
+        """The description (unit, frame) of one column."""
+        for s in self.signals:
+            if s.name == name:
+                return s
+        raise KeyError(name)
 
     def __getitem__(self, name: str) -> NDArray:
         return self.data[name]
@@ -140,11 +180,43 @@ class Result:
         Floats are written with ``repr`` (shortest round-trip), so they read
         back bit for bit.
         """
-        rows = np.column_stack([self.data[c] for c in COLUMNS]).tolist()
+        names = self.names
+        rows = np.column_stack([self.data[c] for c in names]).tolist()
         with open(path, "w", newline="", encoding="utf-8") as fh:
             w = csv.writer(fh, lineterminator="\n")
-            w.writerow(COLUMNS)
+            w.writerow(names)
             w.writerows([repr(v) for v in row] for row in rows)
+
+    @classmethod
+    def from_csv(cls, path: str | Path, scenario: str | None = None, controlled: Iterable[str] = ()) -> Result:
+        """Read a ``trajectory.csv`` written by :meth:`to_csv`: the data bit for bit, no summary.
+
+        Parameters
+        ----------
+        path : path
+        scenario : str, optional
+            Its name (default: the name of the folder holding the file).
+        controlled : iterable of str
+            The controlled outputs of E, for :meth:`metrics`.
+        """
+        path = Path(path)
+        return cls(scenario=scenario or path.parent.name, data=read_csv(path), controlled=tuple(controlled),
+                   message="read from a file")
+
+    def to_pandas(self):
+        """The signals as a :class:`pandas.DataFrame`, one column per signal, one row per sample.
+
+        ``df.attrs`` holds ``units`` and ``frames`` (dicts by column) and the
+        scenario name, as python-control's ``to_pandas`` gives a response's
+        signals.
+        """
+        import pandas as pd
+
+        df = pd.DataFrame({name: self.data[name] for name in self.names})
+        df.attrs["scenario"] = self.scenario
+        df.attrs["units"] = {s.name: s.unit for s in self.signals}
+        df.attrs["frames"] = {s.name: s.frame for s in self.signals}
+        return df
 
     def to_json(self, path: str | Path) -> None:
         """Write ``summary.json``."""

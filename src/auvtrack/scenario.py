@@ -21,6 +21,8 @@ from .currents import ConstantCurrent, ExpressionCurrent
 from .errors import ConfigError, NotRealizableError
 from .expressions import CONSTANTS, FUNCTIONS, parse
 from .integrate import METHODS
+from .loop import ClosedLoop
+from .plant import KinematicPlant
 from .references import (
     ExpressionAttitude,
     ExpressionPath,
@@ -130,6 +132,14 @@ class Scenario:
         return KinematicController(
             self.actuation, self.gain, self.reference, self.current, as_printed=self.as_printed
         )
+
+    def plant(self) -> KinematicPlant:
+        """The vehicle model of this scenario: the kinematic plant (eq. 8-10) in its current."""
+        return KinematicPlant(self.actuation, self.current)
+
+    def closed_loop(self) -> ClosedLoop:
+        """Plant and law composed: the ``f(t, x)`` the integrator sees."""
+        return ClosedLoop(self.controller(), self.plant())
 
     def check_signals(self, n: int = 11) -> None:
         """Refuse a reference or current that is undefined or infinite somewhere on [0, t_final].

@@ -1,0 +1,129 @@
+"""Signal names, units, frames and display labels: the one place that says what a column means.
+
+A :class:`Signal` describes one named time series of a run (a column of
+``trajectory.csv``). Parts of the closed loop (the plant, the controllers)
+declare the signals they produce; a :class:`~auvtrack.result.Result` carries
+the tuple of its own signals, so that a dynamic plant or a thruster stage adds
+columns without editing a global list.
+
+:data:`KNOWN` holds the signals of the kinematic cascade in their canonical
+column order; :func:`describe` finds the description of a name read back from a
+file (an unknown name gets a plain description, unit ``""``).
+
+This module imports nothing heavy: the command line and the pictures read it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+__all__ = [
+    "Signal",
+    "KNOWN",
+    "KINEMATIC_COLUMNS",
+    "OUTPUT_NAMES",
+    "VELOCITY_NAMES",
+    "describe",
+    "ordered",
+    "signals_for",
+    "metric_label",
+    "format_metric",
+]
+
+VELOCITY_NAMES = ("u", "v", "w", "p", "q", "r")
+OUTPUT_NAMES = ("x", "y", "z", "phi", "theta", "psi")
+_GREEK = {"phi": "φ", "theta": "θ", "psi": "ψ"}
+
+
+@dataclass(frozen=True)
+class Signal:
+    """What one column of a run holds.
+
+    Attributes
+    ----------
+    name : str
+        Column name (``"xe"``, ``"err_psi"``).
+    unit : str
+        SI unit (``"m"``, ``"rad/s"``, ``"N"``), ``""`` for a pure number.
+    frame : str
+        ``"inertial"`` (NED), ``"body"``, or ``""`` for a time or a scalar.
+    description : str
+        One line for humans.
+    label : str
+        Short label for plot axes and legends.
+    """
+
+    name: str
+    unit: str
+    frame: str
+    description: str
+    label: str = ""
+
+    @property
+    def display(self) -> str:
+        """The label, or the name when no label is given."""
+        return self.label or self.name
+
+
+def _make() -> tuple[Signal, ...]:
+    s = [Signal("t", "s", "", "time", "t")]
+    units = ("m", "m", "m", "rad", "rad", "rad")
+    for n, u in zip(OUTPUT_NAMES, units):
+        s.append(Signal(n, u, "inertial", f"{n} of the CG pose (NED, zyx Euler)", _GREEK.get(n, n)))
+    for n in ("x", "y", "z"):
+        s.append(Signal(f"{n}e", "m", "inertial", f"{n} of the control point E", f"{n} of E"))
+    for n, u in zip(OUTPUT_NAMES, units):
+        s.append(Signal(f"{n}e_ref" if n in "xyz" else f"{n}_ref", u, "inertial",
+                        f"reference {n} of E (angles on the branch nearest the vehicle's)",
+                        f"{_GREEK.get(n, n)} reference"))
+    for n, u in zip(VELOCITY_NAMES, ("m/s",) * 3 + ("rad/s",) * 3):
+        s.append(Signal(n, u, "body", f"{n}: CG velocity relative to the water (V_adr on the actuated entries, "
+                        "eq. 38)", n))
+    for n in ("u", "v", "w"):
+        s.append(Signal(f"{n}_c", "m/s", "body", f"sea current, body axes ({n} component)", f"{n}_c"))
+    for n, u in zip(OUTPUT_NAMES, units):
+        s.append(Signal(f"err_{n}", u, "inertial", f"tracking error eta_d - eta_E in {n} (eq. 22; angles wrapped "
+                        "to [-pi, pi])", _GREEK.get(n, n)))
+    return tuple(s)
+
+
+#: The signals of the kinematic cascade, in the column order of ``trajectory.csv``.
+KNOWN: tuple[Signal, ...] = _make()
+_BY_NAME = {s.name: s for s in KNOWN}
+_RANK = {s.name: i for i, s in enumerate(KNOWN)}
+
+#: Column names of a kinematic run, in order.
+KINEMATIC_COLUMNS: tuple[str, ...] = tuple(s.name for s in KNOWN)
+
+
+def describe(name: str) -> Signal:
+    """The :class:`Signal` of a known column; a plain one (no unit, no frame) for any other name."""
+    return _BY_NAME.get(name) or Signal(name, "", "", name)
+
+
+def ordered(names: Iterable[str]) -> list[str]:
+    """Names in canonical order: known signals first in :data:`KNOWN` order, others as given after them."""
+    names = list(dict.fromkeys(names))
+    known = sorted((n for n in names if n in _RANK), key=_RANK.__getitem__)
+    return known + [n for n in names if n not in _RANK]
+
+
+def signals_for(names: Sequence[str], extra: Iterable[Signal] = ()) -> tuple[Signal, ...]:
+    """Descriptions of ``names``, taking those in ``extra`` before the known ones."""
+    given = {s.name: s for s in extra}
+    return tuple(given.get(n) or describe(n) for n in names)
+
+
+def metric_label(key: str, components: Sequence[str] = ()) -> tuple[str, str]:
+    """Label and unit of one entry of :meth:`Result.metrics` (``"position_error_m"``, ``"psi_error_rad"``)."""
+    if key == "position_error_m":
+        return f"position error of E ({', '.join(components)})" if components else "position error of E", "m"
+    return f"{key.split('_')[0]} error", "rad"
+
+
+def format_metric(key: str, metric: dict) -> str:
+    """``"position error of E (x, y, z): final 1e-09 m, max over the last 90 %: 2e-09 m"``."""
+    label, unit = metric_label(key, metric.get("components", ()))
+    return (f"{label}: final {metric['final']:.3g} {unit}, "
+            f"max over the last 90 %: {metric['max_last_90pct']:.3g} {unit}")
