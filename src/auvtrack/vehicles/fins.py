@@ -1,0 +1,93 @@
+"""Control fins of a torpedo AUV: a tail rudder (yaw) and stern planes (pitch).
+
+A fin of area A with lift slope CL_delta at angle delta in a flow of speed U
+gives, as in Fossen's REMUS 100 (Fossen 2021, section 8.4.2):
+
+- lift across the flow ``F = -1/2 rho U^2 A CL_delta delta`` (a positive rudder
+  angle pushes the tail to port, Y < 0, and turns the bow to starboard);
+- drag ``X = -1/2 rho U^2 A CL_delta delta^2``.
+
+A rudder sees the flow of the horizontal plane, ``U_rh^2 = u_r^2 + v_r^2``; the
+stern planes that of the vertical plane, ``U_rv^2 = u_r^2 + w_r^2``. At
+``x_f`` on the body x axis the lift makes the moments ``N = x_f Y`` (rudder)
+and ``M = -x_f Z`` (stern planes). Body axes of O (the hull centre), SI units.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["Fin"]
+
+
+@dataclass(frozen=True)
+class Fin:
+    """One control surface (or a pair moved together) with linear lift.
+
+    Parameters
+    ----------
+    area : float
+        Total area A of the surface, m^2.
+    lift_slope : float
+        Lift coefficient per radian CL_delta.
+    x : float
+        Position along the body x axis, m (negative: aft of O).
+    limit : float
+        Largest deflection |delta|, rad.
+    rho : float
+        Water density, kg/m^3.
+    """
+
+    area: float
+    lift_slope: float
+    x: float
+    limit: float
+    rho: float
+
+    @property
+    def gain(self) -> float:
+        """``1/2 rho A CL_delta``, N s^2/m^2 per rad: lift = -gain U^2 delta."""
+        return 0.5 * self.rho * self.area * self.lift_slope
+
+    def lift(self, speed_sq: ArrayLike, delta: ArrayLike) -> NDArray | float:
+        """Lift across the flow, N: ``-1/2 rho U^2 A CL_delta delta`` (delta used as given)."""
+        return -self.gain * np.asarray(speed_sq) * np.asarray(delta)
+
+    def drag(self, speed_sq: ArrayLike, delta: ArrayLike) -> NDArray | float:
+        """Drag along body x, N: ``-1/2 rho U^2 A CL_delta delta^2``."""
+        return -self.gain * np.asarray(speed_sq) * np.asarray(delta) ** 2
+
+    def angle_for_lift(self, speed_sq: ArrayLike, force: ArrayLike) -> tuple[NDArray, NDArray]:
+        """Deflection that gives a lift force, clipped to the limit.
+
+        Parameters
+        ----------
+        speed_sq : array_like
+            U^2 of the flow at the fin, m^2/s^2.
+        force : array_like
+            Wanted lift, N (same sign convention as :meth:`lift`).
+
+        Returns
+        -------
+        delta : ndarray
+            Deflection, rad, with ``|delta| <= limit``. Where U = 0 the fin has no
+            authority: delta is 0 for a zero force, else the limit in the force's
+            direction.
+        saturated : ndarray of bool
+            True where the wanted force needs more than the limit.
+        """
+        u2 = np.asarray(speed_sq, dtype=float)
+        f = np.asarray(force, dtype=float)
+        denom = self.gain * u2
+        with np.errstate(divide="ignore", invalid="ignore"):
+            exact = np.where(denom > 0, -f / np.where(denom > 0, denom, 1.0), -np.sign(f) * np.inf)
+        exact = np.where((denom <= 0) & (f == 0), 0.0, exact)
+        delta = np.clip(exact, -self.limit, self.limit)
+        return delta, np.abs(exact) > self.limit
+
+    def max_lift(self, speed_sq: ArrayLike) -> NDArray | float:
+        """Largest |lift| at the limit deflection, N."""
+        return self.gain * np.asarray(speed_sq) * self.limit

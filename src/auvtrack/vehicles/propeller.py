@@ -1,0 +1,113 @@
+"""A single-screw propeller with linear open-water curves KT(J_a), KQ(J_a).
+
+Fossen's REMUS 100 (after Allen et al. 2000; Fossen 2021 section 8.4.2): with n
+the shaft speed in rev/s, D the diameter and ``V_a = w_a U`` the advance speed
+(``w_a = 0.944``, one minus the wake fraction), the advance number is
+``J_a = V_a / (n D)`` and, for forward thrust (n > 0),
+
+    KT = KT_0 + (KT_max - KT_0) / J_a,max * J_a,   T = rho D^4 KT n^2,
+    KQ = KQ_0 + (KQ_max - KQ_0) / J_a,max * J_a,   Q = rho D^5 KQ n^2;
+
+for n <= 0 (braking) only the bollard values KT_0, KQ_0 enter:
+``T = rho D^4 KT_0 |n| n``. The hull feels the net thrust ``(1 - t) T`` (t the
+thrust deduction) along body x and the roll moment ``torque_scale * Q`` (the
+published model scales Q by 1/10 to match experiments).
+
+U is the speed of the vehicle through the inertial frame, |(u, v, w)|, not its
+speed relative to the water: that is how the published model computes it, and it
+is kept so that results compare number for number.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["Propeller"]
+
+
+@dataclass(frozen=True)
+class Propeller:
+    """Open-water propeller model; speeds in rpm at the interface, rev/s inside.
+
+    Parameters
+    ----------
+    diameter : float
+        D, m.
+    rho : float
+        Water density, kg/m^3.
+    kt0, kq0 : float
+        Thrust and torque coefficients at J_a = 0.
+    kt_max, kq_max : float
+        The same at ``ja_max``.
+    ja_max : float
+        Advance number of the design point.
+    wake : float
+        ``V_a / U`` (one minus the wake fraction).
+    thrust_deduction : float
+        t: the hull feels ``(1 - t) T``.
+    torque_scale : float
+        Factor on the roll moment Q.
+    rpm_limit : float
+        Largest |n|, rpm.
+    """
+
+    diameter: float
+    rho: float
+    kt0: float
+    kq0: float
+    kt_max: float
+    kq_max: float
+    ja_max: float
+    wake: float
+    thrust_deduction: float
+    torque_scale: float
+    rpm_limit: float
+
+    def forces(self, n_rpm: float, speed: float) -> tuple[float, float]:
+        """Net surge force on the hull (N) and roll moment (N m) at n (rpm) and vehicle speed U (m/s).
+
+        ``n_rpm`` is used as given (clip it to the limit first).
+        """
+        n = n_rpm / 60.0
+        d = self.diameter
+        if n > 0.0:
+            va_over_d = self.wake * speed / d
+            thrust = self.rho * d**4 * (self.kt0 * n * n + (self.kt_max - self.kt0) / self.ja_max * va_over_d * n)
+            torque = self.rho * d**5 * (self.kq0 * n * n + (self.kq_max - self.kq0) / self.ja_max * va_over_d * n)
+        else:
+            thrust = self.rho * d**4 * self.kt0 * abs(n) * n
+            torque = self.rho * d**5 * self.kq0 * abs(n) * n
+        return (1.0 - self.thrust_deduction) * thrust, self.torque_scale * torque
+
+    def rpm_for_force(self, force: ArrayLike, speed: ArrayLike) -> tuple[NDArray, NDArray]:
+        """Shaft speed that gives a net surge force at vehicle speed U, clipped to the limit.
+
+        For ``force >= 0`` the positive root of ``(1-t) rho D^4 (KT_0 n^2 + s V_a/D n) = force``
+        (s the slope of KT), the branch on which thrust grows with n; for
+        ``force < 0`` the reverse branch ``n = -sqrt(|force| / ((1-t) rho D^4 KT_0))``.
+
+        Parameters
+        ----------
+        force : array_like
+            Wanted net surge force, N.
+        speed : array_like
+            Vehicle speed U, m/s.
+
+        Returns
+        -------
+        n_rpm : ndarray
+            Shaft speed, rpm, within ``[-rpm_limit, rpm_limit]``.
+        saturated : ndarray of bool
+            True where the wanted force needs more than the limit.
+        """
+        f = np.asarray(force, dtype=float)
+        d = self.diameter
+        k = (1.0 - self.thrust_deduction) * self.rho * d**4
+        lin = (self.kt_max - self.kt0) / self.ja_max * self.wake * np.asarray(speed, dtype=float) / d
+        fwd = (-lin + np.sqrt(lin**2 + 4.0 * self.kt0 * np.maximum(f, 0.0) / k)) / (2.0 * self.kt0)
+        rev = -np.sqrt(np.maximum(-f, 0.0) / (k * self.kt0))
+        n_rpm = 60.0 * np.where(f >= 0.0, fwd, rev)
+        return np.clip(n_rpm, -self.rpm_limit, self.rpm_limit), np.abs(n_rpm) > self.rpm_limit
