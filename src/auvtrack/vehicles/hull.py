@@ -157,11 +157,16 @@ class CrossFlowDrag:
             raise ValueError(f"strips must be at least 1, got {strips}")
         dx = length / strips
         self.stations: NDArray = -length / 2.0 + dx * np.arange(strips + 1)
+        self._stations = self.stations.tolist()
         self.coefficient = hoerner_cross_flow_coefficient(beam, draft)
         self._k = 0.5 * rho * draft * self.coefficient * dx
 
     def __call__(self, v_r: float, r: float) -> tuple[float, float]:
         """Sway force Y (N) and yaw moment N (N m) at relative sway velocity v_r (m/s), yaw rate r (rad/s)."""
-        flow = v_r + self.stations * r
-        f = np.abs(flow) * flow
-        return -self._k * float(f.sum()), -self._k * float(self.stations @ f)
+        y = n = 0.0
+        for x in self._stations:  # 21 scalars: faster than NumPy's per-call overhead
+            flow = v_r + x * r
+            f = abs(flow) * flow
+            y += f
+            n += x * f
+        return -self._k * y, -self._k * n

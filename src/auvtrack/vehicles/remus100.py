@@ -35,6 +35,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ConfigError
+from ..kinematics import j1_entries
 from .fins import Fin
 from .hull import CrossFlowDrag, hull_lift_drag, spheroid_k_factors
 from .propeller import Propeller
@@ -93,7 +94,7 @@ class Remus100:
             raise ConfigError("current_axes", f"must be 'yaw' or 'full', got {current_axes!r}")
         for key, value in (("fin_limit", fin_limit), ("rpm_limit", rpm_limit),
                            ("fin_time_constant", fin_time_constant), ("rpm_time_constant", rpm_time_constant)):
-            if not (np.isfinite(value) and value > 0):
+            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
                 raise ConfigError(key, f"must be a positive number, got {value!r}")
         if fin_limit >= math.pi / 2:
             raise ConfigError("fin_limit", f"must be below 90 deg, got {math.degrees(fin_limit):g} deg")
@@ -121,7 +122,8 @@ class Remus100:
             for i, k in CA_ZEROED:
                 c_a[i, k] = 0.0
             basis[j] = coriolis_from_mass(self.rigid_body_mass, e) + c_a
-        self._coriolis_basis = basis.reshape(6, 36)
+        # shape (36, 6): C(nu) = (basis @ nu).reshape(6, 6)
+        self._coriolis_basis = np.ascontiguousarray(basis.reshape(6, 36).T)
 
         # Linear damping from time constants (surge, sway, heave: 20 s; yaw: 1 s)
         # and damping ratios (roll 0.3, pitch 0.8) at the restoring frequencies.
@@ -131,6 +133,8 @@ class Remus100:
         self.linear_damping = np.array([mdiag[0] / 20.0, mdiag[1] / 20.0, mdiag[2] / 20.0,
                                         2.0 * 0.3 * w_roll * mdiag[3], 2.0 * 0.8 * w_pitch * mdiag[4],
                                         mdiag[5] / 1.0])
+
+        self._damping = self.linear_damping.tolist()
 
         # Hull: wing area 70 % of L d, parasitic drag Cd = 0.42 on the frontal area.
         self.wing_area = 0.7 * LENGTH * DIAMETER
@@ -143,6 +147,8 @@ class Remus100:
                                    kq_max=0.0312, ja_max=0.6632, wake=0.944, thrust_deduction=0.1,
                                    torque_scale=0.1, rpm_limit=rpm_limit)
         self.limits = np.array([fin_limit, fin_limit, rpm_limit])
+        self._fin_limit, self._rpm_limit = float(fin_limit), float(rpm_limit)
+        self._rudder_gain, self._planes_gain = self.rudder.gain, self.stern_planes.gain
         self.time_constants = np.array([fin_time_constant, fin_time_constant, rpm_time_constant])
 
     # ------------------------------------------------------------------ current
@@ -163,22 +169,24 @@ class Remus100:
         nu_c1, nu_c1_dot : ndarray, shape (3,)
             Linear current velocity in body axes (m/s) and its time derivative (m/s^2).
         """
+        c, c_dot = self._current(eta, nu, current)
+        return np.array(c), np.array(c_dot)
+
+    def _current(self, eta, nu, current) -> tuple[tuple[float, ...], tuple[float, ...]]:
         if current is None:
-            return np.zeros(3), np.zeros(3)
-        vc = np.asarray(current, dtype=float)
-        phi, theta, psi = eta[3], eta[4], eta[5]
+            return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
+        vx, vy, vz = (float(v) for v in current)
+        psi = float(eta[5])
         cp, sp = math.cos(psi), math.sin(psi)
+        p, q, r = float(nu[3]), float(nu[4]), float(nu[5])
         if self.current_axes == "yaw":
-            uc, vc_b = cp * vc[0] + sp * vc[1], -sp * vc[0] + cp * vc[1]
-            r = nu[5]
-            return np.array([uc, vc_b, vc[2]]), np.array([r * vc_b, -r * uc, 0.0])
-        cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
-        rot = np.array([[cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st],
-                        [sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf],
-                        [-st, ct * sf, ct * cf]])
-        nu_c1 = rot.T @ vc
-        w = np.asarray(nu[3:6], dtype=float)
-        return nu_c1, np.cross(nu_c1, w)
+            uc, vc = cp * vx + sp * vy, -sp * vx + cp * vy
+            return (uc, vc, vz), (r * vc, -r * uc, 0.0)
+        phi, theta = float(eta[3]), float(eta[4])
+        rows = j1_entries(math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), cp, sp)
+        uc, vc, wc = (rows[0][i] * vx + rows[1][i] * vy + rows[2][i] * vz for i in range(3))
+        # d/dt (J1^T v_c) = -omega x (J1^T v_c) = nu_c1 x omega
+        return (uc, vc, wc), (vc * r - wc * q, wc * p - uc * r, uc * q - vc * p)
 
     # ------------------------------------------------------------------ forces
     def clip_controls(self, controls: ArrayLike) -> NDArray:
@@ -203,15 +211,22 @@ class Remus100:
         ndarray, shape (6,)
             (X, Y, Z, K, M, N) in N and N m.
         """
-        d_r, d_s, n = self.clip_controls(controls)
-        u, v, w = nu[0], nu[1], nu[2]
-        ur, vr, wr = nu_r[0], nu_r[1], nu_r[2]
+        return np.array(self._actuator_tau([float(v) for v in nu[:3]], [float(v) for v in nu_r[:3]], controls))
+
+    def _actuator_tau(self, nu1, nu_r1, controls) -> tuple[float, ...]:
+        fin_limit, rpm_limit = self._fin_limit, self._rpm_limit
+        d_r = min(fin_limit, max(-fin_limit, float(controls[0])))
+        d_s = min(fin_limit, max(-fin_limit, float(controls[1])))
+        n = min(rpm_limit, max(-rpm_limit, float(controls[2])))
+        u, v, w = nu1
+        ur, vr, wr = nu_r1
         u_rh2, u_rv2 = ur * ur + vr * vr, ur * ur + wr * wr
         x_prop, k_prop = self.propeller.forces(n, math.sqrt(u * u + v * v + w * w))
-        y_r = self.rudder.gain * -u_rh2 * d_r
-        z_s = self.stern_planes.gain * -u_rv2 * d_s
-        x_fins = -self.rudder.gain * u_rh2 * d_r * d_r - self.stern_planes.gain * u_rv2 * d_s * d_s
-        return np.array([x_prop + x_fins, y_r, z_s, k_prop, -self.stern_planes.x * z_s, self.rudder.x * y_r])
+        k_r, k_s = self._rudder_gain, self._planes_gain
+        y_r = -k_r * u_rh2 * d_r
+        z_s = -k_s * u_rv2 * d_s
+        x_fins = -k_r * u_rh2 * d_r * d_r - k_s * u_rv2 * d_s * d_s
+        return (x_prop + x_fins, y_r, z_s, k_prop, -self.stern_planes.x * z_s, self.rudder.x * y_r)
 
     def hull_forces(self, eta: ArrayLike, nu_r: ArrayLike) -> NDArray:
         """Everything but the actuators and inertia: ``tau_hull - C nu_r - D nu_r - g``, shape (6,).
@@ -229,28 +244,26 @@ class Remus100:
             Hull lift/drag and cross-flow drag, minus Coriolis-centripetal,
             linear damping and restoring forces; N and N m.
         """
-        nu_r = np.asarray(nu_r, dtype=float)
-        ur, vr, wr, r = nu_r[0], nu_r[1], nu_r[2], nu_r[5]
+        return self._hull_tau(np.asarray(eta, dtype=float), np.asarray(nu_r, dtype=float))
+
+    def _hull_tau(self, eta: NDArray, nu_r: NDArray) -> NDArray:
+        # Scalar arithmetic where NumPy's per-call overhead would dominate: this is the integrator's hot path.
+        ur, vr, wr, p, q, r = nu_r.tolist()
         speed = math.sqrt(ur * ur + vr * vr + wr * wr)
         x_h, z_h = hull_lift_drag(ur, wr, speed, rho=self.rho, span=self.diameter, area=self.wing_area,
                                   cd0=self.cd0)
         y_cf, n_cf = self.cross_flow(vr, r)
-        damping = self.linear_damping.copy()
         fade = math.exp(-3.0 * speed)
-        damping[0] *= fade
-        damping[1] *= fade
-        coriolis = (nu_r @ self._coriolis_basis).reshape(6, 6) @ nu_r
-        g = restoring_forces(eta[3:6], self.weight, self.buoyancy, self.r_g, self.r_b)
-        out = -coriolis - damping * nu_r - g
-        out[0] += x_h
-        out[1] += y_cf
-        out[2] += z_h
-        out[5] += n_cf
-        return out
+        d = self._damping
+        out = (self._coriolis_basis @ nu_r).reshape(6, 6) @ nu_r
+        out += restoring_forces(eta[3:6], self.weight, self.buoyancy, self.r_g, self.r_b)
+        out -= (x_h - fade * d[0] * ur, y_cf - fade * d[1] * vr, z_h - d[2] * wr, -d[3] * p, -d[4] * q,
+                n_cf - d[5] * r)
+        return -out
 
     def coriolis(self, nu_r: ArrayLike) -> NDArray:
         """C(nu_r) = C_RB + C_A with the published C_A entries zeroed, shape (6, 6)."""
-        return (np.asarray(nu_r, dtype=float) @ self._coriolis_basis).reshape(6, 6)
+        return (self._coriolis_basis @ np.asarray(nu_r, dtype=float)).reshape(6, 6)
 
     # ------------------------------------------------------------------ dynamics
     def acceleration(self, eta: ArrayLike, nu: ArrayLike, controls: ArrayLike,
@@ -276,12 +289,12 @@ class Remus100:
         """
         eta = np.asarray(eta, dtype=float)
         nu = np.asarray(nu, dtype=float)
-        nu_c1, nu_c1_dot = self.current_velocity(eta, nu, current)
-        nu_r = nu.copy()
-        nu_r[:3] -= nu_c1
-        tau = self.actuator_forces(nu, nu_r, controls) + self.hull_forces(eta, nu_r)
+        (uc, vc, wc), c_dot = self._current(eta, nu, current)
+        nu_r = nu - np.array([uc, vc, wc, 0.0, 0.0, 0.0])
+        tau = self._hull_tau(eta, nu_r)
+        tau += self._actuator_tau(nu[:3].tolist(), nu_r[:3].tolist(), controls)
         nu_dot = self.mass_inverse @ tau
-        nu_dot[:3] += nu_c1_dot
+        nu_dot[:3] += c_dot
         return nu_dot
 
     def actuator_rates(self, actual: ArrayLike, commanded: ArrayLike) -> NDArray:
