@@ -30,7 +30,7 @@ from .autopilots import DepthHeadingAutopilot
 from .kinematics import j1_entries, j2_entries
 from .vehicles.remus100 import Remus100
 
-__all__ = ["Run", "pose_rate", "published_setup", "euler_run", "adaptive_run"]
+__all__ = ["Run", "AutopilotLoop", "pose_rate", "published_setup", "euler_run", "adaptive_run"]
 
 
 @dataclass(frozen=True)
@@ -64,6 +64,37 @@ def pose_rate(eta: NDArray, nu: NDArray) -> NDArray:
     u, v, w, p, q, r = nu.tolist()
     return np.array([row[0] * u + row[1] * v + row[2] * w for row in j1]
                     + [row[0] * p + row[1] * q + row[2] * r for row in j2])
+
+
+class AutopilotLoop:
+    """Right-hand side ``f(t, x)`` of the vehicle under the continuous-time autopilot, 22 states.
+
+    ``x = (eta (6), nu (6), actual rudder, stern planes, propeller (3), autopilot states (7))``.
+
+    Parameters
+    ----------
+    model : Remus100
+    autopilot : DepthHeadingAutopilot
+    current : ndarray, shape (3,)
+        Inertial current, m/s.
+
+    Attributes
+    ----------
+    calls : int
+        Number of evaluations so far.
+    """
+
+    def __init__(self, model: Remus100, autopilot: DepthHeadingAutopilot, current: NDArray):
+        self.model, self.autopilot, self.current = model, autopilot, np.asarray(current, dtype=float)
+        self.calls = 0
+
+    def __call__(self, t: float, x: NDArray) -> NDArray:
+        """State derivative, shape (22,)."""
+        self.calls += 1
+        eta, nu, actual = x[:6], x[6:12], x[12:15]
+        command, controller_rates = self.autopilot.continuous(eta, nu, x[15:])
+        return np.concatenate([pose_rate(eta, nu), self.model.acceleration(eta, nu, actual, self.current),
+                               self.model.actuator_rates(actual, command), controller_rates])
 
 
 def published_setup() -> tuple[Remus100, DepthHeadingAutopilot, NDArray, float]:
@@ -127,20 +158,11 @@ def adaptive_run(model: Remus100, autopilot: DepthHeadingAutopilot, current: NDA
     -------
     Run
     """
-    calls = 0
-
-    def rhs(t, x):
-        nonlocal calls
-        calls += 1
-        eta, nu, actual = x[:6], x[6:12], x[12:15]
-        command, controller_rates = autopilot.continuous(eta, nu, x[15:])
-        return np.concatenate([pose_rate(eta, nu), model.acceleration(eta, nu, actual, current),
-                               model.actuator_rates(actual, command), controller_rates])
-
+    rhs = AutopilotLoop(model, autopilot, current)
     x0 = np.concatenate([np.zeros(15), autopilot.initial_state()])
     t_eval = np.linspace(0.0, t_final, samples)
     sol = solve_ivp(rhs, (0.0, t_final), x0, method=method, rtol=rtol, atol=atol, t_eval=t_eval)
     if not sol.success:
         raise RuntimeError(f"integration failed: {sol.message}")
     y = sol.y.T
-    return Run(sol.t, y[:, :6], y[:, 6:12], np.clip(y[:, 12:15], -model.limits, model.limits), calls)
+    return Run(sol.t, y[:, :6], y[:, 6:12], np.clip(y[:, 12:15], -model.limits, model.limits), rhs.calls)
