@@ -1,4 +1,4 @@
-"""Shared fixtures: simulations are run once per session and reused."""
+"""Shared fixtures: simulations are run once per session and reused; one saved run serves every reader."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import functools
 import pytest
 
 import auvtrack
+from clitools import cli_process
 
 
 @functools.cache
@@ -18,3 +19,16 @@ def _run(name: str, **overrides):
 def run_scenario():
     """``run_scenario(name, **simulation_overrides) -> Result``, cached."""
     return _run
+
+
+@pytest.fixture(scope="session")
+def saved_run(tmp_path_factory):
+    """``(completed, folder)``: ``auvtrack run --t-final 30`` typed in an empty folder, as a real process.
+
+    The end-to-end run of the default scenario with every output (MP4 included), made once; the
+    tests that only read a saved run (pictures, remaking plots, the report in a browser) share it.
+    """
+    cwd = tmp_path_factory.mktemp("e2e")
+    out = cli_process("run", "--t-final", "30", cwd=cwd)
+    assert out.returncode == 0, out.stderr
+    return out, cwd / "out" / "exercise3"

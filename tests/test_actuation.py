@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 from hypothesis import given
@@ -14,17 +16,42 @@ from auvtrack.kinematics import point_velocity_matrix
 masks = st.lists(st.booleans(), min_size=6, max_size=6)
 
 
-@given(masks, masks, st.lists(st.floats(-2, 2, allow_nan=False), min_size=3, max_size=3))
-def test_sh_and_shu_are_s_sliced_by_the_masks(ha, he, r_e):
+@st.composite
+def realizable(draw):
+    """(ha, he, r_E) that are realizable by construction: he drawn, then ha among the columns that make Sh regular."""
+    r_e = draw(st.tuples(*[st.floats(-2, 2, allow_nan=False).filter(lambda v: abs(v) > 0.05)] * 3))
+    k = draw(st.integers(1, 6))
+    rows = sorted(draw(st.permutations(range(6)))[:k])
     s = point_velocity_matrix(r_e)
-    try:
-        a = Actuation(tuple(ha), tuple(he), tuple(r_e))
-    except NotRealizableError:
-        return
+    choices = [cols for cols in itertools.combinations(range(6), k)
+               if abs(np.linalg.det(s[np.ix_(rows, cols)])) > 1e-3]
+    cols = draw(st.sampled_from(choices))  # never empty: the identity columns (cols = rows) are always regular
+    return tuple(j in cols for j in range(6)), tuple(i in rows for i in range(6)), r_e
+
+
+@given(realizable())
+def test_sh_and_shu_are_s_sliced_by_the_masks(case):
+    ha, he, r_e = case
+    s = point_velocity_matrix(r_e)
+    a = Actuation(ha, he, r_e)  # realizable: construction must succeed
     rows = [i for i in range(6) if he[i]]
     np.testing.assert_array_equal(a.sh, s[rows][:, [j for j in range(6) if ha[j]]])
     np.testing.assert_array_equal(a.shu, s[rows][:, [j for j in range(6) if not ha[j]]])
     assert a.hu == tuple(not x for x in ha)
+    assert a.verdict().startswith("realizable")
+
+
+@given(masks, masks, st.tuples(*[st.floats(-2, 2, allow_nan=False)] * 3))
+def test_refused_exactly_when_counts_differ_or_sh_is_singular(ha, he, r_e):
+    """Independent truth: the rank of S sliced by the masks, computed here."""
+    s = point_velocity_matrix(r_e)
+    rows, cols = [i for i in range(6) if he[i]], [j for j in range(6) if ha[j]]
+    ok = bool(rows) and len(rows) == len(cols) and np.linalg.matrix_rank(s[np.ix_(rows, cols)]) == len(rows)
+    if ok:
+        Actuation(tuple(ha), tuple(he), r_e)
+    else:
+        with pytest.raises(NotRealizableError):
+            Actuation(tuple(ha), tuple(he), r_e)
 
 
 def test_exercise3_sh_is_the_errata_matrix():

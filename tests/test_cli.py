@@ -3,23 +3,18 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from PIL import Image
 
 import auvtrack
 from auvtrack.result import COLUMNS, read_csv
+from clitools import cli, cli_process
 
 REQUIRED = ("t x y z phi theta psi xe ye ze xe_ref ye_ref ze_ref phi_ref theta_ref psi_ref "
             "u v w p q r u_c v_c w_c").split()
-
-
-def cli(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "auvtrack", *args], capture_output=True, text=True, cwd=cwd,
-                          timeout=300)
 
 
 def test_list_names_every_builtin_with_a_description():
@@ -27,16 +22,23 @@ def test_list_names_every_builtin_with_a_description():
     assert out.returncode == 0
     lines = out.stdout.strip().splitlines()
     assert [ln.split()[0] for ln in lines] == auvtrack.builtin_names()
-    assert all(len(ln.split()) > 3 for ln in lines)
+    for name, line in zip(auvtrack.builtin_names(), lines):
+        assert line.split(None, 1)[1] == auvtrack.load(name).description
 
 
-def test_run_default_writes_results_in_out_scenario(tmp_path):
-    out = cli("run", "--t-final", "5", cwd=tmp_path)
+@pytest.mark.e2e
+def test_run_default_writes_results_in_out_scenario(saved_run):
+    """The real command, as a user types it: ``auvtrack run --t-final 30`` in an empty folder (shared run)."""
+    out, folder = saved_run
     assert out.returncode == 0, out.stderr
-    folder = tmp_path / "out" / "exercise3"
-    for name in ("trajectory.csv", "summary.json", "trajectory.png", "errors.png", "velocities.png", "report.html",
-                 "animation.mp4"):
-        assert (folder / name).stat().st_size > 0
+    assert folder.parts[-2:] == ("out", "exercise3")
+    for name in ("trajectory.png", "errors.png", "velocities.png"):
+        with Image.open(folder / name) as img:
+            assert img.format == "PNG" and np.asarray(img.convert("L")).std() > 10, name
+    assert (folder / "report.html").read_text().startswith("<!DOCTYPE html>")
+    assert (folder / "animation.mp4").read_bytes()[4:8] == b"ftyp"  # an MP4 container
+    s = json.loads((folder / "summary.json").read_text())
+    assert s["t_end"] == 30.0 and len(read_csv(folder / "trajectory.csv")["t"]) == 301
     assert "exercise3: ok" in out.stdout and "position error of E" in out.stdout
 
 
@@ -82,11 +84,23 @@ def test_lecture_program_run(tmp_path):
 ])
 def test_bad_input_is_one_line_exit_2_no_traceback(tmp_path, args, text):
     out = cli(*args, cwd=tmp_path)
+    _one_line(out, text)
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.e2e
+def test_bad_input_from_a_real_process(tmp_path):
+    """The same through the interpreter's exit: status 2 and one line, no traceback."""
+    _one_line(cli_process("run", "exercise9", cwd=tmp_path), "unknown scenario 'exercise9'")
+    _one_line(cli_process("run", "--rtol", "-1", cwd=tmp_path), "argument --rtol: must be a finite number > 0")
+    assert not (tmp_path / "out").exists()
+
+
+def _one_line(out, text):
     assert out.returncode == 2
     assert "Traceback" not in out.stderr
     lines = out.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: ") and text in lines[0], out.stderr
-    assert not (tmp_path / "out").exists()
 
 
 def _write(path: Path, text: str) -> Path:

@@ -7,6 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
@@ -20,20 +21,26 @@ def run(script: str, *args: str) -> str:
     return out.stdout
 
 
+@pytest.mark.e2e
 @pytest.mark.parametrize("n", [1, 2, 3])
 def test_exercise_scripts(tmp_path, n):
+    from PIL import Image
+
     text = run(f"exercise{n}.py", str(tmp_path))
     assert f"exercise{n}: ok" in text
-    assert (tmp_path / "trajectory.png").exists()
+    with Image.open(tmp_path / "trajectory.png") as img:  # a real picture, not just a file
+        assert img.format == "PNG" and img.size == (800, 750) and np.asarray(img.convert("L")).std() > 10
     if n == 3:
         assert "not realizable" in text and "det Sh = 0.25" in text and "roll (free)" in text
 
 
+@pytest.mark.e2e
 def test_lecture_program_script():
     text = run("lecture_program.py")
     assert "lecture-program  lag of E at t = 200 s: 0.18" in text
 
 
+@pytest.mark.e2e
 def test_batch_script_sweeps_in_worker_processes():
     text = run("batch.py", "40", "2")
     assert "batch: 40 runs, 40 ok" in text
@@ -45,11 +52,11 @@ def test_batch_script_sweeps_in_worker_processes():
 def test_example_scenario_files_check_and_track(path, tmp_path):
     import json
 
-    out = subprocess.run([sys.executable, "-m", "auvtrack", "check", str(path)], capture_output=True, text=True,
-                         timeout=120)
+    from clitools import cli
+
+    out = cli("check", str(path))
     assert out.returncode == 0 and "verdict: realizable" in out.stdout, out.stderr
-    out = subprocess.run([sys.executable, "-m", "auvtrack", "run", str(path), "--out", str(tmp_path),
-                          "--no-video", "--t-final", "40"], capture_output=True, text=True, timeout=300)
+    out = cli("run", str(path), "--out", str(tmp_path / "run"), "--no-video", "--t-final", "40")
     assert out.returncode == 0, out.stderr
-    summary = json.loads((tmp_path / "summary.json").read_text())
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert summary["metrics"]["position_error_m"]["final"] < 1e-6

@@ -78,15 +78,3 @@ def test_vectorised_over_a_stack_of_attitudes():
     np.testing.assert_allclose(out[2, 3], j1(a[2, 3]))
     assert jacobian(a).shape == (5, 4, 6, 6)
 
-
-@settings(deadline=None)
-@given(st.tuples(st.floats(-3, 3), st.floats(-1.4, 1.4), st.floats(-3, 3)),
-       st.tuples(*[st.floats(-2, 2)] * 3))
-def test_jacobian_dot_is_the_derivative_along_the_body_rates(att, omega):
-    from auvtrack.kinematics import j2, jacobian, jacobian_dot
-
-    att = np.array(att)
-    rates = j2(att) @ np.array(omega)  # d/dt (phi, theta, psi), eq. (9)
-    h = 1e-6
-    fd = (jacobian(att + h * rates) - jacobian(att - h * rates)) / (2 * h)
-    np.testing.assert_allclose(jacobian_dot(att, omega), fd, rtol=1e-5, atol=1e-5 * (1 + np.abs(fd).max()))

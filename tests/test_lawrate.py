@@ -1,4 +1,4 @@
-"""dV_adr/dt along the motion, exact: against central differences of the law along the flow."""
+"""KinematicController.rate: V_adr_dot from the reference jets and the current rate, against differences."""
 
 from __future__ import annotations
 
@@ -12,7 +12,6 @@ from auvtrack.currents import ExpressionCurrent
 from auvtrack.errors import ConfigError
 from auvtrack.expressions import parse
 from auvtrack.kinematics import j1, jacobian
-from auvtrack.lawrate import v_adr_rate
 from auvtrack.loop import ClosedLoop
 from auvtrack.references import LookAt, Reference, Spiral, Tangent
 
@@ -33,15 +32,15 @@ def _law(masks, current=None, attitude=None):
 def test_rate_is_the_total_derivative_for_any_velocity_state(masks, eta, t, nu_r, nu_r_dot):
     """A dynamic plant's state: the actual nu_r (not the commanded one) moves the pose, and nu_r_dot[hu] enters B."""
     law = _law(masks)
-    rate = v_adr_rate(law, t, eta, nu_r)
+    rate = law.rate(t, eta, nu_r)
     unact = list(law.actuation.unactuated)
     nu_c = np.concatenate([j1(eta[3:]).T @ law.current(t), np.zeros(3)])
     eta_dot = jacobian(eta[3:]) @ (nu_r + nu_c)
     h = 1e-6
     v_adr = lambda s: law.command(t + s, eta + s * eta_dot, nu_r + s * nu_r_dot).v_adr  # noqa: E731
     fd = (v_adr(h) - v_adr(-h)) / (2 * h)
-    np.testing.assert_allclose(rate.value(nu_r_dot[unact]), fd, rtol=1e-6, atol=2e-7)
-    np.testing.assert_array_equal(rate.command.v_adr, v_adr(0.0))
+    np.testing.assert_allclose(rate.drift + rate.coupling @ nu_r_dot[unact], fd, rtol=1e-6, atol=2e-7)
+    np.testing.assert_allclose(rate.v_adr, v_adr(0.0), rtol=1e-12, atol=1e-12)
 
 
 @pytest.mark.parametrize("masks", MASKS, ids=lambda m: m[0])
@@ -54,16 +53,16 @@ def test_rate_along_the_kinematic_closed_loop(masks):
     loop = ClosedLoop(law)
     x = np.array([0.2, -1.8, -2.9, 0.1, -0.2, 0.3])
     cmd = law.command(t0, x)
-    rate = v_adr_rate(law, t0, x, cmd.nu_water)
+    rate = law.rate(t0, x, cmd.nu_water)
     h = 1e-6
     dx = np.asarray(loop(t0, x))
     fd = (law.command(t0 + h, x + h * dx).v_adr - law.command(t0 - h, x - h * dx).v_adr) / (2 * h)
-    np.testing.assert_allclose(rate.value(), fd, rtol=1e-6, atol=1e-7)
-    assert np.max(np.abs(rate.a)) > 1e-2  # not a trivially zero rate
+    np.testing.assert_allclose(rate.drift, fd, rtol=1e-6, atol=1e-7)  # nu_r_dot[hu] = 0 on this plant
+    assert np.max(np.abs(rate.drift)) > 1e-2  # not a trivially zero rate
 
 
 def test_the_lecture_programs_law_has_no_exact_rate():
     a = Actuation.from_names("u q r", "x y z", (0.5, 0, 0))
     law = KinematicController(a, 1.0, Reference(Spiral(), LookAt()), as_printed=True)
     with pytest.raises(ConfigError, match="as_printed"):
-        v_adr_rate(law, 0.0, np.zeros(6), np.zeros(6))
+        law.rate(0.0, np.zeros(6), np.zeros(6))

@@ -5,7 +5,6 @@ from __future__ import annotations
 import io
 import os
 import shutil
-import subprocess
 import sys
 
 import imageio_ffmpeg
@@ -19,6 +18,7 @@ from auvtrack.animation import Animation, animation_for
 from auvtrack.kinematics import j1
 from auvtrack.plotting import FIGURES, errors_figure, trajectory_figure, velocities_figure
 from auvtrack.report import report_html
+from clitools import cli
 
 
 @pytest.fixture(scope="module")
@@ -27,13 +27,9 @@ def short_run():
 
 
 @pytest.fixture(scope="module")
-def saved(tmp_path_factory):
-    """A run saved by the command line with its MP4, then re-animated as GIF from the files alone."""
-    folder = tmp_path_factory.mktemp("run") / "ex3"
-    out = subprocess.run([sys.executable, "-m", "auvtrack", "run", "exercise3", "--out", str(folder),
-                          "--t-final", "30"], capture_output=True, text=True, timeout=300)
-    assert out.returncode == 0, out.stderr
-    return folder
+def saved(saved_run):
+    """The session's run saved by the command line with its MP4 (see conftest)."""
+    return saved_run[1]
 
 
 def test_library_functions_return_figures(short_run):
@@ -121,21 +117,29 @@ def test_mp4_has_the_expected_frames_and_reads_back(saved):
 
 
 def test_gif_from_the_saved_files(saved):
-    out = subprocess.run([sys.executable, "-m", "auvtrack", "animate", str(saved), "--video", "gif"],
-                         capture_output=True, text=True, timeout=300)
+    out = cli("animate", str(saved), "--video", "gif")
     assert out.returncode == 0, out.stderr
     with Image.open(saved / "animation.gif") as gif:
         assert gif.size == (640, 480)
         assert sum(1 for _ in ImageSequence.Iterator(gif)) == 600
 
 
-def test_plot_and_report_remade_from_a_saved_run(saved):
-    before = (saved / "errors.png").stat().st_mtime_ns
+def test_plot_and_report_remade_from_a_saved_run(saved, short_run):
+    # Spoil the files first: remaking must write them anew, not leave them as they were.
+    names = list(FIGURES) + ["report.html"]
+    for name in names:
+        (saved / name).write_bytes(b"spoilt")
+        os.utime(saved / name, ns=(0, 0))
     for command in ("plot", "report"):
-        out = subprocess.run([sys.executable, "-m", "auvtrack", command, str(saved)], capture_output=True,
-                             text=True, timeout=300)
+        out = cli(command, str(saved))
         assert out.returncode == 0, out.stderr
-    assert (saved / "errors.png").stat().st_mtime_ns >= before
+    for name in FIGURES:
+        fig = FIGURES[name](short_run)
+        with Image.open(saved / name) as img:
+            assert img.size == tuple(int(round(v)) for v in fig.get_size_inches() * fig.dpi), name
+    page = (saved / "report.html").read_text()
+    assert page.startswith("<!DOCTYPE html>") and "exercise3" in page
+    assert all((saved / n).stat().st_mtime_ns > 0 for n in names)
     assert not [p for p in saved.iterdir() if p.name.startswith(".")]
 
 

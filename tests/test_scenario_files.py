@@ -17,6 +17,7 @@ import auvtrack
 from auvtrack.cli import main
 from auvtrack.outputs import staged_folder
 from auvtrack.scenario import builtin_text, from_document
+from clitools import cli
 
 BASE = """
 description = "test"
@@ -87,11 +88,6 @@ def test_thrusters_give_the_masks():
         "[[vehicle.thruster]]\nposition = [-0.5, 0, -0.2]\ndirection = [1, 0, 0]\n\n[controller]")
     sc = from_document(tomllib.loads(custom), "custom")
     assert sc.actuation.actuated_names == "u, q, r"
-
-
-def cli(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "auvtrack", *args], capture_output=True, text=True, cwd=cwd,
-                          timeout=300)
 
 
 BAD = [
@@ -195,6 +191,7 @@ def test_a_new_run_replaces_an_old_one_only_when_complete(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["run"]
 
 
+@pytest.mark.e2e
 def test_ctrl_c_keeps_what_was_computed(tmp_path):
     f = tmp_path / "long.toml"
     f.write_text(doc().replace("t_final = 8.0", "t_final = 100000.0"))

@@ -33,8 +33,15 @@ def test_lecture_program_lags_by_the_errata_offsets(run_scenario):
     np.testing.assert_allclose(res["err_phi"][late], predicted, atol=2e-3)
     # theta_ref = 0 keeps the J' bug invisible: pitch stays 0.
     assert np.abs(res["theta"]).max() < 1e-12
-    # Its own tolerances: about 4,000 evaluations (errata).
-    assert 3000 < res.nfev < 5000
+    # Its own loose tolerances (RK45, 1e-3, 1e-6, as ode45's defaults): visibly looser than a tight run of
+    # the same program, yet far inside the errata's 0.18 m lag.
+    sim = res.settings["simulation"]
+    assert (sim["method"], sim["rtol"], sim["atol"]) == ("RK45", 1e-3, 1e-6)
+    tight = run_scenario("lecture-program", method="DOP853", rtol=1e-11, atol=1e-11, sample=5.0)
+    every = slice(None, None, 50)  # t = 0, 5, 10, ... in the 0.1 s samples
+    np.testing.assert_array_equal(res.t[every], tight.t)
+    gap = np.abs(res.columns(["xe", "ye", "ze"])[every] - tight.columns(["xe", "ye", "ze"])).max()
+    assert 1e-7 < gap < 1e-2
 
 
 @pytest.mark.parametrize("name", ["exercise1", "exercise3"])
@@ -106,15 +113,14 @@ def test_gimbal_lock_stops_the_run_with_time_and_angle():
     assert abs(run.solution(run.t_end)[4]) == pytest.approx(math.radians(89.9), abs=1e-9)
 
 
-def test_lecture_program_equals_a_line_by_line_transliteration_of_the_matlab():
+def test_lecture_program_equals_a_line_by_line_transliteration_of_the_matlab(run_scenario):
     """Independent truth: the MATLAB program as a plain NumPy RHS (9 states), both integrated tightly."""
     from scipy.integrate import solve_ivp
 
     from matlab_transliteration import S0, kinematic_auv
 
     sol = solve_ivp(kinematic_auv, (0, 200), S0, method="DOP853", rtol=1e-11, atol=1e-11, dense_output=True)
-    res = auvtrack.simulate(auvtrack.load("lecture-program").with_simulation(method="DOP853", rtol=1e-11,
-                                                                            atol=1e-11, sample=5.0))
+    res = run_scenario("lecture-program", method="DOP853", rtol=1e-11, atol=1e-11, sample=5.0)
     ref = sol.sol(res.t)
     np.testing.assert_allclose(res.columns(["x", "y", "z", "phi", "theta", "psi"]), ref[:6].T, atol=1e-7)
     np.testing.assert_allclose(res.columns(["xe", "ye", "ze"]), ref[6:].T, atol=1e-7)

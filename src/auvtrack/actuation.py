@@ -17,6 +17,7 @@ from dataclasses import InitVar, dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .checks import is_number
 from .errors import ConfigError, NotRealizableError
 from .kinematics import point_velocity_matrix
 
@@ -64,6 +65,18 @@ def parse_mask(value, names: Sequence[str], key: str) -> tuple[bool, ...]:
     )
 
 
+def _flags(mask, key: str, names: Sequence[str]) -> tuple[bool, ...]:
+    """Six booleans (True/False, 1/0) from a mask given in Python, or a ConfigError naming ``key``."""
+    try:
+        items = list(mask)
+    except TypeError:
+        items = []
+    ok = len(items) == 6 and all(isinstance(b, (bool, np.bool_)) or (is_number(b) and b in (0, 1)) for b in items)
+    if not ok:
+        raise ConfigError(key, f"expected 6 flags (True/False or 1/0) for {' '.join(names)}, got {mask!r}")
+    return tuple(bool(b) for b in items)
+
+
 def _names(mask: Sequence[bool], names: Sequence[str]) -> str:
     chosen = [n for n, m in zip(names, mask) if m]
     return ", ".join(chosen) if chosen else "nothing"
@@ -99,12 +112,15 @@ class Actuation:
     s: NDArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self, validate: bool = True):
-        r = np.asarray(self.control_point, dtype=float)
+        try:
+            r = np.asarray(self.control_point, dtype=float)
+        except (TypeError, ValueError):
+            r = np.array([np.nan])
         if r.shape != (3,) or not np.all(np.isfinite(r)):
             raise ConfigError("vehicle.control_point", f"expected 3 finite numbers, got {self.control_point!r}")
         object.__setattr__(self, "control_point", tuple(float(c) for c in r))
-        object.__setattr__(self, "ha", tuple(bool(b) for b in self.ha))
-        object.__setattr__(self, "he", tuple(bool(b) for b in self.he))
+        object.__setattr__(self, "ha", _flags(self.ha, "vehicle.actuated", VELOCITY_NAMES))
+        object.__setattr__(self, "he", _flags(self.he, "vehicle.controlled", OUTPUT_NAMES))
         object.__setattr__(self, "s", point_velocity_matrix(r))
         if validate:
             self.check()

@@ -85,7 +85,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "list":
             return _list()
         if args.command == "show":
-            from .scenario import builtin_text
+            from .bundled import builtin_text
 
             sys.stdout.write(builtin_text(args.scenario))
             return 0
@@ -146,12 +146,12 @@ def _print_analysis(actuation, thrust) -> None:
 
 
 def _list() -> int:
-    from .scenario import builtin_names, load
+    from .bundled import builtin_description, builtin_names
 
     names = builtin_names()
     width = max(map(len, names))
     for name in names:
-        print(f"{name:<{width}}  {load(name).description}")
+        print(f"{name:<{width}}  {builtin_description(name)}")
     return 0
 
 
@@ -231,17 +231,15 @@ def _remake(args) -> int:
 
 
 def _print_summary(result, out: Path, written: list[str]) -> None:
+    from .signals import format_metric
+
     s = result.summary()
     print(
         f"{result.scenario}: {result.status} ({result.message}); t = 0 .. {s['t_end']:g} s, "
         f"{result.nfev} evaluations in {result.wall_time * 1e3:.1f} ms"
     )
     for key, m in s["metrics"].items():
-        if key == "position_error_m":
-            label, unit = f"position error of E ({', '.join(m['components'])})", "m"
-        else:
-            label, unit = f"{key.split('_')[0]} error", "rad"
-        print(f"  {label}: final {m['final']:.3g} {unit}, max over the last 90 %: {m['max_last_90pct']:.3g} {unit}")
+        print(f"  {format_metric(key, m)}")
     print(f"wrote {out}/: {', '.join(written)}")
 
 

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -34,6 +34,9 @@ from .errors import ConfigError, SimulationFailed
 from .kinematics import j1, j1_entries, jacobian
 from .references import Reference
 from .signals import signals_for
+
+if TYPE_CHECKING:
+    from .velocity_control import LawRate
 
 __all__ = ["KinematicController", "Command"]
 
@@ -256,6 +259,33 @@ class KinematicController:
     #: The signals :meth:`outputs` returns.
     signals = signals_for(("xe", "ye", "ze", "xe_ref", "ye_ref", "ze_ref", "phi_ref", "theta_ref", "psi_ref")
                           + tuple(f"err_{n}" for n in OUTPUT_NAMES))
+
+    def rate(self, t: float, eta: ArrayLike, nu_r: ArrayLike) -> LawRate:
+        """V_adr and its exact time derivative along the motion of a plant at ``(eta, nu_r)``.
+
+        ``dV_adr/dt = rate.drift + rate.coupling @ nu_r_dot[hu]``: the feedforward
+        of a velocity controller stage (:func:`~auvtrack.velocity_control.kinematic_law_rate`,
+        D2), fed with this law's gains, its reference's jet
+        (:meth:`~auvtrack.references.Reference.jet`) and its current's rate.
+
+        Parameters
+        ----------
+        t : float
+            Time, s.
+        eta : array_like, shape (6,)
+            Pose of the body origin, inertial (m, rad).
+        nu_r : array_like, shape (6,)
+            The plant's actual velocities relative to the water, body axes
+            (for the kinematic plant, which moves with V_adr: ``command(t, eta).nu_water``).
+        """
+        if self.as_printed:
+            raise ConfigError("controller.as_printed", "the lecture program's law (J' for J^-1) has no exact rate")
+        from .velocity_control import kinematic_law_rate
+
+        t = float(t)
+        eta_d, deta_d, ddeta_d = self.reference.jet(t)
+        return kinematic_law_rate(self.actuation, self.gain, eta, nu_r, eta_d, deta_d, ddeta_d, self.current(t),
+                                  self.current.rate(t))
 
     def head_position(self, pose: ArrayLike) -> NDArray:
         """Position of E, inertial, for CG poses of shape (..., 6): shape (..., 3) (eq. 5)."""

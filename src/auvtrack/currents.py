@@ -40,7 +40,7 @@ class ConstantCurrent:
         except (TypeError, ValueError):
             v = np.array([math.nan])
         if v.shape != (3,) or not np.all(np.isfinite(v)):
-            raise ConfigError("velocity", f"expected 3 finite numbers (m/s), got {self.velocity!r}")
+            raise ConfigError("current.velocity", f"expected 3 finite numbers (m/s), got {self.velocity!r}")
         object.__setattr__(self, "velocity", tuple(float(c) for c in v))
 
     def __call__(self, t) -> tuple:
@@ -75,7 +75,7 @@ class ExpressionCurrent:
 
     def __init__(self, components: Sequence, texts: Sequence):
         if len(components) != 3 or len(texts) != 3:
-            raise ConfigError("velocity", f"expected 3 components, got {len(components)}")
+            raise ConfigError("current.velocity", f"expected 3 components, got {len(components)}")
         self.texts = list(texts)
         self.components = tuple(components)
         self._keys = [f"current.velocity[{i}]" for i in range(3)]

@@ -24,7 +24,6 @@ __all__ = [
     "j2_rate",
     "jacobian",
     "jacobian_inv",
-    "jacobian_dot",
     "skew",
     "point_velocity_matrix",
 ]
@@ -158,30 +157,6 @@ def jacobian(attitude: ArrayLike) -> NDArray:
 def jacobian_inv(attitude: ArrayLike) -> NDArray:
     """Closed-form inverse of J: blkdiag(J1^T, J2^-1), shape (..., 6, 6)."""
     return _blockdiag(np.swapaxes(j1(attitude), -1, -2), j2_inv(attitude))
-
-
-def jacobian_dot(attitude: ArrayLike, omega: ArrayLike) -> NDArray:
-    """Time derivative of J = blkdiag(J1, J2) for body rates ``omega`` = (p, q, r), shape (6, 6).
-
-    ``dJ1/dt = J1 skew(omega)``; ``dJ2/dt`` is the derivative of the entries
-    of eq. (9) along ``(phi, theta)_dot = (J2 omega)[:2]``.
-
-    Parameters
-    ----------
-    attitude : array_like, shape (3,)
-        Euler angles (phi, theta, psi), rad.
-    omega : array_like, shape (3,)
-        Body rates (p, q, r), rad/s.
-    """
-    a = np.asarray(attitude, dtype=float)
-    w = np.asarray(omega, dtype=float)
-    cf, sf, ct, st = np.cos(a[0]), np.sin(a[0]), np.cos(a[1]), np.sin(a[1])
-    rates = j2(a) @ w
-    dphi, dth = rates[0], rates[1]
-    tt, sec2 = st / ct, 1.0 / (ct * ct)
-    d_phi = np.array([[0.0, cf * tt, -sf * tt], [0.0, -sf, -cf], [0.0, cf / ct, -sf / ct]])
-    d_theta = np.array([[0.0, sf * sec2, cf * sec2], [0.0, 0.0, 0.0], [0.0, sf * st * sec2, cf * st * sec2]])
-    return _blockdiag(j1(a) @ skew(w), d_phi * dphi + d_theta * dth)
 
 
 def skew(v: ArrayLike) -> NDArray:

@@ -14,6 +14,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from .result import Result
+from .signals import ANGLES, ANGULAR, LINEAR, POSITIONS, SYMBOL
 
 __all__ = ["trajectory_figure", "errors_figure", "velocities_figure", "save_all", "equal_box", "FIGURES"]
 
@@ -38,14 +39,9 @@ def _set_ned_axes(ax, centre: np.ndarray, half: float) -> None:
     ax.set_zlabel("z down (m)")
 
 
-POSITIONS = ("x", "y", "z")
-ANGLES = ("phi", "theta", "psi")
-LINEAR = ("u", "v", "w")
-ANGULAR = ("p", "q", "r")
 COLORS = {"x": "tab:blue", "y": "tab:orange", "z": "tab:green", "phi": "tab:purple", "theta": "tab:brown",
           "psi": "tab:pink", "u": "tab:blue", "v": "tab:orange", "w": "tab:green", "p": "tab:purple",
           "q": "tab:brown", "r": "tab:pink"}
-SYMBOL = {"phi": "φ", "theta": "θ", "psi": "ψ"}
 
 
 def trajectory_figure(result: Result) -> Figure:

@@ -24,6 +24,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .catalog import ATTITUDES, PATHS, Key, register
+from .checks import number, vector
+from .errors import ConfigError
+
 __all__ = [
     "Path",
     "Spiral",
@@ -71,6 +75,7 @@ class Path(ABC):
         raise NotImplementedError(f"{type(self).__name__} gives no third derivative")
 
 
+@register(PATHS, "spiral", "radius", "omega", Key("center", "vector"), "climb_rate")
 @dataclass(frozen=True)
 class Spiral(Path):
     """The lecture's spiral (page 11): a helix about a vertical axis.
@@ -93,6 +98,12 @@ class Spiral(Path):
     omega: float = 0.1
     center: tuple[float, float, float] = (0.0, 0.0, -3.0)
     climb_rate: float = 0.025
+
+    def __post_init__(self):
+        object.__setattr__(self, "radius", number(self.radius, "reference.radius", positive=True))
+        object.__setattr__(self, "omega", number(self.omega, "reference.omega"))
+        object.__setattr__(self, "center", vector(self.center, 3, "reference.center"))
+        object.__setattr__(self, "climb_rate", number(self.climb_rate, "reference.climb_rate"))
 
     def __call__(self, t):
         m = _xp(t)
@@ -122,6 +133,7 @@ class Attitude(ABC):
         raise NotImplementedError(f"{type(self).__name__} gives no second derivative")
 
 
+@register(ATTITUDES, "look-at", Key("look_at", "vector", "point"))
 @dataclass(frozen=True)
 class LookAt(Attitude):
     """The lecture's attitude "looking at the point pa" (page 11).
@@ -137,6 +149,9 @@ class LookAt(Attitude):
     """
 
     point: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def __post_init__(self):
+        object.__setattr__(self, "point", vector(self.point, 3, "reference.look_at"))
 
     def __call__(self, t, p, dp, ddp):
         m = _xp(t)
@@ -182,6 +197,7 @@ def _heading_acceleration(dp, ddp, dddp):
     return (dnum * den - num * dden) / (den * den)
 
 
+@register(ATTITUDES, "tangent")
 @dataclass(frozen=True)
 class Tangent(Attitude):
     """Looking straight ahead (Exercise 2): body x axis along the path tangent.
@@ -306,6 +322,7 @@ class LectureProgramSpiral(Reference):
         return eta, deta, dd
 
 
+@register(PATHS, "expression", *(Key(k, "expression") for k in "xyz"), wants_keys=True)
 class ExpressionPath(Path):
     """A path given by three expressions of t (SymPy), derivatives exact and compiled once.
 
@@ -360,41 +377,52 @@ class _Compiled:
         return {"exprs": self.exprs, "keys": self.keys, "_cache": {}}
 
 
+@register(PATHS, "helix", "radius", "pitch", "omega", Key("center", "vector"), "phase")
 def helix(radius: float, pitch: float, omega: float, center=(0.0, 0.0, 0.0), phase: float = 0.0) -> ExpressionPath:
     """Helix about a vertical axis: radius (m), pitch (m of depth per turn, + downwards), rate omega (rad/s)."""
     import sympy as sp
 
     from .expressions import T
 
+    radius, pitch, omega = (number(radius, "reference.radius", positive=True), number(pitch, "reference.pitch"),
+                            number(omega, "reference.omega"))
+    center, phase = vector(center, 3, "reference.center"), number(phase, "reference.phase")
     a = omega * T + phase
     cx, cy, cz = center
     return ExpressionPath(cx + radius * sp.cos(a), cy + radius * sp.sin(a), cz + pitch * omega / (2 * sp.pi) * T)
 
 
+@register(PATHS, "circle", "radius", "omega", Key("center", "vector"), "phase")
 def circle(radius: float, omega: float, center=(0.0, 0.0, 0.0), phase: float = 0.0) -> ExpressionPath:
     """Horizontal circle at the depth of ``center``."""
     return helix(radius, 0.0, omega, center, phase)
 
 
+@register(PATHS, "lemniscate", "size", "omega", Key("center", "vector"), "phase")
 def lemniscate(size: float, omega: float, center=(0.0, 0.0, 0.0), phase: float = 0.0) -> ExpressionPath:
     """Lemniscate of Bernoulli (a horizontal figure eight): half-length ``size`` (m), one loop pair per 2 pi/omega."""
     import sympy as sp
 
     from .expressions import T
 
+    size, omega = number(size, "reference.size", positive=True), number(omega, "reference.omega")
+    center, phase = vector(center, 3, "reference.center"), number(phase, "reference.phase")
     s = omega * T + phase
     d = 1 + sp.sin(s) ** 2
     cx, cy, cz = center
     return ExpressionPath(cx + size * sp.cos(s) / d, cy + size * sp.sin(s) * sp.cos(s) / d, cz + 0 * T)
 
 
+@register(PATHS, "line", Key("start", "vector"), Key("velocity", "vector"))
 def line(start, velocity) -> ExpressionPath:
     """Straight line from ``start`` (m) at constant ``velocity`` (m/s), inertial."""
     from .expressions import T
 
+    start, velocity = vector(start, 3, "reference.start"), vector(velocity, 3, "reference.velocity")
     return ExpressionPath(*(p + v * T for p, v in zip(start, velocity)))
 
 
+@register(PATHS, "waypoints", Key("points", "raw"), "speed")
 class Waypoints(Path):
     """A C2 cubic spline through waypoints, travelled at a nominal speed.
 
@@ -415,7 +443,8 @@ class Waypoints(Path):
     def __init__(self, points, speed: float):
         from scipy.interpolate import CubicSpline
 
-        pts = np.asarray(points, dtype=float)
+        pts = _points(points)
+        speed = number(speed, "reference.speed", positive=True)
         steps = np.linalg.norm(np.diff(pts, axis=0), axis=1)
         self.points = pts
         self.speed = float(speed)
@@ -451,11 +480,32 @@ class Waypoints(Path):
         return tuple(j[0].tolist()) if scalar else tuple(j.T)
 
 
+def _points(points) -> np.ndarray:
+    """Waypoints as an (n, 3) array: at least two, finite, no point repeating the one before it."""
+    key = "reference.points"
+    if isinstance(points, (str, bytes)) or not hasattr(points, "__len__") or len(points) < 2:
+        raise ConfigError(key, "expected a list of at least 2 points [x, y, z]")
+    out: list[tuple[float, ...]] = []
+    for i, p in enumerate(points):
+        try:
+            xyz = vector(p, 3, f"{key}[{i}]")
+        except ConfigError:
+            raise ConfigError(f"{key}[{i}]", f"expected [x, y, z] of finite numbers, got {p!r}") from None
+        if out and xyz == out[-1]:
+            raise ConfigError(f"{key}[{i}]", "repeats the previous point")
+        out.append(xyz)
+    return np.array(out)
+
+
+@register(ATTITUDES, "fixed", Key("fixed", "vector", "angles"))
 @dataclass(frozen=True)
 class Fixed(Attitude):
     """Constant Euler angles (phi, theta, psi), rad."""
 
     angles: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def __post_init__(self):
+        object.__setattr__(self, "angles", vector(self.angles, 3, "reference.fixed"))
 
     def __call__(self, t, p, dp, ddp):
         zero = 0.0 * t
@@ -466,6 +516,7 @@ class Fixed(Attitude):
         return angles, rates, rates
 
 
+@register(ATTITUDES, "expression", *(Key(k, "expression") for k in ("phi", "theta", "psi")), wants_keys=True)
 class ExpressionAttitude(Attitude):
     """Euler angles given by three expressions of t, rates exact."""
 

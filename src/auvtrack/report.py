@@ -12,8 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .plotting import ANGLES, ANGULAR, LINEAR, POSITIONS
 from .result import Result
+from .signals import ANGLES, ANGULAR, LINEAR, POSITIONS, metric_label
 
 __all__ = ["report_html", "write_report"]
 
@@ -93,8 +93,8 @@ def _summary_rows(result: Result) -> list[tuple[str, str]]:
                  f"{s['integration']['wall_time_s'] * 1e3:.1f} ms"),
     ]
     for key, m in s["metrics"].items():
-        unit = "m" if key.startswith("position") else "rad"
-        label = "position error of E" if unit == "m" else f"{key.split('_')[0]} error of E"
+        label, unit = metric_label(key)
+        label = label if key.startswith("position") else f"{label} of E"
         rows.append((f"{label} ({unit})", f"final {m['final']:.3g} {unit}, max over the last 90 %: "
                                             f"{m['max_last_90pct']:.3g} {unit}"))
     return rows

@@ -9,35 +9,26 @@ from __future__ import annotations
 import math
 import tomllib
 from dataclasses import dataclass, field, replace
-from importlib import resources
 from pathlib import Path as FsPath
 from typing import Any
 
 import numpy as np
 
 from .actuation import OUTPUT_NAMES, VELOCITY_NAMES, Actuation, parse_mask
-from .control import KinematicController
+from .bundled import builtin_names, builtin_text
+from .catalog import ATTITUDES as ATTITUDE_KINDS
+from .catalog import PATHS as PATH_KINDS
+from .catalog import REQUIRED, Kind
+from .checks import is_number, number, vector
+from .control import KinematicController, _gains
 from .currents import ConstantCurrent, ExpressionCurrent
 from .errors import ConfigError, NotRealizableError
 from .expressions import CONSTANTS, FUNCTIONS, parse
 from .integrate import METHODS
 from .loop import ClosedLoop
+from .parts import Current
 from .plant import KinematicPlant
-from .references import (
-    ExpressionAttitude,
-    ExpressionPath,
-    Fixed,
-    LectureProgramSpiral,
-    LookAt,
-    Reference,
-    Spiral,
-    Tangent,
-    Waypoints,
-    circle,
-    helix,
-    lemniscate,
-    line,
-)
+from .references import LectureProgramSpiral, Reference
 from .schema import Table
 from .thrusters import PRESETS, ThrustAnalysis, Thruster, analyse
 
@@ -81,13 +72,19 @@ class SimulationSettings:
 
     def __post_init__(self):
         for name in ("t_final", "rtol", "atol", "sample"):
-            v = getattr(self, name)
-            if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v) or v <= 0:
-                raise ConfigError(f"simulation.{name}", f"must be a finite number > 0, got {v!r}")
+            object.__setattr__(self, name, number(getattr(self, name), f"simulation.{name}", positive=True))
         if self.sample > self.t_final:
             raise ConfigError("simulation.sample", f"must not exceed t_final = {self.t_final:g}, got {self.sample:g}")
-        if self.method not in METHODS:
+        if not isinstance(self.method, str) or self.method not in METHODS:
             raise ConfigError("simulation.method", f"unknown method {self.method!r} (valid: {', '.join(METHODS)})")
+        steps = self.max_steps
+        if not isinstance(steps, int) or isinstance(steps, bool) or steps < 1:
+            raise ConfigError("simulation.max_steps", f"expected a whole number >= 1, got {steps!r}")
+        step = self.max_step
+        if step is not None and not (is_number(step) and step > 0):  # NaN fails "> 0"
+            raise ConfigError("simulation.max_step", f"must be a number > 0 (inf: no limit), got {step!r}")
+        if step is not None:
+            object.__setattr__(self, "max_step", float(step))
 
 
 @dataclass(frozen=True)
@@ -104,8 +101,8 @@ class Scenario:
     gain : tuple of float
         Lambda per controlled output, 1/s.
     reference : Reference
-    current : ConstantCurrent
-        Inertial sea current.
+    current : Current
+        Inertial sea current (:class:`ConstantCurrent`, :class:`ExpressionCurrent`).
     initial_pose : tuple of 6 float
         CG pose at t = 0: (x, y, z) m, (phi, theta, psi) rad.
     simulation : SimulationSettings
@@ -113,6 +110,14 @@ class Scenario:
         Reproduce the lecture program's bugs (``lecture-program`` only).
     document : dict
         The TOML document it was read from (for the summary).
+
+    Raises
+    ------
+    ConfigError
+        However it is built (read from a file, constructed, or copied with
+        :func:`dataclasses.replace`), it is validated the same way: types,
+        gain count, realizability, initial pitch, the lecture program's
+        preconditions, and the reference and current finite over the run.
     """
 
     name: str
@@ -120,12 +125,37 @@ class Scenario:
     actuation: Actuation
     gain: tuple[float, ...]
     reference: Reference
-    current: ConstantCurrent
+    current: Current
     initial_pose: tuple[float, ...]
     simulation: SimulationSettings = SimulationSettings()
     as_printed: bool = False
     document: dict = field(default_factory=dict, compare=False, repr=False)
     thrusters: ThrustAnalysis | None = field(default=None, compare=False, repr=False)
+
+    def __post_init__(self):
+        for name, kind, what in (("actuation", Actuation, "an Actuation"), ("reference", Reference, "a Reference "
+                                 "(a path and an attitude)"), ("current", Current, "a current (ConstantCurrent, "
+                                 "ExpressionCurrent)"), ("simulation", SimulationSettings, "SimulationSettings")):
+            value = getattr(self, name)
+            if not isinstance(value, kind):
+                raise ConfigError(name, f"expected {what}, got {type(value).__name__}")
+        self.actuation.check()
+        object.__setattr__(self, "gain", _gains(self.gain, len(self.actuation.controlled)))
+        pose = vector(self.initial_pose, 6, "initial_pose") if _sized(self.initial_pose, 6) else None
+        if pose is None:
+            raise ConfigError("initial_pose", f"expected 6 finite numbers (x, y, z m; phi, theta, psi rad), got "
+                              f"{self.initial_pose!r}")
+        if abs(pose[4]) >= math.radians(89.9):
+            raise ConfigError("initial_pose[4]", f"theta must be within +-89.9 deg (J2 is singular at +-90 deg), "
+                              f"got {math.degrees(pose[4]):.4g} deg")
+        object.__setattr__(self, "initial_pose", pose)
+        if not isinstance(self.as_printed, bool):
+            raise ConfigError("controller.as_printed", f"expected true or false, got {self.as_printed!r}")
+        if self.as_printed and not isinstance(self.reference, LectureProgramSpiral):
+            raise ConfigError("controller.as_printed", "the lecture program's ref_traj is path = 'spiral' with "
+                              "attitude = 'look-at' (a LectureProgramSpiral)")
+        self.controller()  # the law's own preconditions
+        self.check_signals()
 
     def controller(self) -> KinematicController:
         """The kinematic law of this scenario."""
@@ -172,19 +202,6 @@ class Scenario:
         return replace(self, simulation=replace(self.simulation, **changes))
 
 
-def builtin_names() -> list[str]:
-    """Names of the scenarios shipped with the package."""
-    folder = resources.files("auvtrack") / "scenarios"
-    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
-
-
-def builtin_text(name: str) -> str:
-    """The TOML text of a built-in scenario."""
-    if name not in builtin_names():
-        raise ConfigError("", f"unknown scenario {name!r} (built-in: {', '.join(builtin_names())})")
-    return (resources.files("auvtrack") / "scenarios" / f"{name}.toml").read_text(encoding="utf-8")
-
-
 def load(name_or_path: str) -> Scenario:
     """Load a built-in scenario by name, or a TOML file by path.
 
@@ -212,19 +229,18 @@ def load(name_or_path: str) -> Scenario:
 
 
 TOP_KEYS = ("description", "vehicle", "controller", "reference", "current", "initial", "simulation")
-PATHS = ("spiral", "helix", "circle", "lemniscate", "line", "waypoints", "expression")
-ATTITUDES = ("look-at", "tangent", "fixed", "expression")
+#: Names of the paths and attitudes a file can give (registered in references.py: see catalog.py).
+PATHS = tuple(PATH_KINDS)
+ATTITUDES = tuple(ATTITUDE_KINDS)
 #: Keys of [reference] that each path and attitude reads (for "not used with ..." messages).
-PATH_KEYS = {
-    "spiral": ("radius", "omega", "center", "climb_rate"),
-    "helix": ("radius", "pitch", "omega", "center", "phase"),
-    "circle": ("radius", "omega", "center", "phase"),
-    "lemniscate": ("size", "omega", "center", "phase"),
-    "line": ("start", "velocity"),
-    "waypoints": ("points", "speed"),
-    "expression": ("x", "y", "z"),
-}
-ATTITUDE_KEYS = {"look-at": ("look_at",), "tangent": (), "fixed": ("fixed",), "expression": ("phi", "theta", "psi")}
+PATH_KEYS = {name: tuple(k.name for k in kind.keys) for name, kind in PATH_KINDS.items()}
+ATTITUDE_KEYS = {name: tuple(k.name for k in kind.keys) for name, kind in ATTITUDE_KINDS.items()}
+#: Arguments of Scenario that a file writes under another key.
+_FILE_KEYS = {"initial_pose[4]": "initial.attitude[1]", "initial_pose": "initial"}
+
+
+def _sized(value, n: int) -> bool:
+    return hasattr(value, "__len__") and not isinstance(value, (str, bytes)) and len(value) == n
 
 
 def from_document(document: dict, name: str = "scenario") -> Scenario:
@@ -273,50 +289,38 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
     ini = top.table("initial")
     pose = ini.vector("position", 3, [0.0, 0.0, 0.0]) + ini.vector("attitude", 3, [0.0, 0.0, 0.0])
     ini.finish()
-    if abs(pose[4]) >= math.radians(89.9):
-        raise ConfigError("initial.attitude[1]", "theta must be within +-89.9 deg (J2 is singular at +-90 deg)")
 
     sim = top.table("simulation")
     d = SimulationSettings()
-    steps = sim.raw("max_steps", d.max_steps)
-    if not isinstance(steps, int) or isinstance(steps, bool) or steps < 1:
-        raise ConfigError("simulation.max_steps", f"expected a whole number >= 1, got {steps!r}")
-    simulation = SimulationSettings(
-        t_final=sim.number("t_final", d.t_final, positive=True),
-        rtol=sim.number("rtol", d.rtol, positive=True),
-        atol=sim.number("atol", d.atol, positive=True),
-        sample=sim.number("sample", d.sample, positive=True),
+    simulation = SimulationSettings(  # the settings check themselves: the reader only translates
+        t_final=sim.raw("t_final", d.t_final),
+        rtol=sim.raw("rtol", d.rtol),
+        atol=sim.raw("atol", d.atol),
+        sample=sim.raw("sample", d.sample),
         method=sim.string("method", d.method, choices=METHODS),
-        max_steps=steps,
-        max_step=_max_step(sim),
+        max_steps=sim.raw("max_steps", d.max_steps),
+        max_step=sim.raw("max_step", d.max_step),
     )
     sim.finish()
 
-    scenario = Scenario(
-        name=name,
-        description=description,
-        actuation=actuation,
-        gain=tuple(float(g) for g in gains),
-        reference=reference,
-        current=current,
-        initial_pose=pose,
-        simulation=simulation,
-        as_printed=as_printed,
-        document=document,
-        thrusters=thrust,
-    )
-    scenario.controller()  # checks gain counts and the law's preconditions
-    scenario.check_signals()
-    return scenario
-
-
-def _max_step(sim: Table) -> float | None:
-    if not sim.has("max_step"):
-        return None
-    value = sim.raw("max_step")
-    if isinstance(value, float) and value == math.inf:
-        return math.inf
-    return sim.number("max_step", positive=True)
+    try:
+        return Scenario(
+            name=name,
+            description=description,
+            actuation=actuation,
+            gain=tuple(float(g) for g in gains),
+            reference=reference,
+            current=current,
+            initial_pose=pose,
+            simulation=simulation,
+            as_printed=as_printed,
+            document=document,
+            thrusters=thrust,
+        )
+    except ConfigError as exc:
+        if exc.key not in _FILE_KEYS:
+            raise
+        raise type(exc)(_FILE_KEYS[exc.key], exc.message) from None
 
 
 def _actuated(veh: Table):
@@ -376,47 +380,32 @@ def _parameters(ref: Table) -> dict[str, float]:
     return out
 
 
-def _expr(table: Table, key: str, parameters):
-    return parse(table.raw(key), table.key(key), parameters)
+def _build(kind: Kind, table: Table, parameters: dict):
+    """Read the keys a registered path or attitude takes, then build it (it checks its own values)."""
+    args = {}
+    for key in kind.keys:
+        default = kind.default(key)
+        fallback = () if default is REQUIRED else (default,)
+        if key.kind == "vector":
+            value = table.vector(key.name, 3, *fallback)
+        elif key.kind == "number":
+            value = table.number(key.name, *fallback)
+        elif key.kind == "expression":
+            value = parse(table.raw(key.name, *fallback), table.key(key.name), parameters)
+        else:
+            value = table.raw(key.name, *fallback)
+        args[key.arg] = value
+    if kind.wants_keys:
+        args["keys"] = tuple(table.key(k.name) for k in kind.keys)
+    return kind.build(**args)
 
 
 def _reference(ref: Table, as_printed: bool, parameters: dict, angles_controlled: bool) -> Reference:
     kind = ref.string("path", choices=PATHS)
-    if kind == "spiral":
-        path = Spiral(
-            radius=ref.number("radius", 2.0, positive=True),
-            omega=ref.number("omega", 0.1),
-            center=ref.vector("center", 3, [0.0, 0.0, -3.0]),
-            climb_rate=ref.number("climb_rate", 0.025),
-        )
-    elif kind == "helix":
-        path = helix(ref.number("radius", positive=True), ref.number("pitch"), ref.number("omega"),
-                     ref.vector("center", 3, [0.0, 0.0, 0.0]), ref.number("phase", 0.0))
-    elif kind == "circle":
-        path = circle(ref.number("radius", positive=True), ref.number("omega"),
-                      ref.vector("center", 3, [0.0, 0.0, 0.0]), ref.number("phase", 0.0))
-    elif kind == "lemniscate":
-        path = lemniscate(ref.number("size", positive=True), ref.number("omega"),
-                          ref.vector("center", 3, [0.0, 0.0, 0.0]), ref.number("phase", 0.0))
-    elif kind == "line":
-        path = line(ref.vector("start", 3), ref.vector("velocity", 3))
-    elif kind == "waypoints":
-        path = _waypoints(ref)
-    else:
-        path = ExpressionPath(*(_expr(ref, k, parameters) for k in ("x", "y", "z")),
-                              keys=tuple(ref.key(k) for k in ("x", "y", "z")))
-
+    path = _build(PATH_KINDS[kind], ref, parameters)
     default = "tangent" if angles_controlled else "fixed"
     mode = ref.string("attitude", default, choices=ATTITUDES)
-    if mode == "look-at":
-        attitude = LookAt(ref.vector("look_at", 3, [0.0, 0.0, 0.0]))
-    elif mode == "tangent":
-        attitude = Tangent()
-    elif mode == "fixed":
-        attitude = Fixed(ref.vector("fixed", 3, [0.0, 0.0, 0.0]))
-    else:
-        attitude = ExpressionAttitude(*(_expr(ref, k, parameters) for k in ("phi", "theta", "psi")),
-                                      keys=tuple(ref.key(k) for k in ("phi", "theta", "psi")))
+    attitude = _build(ATTITUDE_KINDS[mode], ref, parameters)
     others = {k: f"not used with path = {kind!r}" for keys in PATH_KEYS.values() for k in keys}
     others.update({k: f"not used with attitude = {mode!r}" for keys in ATTITUDE_KEYS.values() for k in keys})
     ref.finish(others)
@@ -427,22 +416,6 @@ def _reference(ref: Table, as_printed: bool, parameters: dict, angles_controlled
             )
         return LectureProgramSpiral(path, attitude)
     return Reference(path, attitude)
-
-
-def _waypoints(ref: Table) -> Waypoints:
-    raw = ref.raw("points")
-    if not isinstance(raw, list) or len(raw) < 2:
-        raise ConfigError(ref.key("points"), "expected a list of at least 2 points [x, y, z]")
-    pts = []
-    for i, p in enumerate(raw):
-        if not isinstance(p, list) or len(p) != 3 or not all(
-            isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in p
-        ):
-            raise ConfigError(f"{ref.key('points')}[{i}]", f"expected [x, y, z] of finite numbers, got {p!r}")
-        if pts and p == pts[-1]:
-            raise ConfigError(f"{ref.key('points')}[{i}]", "repeats the previous point")
-        pts.append([float(v) for v in p])
-    return Waypoints(pts, ref.number("speed", positive=True))
 
 
 def _current(cur: Table, parameters: dict):

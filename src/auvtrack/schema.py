@@ -11,6 +11,8 @@ import math
 from collections.abc import Iterable, Mapping
 from typing import Any
 
+from .checks import is_number
+from .checks import number as _number
 from .errors import ConfigError
 
 __all__ = ["Table"]
@@ -18,8 +20,7 @@ __all__ = ["Table"]
 _MISSING = object()
 
 
-def _is_number(v) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool)
+_is_number = is_number
 
 
 class Table:
@@ -59,17 +60,7 @@ class Table:
         return Table(value, self.key(name))
 
     def number(self, name: str, default=_MISSING, *, positive: bool = False, minimum: float | None = None) -> float:
-        v = self.raw(name, default)
-        if not _is_number(v):
-            raise ConfigError(self.key(name), f"expected a number, got {v!r}")
-        v = float(v)
-        if not math.isfinite(v):
-            raise ConfigError(self.key(name), f"must be finite, got {v}")
-        if positive and v <= 0:
-            raise ConfigError(self.key(name), f"must be > 0, got {v:g}")
-        if minimum is not None and v < minimum:
-            raise ConfigError(self.key(name), f"must be >= {minimum:g}, got {v:g}")
-        return v
+        return _number(self.raw(name, default), self.key(name), positive=positive, minimum=minimum)
 
     def vector(self, name: str, n: int, default=_MISSING) -> tuple[float, ...]:
         v = self.raw(name, default)

@@ -24,6 +24,11 @@ __all__ = [
     "KINEMATIC_COLUMNS",
     "OUTPUT_NAMES",
     "VELOCITY_NAMES",
+    "POSITIONS",
+    "ANGLES",
+    "LINEAR",
+    "ANGULAR",
+    "SYMBOL",
     "describe",
     "ordered",
     "signals_for",
@@ -33,7 +38,11 @@ __all__ = [
 
 VELOCITY_NAMES = ("u", "v", "w", "p", "q", "r")
 OUTPUT_NAMES = ("x", "y", "z", "phi", "theta", "psi")
-_GREEK = {"phi": "φ", "theta": "θ", "psi": "ψ"}
+POSITIONS, ANGLES = OUTPUT_NAMES[:3], OUTPUT_NAMES[3:]
+LINEAR, ANGULAR = VELOCITY_NAMES[:3], VELOCITY_NAMES[3:]
+#: Display symbols of the Euler angles (plots, legends).
+SYMBOL = {"phi": "φ", "theta": "θ", "psi": "ψ"}
+_GREEK = SYMBOL
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,32 @@
+"""The scenarios shipped with the package: names and TOML text, without reading or checking them.
+
+Light on purpose (standard library only): ``auvtrack list`` and ``auvtrack
+show`` answer from here without importing NumPy, SciPy or SymPy.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from importlib import resources
+
+from .errors import ConfigError
+
+__all__ = ["builtin_names", "builtin_text", "builtin_description"]
+
+
+def builtin_names() -> list[str]:
+    """Names of the scenarios shipped with the package."""
+    folder = resources.files("auvtrack") / "scenarios"
+    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
+
+
+def builtin_text(name: str) -> str:
+    """The TOML text of a built-in scenario."""
+    if name not in builtin_names():
+        raise ConfigError("", f"unknown scenario {name!r} (built-in: {', '.join(builtin_names())})")
+    return (resources.files("auvtrack") / "scenarios" / f"{name}.toml").read_text(encoding="utf-8")
+
+
+def builtin_description(name: str) -> str:
+    """The ``description`` of a built-in scenario, as written in its file."""
+    return str(tomllib.loads(builtin_text(name)).get("description", ""))
