@@ -10,6 +10,13 @@ import auvtrack
 from clitools import cli_process
 
 
+def pytest_collection_modifyitems(items):
+    """Tests that read the shared saved run go to one xdist worker, so the run is made once."""
+    for item in items:
+        if "saved_run" in getattr(item, "fixturenames", ()):
+            item.add_marker(pytest.mark.xdist_group("saved_run"))
+
+
 @functools.cache
 def _run(name: str, **overrides):
     return auvtrack.simulate(auvtrack.load(name).with_simulation(**overrides))

@@ -107,7 +107,7 @@ class Actuation:
 
     ha: tuple[bool, ...]
     he: tuple[bool, ...]
-    control_point: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    control_point: tuple[float, ...] = (0.0, 0.0, 0.0)
     validate: InitVar[bool] = True
     s: NDArray = field(init=False, repr=False, compare=False)
 

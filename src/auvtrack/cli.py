@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 from . import __version__
@@ -217,8 +218,9 @@ def _remake(args) -> int:
     if absent or result.t.size == 0:
         what = f"columns {', '.join(absent[:4])} missing" if absent else "no rows"
         raise ConfigError("", f"{folder}/trajectory.csv: not a saved run of auvtrack ({what})")
+    targets: list[tuple[str, Callable[[Path], object]]]
     if args.command == "plot":
-        targets = [(name, lambda p, make=make: make(result).savefig(p)) for name, make in FIGURES.items()]
+        targets = [(name, _figure_writer(make, result)) for name, make in FIGURES.items()]
     elif args.command == "report":
         targets = [("report.html", lambda p: write_report(result, p))]
     else:
@@ -228,6 +230,11 @@ def _remake(args) -> int:
             make(tmp)
     print(f"wrote {folder}/: {', '.join(name for name, _ in targets)}")
     return 0
+
+
+def _figure_writer(make, result) -> Callable[[Path], object]:
+    """``path -> None`` that draws one figure of ``result`` and saves it."""
+    return lambda path: make(result).savefig(path)
 
 
 def _print_summary(result, out: Path, written: list[str]) -> None:

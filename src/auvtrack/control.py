@@ -32,6 +32,7 @@ from .actuation import OUTPUT_NAMES, Actuation
 from .currents import ConstantCurrent
 from .errors import ConfigError, SimulationFailed
 from .kinematics import j1, j1_entries, jacobian
+from .parts import Current
 from .references import Reference
 from .signals import signals_for
 
@@ -77,11 +78,11 @@ class Command(NamedTuple):
 
 def _matvec(matrix: NDArray):
     """A fast ``v -> matrix @ v`` on Python lists, skipping zeros and unit entries."""
-    rows = []
+    built: list[int | tuple[tuple[int, float], ...]] = []
     for row in np.atleast_2d(matrix):
         nz = tuple((j, float(v)) for j, v in enumerate(row) if v != 0.0)
-        rows.append(nz[0][0] if len(nz) == 1 and nz[0][1] == 1.0 else nz)  # a copy
-    rows = tuple(rows)
+        built.append(nz[0][0] if len(nz) == 1 and nz[0][1] == 1.0 else nz)  # a copy
+    rows = tuple(built)
 
     def matvec(v):
         out = []
@@ -145,7 +146,7 @@ class KinematicController:
         actuation: Actuation,
         gain: float | Sequence[float],
         reference: Reference,
-        current: ConstantCurrent | None = None,
+        current: Current | None = None,
         *,
         as_printed: bool = False,
     ):
@@ -224,7 +225,7 @@ class KinematicController:
         vu = [vcb[j] + nu_r[j] if j < 3 else nu_r[j] for j in self._unact]
         if self._block:
             # w = J[he, he]^-1 u: J1^T on the position block, J2^-1 (or J2^T as printed) on the angles.
-            w = []
+            w: list[float] = []
             k = 0
             if self._has_pos:
                 ux, uy, uz = u[0], u[1], u[2]

@@ -32,7 +32,7 @@ class ConstantCurrent:
         Naming ``velocity`` unless it is 3 finite numbers.
     """
 
-    velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    velocity: tuple[float, ...] = (0.0, 0.0, 0.0)
 
     def __post_init__(self):
         try:

@@ -14,7 +14,8 @@ from __future__ import annotations
 
 import ast
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any, NoReturn
 
 import numpy as np
 import sympy as sp
@@ -26,7 +27,7 @@ __all__ = ["T", "FUNCTIONS", "parse", "CompiledVector", "MAX_LENGTH"]
 T = sp.Symbol("t", real=True)
 
 #: The functions an expression may call, with their number of arguments.
-FUNCTIONS: dict[str, tuple[object, int]] = {
+FUNCTIONS: dict[str, tuple[Callable[..., sp.Expr], int]] = {
     "sin": (sp.sin, 1), "cos": (sp.cos, 1), "tan": (sp.tan, 1),
     "asin": (sp.asin, 1), "acos": (sp.acos, 1), "atan": (sp.atan, 1), "atan2": (sp.atan2, 2),
     "sinh": (sp.sinh, 1), "cosh": (sp.cosh, 1), "tanh": (sp.tanh, 1),
@@ -92,7 +93,7 @@ class _Translator:
     def __init__(self, text: str, key: str, parameters: dict[str, float]):
         self.text, self.key, self.parameters = text, key, parameters
 
-    def fail(self, node: ast.AST, why: str):
+    def fail(self, node: ast.AST, why: str) -> NoReturn:
         raise ConfigError(self.key, f"{why}: {_describe(node, self.text)!r}")
 
     def visit(self, node: ast.AST, depth: int) -> sp.Expr:
@@ -101,7 +102,7 @@ class _Translator:
         if isinstance(node, ast.Constant):
             v = node.value
             if isinstance(v, bool) or not isinstance(v, (int, float)):
-                self.fail(node, "only numbers are allowed as constants")
+                return self.fail(node, "only numbers are allowed as constants")
             if not math.isfinite(v) or abs(v) > MAX_NUMBER:
                 self.fail(node, f"number out of range (|x| <= {MAX_NUMBER:g})")
             return sp.Integer(v) if isinstance(v, int) else sp.Float(v)
@@ -126,7 +127,7 @@ class _Translator:
             return _BINARY[type(node.op)](left, right)
         if isinstance(node, ast.Call):
             if not isinstance(node.func, ast.Name) or node.func.id not in FUNCTIONS:
-                self.fail(node.func, f"unknown function (allowed: {', '.join(FUNCTIONS)})")
+                return self.fail(node.func, f"unknown function (allowed: {', '.join(FUNCTIONS)})")
             if node.keywords:
                 self.fail(node, "keyword arguments are not allowed")
             func, nargs = FUNCTIONS[node.func.id]
@@ -141,8 +142,10 @@ def _sign(x):
 
 
 #: What lambdify may need beyond math/NumPy after differentiation.
-_MATH_EXTRA = {"sign": _sign, "DiracDelta": lambda x: 0.0, "Heaviside": lambda x, h=0.5: float(x > 0)}
-_NUMPY_EXTRA = {"DiracDelta": lambda x: np.zeros_like(x), "Heaviside": lambda x, h=0.5: np.heaviside(x, h)}
+_MATH_EXTRA: dict[str, Callable[..., float]] = {"sign": _sign, "DiracDelta": lambda x: 0.0,
+                                                "Heaviside": lambda x, h=0.5: float(x > 0)}
+_NUMPY_EXTRA: dict[str, Callable[..., Any]] = {"DiracDelta": lambda x: np.zeros_like(x),
+                                               "Heaviside": lambda x, h=0.5: np.heaviside(x, h)}
 
 
 class CompiledVector:

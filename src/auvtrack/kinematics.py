@@ -211,8 +211,8 @@ def j2_rate(attitude: ArrayLike, attitude_rate: ArrayLike) -> NDArray:
     attitude_rate : array_like, shape (3,)
         Their time derivatives, rad/s (``J2 @ omega`` for body rates omega).
     """
-    phi, theta = float(attitude[0]), float(attitude[1])
-    dphi, dtheta = float(attitude_rate[0]), float(attitude_rate[1])
+    att, rates = np.asarray(attitude, dtype=float), np.asarray(attitude_rate, dtype=float)
+    phi, theta, dphi, dtheta = float(att[0]), float(att[1]), float(rates[0]), float(rates[1])
     cf, sf, ct, st = np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta)
     tt, sec2 = st / ct, 1.0 / (ct * ct)
     by_phi = np.array([[0.0, cf * tt, -sf * tt], [0.0, -sf, -cf], [0.0, cf / ct, -sf / ct]])

@@ -44,7 +44,7 @@ class ClosedLoop:
 
     def __init__(self, controller: KinematicController, plant: Plant | None = None, stages: Sequence[Stage] = ()):
         self.controller = controller
-        self.plant: Plant = plant if plant is not None else KinematicPlant(controller.actuation, controller.current)
+        self.plant: Plant = KinematicPlant(controller.actuation, controller.current) if plant is None else plant
         self.stages = tuple(stages)
         self._law = controller._law
         self._measure = self.plant.measure
@@ -59,7 +59,8 @@ class ClosedLoop:
     def signals(self) -> tuple[Signal, ...]:
         """Every signal of :meth:`outputs`, time first, in column order."""
         given = {"t": Signal("t", "s", "", "time", "t")}
-        for part in (self.plant, self.controller, *self.stages):
+        parts: list[Any] = [self.plant, self.controller, *self.stages]
+        for part in parts:
             given.update({s.name: s for s in part.signals})
         return tuple(given[n] for n in ordered(given))
 

@@ -44,7 +44,7 @@ class KinematicPlant:
         The sea current the vehicle drifts with, inertial, m/s.
     """
 
-    state_names = STATE_NAMES
+    state_names: tuple[str, ...] = STATE_NAMES
 
     def __init__(self, actuation: Actuation, current: Current):
         self.actuation = actuation

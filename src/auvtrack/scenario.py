@@ -178,7 +178,8 @@ class Scenario:
         law uses, so that a bad expression is caught before the integration.
         """
         times = np.linspace(0.0, self.simulation.t_final, n)
-        for part in (getattr(self.reference, "path", None), getattr(self.reference, "attitude", None), self.current):
+        parts: list[Any] = [self.reference.path, self.reference.attitude, self.current]
+        for part in parts:
             if hasattr(part, "check"):
                 part.check(times.tolist())  # expressions: the message names the key
         for t in times.tolist():
@@ -382,10 +383,11 @@ def _parameters(ref: Table) -> dict[str, float]:
 
 def _build(kind: Kind, table: Table, parameters: dict):
     """Read the keys a registered path or attitude takes, then build it (it checks its own values)."""
-    args = {}
+    args: dict[str, Any] = {}
     for key in kind.keys:
         default = kind.default(key)
         fallback = () if default is REQUIRED else (default,)
+        value: Any
         if key.kind == "vector":
             value = table.vector(key.name, 3, *fallback)
         elif key.kind == "number":

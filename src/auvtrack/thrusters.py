@@ -32,8 +32,8 @@ class Thruster:
         N, informative (the kinematic model does not use it).
     """
 
-    position: tuple[float, float, float]
-    direction: tuple[float, float, float]
+    position: tuple[float, ...]
+    direction: tuple[float, ...]
     max_thrust: float | None = None
 
 

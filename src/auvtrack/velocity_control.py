@@ -216,7 +216,7 @@ class ComputedTorque:
             )
         self._m_inv_g = self._m_inv @ self.basis
 
-    def system(self, coupling: NDArray) -> NDArray:
+    def system(self, coupling: NDArray) -> tuple[NDArray, NDArray]:
         """``L M^-1`` and ``L M^-1 G`` of (D3) for a coupling B_u, shapes (k, 6) and (k, k)."""
         lm = self._m_inv[self._act] - coupling @ self._m_inv[self._un]
         return lm, lm @ self.basis
