@@ -32,6 +32,7 @@ _EXPORTS = {
     "Scenario": "scenario", "SimulationSettings": "scenario", "load": "scenario",
     "builtin_names": "bundled",
     "simulate": "simulate",
+    "sweep": "sweeps",
 }
 
 __all__ = sorted(_EXPORTS)

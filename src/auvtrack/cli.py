@@ -53,6 +53,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--atol", type=_positive, metavar="A", help="absolute tolerance")
     run.add_argument("--sample", type=_positive, metavar="DT", help="output interval, s (default 0.1)")
     run.add_argument("--method", metavar="NAME", help="solve_ivp method (RK45, DOP853, Radau, ...)")
+    run.add_argument("--sweep-run", type=int, metavar="K", help="make run K of the file's [sweep] in full")
     _video_options(run)
 
     for name, text in (("plot", "re-make the PNG figures of a saved run"),
@@ -65,6 +66,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     show = sub.add_parser("show", help="print a built-in scenario's TOML (a starting point to copy)")
     show.add_argument("scenario")
+
+    from .sweeps.command import add_parser as add_sweep
+
+    add_sweep(sub)
 
     check = sub.add_parser("check", help="validate a scenario and print its actuation analysis, without simulating")
     check.add_argument("scenario", help="built-in name or FILE.toml")
@@ -96,6 +101,10 @@ def main(argv: list[str] | None = None) -> int:
             return _remake(args)
         if args.command == "check":
             return _check(args)
+        if args.command == "sweep":
+            from .sweeps.command import main as sweep_main
+
+            return sweep_main(args)
         parser.print_help()
         return EXIT_BAD_INPUT
     except ConfigError as exc:
@@ -164,10 +173,16 @@ def _run(args) -> int:
     from .scenario import load
     from .simulate import simulate
 
-    scenario = load(args.scenario).with_simulation(
+    if args.sweep_run is not None:
+        from .sweeps import load_sweep
+
+        scenario, default_out = load_sweep(args.scenario).scenario(args.sweep_run), f"-run{args.sweep_run}"
+    else:
+        scenario, default_out = load(args.scenario), ""
+    scenario = scenario.with_simulation(
         t_final=args.t_final, rtol=args.rtol, atol=args.atol, sample=args.sample, method=args.method
     )
-    out = Path(args.out) if args.out else Path("out") / scenario.name
+    out = Path(args.out) if args.out else Path("out") / (scenario.name + default_out)
     with progress_bar(scenario.simulation.t_final, "simulating", unit="s") as update:
         result = simulate(scenario, progress=update)
     with staged_folder(out) as stage:

@@ -15,7 +15,17 @@ import numpy as np
 from .result import Result
 from .signals import ANGLES, ANGULAR, LINEAR, POSITIONS, metric_label
 
-__all__ = ["report_html", "write_report"]
+__all__ = ["report_html", "write_report", "PAGE_STYLE"]
+
+#: CSS of auvtrack's HTML pages (a run's report, a sweep's report).
+PAGE_STYLE = """
+body { font-family: system-ui, sans-serif; margin: 1.5em auto; max-width: 1100px; color: #222; }
+table { border-collapse: collapse; margin: 1em 0; }
+th, td { border-bottom: 1px solid #ddd; padding: 4px 10px; text-align: left; vertical-align: top; }
+th { color: #555; font-weight: 600; }
+pre { background: #f6f6f6; padding: 0.8em; overflow-x: auto; }
+img { max-width: 100%; }
+"""
 
 
 def _paths_figure(result: Result):
@@ -121,13 +131,7 @@ def report_html(result: Result) -> str:
     document = html.escape(json.dumps(result.settings.get("document", {}), indent=2))
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{title}</title>
-<style>
-body {{ font-family: system-ui, sans-serif; margin: 1.5em auto; max-width: 1100px; color: #222; }}
-table {{ border-collapse: collapse; margin: 1em 0; }}
-th, td {{ border-bottom: 1px solid #ddd; padding: 4px 10px; text-align: left; vertical-align: top; }}
-th {{ color: #555; font-weight: 600; }}
-pre {{ background: #f6f6f6; padding: 0.8em; overflow-x: auto; }}
-</style></head><body>
+<style>{PAGE_STYLE}</style></head><body>
 <h1>{title}</h1>
 {_table(_summary_rows(result))}
 {parts[0]}

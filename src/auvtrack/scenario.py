@@ -32,7 +32,7 @@ from .references import LectureProgramSpiral, Reference
 from .schema import Table
 from .thrusters import PRESETS, ThrustAnalysis, Thruster, analyse
 
-__all__ = ["Scenario", "SimulationSettings", "load", "builtin_names", "builtin_text", "from_document"]
+__all__ = ["Scenario", "SimulationSettings", "load", "read_document", "builtin_names", "builtin_text", "from_document"]
 
 
 @dataclass(frozen=True)
@@ -211,6 +211,17 @@ def load(name_or_path: str) -> Scenario:
     ConfigError
         Unknown name, unreadable or malformed file, invalid settings.
     """
+    return from_document(*read_document(name_or_path))
+
+
+def read_document(name_or_path: str) -> tuple[dict, str]:
+    """The parsed TOML document of a built-in scenario or a file, and its name (not validated).
+
+    Raises
+    ------
+    ConfigError
+        Unknown name, unreadable or malformed file.
+    """
     if name_or_path in builtin_names():
         text, name = builtin_text(name_or_path), name_or_path
     else:
@@ -226,10 +237,11 @@ def load(name_or_path: str) -> Scenario:
         document = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError("", f"malformed TOML: {exc}") from None
-    return from_document(document, name)
+    return document, name
 
 
-TOP_KEYS = ("description", "vehicle", "controller", "reference", "current", "initial", "simulation")
+#: Top-level tables; [sweep] is read by :mod:`auvtrack.sweeps` (a single run ignores it).
+TOP_KEYS = ("description", "vehicle", "controller", "reference", "current", "initial", "simulation", "sweep")
 #: Names of the paths and attitudes a file can give (registered in references.py: see catalog.py).
 PATHS = tuple(PATH_KINDS)
 ATTITUDES = tuple(ATTITUDE_KINDS)

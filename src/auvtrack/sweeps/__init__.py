@@ -1,0 +1,122 @@
+"""Sweeps and Monte Carlo: many runs of one scenario with some keys varied.
+
+    import auvtrack
+    frame = auvtrack.sweep("exercise3", {"controller.gain": [2.0, 5.0],
+                                         "current.velocity": {"uniform": [[-0.2, -0.2, 0], [0.2, 0.2, 0]]}},
+                           runs=100, seed=1)
+
+The parts: :mod:`.spec` (the ``[sweep]`` table, values of run K), :mod:`.runs`
+(one run, one chunk), :mod:`.executors` (in-process or Dask), :mod:`.store`
+(chunk files, resume), :mod:`.engine` (chunks on an executor) and
+:mod:`.outputs` (tables, summary, figure, report). See ``docs/sweeps.md``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .spec import SweepSpec
+
+__all__ = ["sweep", "load_sweep", "SweepSpec", "Vary", "parse_sweep"]
+
+
+def __getattr__(name: str):
+    if name in ("SweepSpec", "Vary", "parse_sweep"):  # imported on first use (the CLI imports this package)
+        from . import spec
+
+        return getattr(spec, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def load_sweep(name_or_path: str) -> SweepSpec:
+    """Read a scenario file with a ``[sweep]`` table and validate both.
+
+    Raises
+    ------
+    ConfigError
+        The file, the scenario or the ``[sweep]`` table is invalid.
+    """
+    from ..scenario import read_document
+    from .spec import parse_sweep
+
+    document, name = read_document(name_or_path)
+    return parse_sweep(document, name)
+
+
+def _document(scenario) -> tuple[dict, str]:
+    from ..errors import ConfigError
+    from ..scenario import Scenario, read_document
+
+    if isinstance(scenario, Scenario):
+        if not scenario.document:
+            raise ConfigError("", "a scenario to sweep needs its TOML document (load it with auvtrack.load)")
+        return scenario.document, scenario.name
+    if isinstance(scenario, dict):
+        return scenario, "scenario"
+    return read_document(str(scenario))
+
+
+def sweep(
+    scenario,
+    vary: dict[str, Any],
+    *,
+    runs: int | None = None,
+    seed: int = 0,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    out: str | Path | None = None,
+    chunk_size: int | None = None,
+):
+    """Run a scenario many times with some of its keys varied; one row per run.
+
+    Parameters
+    ----------
+    scenario : Scenario, str or dict
+        A loaded scenario, a built-in name or file path, or a TOML document.
+    vary : dict
+        Dotted scenario key to a list of values (grid) or ``{"uniform": [lo, hi]}``
+        / ``{"normal": [mean, sd]}`` (lists per component for vectors): the
+        ``[sweep.vary]`` table of a file.
+    runs : int, optional
+        Samples of the distributions per grid point; omit for a pure grid.
+    seed : int
+        Root of the random streams (run K is the same in any chunk, on any worker).
+    workers : int, optional
+        Run on a Dask ``LocalCluster`` of this many processes.
+    scheduler : str, optional
+        Run on the Dask cluster at this address (``tcp://HOST:8786``).
+    out : path, optional
+        Keep the chunk files there, and skip runs already there.
+    chunk_size : int, optional
+        Runs per task.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``run``, ``grid``, ``sample``, the varied values (``key[i]``
+        per component), ``status`` ("ok", "failed", "invalid"), ``message``,
+        ``t_end`` (s), ``nfev``, ``steps``, ``wall_time_s`` (s) and the metrics
+        of each run's summary, flattened (``position_error_m.final``, m, ...).
+        Ordered by run.
+
+    Raises
+    ------
+    ConfigError
+        An invalid scenario or sweep, before anything runs.
+    """
+    from .engine import run_sweep
+    from .executors import executor_for
+    from .spec import parse_sweep
+
+    document, name = _document(scenario)
+    table: dict[str, Any] = {"vary": vary, "seed": seed}
+    if runs is not None:
+        table["runs"] = runs
+    spec = parse_sweep({**{k: v for k, v in document.items() if k != "sweep"}, "sweep": table}, name)
+    with executor_for(workers, scheduler) as executor:
+        outcome = run_sweep(spec, out=out, executor=executor, chunk_size=chunk_size)
+    if outcome.interrupted:
+        raise KeyboardInterrupt
+    return outcome.frame

@@ -1,0 +1,59 @@
+"""``auvtrack sweep FILE.toml [--out DIR] [--workers N] [--scheduler ADDRESS]``."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+__all__ = ["add_parser", "main"]
+
+
+def _count(text: str) -> int:
+    import argparse
+
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {text!r}")
+    return value
+
+
+def add_parser(sub) -> None:
+    """The ``sweep`` sub-command's options."""
+    cmd = sub.add_parser("sweep", help="run a scenario's [sweep]: many runs, a table of their metrics")
+    cmd.add_argument("scenario", metavar="FILE.toml", help="scenario file with a [sweep] table")
+    cmd.add_argument("--out", metavar="DIR", help="output folder (default out/NAME-sweep); a re-run resumes it")
+    where = cmd.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=_count, metavar="N", help="run on a local Dask cluster of N processes")
+    where.add_argument("--scheduler", metavar="ADDRESS", help="run on the Dask cluster at ADDRESS (tcp://HOST:8786)")
+    cmd.add_argument("--chunk-size", type=_count, metavar="N", help="runs per task (default: 4 tasks a worker, "
+                     "at most 256)")
+
+
+def main(args) -> int:
+    """Run the sweep; exit 0 when it completed, 130 when interrupted (finished rows are kept)."""
+    from ..progress import progress_bar
+    from . import load_sweep
+    from .engine import run_sweep
+    from .executors import executor_for
+    from .outputs import sweep_summary, write_outputs
+
+    spec = load_sweep(args.scenario)
+    out = Path(args.out) if args.out else Path("out") / f"{spec.name}-sweep"
+    with executor_for(args.workers, args.scheduler) as executor:
+        with progress_bar(spec.total, "sweep", unit="runs") as update:
+            outcome = run_sweep(spec, out=out, executor=executor, chunk_size=args.chunk_size, progress=update)
+    summary = sweep_summary(outcome.frame, spec, wall_time=outcome.wall_time, made=outcome.made,
+                            skipped=outcome.skipped, workers=outcome.workers, interrupted=outcome.interrupted)
+    written = write_outputs(out, outcome.frame, spec, summary)
+    counts = ", ".join(f"{v} {k}" for k, v in summary["counts"].items()) or "no runs"
+    rate = f", {summary['runs_per_second']:.4g} runs/s" if summary["runs_per_second"] else ""
+    print(f"{spec.name}: {summary['runs_done']} of {spec.total} runs ({counts}); {outcome.made} made in "
+          f"{outcome.wall_time:.3g} s on {outcome.workers} worker(s){rate}, {outcome.skipped} already done")
+    print(f"wrote {out}/: {', '.join(written)}")
+    if outcome.interrupted:
+        print("interrupted: the finished runs are kept; the same command resumes", file=sys.stderr)
+        return 130
+    return 0

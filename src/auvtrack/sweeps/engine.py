@@ -1,0 +1,124 @@
+"""Running a sweep: pending runs cut into chunks, chunks on an executor, rows kept as they come."""
+
+from __future__ import annotations
+
+import functools
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from .executors import InProcess
+from .runs import run_chunk
+from .spec import SweepSpec
+from .store import ChunkStore, fingerprint
+
+__all__ = ["SweepRun", "run_sweep", "chunks_of", "default_chunk_size"]
+
+
+@dataclass
+class SweepRun:
+    """What :func:`run_sweep` did.
+
+    Attributes
+    ----------
+    frame : pandas.DataFrame
+        One row per finished run (those of earlier invocations in ``out`` too), ordered by run.
+    made, skipped : int
+        Runs made now; runs found already done in ``out``.
+    wall_time : float
+        Seconds spent making the runs of this invocation.
+    interrupted : bool
+        Ctrl-C stopped it; the rows of the finished chunks are kept.
+    workers : int
+    """
+
+    frame: object
+    made: int
+    skipped: int
+    wall_time: float
+    interrupted: bool
+    workers: int
+
+    @property
+    def runs_per_second(self) -> float:
+        return self.made / self.wall_time if self.wall_time > 0 else math.nan
+
+
+def default_chunk_size(pending: int, workers: int) -> int:
+    """At least four chunks per worker, at most 256 runs a chunk."""
+    return max(1, min(256, math.ceil(pending / (4 * workers))))
+
+
+def chunks_of(indices: list[int], size: int) -> list[list[int]]:
+    """Consecutive pieces of at most ``size`` indices."""
+    return [indices[i: i + size] for i in range(0, len(indices), size)]
+
+
+def run_sweep(
+    spec: SweepSpec,
+    *,
+    out: str | Path | None = None,
+    executor=None,
+    chunk_size: int | None = None,
+    progress: Callable[[float], None] | None = None,
+    chunk_fn: Callable | None = None,
+) -> SweepRun:
+    """Make every run of ``spec`` not already in ``out``.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+    out : path, optional
+        Folder for the chunk files (resume); rows are only kept in memory without it.
+    executor : InProcess or DaskExecutor, optional
+        Where chunks run (default: in this process).
+    chunk_size : int, optional
+        Runs per chunk (default :func:`default_chunk_size`).
+    progress : callable, optional
+        Called with the number of finished runs (skipped ones included).
+    chunk_fn : callable, optional
+        ``chunk_fn(spec, indices) -> rows``; default :func:`~auvtrack.sweeps.runs.run_chunk`.
+    """
+    import pandas as pd
+
+    executor = executor or InProcess()
+    store = None
+    done: set[int] = set()
+    if out is not None:
+        store = ChunkStore(out, {"fingerprint": fingerprint({"sweep": _identity(spec)}), "scenario": spec.name,
+                                 "runs_total": spec.total})
+        done = store.done()
+    pending = [k for k in range(spec.total) if k not in done]
+    size = chunk_size or default_chunk_size(len(pending), executor.workers)
+    fn = functools.partial(chunk_fn or run_chunk, spec)
+    rows: list[dict] = []
+    finished = len(done)
+    interrupted = False
+    start = time.perf_counter()
+    if progress is not None:
+        progress(finished)
+    try:
+        for chunk_rows in executor.map_unordered(fn, chunks_of(pending, size)):
+            if store is not None:
+                store.write(chunk_rows)
+            rows.extend(chunk_rows)
+            finished += len(chunk_rows)
+            if progress is not None:
+                progress(finished)
+    except KeyboardInterrupt:
+        interrupted = True
+    wall = time.perf_counter() - start
+    made = finished - len(done)
+    if store is not None:
+        frame = store.read()
+    else:
+        frame = pd.DataFrame(rows).sort_values("run", ignore_index=True) if rows else pd.DataFrame({"run": []})
+    return SweepRun(frame, made, len(done), wall, interrupted, executor.workers)
+
+
+def _identity(spec: SweepSpec) -> dict:
+    """What makes two sweeps the same: the base document, the varied keys, runs and seed."""
+    return {"base": spec.base, "vary": [(v.key, v.kind, v.params) for v in spec.vary], "runs": spec.runs,
+            "seed": spec.seed}

@@ -1,0 +1,107 @@
+"""Where chunks run: in this process, or as tasks on a Dask cluster.
+
+Both give ``map_unordered(fn, items)``, an iterator over ``fn(item)`` in the
+order they finish; the sweep code uses only that, so it does not know whether
+the cluster is local (``--workers N``: a ``LocalCluster`` of N processes) or
+remote (``--scheduler tcp://HOST:8786``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Iterator
+from typing import Any
+
+from ..errors import ConfigError
+
+__all__ = ["InProcess", "DaskExecutor", "executor_for"]
+
+
+class InProcess:
+    """Run each item here, one after the other."""
+
+    workers = 1
+
+    def map_unordered(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
+        for item in items:
+            yield fn(item)
+
+    def close(self) -> None:
+        pass
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+class DaskExecutor:
+    """Items as tasks of a ``dask.distributed`` client.
+
+    Parameters
+    ----------
+    client : distributed.Client
+    cluster : optional
+        A cluster this executor started and closes (``LocalCluster``).
+    """
+
+    def __init__(self, client, cluster=None):
+        self.client = client
+        self.cluster = cluster
+
+    @classmethod
+    def local(cls, workers: int) -> DaskExecutor:
+        """Start a ``LocalCluster`` of ``workers`` processes with one thread each."""
+        from distributed import Client, LocalCluster
+
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+        return cls(Client(cluster), cluster)
+
+    @classmethod
+    def connect(cls, address: str, timeout: float = 10.0) -> DaskExecutor:
+        """Use the running scheduler at ``address`` (``tcp://HOST:8786``)."""
+        from distributed import Client
+
+        try:
+            client = Client(address, timeout=timeout)
+        except (OSError, TimeoutError) as exc:
+            raise ConfigError("--scheduler", f"cannot reach the Dask scheduler at {address}: {exc}") from None
+        return cls(client)
+
+    @property
+    def workers(self) -> int:
+        return max(1, len(self.client.scheduler_info().get("workers", {})))
+
+    def map_unordered(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
+        from distributed import as_completed
+
+        futures = self.client.map(fn, list(items), pure=False)
+        try:
+            for future in as_completed(futures):
+                yield future.result()
+        finally:
+            self.client.cancel(futures)
+
+    def close(self) -> None:
+        self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def executor_for(workers: int | None = None, scheduler: str | None = None):
+    """The executor for ``--workers N`` / ``--scheduler ADDRESS``, in-process when neither is given."""
+    if workers is not None and scheduler is not None:
+        raise ConfigError("--workers", "give --workers or --scheduler, not both")
+    if scheduler is not None:
+        return DaskExecutor.connect(scheduler)
+    if workers is not None:
+        if workers < 1:
+            raise ConfigError("--workers", f"must be >= 1, got {workers}")
+        return DaskExecutor.local(workers)
+    return InProcess()
