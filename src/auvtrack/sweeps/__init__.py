@@ -68,6 +68,7 @@ def sweep(
     scheduler: str | None = None,
     out: str | Path | None = None,
     chunk_size: int | None = None,
+    engine: str = "auto",
 ):
     """Run a scenario many times with some of its keys varied; one row per run.
 
@@ -91,6 +92,10 @@ def sweep(
         Keep the chunk files there, and skip runs already there.
     chunk_size : int, optional
         Runs per task.
+    engine : {"auto", "scipy"}
+        ``auto``: the compiled batch integrator for the runs it covers
+        (:mod:`auvtrack.sweeps.kernel`), :func:`~auvtrack.simulate` for the
+        others; ``scipy``: :func:`~auvtrack.simulate` for every run.
 
     Returns
     -------
@@ -116,7 +121,7 @@ def sweep(
         table["runs"] = runs
     spec = parse_sweep({**{k: v for k, v in document.items() if k != "sweep"}, "sweep": table}, name)
     with executor_for(workers, scheduler) as executor:
-        outcome = run_sweep(spec, out=out, executor=executor, chunk_size=chunk_size)
+        outcome = run_sweep(spec, out=out, executor=executor, chunk_size=chunk_size, engine=engine)
     if outcome.interrupted:
         raise KeyboardInterrupt
     return outcome.frame

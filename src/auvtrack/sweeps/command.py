@@ -28,6 +28,8 @@ def add_parser(sub) -> None:
     where = cmd.add_mutually_exclusive_group()
     where.add_argument("--workers", type=_count, metavar="N", help="run on a local Dask cluster of N processes")
     where.add_argument("--scheduler", metavar="ADDRESS", help="run on the Dask cluster at ADDRESS (tcp://HOST:8786)")
+    cmd.add_argument("--engine", choices=("auto", "scipy"), default="auto",
+                     help="auto: the compiled batch integrator where it applies (default); scipy: simulate every run")
     cmd.add_argument("--chunk-size", type=_count, metavar="N", help="runs per task (default: 4 tasks a worker, "
                      "at most 256)")
 
@@ -44,7 +46,8 @@ def main(args) -> int:
     out = Path(args.out) if args.out else Path("out") / f"{spec.name}-sweep"
     with executor_for(args.workers, args.scheduler) as executor:
         with progress_bar(spec.total, "sweep", unit="runs") as update:
-            outcome = run_sweep(spec, out=out, executor=executor, chunk_size=args.chunk_size, progress=update)
+            outcome = run_sweep(spec, out=out, executor=executor, chunk_size=args.chunk_size, progress=update,
+                                 engine=args.engine)
     summary = sweep_summary(outcome.frame, spec, wall_time=outcome.wall_time, made=outcome.made,
                             skipped=outcome.skipped, workers=outcome.workers, interrupted=outcome.interrupted)
     written = write_outputs(out, outcome.frame, spec, summary)

@@ -64,6 +64,7 @@ def run_sweep(
     chunk_size: int | None = None,
     progress: Callable[[float], None] | None = None,
     chunk_fn: Callable | None = None,
+    engine: str = "auto",
 ) -> SweepRun:
     """Make every run of ``spec`` not already in ``out``.
 
@@ -80,6 +81,8 @@ def run_sweep(
         Called with the number of finished runs (skipped ones included).
     chunk_fn : callable, optional
         ``chunk_fn(spec, indices) -> rows``; default :func:`~auvtrack.sweeps.runs.run_chunk`.
+    engine : {"auto", "scipy"}
+        Passed to :func:`~auvtrack.sweeps.runs.run_chunk`: the compiled kernel where it applies, or never.
     """
     import pandas as pd
 
@@ -92,7 +95,7 @@ def run_sweep(
         done = store.done()
     pending = [k for k in range(spec.total) if k not in done]
     size = chunk_size or default_chunk_size(len(pending), executor.workers)
-    fn = functools.partial(chunk_fn or run_chunk, spec)
+    fn = functools.partial(chunk_fn, spec) if chunk_fn else functools.partial(run_chunk, spec, engine=engine)
     rows: list[dict] = []
     finished = len(done)
     interrupted = False

@@ -17,8 +17,8 @@ from .store import atomic_write
 __all__ = ["metric_columns", "parameter_columns", "sweep_summary", "sweep_figure", "write_outputs"]
 
 QUANTILES = (0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0)
-_NOT_METRICS = {"run", "grid", "sample", "status", "message", "t_end", "steps", "wall_time_s", "xe_end", "ye_end",
-                "ze_end"}
+_NOT_METRICS = {"run", "grid", "sample", "status", "message", "engine", "t_end", "steps", "wall_time_s", "xe_end",
+                "ye_end", "ze_end"}
 
 
 def metric_columns(frame, spec: SweepSpec) -> list[str]:
@@ -54,6 +54,7 @@ def sweep_summary(frame, spec: SweepSpec, *, wall_time: float, made: int, skippe
         "complete": int(len(frame)) == spec.total,
         "interrupted": interrupted,
         "counts": counts,
+        "engines": {str(k): int(v) for k, v in frame["engine"].value_counts().items()} if "engine" in frame else {},
         "grid_points": spec.n_grid,
         "runs_per_grid_point": spec.runs,
         "seed": spec.seed,

@@ -1,0 +1,174 @@
+"""Compiled batch integration of the kinematic closed loop (Numba), for sweeps.
+
+The same equations as :class:`~auvtrack.plant.ClosedLoop` driven by
+:class:`~auvtrack.control.KinematicController` (the block case of eq. 37-38),
+and the same integrators as SciPy's ``RK45`` and ``DOP853``: the same
+tableaux (read from SciPy), initial step selection, error norm, step-size
+control, dense output and step limits, so that a compiled run takes the steps
+SciPy takes. A batch of runs is integrated in one call, each run with its own
+adaptive step; no Python runs per right-hand-side evaluation. The metrics of a
+run (errors of E at the sample times, as :meth:`~auvtrack.result.Result.metrics`)
+are computed on the fly from the dense output.
+
+Tests hold the right-hand side to the Python one to 1e-10 on random states and
+whole runs to :func:`~auvtrack.simulate.simulate` to 1e-6 (E's final position).
+
+Coverage (:func:`supports`): kinematic model; he taking the position and angle
+blocks whole or not at all; the spiral path; look-at, tangent and fixed
+attitudes; a constant current; methods RK45 and DOP853. Anything else, and any
+run that does not end "ok" here (its message is SciPy's), is made by
+:func:`~auvtrack.simulate.simulate`.
+
+Compiled on first use and cached on disk (``cache=True``, in ``__pycache__`` or
+``NUMBA_CACHE_DIR``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["available", "supports", "pack", "integrate_batch", "rhs", "OUTPUTS", "METHOD_CODES"]
+
+METHOD_CODES = {"RK45": 0, "DOP853": 1}
+PATH_CODES = {"Spiral": 0}
+ATTITUDE_CODES = {"LookAt": 0, "Tangent": 1, "Fixed": 2}
+#: Columns of the kernel's output per run.
+OUTPUTS = ("status", "t_end", "nfev", "steps", "pos_final", "pos_max", "phi_final", "phi_max", "theta_final",
+           "theta_max", "psi_final", "psi_max", "xe_end", "ye_end", "ze_end")
+N_FP = 64
+N_IP = 32
+
+
+def available() -> bool:
+    """True when Numba can be imported."""
+    import importlib.util
+
+    return importlib.util.find_spec("numba") is not None
+
+
+def supports(scenario) -> str | None:
+    """Why the compiled path cannot make this scenario, or None when it can."""
+    from ..currents import ConstantCurrent
+    from ..references import LectureProgramSpiral
+
+    if scenario.as_printed or isinstance(scenario.reference, LectureProgramSpiral):
+        return "as_printed"
+    if type(scenario.reference.path).__name__ not in PATH_CODES:
+        return f"path {type(scenario.reference.path).__name__}"
+    if type(scenario.reference.attitude).__name__ not in ATTITUDE_CODES:
+        return f"attitude {type(scenario.reference.attitude).__name__}"
+    if not isinstance(scenario.current, ConstantCurrent):
+        return "current not constant"
+    if not scenario.actuation.block_complete:
+        return "he splits a block"
+    if scenario.simulation.method not in METHOD_CODES:
+        return f"method {scenario.simulation.method}"
+    if getattr(scenario, "plant", "kinematic") not in (None, "kinematic"):
+        return "dynamic plant"
+    return None
+
+
+def pack(scenario) -> tuple[np.ndarray, np.ndarray]:
+    """The law's parameters as ``(ip, fp)``: int64 (N_IP,) and float64 (N_FP,) arrays.
+
+    ip: path, attitude, k, m, has_pos, has_ang, controlled[6], unactuated[6], scatter[6].
+    fp: gains[6], r_E[3], current[3], path[8], attitude[3], combine[(k+m)^2], sim[6].
+    """
+    a = scenario.actuation
+    ctrl, act, unact = a.controlled, a.actuated, a.unactuated
+    k, m = len(ctrl), len(unact)
+    ip = np.zeros(N_IP, np.int64)
+    fp = np.zeros(N_FP)
+    ip[0] = PATH_CODES[type(scenario.reference.path).__name__]
+    att = scenario.reference.attitude
+    ip[1] = ATTITUDE_CODES[type(att).__name__]
+    ip[2], ip[3], ip[4], ip[5] = k, m, int(a.he[0]), int(a.he[3])
+    ip[6:6 + k] = ctrl
+    ip[12:12 + m] = unact
+    order = act + unact
+    ip[18:24] = [order.index(j) for j in range(6)]
+    fp[0:k] = scenario.gain if len(scenario.gain) == k else np.repeat(scenario.gain, k)
+    fp[6:9] = a.control_point
+    fp[9:12] = scenario.current.velocity
+    p = scenario.reference.path
+    fp[12:19] = (p.radius, p.omega, *p.center, p.climb_rate, 0.0)
+    if ip[1] == 0:
+        fp[20:23] = att.point
+    elif ip[1] == 2:
+        fp[20:23] = att.angles
+    combine = np.eye(k + m)
+    sh_inv = np.linalg.inv(a.sh)
+    combine[:k, :k] = sh_inv
+    if m:
+        combine[:k, k:] = -sh_inv @ a.shu
+    fp[23:23 + (k + m) ** 2] = combine.ravel()
+    sim = scenario.simulation
+    max_step = sim.max_step if sim.max_step is not None else 1.0 / max(scenario.gain)
+    fp[59:64] = (sim.t_final, sim.rtol, sim.atol, max_step, sim.sample)
+    ip[24] = METHOD_CODES[sim.method]
+    ip[25] = sim.max_steps
+    return ip, fp
+
+
+def _tableaux():
+    from scipy.integrate import DOP853, RK45
+
+    rk = (np.ascontiguousarray(RK45.A, dtype=float), RK45.B.astype(float), RK45.C.astype(float),
+          RK45.E.astype(float), np.ascontiguousarray(RK45.P, dtype=float))
+    d = DOP853
+    ns = d.n_stages
+    a_full = np.zeros((16, 16))
+    a_full[:ns, :ns] = d.A
+    a_full[ns + 1:, :] = d.A_EXTRA
+    c_full = np.zeros(16)
+    c_full[:ns] = d.C
+    c_full[ns + 1:] = d.C_EXTRA
+    dop = (a_full, d.B.astype(float), c_full, d.E3.astype(float), d.E5.astype(float),
+           np.ascontiguousarray(d.D, dtype=float))
+    return rk, dop
+
+
+_KERNEL = None
+
+
+def _compiled():
+    global _KERNEL
+    if _KERNEL is None:
+        from . import _kernel_numba
+
+        _KERNEL = _kernel_numba
+    return _KERNEL
+
+
+def rhs(t: float, x: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> np.ndarray:
+    """The compiled right-hand side at one state: d/dt of the CG pose, shape (6,)."""
+    out = np.empty(6)
+    _compiled().rhs(float(t), np.asarray(x, dtype=float), ip, fp, out, np.empty(48))
+    return out
+
+
+def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> np.ndarray:
+    """Integrate runs together, each with its own adaptive step.
+
+    Parameters
+    ----------
+    x0 : ndarray, shape (n, 6)
+        Initial CG poses (m, rad).
+    ip, fp : ndarray, shape (n, N_IP), (n, N_FP)
+        :func:`pack` of each run.
+
+    Returns
+    -------
+    ndarray, shape (n, len(OUTPUTS))
+        Per run: status (0 ok, 1 gimbal lock, 2 step limit, 3 step too small or
+        not finite), t_end (s), nfev, steps, final and max-over-the-last-90 %
+        errors of E (position norm, m; each angle, rad; NaN when not
+        controlled), E's final position (m).
+    """
+    rk, dop = _tableaux()
+    out = np.full((len(x0), len(OUTPUTS)), np.nan)
+    _compiled().integrate_batch(np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(ip),
+                                np.ascontiguousarray(fp), *rk, *dop, math.radians(89.9), out)
+    return out

@@ -1,0 +1,101 @@
+"""The compiled batch integrator against the Python closed loop and SciPy's integration."""
+
+from __future__ import annotations
+
+import tomllib
+
+import numpy as np
+import pytest
+
+import auvtrack
+from auvtrack.plant import ClosedLoop
+from auvtrack.scenario import builtin_text, from_document
+from auvtrack.sweeps import kernel
+from auvtrack.sweeps.runs import run_chunk
+from auvtrack.sweeps.spec import parse_sweep
+
+FIXED = builtin_text("exercise3").replace('attitude = "look-at"\nlook_at = [0.0, 0.0, 0.0]',
+                                          'attitude = "fixed"\nfixed = [0.1, -0.2, 0.3]')
+CASES = {
+    "exercise1": builtin_text("exercise1"),  # fully actuated, look-at
+    "exercise2": builtin_text("exercise2"),  # fully actuated, tangent
+    "exercise3": builtin_text("exercise3"),  # u, q, r; E ahead of the CG; current
+    "fixed": FIXED.replace('controlled = ["x", "y", "z"]', 'controlled = ["x", "y", "z"]')
+                  .replace("gain = 10.0", "gain = [3.0, 4.0, 5.0]"),
+}
+
+
+def scenario(name: str, **sim) -> auvtrack.Scenario:
+    return from_document(tomllib.loads(CASES[name]), name).with_simulation(**sim)
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_compiled_right_hand_side_is_the_python_one_on_random_states(name):
+    sc = scenario(name)
+    assert kernel.supports(sc) is None
+    rng = np.random.default_rng(5)
+    loop = ClosedLoop(sc.controller())
+    ip, fp = kernel.pack(sc)
+    for _ in range(200):
+        x = np.concatenate([rng.normal(0, 3, 3), rng.uniform(-3, 3, 3)])
+        x[4] = rng.uniform(-1.4, 1.4)
+        t = rng.uniform(0, 200)
+        np.testing.assert_allclose(kernel.rhs(t, x, ip, fp), loop(t, x), rtol=1e-10, atol=1e-10)
+
+
+@pytest.mark.parametrize("name, method", [("exercise3", "DOP853"), ("exercise3", "RK45"), ("exercise2", "RK45"),
+                                          ("fixed", "DOP853")])
+def test_whole_compiled_runs_take_scipys_steps_and_give_its_metrics(name, method):
+    sc = scenario(name, t_final=12.0, rtol=1e-6, atol=1e-6, method=method)
+    alone = auvtrack.simulate(sc)
+    ip, fp = kernel.pack(sc)
+    out = dict(zip(kernel.OUTPUTS, kernel.integrate_batch(np.array([sc.initial_pose]), ip[None], fp[None])[0]))
+    assert out["status"] == 0 and out["t_end"] == 12.0
+    assert (out["nfev"], out["steps"]) == (alone.nfev, alone.steps)
+    np.testing.assert_allclose([out["xe_end"], out["ye_end"], out["ze_end"]],
+                               [alone["xe"][-1], alone["ye"][-1], alone["ze"][-1]], rtol=0, atol=1e-6)
+    m = alone.metrics()
+    assert out["pos_final"] == pytest.approx(m["position_error_m"]["final"], rel=1e-6, abs=1e-12)
+    assert out["pos_max"] == pytest.approx(m["position_error_m"]["max_last_90pct"], rel=1e-6, abs=1e-12)
+    for a in ("phi", "theta", "psi"):
+        if f"{a}_error_rad" in m:
+            assert out[f"{a}_max"] == pytest.approx(m[f"{a}_error_rad"]["max_last_90pct"], rel=1e-6, abs=1e-12)
+
+
+def test_a_batch_of_different_runs_gives_the_rows_of_simulate_and_failures_are_simulated():
+    text = CASES["exercise3"].replace("t_final = 200.0", "t_final = 6.0") + """
+[sweep]
+runs = 3
+seed = 2
+[sweep.vary]
+"controller.gain" = [0.5, 4.0]
+"current.velocity" = { uniform = [[-0.2, -0.2, 0.0], [0.2, 0.2, 0.0]] }
+"initial.attitude" = { normal = [[0.0, 0.0, 0.0], [0.3, 0.3, 0.3]] }
+"""
+    spec = parse_sweep(tomllib.loads(text), "ex3")
+    fast = run_chunk(spec, range(spec.total), engine="auto")
+    slow = run_chunk(spec, range(spec.total), engine="scipy")
+    assert {r["engine"] for r in fast} == {"compiled"} and {r["engine"] for r in slow} == {"scipy"}
+    for a, b in zip(fast, slow):
+        assert (a["status"], a["nfev"], a["steps"]) == (b["status"], b["nfev"], b["steps"])
+        for c in ("xe_end", "ye_end", "ze_end", "position_error_m.final", "position_error_m.max_last_90pct"):
+            assert a[c] == pytest.approx(b[c], rel=1e-9, abs=1e-9), c
+    # a run that reaches gimbal lock in the kernel is re-made by simulate, with its exact message
+    lock = spec_of_lock()
+    row = run_chunk(lock, [0], engine="auto")[0]
+    assert row["status"] == "failed" and row["engine"] == "scipy" and "gimbal lock" in row["message"]
+
+
+def spec_of_lock():
+    text = builtin_text("exercise1").replace('attitude = "look-at"\nlook_at = [0.0, 0.0, 0.0]',
+                                             'attitude = "fixed"\nfixed = [0.0, 1.5707, 0.0]')
+    text = text.replace("t_final = 200.0", "t_final = 20.0") + '\n[sweep]\n[sweep.vary]\n"controller.gain" = [1.0]\n'
+    return parse_sweep(tomllib.loads(text), "lock")
+
+
+def test_what_the_kernel_does_not_cover_is_named():
+    text = builtin_text("exercise3").replace('path = "spiral"', 'path = "circle"').replace(
+        "climb_rate = 0.025\n", "")
+    assert kernel.supports(from_document(tomllib.loads(text), "c")) == "path ExpressionPath"
+    assert kernel.supports(auvtrack.load("lecture-program")) == "as_printed"
+    assert kernel.supports(scenario("exercise3", method="Radau")) == "method Radau"
