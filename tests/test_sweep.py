@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import itertools
 import json
 import subprocess
@@ -79,6 +80,7 @@ seed = 11
 "initial.position" = { normal = [[-0.5, 0.0, 0.0], [0.2, 0.2, 0.1]] }
 """, check=False)
     assert spec.total == 3 * 2 * 4
+    before = copy.deepcopy(spec.base)
     children = np.random.SeedSequence(11).spawn(4)
     for k, ((gain, radius), s) in enumerate(itertools.product(itertools.product([2.0, 5.0, 10.0], [1.5, 2.5]),
                                                                range(4))):
@@ -91,6 +93,7 @@ seed = 11
         np.testing.assert_array_equal(values["initial.position"], start)
         doc = spec.document(k)
         assert doc["controller"]["gain"] == gain and doc["initial"]["position"] == list(start)
+    assert spec.base == before  # each run's document is a copy: the base is never changed
     draws = np.array([spec.values(k)["initial.position"] for k in range(0, spec.total, 4)])
     assert np.ptp(draws, axis=0).max() == 0  # the same sample s at every grid point (common random numbers)
     with pytest.raises(ConfigError, match=r"0 \.\. 23"):
@@ -211,3 +214,13 @@ def test_sweep_command_writes_its_files_and_run_k_is_remade_in_full(tmp_path, ca
     assert bad.returncode == 2 and bad.stderr.strip().count("\n") == 0 and "Traceback" not in bad.stderr
     assert "controller.gian" in bad.stderr and "did you mean 'gain'" in bad.stderr
     assert not (tmp_path / "out").exists()  # nothing ran, nothing written
+
+
+def test_the_example_sweep_file_is_valid():
+    from pathlib import Path
+
+    from auvtrack.sweeps import load_sweep
+
+    spec = load_sweep(str(Path(__file__).resolve().parent.parent / "examples" / "sweeps" / "exercise3-currents.toml"))
+    assert (spec.n_grid, spec.runs, spec.total) == (3, 1000, 3000)
+    assert [v.kind for v in spec.vary] == ["grid", "uniform", "normal"]

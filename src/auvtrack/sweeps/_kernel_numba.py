@@ -15,7 +15,10 @@ TWO_PI = 2.0 * math.pi
 
 @njit(cache=True)
 def reference(t, ip, fp, w, o):
-    """``Reference.__call__`` for Spiral with LookAt (0), Tangent (1) or Fixed (2): eta_d, deta_d into w[o:o+12]."""
+    """``Reference.__call__`` for Spiral with LookAt (0), Tangent (1) or Fixed (2): eta_d, deta_d into w[o:o+12].
+
+    The attitude is computed only when the angles are controlled (ip[5]).
+    """
     r, om, cx, cy, cz, c = fp[12], fp[13], fp[14], fp[15], fp[16], fp[17]
     s, co = math.sin(om * t), math.cos(om * t)
     p0, p1, p2 = cx + r * s, cy - r * co, cz + c * t
@@ -24,6 +27,8 @@ def reference(t, ip, fp, w, o):
     w[o], w[o + 1], w[o + 2] = p0, p1, p2
     w[o + 6], w[o + 7], w[o + 8] = d0, d1, d2
     kind = ip[1]
+    if not ip[5]:  # angles not controlled: the law and the metrics read only the position
+        return
     if kind == 2:
         for i in range(3):
             w[o + 3 + i] = fp[20 + i]

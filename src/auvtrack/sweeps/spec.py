@@ -169,7 +169,7 @@ class SweepSpec:
         Each grid value, each end of a uniform and each mean of a normal is
         set alone into the base document, which must then load.
         """
-        from_document(copy.deepcopy(self.base), self.name)
+        from_document(with_values(self.base, {}), self.name)
         for v in self.vary:
             current = get_key(self.base, v.key, v.where)
             if current is not _MISSING and isinstance(current, list) and _is_number_list(current):
@@ -269,9 +269,23 @@ def set_key(document: dict, key: str, value, where: str = "sweep.vary") -> None:
 
 
 def with_values(base: dict, values: dict[str, Any]) -> dict:
-    """A deep copy of ``base`` with each dotted key set to its value."""
-    document = copy.deepcopy(base)
+    """A copy of ``base`` with each dotted key set to its value.
+
+    The tables and lists on the path to each key are copied; the rest is
+    shared with ``base``, which is never changed (the loader only reads).
+    """
+    document = dict(base)
     for key, value in values.items():
+        node: Any = document
+        for seg in _segments(key, f'sweep.vary."{key}"')[:-1]:
+            try:
+                child = node[seg]
+            except (KeyError, IndexError, TypeError):
+                break  # set_key names what is missing
+            if not isinstance(child, (dict, list)):
+                break
+            node[seg] = child = copy.copy(child)
+            node = child
         set_key(document, key, value, f'sweep.vary."{key}"')
     return document
 
