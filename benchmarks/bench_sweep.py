@@ -22,7 +22,6 @@ import tomllib
 import numpy as np
 
 import auvtrack
-from auvtrack.plant import ClosedLoop
 from auvtrack.scenario import builtin_text, from_document
 from auvtrack.sweeps import kernel, parse_sweep
 from auvtrack.sweeps.engine import run_sweep
@@ -46,7 +45,7 @@ def main(runs: int = 10_000) -> None:
     start = time.perf_counter()
     res = auvtrack.simulate(sc)
     whole = time.perf_counter() - start
-    loop = ClosedLoop(sc.controller())
+    loop = sc.closed_loop()
     x0 = np.asarray(sc.initial_pose, dtype=float)
     n = 20_000
     start = time.perf_counter()

@@ -180,10 +180,10 @@ def test_dask_local_cluster_with_two_processes_gives_the_in_process_rows():
     from auvtrack.sweeps.executors import DaskExecutor
 
     spec = spec_of()
-    here = run_sweep(spec, chunk_size=2).frame
+    here = run_sweep(spec, chunk_size=2, engine="scipy").frame
     with DaskExecutor.local(2) as executor:
         assert executor.workers == 2
-        there = run_sweep(spec, executor=executor, chunk_size=2)
+        there = run_sweep(spec, executor=executor, chunk_size=2, engine="scipy")
     assert there.workers == 2
     cols = [c for c in here.columns if c != "wall_time_s"]
     pd.testing.assert_frame_equal(there.frame[cols], here[cols])

@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 import auvtrack
-from auvtrack.plant import ClosedLoop
 from auvtrack.scenario import builtin_text, from_document
 from auvtrack.sweeps import kernel
 from auvtrack.sweeps.runs import run_chunk
@@ -34,7 +33,7 @@ def test_compiled_right_hand_side_is_the_python_one_on_random_states(name):
     sc = scenario(name)
     assert kernel.supports(sc) is None
     rng = np.random.default_rng(5)
-    loop = ClosedLoop(sc.controller())
+    loop = sc.closed_loop()
     ip, fp = kernel.pack(sc)
     for _ in range(200):
         x = np.concatenate([rng.normal(0, 3, 3), rng.uniform(-3, 3, 3)])

@@ -63,7 +63,7 @@ def _rotation(x):
 
 @njit(cache=True)
 def rhs(t, x, ip, fp, out, w):
-    """``ClosedLoop.__call__`` with ``KinematicController._law`` (block case, constant current).
+    """``ClosedLoop.__call__`` of the kinematic plant and ``KinematicController._law`` (block case, constant current).
 
     ``w`` is scratch space, shape (48,): eta_E [0:6], eta_d, deta_d [6:18], u [18:24], (J^-1 u, V_u) [24:30].
     """

@@ -1,6 +1,7 @@
 """Compiled batch integration of the kinematic closed loop (Numba), for sweeps.
 
-The same equations as :class:`~auvtrack.plant.ClosedLoop` driven by
+The same equations as :class:`~auvtrack.loop.ClosedLoop` of a
+:class:`~auvtrack.plant.KinematicPlant` driven by
 :class:`~auvtrack.control.KinematicController` (the block case of eq. 37-38),
 and the same integrators as SciPy's ``RK45`` and ``DOP853``: the same
 tableaux (read from SciPy), initial step selection, error norm, step-size
@@ -51,6 +52,7 @@ def available() -> bool:
 def supports(scenario) -> str | None:
     """Why the compiled path cannot make this scenario, or None when it can."""
     from ..currents import ConstantCurrent
+    from ..plant import KinematicPlant
     from ..references import LectureProgramSpiral
 
     if scenario.as_printed or isinstance(scenario.reference, LectureProgramSpiral):
@@ -65,8 +67,9 @@ def supports(scenario) -> str | None:
         return "he splits a block"
     if scenario.simulation.method not in METHOD_CODES:
         return f"method {scenario.simulation.method}"
-    if getattr(scenario, "plant", "kinematic") not in (None, "kinematic"):
-        return "dynamic plant"
+    loop = scenario.closed_loop()
+    if not isinstance(loop.plant, KinematicPlant) or loop.stages:
+        return f"plant {type(loop.plant).__name__}" + (" with stages" if loop.stages else "")
     return None
 
 
