@@ -5,9 +5,14 @@ from __future__ import annotations
 import functools
 
 import pytest
+from hypothesis import settings
 
 import auvtrack
 from clitools import cli_process
+
+# No timing assertions in unit tests: Hypothesis' per-example deadline fails on a loaded machine.
+settings.register_profile("auvtrack", deadline=None)
+settings.load_profile("auvtrack")
 
 
 def pytest_collection_modifyitems(items):
