@@ -34,6 +34,10 @@ seed = 7
 "initial.position" = { normal = [[-0.5, 0.0, 0.0], [0.2, 0.2, 0.1]] }
 """
 
+# One xdist worker compiles (or loads) the Numba kernel once for all of these.
+pytestmark = pytest.mark.xdist_group("numba-kernel")
+
+
 
 def spec_of(sweep: str = SWEEP, base: str = BASE, check: bool = True):
     return parse_sweep(tomllib.loads(base + sweep), "ex3", check=check)
@@ -224,3 +228,16 @@ def test_the_example_sweep_file_is_valid():
     spec = load_sweep(str(Path(__file__).resolve().parent.parent / "examples" / "sweeps" / "exercise3-currents.toml"))
     assert (spec.n_grid, spec.runs, spec.total) == (3, 1000, 3000)
     assert [v.kind for v in spec.vary] == ["grid", "uniform", "normal"]
+
+
+def test_check_validates_and_describes_the_sweep(tmp_path, capsys):
+    path = tmp_path / "ex3.toml"
+    path.write_text(BASE + SWEEP)
+    assert main(["check", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert ("sweep: 2 grid point(s) x 3 sample(s) = 6 runs, seed 7; varied: controller.gain (grid of 2), "
+            "current.velocity (uniform, 3 components), initial.position (normal, 3 components)") in out
+    path.write_text(BASE + SWEEP.replace("[[-0.2, -0.2, 0.0], [0.2, 0.2, 0.0]]", "[[0.2, -0.2, 0.0], [0.1, 0.2, 0.0]]"))
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "impossible range (component 0): lo = 0.2 > hi = 0.1" in err

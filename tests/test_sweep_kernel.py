@@ -23,6 +23,10 @@ CASES = {
                   .replace("gain = 10.0", "gain = [3.0, 4.0, 5.0]"),
 }
 
+# One xdist worker compiles (or loads) the Numba kernel once for all of these.
+pytestmark = pytest.mark.xdist_group("numba-kernel")
+
+
 
 def scenario(name: str, **sim) -> auvtrack.Scenario:
     return from_document(tomllib.loads(CASES[name]), name).with_simulation(**sim)

@@ -145,6 +145,10 @@ def _check(args) -> int:
     sim = scenario.simulation
     print(f"simulation: t = 0 .. {sim.t_final:g} s, {sim.method} rtol {sim.rtol:g} atol {sim.atol:g}, "
           f"samples every {sim.sample:g} s")
+    if "sweep" in scenario.document:
+        from .sweeps import parse_sweep
+
+        print(parse_sweep(scenario.document, scenario.name).describe())
     return 0
 
 

@@ -8,6 +8,7 @@ import io
 import json
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -38,9 +39,9 @@ def parameter_columns(frame, spec: SweepSpec) -> list[str]:
 def sweep_summary(frame, spec: SweepSpec, *, wall_time: float, made: int, skipped: int, workers: int,
                   interrupted: bool) -> dict:
     """Everything ``summary.json`` of a sweep holds: counts, quantiles over the ok runs, speed."""
-    status = frame["status"] if "status" in frame.columns else []
-    counts = {str(k): int(v) for k, v in (status.value_counts().items() if len(status) else [])}
-    ok = frame[frame["status"] == "ok"] if len(status) else frame
+    has_status = "status" in frame.columns and len(frame) > 0
+    counts = {str(k): int(v) for k, v in frame["status"].value_counts().items()} if has_status else {}
+    ok = frame[frame["status"] == "ok"] if has_status else frame
     quantiles = {}
     for c in metric_columns(frame, spec):
         values = ok[c].dropna().to_numpy(dtype=float)
@@ -106,6 +107,7 @@ def sweep_figure(frame, spec: SweepSpec, max_parameters: int = 6):
         log = _log_scale(y[ok])
         ax = fig.add_subplot(rows, cols, i * cols + 1)
         good = y[ok & np.isfinite(y)]
+        bins: Any
         if log:
             good = good[good > 0]
             bins = np.logspace(np.log10(good.min()), np.log10(good.max()), 30) if good.size else 10

@@ -163,6 +163,16 @@ class SweepSpec:
         """
         return from_document(self.document(k), self.name)
 
+    def describe(self) -> str:
+        """One line for ``auvtrack check``: the size of the sweep and what varies."""
+        parts = []
+        for v in self.vary:
+            shape = "" if v.size is None else f", {v.size} components"
+            what = f"grid of {len(v.params)}" if v.kind == "grid" else v.kind
+            parts.append(f"{v.key} ({what}{shape})")
+        return (f"sweep: {self.n_grid} grid point(s) x {self.runs} sample(s) = {self.total} runs, seed {self.seed}; "
+                f"varied: {', '.join(parts)}")
+
     def check(self) -> None:
         """Refuse a varied key or value that cannot make a valid scenario, before anything runs.
 
@@ -359,6 +369,9 @@ def _vary(key: str, value) -> Vary:
     if not isinstance(raw, list) or len(raw) != 2:
         raise ConfigError(f"{where}.{kind}", f"expected [{first}, {second}], got {raw!r}")
     a, b = raw
+    size: int | None
+    pa: tuple[float, ...]
+    pb: tuple[float, ...]
     if _is_number(a) and _is_number(b):
         size, pa, pb = None, (float(a),), (float(b),)
     elif _is_number_list(a) and _is_number_list(b):
