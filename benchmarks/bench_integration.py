@@ -21,7 +21,7 @@ from scipy.integrate import solve_ivp
 
 import auvtrack
 from auvtrack.integrate import integrate
-from auvtrack.plant import ClosedLoop
+from auvtrack.loop import ClosedLoop
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 from matlab_transliteration import S0, kinematic_auv  # noqa: E402

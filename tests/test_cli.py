@@ -163,3 +163,17 @@ def test_unwritable_output_is_one_line(tmp_path):
     (tmp_path / "file").write_text("")
     out = cli("run", "exercise3", "--t-final", "1", "--no-video", "--out", str(tmp_path / "file" / "x"))
     assert out.returncode == 2 and "Traceback" not in out.stderr and out.stderr.startswith("error: ")
+
+
+@pytest.mark.e2e
+@pytest.mark.parametrize("args", [["--version"], ["list"], ["show", "exercise1"]])
+def test_commands_that_compute_nothing_import_nothing_heavy(args):
+    """``--version``, ``list`` and ``show`` answer without NumPy, SciPy, SymPy or Matplotlib (the import cost)."""
+    import subprocess
+    import sys
+
+    code = ("import sys\nfrom auvtrack.cli import main\ntry:\n    main(sys.argv[1:])\nexcept SystemExit:\n    pass\n"
+            "print('loaded:', sorted(m for m in ('numpy', 'scipy', 'sympy', 'matplotlib') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip().splitlines()[-1] == "loaded: []"
