@@ -1,9 +1,16 @@
 """What a vehicle can actuate, from where its thrusters are (Figures 5 and 6).
 
-A thruster at ``r`` (body axes, m) pushing along the unit vector ``d`` gives a
-force ``d`` and a moment ``r x d`` per unit thrust: one column ``[d; r x d]`` of
-the thrust configuration matrix B (6 x n). A velocity DOF is actuated when its
-coordinate direction lies in the column space of B.
+A thruster at ``r`` (body axes, m, from the body origin O of the vehicle's
+model) pushing along the unit vector ``d`` gives a force ``d`` and a moment
+``r x d`` per unit thrust: one column ``[d; r x d]`` of the thrust
+configuration matrix B (6 x n), so thrusts ``f`` (N, shape (n,)) give the
+generalized force ``tau = B f`` (N, N m; body axes, moments about O). A
+velocity DOF is actuated when its coordinate direction lies in the column
+space of B.
+
+Each thruster may have force limits (``min_thrust <= f <= max_thrust``) and a
+first-order lag ``T f_dot = f_cmd - f``; :func:`thrust_limits` and
+:func:`time_constants` collect them for a set, in the order of B's columns.
 """
 
 from __future__ import annotations
@@ -14,8 +21,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .actuation import VELOCITY_NAMES
+from .errors import ConfigError
 
-__all__ = ["Thruster", "PRESETS", "configuration_matrix", "ThrustAnalysis", "analyse"]
+__all__ = ["Thruster", "PRESETS", "configuration_matrix", "thrust_limits", "time_constants", "ThrustAnalysis",
+           "analyse"]
 
 
 @dataclass(frozen=True)
@@ -25,16 +34,54 @@ class Thruster:
     Attributes
     ----------
     position : (float, float, float)
-        Where it acts, body axes, m.
+        Where it acts, body axes, m, from the body origin O.
     direction : (float, float, float)
-        Direction of its thrust, body axes (normalised on use).
+        Direction of positive thrust, body axes (normalised on use; not zero).
     max_thrust : float or None
-        N, informative (the kinematic model does not use it).
+        Largest thrust along ``direction``, N, > 0; None: unlimited. The
+        kinematic model does not use it.
+    min_thrust : float or None
+        Smallest (most negative: reverse) thrust, N, below ``max_thrust``;
+        defaults to ``-max_thrust``. Given only together with ``max_thrust``.
+    time_constant : float
+        T of the first-order lag ``T f_dot = f_cmd - f``, s, >= 0; 0 (the
+        default): the thrust follows its command at once.
+
+    Raises
+    ------
+    ConfigError
+        Naming the argument (``"max_thrust"``, ...) when a value is invalid.
     """
 
     position: tuple[float, ...]
     direction: tuple[float, ...]
     max_thrust: float | None = None
+    min_thrust: float | None = None
+    time_constant: float = 0.0
+
+    def __post_init__(self):
+        for name in ("position", "direction"):
+            value = np.asarray(getattr(self, name), dtype=float)
+            if value.shape != (3,) or not np.all(np.isfinite(value)):
+                raise ConfigError(name, f"expected 3 finite numbers, got {getattr(self, name)!r}")
+            object.__setattr__(self, name, tuple(float(v) for v in value))
+        if not any(self.direction):
+            raise ConfigError("direction", "must not be the zero vector")
+        if self.max_thrust is None:
+            if self.min_thrust is not None:
+                raise ConfigError("min_thrust", "needs max_thrust too")
+        else:
+            if not float(self.max_thrust) > 0 or not np.isfinite(self.max_thrust):
+                raise ConfigError("max_thrust", f"must be a finite number > 0, got {self.max_thrust!r}")
+            lower = -float(self.max_thrust) if self.min_thrust is None else float(self.min_thrust)
+            if not lower < self.max_thrust or not np.isfinite(lower):
+                raise ConfigError("min_thrust", f"must be finite and below max_thrust ({self.max_thrust:g} N), "
+                                  f"got {self.min_thrust!r}")
+            object.__setattr__(self, "max_thrust", float(self.max_thrust))
+            object.__setattr__(self, "min_thrust", lower)
+        if not float(self.time_constant) >= 0 or not np.isfinite(self.time_constant):
+            raise ConfigError("time_constant", f"must be a finite number >= 0 s, got {self.time_constant!r}")
+        object.__setattr__(self, "time_constant", float(self.time_constant))
 
 
 _AFT, _BEAM, _HEIGHT = -0.6, 0.3, 0.3
@@ -60,13 +107,29 @@ PRESETS = {
 
 
 def configuration_matrix(thrusters) -> NDArray:
-    """Thrust configuration matrix B, shape (6, n): columns ``[d; r x d]`` with ``|d| = 1``."""
+    """Thrust configuration matrix B, shape (6, n): columns ``[d; r x d]`` with ``|d| = 1``.
+
+    ``B @ f`` is the generalized force (X, Y, Z, K, M, N) of thrusts ``f`` (N),
+    body axes, moments about O.
+    """
     cols = []
     for th in thrusters:
         d = np.asarray(th.direction, dtype=float)
         d = d / np.linalg.norm(d)
         cols.append(np.concatenate([d, np.cross(np.asarray(th.position, dtype=float), d)]))
     return np.array(cols).T.reshape(6, len(cols))
+
+
+def thrust_limits(thrusters) -> tuple[NDArray, NDArray]:
+    """Lower and upper thrust limits, N, each shape (n,); -inf and inf where a thruster has none."""
+    lower = [-np.inf if th.max_thrust is None else th.min_thrust for th in thrusters]
+    upper = [np.inf if th.max_thrust is None else th.max_thrust for th in thrusters]
+    return np.array(lower, dtype=float), np.array(upper, dtype=float)
+
+
+def time_constants(thrusters) -> NDArray:
+    """First-order time constants T, s, shape (n,); 0 where the thrust follows its command at once."""
+    return np.array([th.time_constant for th in thrusters], dtype=float)
 
 
 @dataclass(frozen=True)
