@@ -55,7 +55,8 @@ def main(calls: int = 20000) -> None:
     print(f"numpy {np.__version__}, python {sys.version.split()[0]}; best of 5 x {calls} calls, microseconds per call")
     for name, model in models.items():
         print(f"{name}:")
-        print(f"  acceleration_list, no current        {per_call(lambda m=model: m.acceleration_list(e, n, t), calls):7.2f}")
+        print(f"  acceleration_list, no current        "
+              f"{per_call(lambda m=model: m.acceleration_list(e, n, t), calls):7.2f}")
         print(f"  acceleration_list, constant current  "
               f"{per_call(lambda m=model: m.acceleration_list(e, n, t, vc), calls):7.2f}")
         print(f"  acceleration (arrays in and out)     "
