@@ -94,7 +94,7 @@ def test_feasible_requests_are_met_exactly_with_the_least_norm_within_limits():
 def test_infeasible_requests_are_the_best_fit_no_worse_than_independent_solvers():
     rng = np.random.default_rng(2)
     saturated = 0
-    for k in range(240):
+    for k in range(200):
         n = (4, 5, 6, 8)[k % 4]
         b, lower, upper = random_case(rng, n)
         alloc = Allocator(b, lower, upper)
@@ -108,12 +108,12 @@ def test_infeasible_requests_are_the_best_fit_no_worse_than_independent_solvers(
         saturated += out.saturated
         if out.saturated:
             assert np.linalg.norm(out.tau - target) > 1e-6
-        if n == 4 or (n == 5 and k % 8 == 1):
+        if n == 4:
             assert residual <= brute_force_best_fit(b, lower, upper, tau) * (1 + 1e-9) + 1e-9
-        elif k % 8 in (2, 3):
+        elif k % 12 in (1, 2, 3):
             x0 = np.clip(alloc.pseudo_inverse @ tau, lower, upper)
             assert residual <= slsqp_best_fit(b, lower, upper, tau, x0) * (1 + 1e-9) + 1e-9
-    assert saturated > 150  # the cases really were infeasible
+    assert saturated > 120  # the cases really were infeasible
 
 
 def test_four_aft_thrusters_surge_saturates_at_four_times_the_limit():

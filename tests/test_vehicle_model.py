@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from functools import lru_cache
 
 import numpy as np
@@ -10,34 +9,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
-from scipy.optimize import brentq
 
 from auvtrack.errors import ConfigError
 from auvtrack.kinematics import j1, jacobian
 from auvtrack.vehicles.model import VehicleModel
+from dynamics_helpers import closed_rhs, energy_balance, free_frequency
 
 six = st.lists(st.floats(-2, 2), min_size=6, max_size=6).map(np.array)
-
-
-def pose_rate(eta, nu) -> list[float]:
-    """eta_dot = J(eta) nu on floats (the same as kinematics.jacobian, without building arrays)."""
-    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = j1(eta[3:6]).tolist()
-    u, v, w, p, q, r = nu
-    sf, cf, tt, ct = math.sin(eta[3]), math.cos(eta[3]), math.tan(eta[4]), math.cos(eta[4])
-    return [r00 * u + r01 * v + r02 * w, r10 * u + r11 * v + r12 * w, r20 * u + r21 * v + r22 * w,
-            p + (sf * q + cf * r) * tt, cf * q - sf * r, (sf * q + cf * r) / ct]
-
-
-def closed_rhs(model, tau=(0.0,) * 6, current=None, extra=None):
-    """f(t, x) of (eta, nu) under constant tau, with optional extra states."""
-    tau = list(tau)
-
-    def f(t, x):
-        x = x.tolist()
-        eta, nu = x[:6], x[6:12]
-        out = pose_rate(eta, nu) + model.acceleration_list(eta, nu, tau, current)
-        return out + extra(nu) if extra else out
-    return f
 
 
 @lru_cache
@@ -80,21 +58,8 @@ def test_coriolis_does_no_work(nu):
 
 def test_a_passive_vehicle_loses_energy_at_the_rate_of_its_damping():
     model = random_model(5, neutral=True)
-
-    d_lin, d_quad = model.linear_damping.tolist(), np.diag(model.quadratic_damping).tolist()
-
-    def dissipation(nu):  # nu^T (D_lin + diag(d_quad |nu|)) nu
-        return [sum(nu[i] * d_lin[i][j] * nu[j] for i in range(6) for j in range(6))
-                + sum(d * abs(x) * x * x for d, x in zip(d_quad, nu))]
-
-    f = closed_rhs(model, extra=dissipation)
-
-    x0 = np.concatenate([[0, 0, 5, 0.4, -0.3, 1.0], [0.8, -0.5, 0.3, 0.6, -0.4, 0.5], [0.0]])
-    sol = solve_ivp(f, (0, 20), x0, method="DOP853", rtol=1e-10, atol=1e-12, dense_output=True)
-    t = np.linspace(0, 20, 400)
-    x = sol.sol(t)
-    energy = np.array([model.kinetic_energy(x[6:12, k]) + model.potential_energy(x[:6, k]) for k in range(len(t))])
-    dissipated = x[12]
+    x0 = [0, 0, 5, 0.4, -0.3, 1.0, 0.8, -0.5, 0.3, 0.6, -0.4, 0.5]
+    energy, dissipated = energy_balance(model, x0, 20.0)
     assert np.all(np.diff(energy) < 1e-12)  # monotone
     assert energy[0] - energy[-1] > 0.5 * energy[0]  # and really dissipating
     np.testing.assert_allclose(energy[0] - energy, dissipated, atol=1e-8 * energy[0])
@@ -112,28 +77,13 @@ def test_the_potential_energy_is_the_work_of_the_restoring_forces():
         assert du == pytest.approx(nu @ model.restoring(eta), abs=1e-6)
 
 
-def _frequency(model, axis: int, amplitude: float = 0.01) -> float:
-    """Angular frequency of a free small oscillation of phi (axis 3) or theta (axis 4), no damping."""
-    eta0 = np.zeros(6)
-    eta0[axis] = amplitude
-
-    f = closed_rhs(model)
-    guess = 2 * np.pi / np.sqrt(abs(model.weight * (model.r_g[2] - model.r_b[2]) / model.mass_matrix[axis, axis]))
-    sol = solve_ivp(f, (0, 4.3 * guess), np.concatenate([eta0, np.zeros(6)]), method="DOP853", rtol=1e-11,
-                    atol=1e-13, dense_output=True)
-    t = np.linspace(0, 4.3 * guess, 2000)
-    y = sol.sol(t)[axis]
-    roots = [brentq(lambda s: sol.sol(s)[axis], t[k], t[k + 1]) for k in range(len(t) - 1) if y[k] * y[k + 1] < 0]
-    return np.pi / np.mean(np.diff(roots))
-
-
 def test_small_roll_and_pitch_oscillate_at_the_metacentric_frequency():
     # O at the CG, CB 3 cm above it, neutrally buoyant, no damping: w = sqrt(W (z_g - z_b) / M_ii).
     model = VehicleModel(20.0, [0.3, 1.8, 2.0], [0, 0, 0], [0, 0, -0.03], added_mass=[5, 12, 12, 0.05, 1.1, 1.1])
     bg = model.r_g[2] - model.r_b[2]
     for axis in (3, 4):
         expected = np.sqrt(model.weight * bg / model.mass_matrix[axis, axis])
-        assert _frequency(model, axis) == pytest.approx(expected, rel=1e-4)
+        assert free_frequency(model, axis) == pytest.approx(expected, rel=1e-4)
 
 
 def test_with_o_above_the_cg_roll_couples_with_sway_as_the_linearisation_says():
@@ -144,8 +94,8 @@ def test_with_o_above_the_cg_roll_couples_with_sway_as_the_linearisation_says():
     assert m[1, 3] == pytest.approx(-31.0 * 0.02)
     roll = np.sqrt(w_bg / (m[3, 3] - m[1, 3] ** 2 / m[1, 1]))
     pitch = np.sqrt(w_bg / (m[4, 4] - m[0, 4] ** 2 / m[0, 0]))
-    assert _frequency(model, 3) == pytest.approx(roll, rel=1e-4)
-    assert _frequency(model, 4) == pytest.approx(pitch, rel=1e-4)
+    assert free_frequency(model, 3) == pytest.approx(roll, rel=1e-4)
+    assert free_frequency(model, 4) == pytest.approx(pitch, rel=1e-4)
 
 
 def test_a_constant_current_carries_the_motion_relative_to_the_water():
@@ -213,3 +163,15 @@ def test_buoyancy_from_volume_and_default_neutral():
     assert VehicleModel(10.0, [1, 1, 1], volume=0.01, rho=1000, gravity=9.8).buoyancy == pytest.approx(98.0)
     neutral = VehicleModel(10.0, [1, 1, 1], gravity=9.8)
     assert neutral.buoyancy == neutral.weight == pytest.approx(98.0)
+
+
+def test_a_scaled_model_scales_each_part():
+    model = random_model(9)
+    s = model.scaled(mass=1.2, added_mass=0.8, damping=1.5, buoyancy=0.9)
+    np.testing.assert_allclose(s.mass_matrix, 1.2 * model.rigid_body_mass + 0.8 * model.added_mass)
+    np.testing.assert_allclose(s.damping([0.3, 0.2, -0.1, 0.1, 0.4, -0.2]),
+                               1.5 * model.damping([0.3, 0.2, -0.1, 0.1, 0.4, -0.2]))
+    assert s.weight == pytest.approx(1.2 * model.weight) and s.buoyancy == pytest.approx(0.9 * model.buoyancy)
+    with pytest.raises(ConfigError) as err:
+        model.scaled(damping=0.0)
+    assert err.value.key == "damping"

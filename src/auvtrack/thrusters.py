@@ -84,24 +84,29 @@ class Thruster:
         object.__setattr__(self, "time_constant", float(self.time_constant))
 
 
-_AFT, _BEAM, _HEIGHT = -0.6, 0.3, 0.3
-#: The lecture's vehicles. Figure 5: two thrusters left and right pointing backwards (P1, P2), two on
-#: top and bottom pointing backwards (P3, P4), two left and right pointing down (P5, P6).
-#: Figure 6: P1 to P4 only.
+_AFT, _ARM = -0.6, 0.15
+_MAX, _MIN = 25.0, -20.0
+#: The lecture's vehicles, on the REMUS 100 hull (1.6 m long, 0.19 m across; O at its centre CO).
+#: Figure 5: two thrusters left and right pointing backwards (P1 port, P2 starboard), two on top and
+#: bottom pointing backwards (P3 top, P4 bottom), all four 0.6 m aft of O on struts 0.15 m from the
+#: axis (5.5 cm beyond the hull's largest radius), and two left and right pointing down (P5 port, P6
+#: starboard) at O, 0.15 m out. Figure 6: P1 to P4 only. "Pointing backwards" is the wash: the thrust
+#: is forward (+x). Limits 25 N ahead and 20 N astern (propellers are weaker in reverse): four give
+#: 100 N, about the REMUS 100's own 105 N at rest (dynamics.md).
 PRESETS = {
     "six-thruster": (
-        Thruster((_AFT, -_BEAM, 0.0), (1.0, 0.0, 0.0)),
-        Thruster((_AFT, _BEAM, 0.0), (1.0, 0.0, 0.0)),
-        Thruster((_AFT, 0.0, -_HEIGHT), (1.0, 0.0, 0.0)),
-        Thruster((_AFT, 0.0, _HEIGHT), (1.0, 0.0, 0.0)),
-        Thruster((0.0, -_BEAM, 0.0), (0.0, 0.0, 1.0)),
-        Thruster((0.0, _BEAM, 0.0), (0.0, 0.0, 1.0)),
+        Thruster((_AFT, -_ARM, 0.0), (1.0, 0.0, 0.0), _MAX, _MIN),
+        Thruster((_AFT, _ARM, 0.0), (1.0, 0.0, 0.0), _MAX, _MIN),
+        Thruster((_AFT, 0.0, -_ARM), (1.0, 0.0, 0.0), _MAX, _MIN),
+        Thruster((_AFT, 0.0, _ARM), (1.0, 0.0, 0.0), _MAX, _MIN),
+        Thruster((0.0, -_ARM, 0.0), (0.0, 0.0, 1.0), _MAX, _MIN),
+        Thruster((0.0, _ARM, 0.0), (0.0, 0.0, 1.0), _MAX, _MIN),
     ),
     "four-thruster": (
-        Thruster((_AFT, -_BEAM, 0.0), (1.0, 0.0, 0.0)),
-        Thruster((_AFT, _BEAM, 0.0), (1.0, 0.0, 0.0)),
-        Thruster((_AFT, 0.0, -_HEIGHT), (1.0, 0.0, 0.0)),
-        Thruster((_AFT, 0.0, _HEIGHT), (1.0, 0.0, 0.0)),
+        Thruster((_AFT, -_ARM, 0.0), (1.0, 0.0, 0.0), _MAX, _MIN),
+        Thruster((_AFT, _ARM, 0.0), (1.0, 0.0, 0.0), _MAX, _MIN),
+        Thruster((_AFT, 0.0, -_ARM), (1.0, 0.0, 0.0), _MAX, _MIN),
+        Thruster((_AFT, 0.0, _ARM), (1.0, 0.0, 0.0), _MAX, _MIN),
     ),
 }
 

@@ -315,6 +315,35 @@ class VehicleModel:
         nu_r = np.asarray(nu_r, dtype=float)
         return float(0.5 * nu_r @ self.mass_matrix @ nu_r)
 
+    def scaled(self, mass: float = 1.0, added_mass: float = 1.0, damping: float = 1.0,
+               buoyancy: float = 1.0) -> VehicleModel:
+        """A copy with scaled numbers, e.g. a controller's imperfect model of the plant.
+
+        Parameters
+        ----------
+        mass : float
+            Factor on m and the inertia (so W scales too; r_g unchanged).
+        added_mass : float
+            Factor on M_A.
+        damping : float
+            Factor on D_lin and D_quad.
+        buoyancy : float
+            Factor on B.
+
+        Raises
+        ------
+        ConfigError
+            Naming the factor when it is not > 0.
+        """
+        factors = {"mass": mass, "added_mass": added_mass, "damping": damping, "buoyancy": buoyancy}
+        for key, value in factors.items():
+            _positive(value, key)
+        return VehicleModel(self.mass * mass, self.inertia * mass, self.r_g, self.r_b,
+                            buoyancy=self.buoyancy * buoyancy, rho=self.rho, gravity=self.gravity,
+                            added_mass=self.added_mass * added_mass, linear_damping=self.linear_damping * damping,
+                            quadratic_damping=self.quadratic_damping * damping, origin=self.origin,
+                            name=f"{self.name} (scaled)" if self.name else "scaled")
+
     def describe(self) -> str:
         """A few lines: name, where O is, mass, W and B, the diagonal of M."""
         return (f"{self.name or 'vehicle'}: O at {self.origin}; m = {self.mass:g} kg, W = {self.weight:.2f} N, "

@@ -1,0 +1,84 @@
+"""Built-in vehicles by name: a model and its thrusters, for ``model = "..."`` in scenario files.
+
+>>> from auvtrack import vehicles
+>>> vehicles.names()
+('bluerov2-heavy', 'four-thruster-auv', 'six-thruster-auv')
+>>> v = vehicles.get("four-thruster-auv")
+>>> len(v.thrusters), v.model.origin.split(";")[0]
+(4, 'the centre of the hull (CO)')
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from ..errors import ConfigError
+from ..thrusters import PRESETS, Thruster
+from . import bluerov2
+from .model import VehicleModel
+from .spheroid import remus100_hull
+
+__all__ = ["Vehicle", "get", "names"]
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """A built-in vehicle.
+
+    Attributes
+    ----------
+    name : str
+    model : VehicleModel
+        Its 6-DOF model (``model.origin`` says where O is).
+    thrusters : tuple of Thruster
+        Positions from the same O, body axes, with their limits.
+    description : str
+        One line for listings.
+    """
+
+    name: str
+    model: VehicleModel
+    thrusters: tuple[Thruster, ...]
+    description: str
+
+
+def _bluerov2() -> Vehicle:
+    return Vehicle("bluerov2-heavy", bluerov2.model(), bluerov2.thrusters(),
+                   "BlueROV2 Heavy (von Benzon et al. 2022): eight T200 thrusters (+-30.4 N), fully actuated")
+
+
+def _lecture(name: str, preset: str, what: str) -> Callable[[], Vehicle]:
+    def build() -> Vehicle:
+        thrusters = PRESETS[preset]
+        return Vehicle(name, remus100_hull(len(thrusters), name), thrusters,
+                       f"the lecture's {what} on the REMUS 100 spheroid hull (1.6 m, 31 kg), thrusters 25 N ahead, "
+                       "20 N astern")
+    return build
+
+
+_BUILDERS: dict[str, Callable[[], Vehicle]] = {
+    "bluerov2-heavy": _bluerov2,
+    "four-thruster-auv": _lecture("four-thruster-auv", "four-thruster",
+                                  "Figure 6 AUV: four thrusters along x (u, q, r)"),
+    "six-thruster-auv": _lecture("six-thruster-auv", "six-thruster",
+                                 "Figure 5 AUV: six thrusters (u, w, p, q, r)"),
+}
+
+
+def names() -> tuple[str, ...]:
+    """Names of the built-in vehicles, sorted."""
+    return tuple(sorted(_BUILDERS))
+
+
+def get(name: str) -> Vehicle:
+    """The built-in vehicle ``name`` (a new object each call).
+
+    Raises
+    ------
+    ConfigError
+        Key ``"model"`` when the name is unknown; the message lists the names.
+    """
+    if name not in _BUILDERS:
+        raise ConfigError("model", f"unknown vehicle {name!r}; built-in: {', '.join(names())}")
+    return _BUILDERS[name]()
