@@ -69,6 +69,8 @@ def main(calls: int = 20000) -> None:
     assert not alloc(small).saturated and alloc(large).saturated
     print("allocation, 6 x 8 B, +-30 N:")
     print(f"  within limits (pseudo-inverse)       {per_call(lambda: alloc(small), calls // 4):7.2f}")
+    small_list = small.tolist()
+    print(f"  within limits, allocate_list         {per_call(lambda: alloc.allocate_list(small_list), calls):7.2f}")
     print(f"  saturated (lsq_linear + QP)          {per_call(lambda: alloc(large), calls // 100):7.2f}")
 
 

@@ -163,3 +163,16 @@ def test_unlimited_thrusters_allocate_by_pseudo_inverse():
     alloc = Allocator.from_thrusters(th)
     out = alloc([1000.0, 0, 0, 0, 0, 100.0])
     np.testing.assert_allclose(configuration_matrix(th) @ out.forces, [1000, 0, 0, 0, 0, 100], atol=1e-9)
+
+
+def test_the_list_kernel_gives_the_same_allocation():
+    rng = np.random.default_rng(3)
+    b, lower, upper = random_case(rng, 8)
+    alloc = Allocator(b, lower, upper)
+    for scale in (1.0, 300.0):  # within limits (fast path) and saturated (fallback)
+        tau = rng.normal(size=6) * scale
+        forces, achieved, saturated = alloc.allocate_list(tau.tolist())
+        out = alloc(tau)
+        np.testing.assert_allclose(forces, out.forces, atol=1e-12)
+        np.testing.assert_allclose(achieved, out.tau, atol=1e-12)
+        assert saturated == out.saturated == (scale > 1)

@@ -13,7 +13,7 @@ from auvtrack.errors import ConfigError
 from auvtrack.thrusters import analyse, configuration_matrix
 from auvtrack.vehicles import bluerov2
 from auvtrack.vehicles.config import dynamics_from_table
-from auvtrack.vehicles.spheroid import lamb_k_factors
+from auvtrack.vehicles.hull import spheroid_k_factors
 from dynamics_helpers import energy_balance, free_frequency
 
 
@@ -60,11 +60,11 @@ def _lamb_by_quadrature(a: float, b: float):
 
 @pytest.mark.parametrize("ratio", [1.05, 2.0, 5.0, 1.6 / 0.19])
 def test_lamb_k_factors_equal_the_potential_flow_integrals(ratio):
-    np.testing.assert_allclose(lamb_k_factors(ratio, 1.0), _lamb_by_quadrature(ratio, 1.0), rtol=1e-7)
+    np.testing.assert_allclose(spheroid_k_factors(ratio, 1.0), _lamb_by_quadrature(ratio, 1.0), rtol=1e-7)
 
 
 def test_lamb_k_factors_tend_to_the_sphere():
-    k1, k2, kp = lamb_k_factors(1.0001, 1.0)
+    k1, k2, kp = spheroid_k_factors(1.0001, 1.0)
     np.testing.assert_allclose([k1, k2, kp], [0.5, 0.5, 0.0], atol=1e-3)
 
 
@@ -74,7 +74,7 @@ def test_the_hull_carries_the_published_remus_numbers():
     mass = 4 / 3 * math.pi * 1026 * a * b * b
     assert m.mass == pytest.approx(mass) and mass == pytest.approx(31.03, abs=0.005)
     assert m.weight == m.buoyancy and tuple(m.r_g) == (0, 0, 0.02)
-    k1, k2, kp = lamb_k_factors(a, b)
+    k1, k2, kp = spheroid_k_factors(a, b)
     iy = 0.2 * mass * (a * a + b * b)
     np.testing.assert_allclose(np.diag(m.added_mass), [mass * k1, mass * k2, mass * k2, 0.3 * 0.4 * mass * b * b,
                                                        kp * iy, kp * iy])

@@ -23,7 +23,9 @@ range; the part outside is not counted as saturation.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from operator import mul
 
 import numpy as np
 import qpsolvers
@@ -108,6 +110,8 @@ class Allocator:
         self._qp_upper = np.where(np.isfinite(hi), hi, 1e20)
         for a in (self.matrix, self.lower, self.upper, self.weights, self.pseudo_inverse, self.projection):
             a.flags.writeable = False
+        self._pinv_rows, self._b_rows = self.pseudo_inverse.tolist(), b.tolist()
+        self._lower_list, self._upper_list = lo.tolist(), hi.tolist()
 
     @classmethod
     def from_thrusters(cls, thrusters, weights: ArrayLike | None = None, tol: float = 1e-9) -> Allocator:
@@ -148,3 +152,15 @@ class Allocator:
                 fit = best
         achieved = self.matrix @ fit
         return Allocation(fit, achieved, not self._met(fit, target))
+
+    def allocate_list(self, tau: Sequence[float]) -> tuple[list[float], list[float], bool]:
+        """:meth:`__call__` for a right-hand side: lists of floats in and out, ``(forces, tau, saturated)``.
+
+        Within the limits this is the pseudo-inverse product in plain Python
+        (no arrays built); otherwise it falls back to :meth:`__call__`.
+        """
+        f = [sum(map(mul, row, tau)) for row in self._pinv_rows]
+        if all(lo <= x <= hi for lo, x, hi in zip(self._lower_list, f, self._upper_list)):
+            return f, [sum(map(mul, row, f)) for row in self._b_rows], False
+        out = self(np.array(tau, dtype=float))
+        return out.forces.tolist(), out.tau.tolist(), out.saturated

@@ -197,10 +197,12 @@ class VehicleModel:
         return restoring_forces(np.asarray(eta, dtype=float)[3:6], self.weight, self.buoyancy, self.r_g, self.r_b)
 
     def potential_energy(self, eta: ArrayLike) -> float:
-        """Potential energy of weight and buoyancy, J, zero at O's depth 0 and level attitude of the moments.
+        """Potential energy of weight and buoyancy, J (an additive constant aside).
 
         ``U = -(W - B) z - e3^T J1(eta) (W r_g - B r_b)`` (NED: z down), whose
-        gradient along the motion is ``nu^T g(eta)``.
+        rate along any motion is ``nu^T g(eta)``: with ``g`` on the left of the
+        equations of motion, ``1/2 nu^T M nu + U`` changes only by the work of
+        tau and the damping.
         """
         eta = np.asarray(eta, dtype=float)
         phi, theta = eta[3], eta[4]

@@ -7,7 +7,7 @@ hull, CO; the CG is 2 cm below it and the centre of buoyancy at O.
 
 - m = 4/3 pi rho a b^2 (31.03 kg at rho = 1026), W = B = m g.
 - Inertia at the CG: I_x = 2/5 m b^2, I_y = I_z = 1/5 m (a^2 + b^2).
-- Added mass about CO from Lamb's k-factors (:func:`lamb_k_factors`):
+- Added mass about CO from Lamb's k-factors (:func:`~auvtrack.vehicles.hull.spheroid_k_factors`):
   M_A = diag(m k1, m k2, m k2, 0.3 I_x, k' I_y, k' I_y).
 - Linear damping from Fossen's time constants and damping ratios:
   diag(M11/20, M22/20, M33/20, 2 0.3 w_roll M44, 2 0.8 w_pitch M55, M66/1)
@@ -32,37 +32,16 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from .hull import hoerner_cross_flow_coefficient, spheroid_k_factors
 from .model import VehicleModel
 
-__all__ = ["lamb_k_factors", "spheroid_added_mass", "remus100_hull", "LENGTH", "DIAMETER", "RHO", "GRAVITY"]
+__all__ = ["spheroid_added_mass", "remus100_hull", "LENGTH", "DIAMETER", "RHO", "GRAVITY"]
 
 LENGTH, DIAMETER, RHO, GRAVITY = 1.6, 0.19, 1026.0, 9.81
 R_G = (0.0, 0.0, 0.02)
 AXIAL_CD = 0.42
-CROSSFLOW_CD = 1.198
+CROSSFLOW_CD = hoerner_cross_flow_coefficient(DIAMETER, DIAMETER)  # B/2T = 0.5: 1.198
 POD_AREA, POD_CD, POD_RADIUS = 0.1 * 0.08, 1.0, 0.15
-
-
-def lamb_k_factors(a: float, b: float) -> tuple[float, float, float]:
-    """Lamb's added-mass factors (k1, k2, k') of a prolate spheroid with semi-axes a > b.
-
-    ``e = sqrt(1 - (b/a)^2)``; ``alpha0 = 2 (1 - e^2)/e^3 (1/2 ln((1+e)/(1-e)) - e)``,
-    ``beta0 = 1/e^2 - (1 - e^2)/(2 e^3) ln((1+e)/(1-e))``; ``k1 = alpha0/(2 - alpha0)``
-    (axial), ``k2 = beta0/(2 - beta0)`` (transverse),
-    ``k' = e^4 (beta0 - alpha0) / ((2 - e^2)(2 e^2 - (2 - e^2)(beta0 - alpha0)))``
-    (rotation about a transverse axis). A sphere (e -> 0) has k1 = k2 = 1/2, k' = 0;
-    a slender body has k1 -> 0, k2 -> 1.
-    """
-    if not a > b > 0:
-        raise ValueError(f"need a > b > 0, got a = {a}, b = {b}")
-    e = math.sqrt(1.0 - (b / a) ** 2)
-    log = math.log((1.0 + e) / (1.0 - e))
-    alpha0 = 2.0 * (1.0 - e**2) / e**3 * (0.5 * log - e)
-    beta0 = 1.0 / e**2 - (1.0 - e**2) / (2.0 * e**3) * log
-    k1 = alpha0 / (2.0 - alpha0)
-    k2 = beta0 / (2.0 - beta0)
-    k_prime = e**4 * (beta0 - alpha0) / ((2.0 - e**2) * (2.0 * e**2 - (2.0 - e**2) * (beta0 - alpha0)))
-    return k1, k2, k_prime
 
 
 def spheroid_added_mass(mass: float, a: float, b: float, roll_factor: float = 0.3) -> NDArray:
@@ -71,7 +50,7 @@ def spheroid_added_mass(mass: float, a: float, b: float, roll_factor: float = 0.
     ``roll_factor`` r44 (0.3 in Fossen's REMUS 100): an ideal fluid adds no roll
     inertia to a body of revolution; the published model adds 30 % of I_x.
     """
-    k1, k2, kp = lamb_k_factors(a, b)
+    k1, k2, kp = spheroid_k_factors(a, b)
     ix, iy = 0.4 * mass * b**2, 0.2 * mass * (a**2 + b**2)
     return np.array([mass * k1, mass * k2, mass * k2, roll_factor * ix, kp * iy, kp * iy])
 
