@@ -1,16 +1,19 @@
-"""The dynamic law's feedforward (D2) and computed torque (D3), against independent truth."""
+"""The dynamic law: computed torque (D3) and its float kernel, against independent truth.
+
+The rate (D2) itself is tested against finite differences in ``test_lawrate.py`` (``KinematicController.rate``).
+"""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
-from auvtrack import Actuation, ConstantCurrent, KinematicController
-from auvtrack.kinematics import j2, j2_rate, jacobian
-from auvtrack.references import LookAt, Reference, Spiral
-from auvtrack.velocity_control import ComputedTorque, force_basis, kinematic_law_rate
+from auvtrack import Actuation, KinematicController
+from auvtrack.currents import ExpressionCurrent
+from auvtrack.expressions import parse
+from auvtrack.kinematics import jacobian
+from auvtrack.references import Reference, Spiral, Tangent
+from auvtrack.velocity_control import ComputedTorque, force_basis
 
 MASKS = [
     ("u v w p q r", "x y z phi theta psi"),
@@ -35,92 +38,36 @@ def current(t):
             np.array([0.05, -0.03, 0.01]) * 0.8 * np.cos(0.8 * t))
 
 
-def law(actuation, t, eta, nu_r, lam=(1.0, 2.0, 3.0, 1.5, 2.5, 0.5)):
-    k = len(actuation.actuated)
-    return kinematic_law_rate(actuation, np.asarray(lam[:k]), eta, nu_r, *reference(t), *current(t))
-
-
-state = st.tuples(
-    st.floats(0, 50),
-    st.lists(st.floats(-1, 1), min_size=6, max_size=6),
-    st.lists(st.floats(-1, 1), min_size=6, max_size=6),
-    st.lists(st.floats(-1, 1), min_size=6, max_size=6),
-)
-
-
-@pytest.mark.parametrize("masks", MASKS, ids=lambda m: f"{m[0]}/{m[1]}")
-@settings(max_examples=25, deadline=None)
-@given(state)
-def test_rate_equals_finite_difference_along_the_motion(masks, s):
-    """drift + coupling @ nu_r_dot[hu] is the derivative of V_adr along any motion (chain rule)."""
-    t, eta, nu_r, nu_r_dot = (np.asarray(v, dtype=float) for v in s)
-    eta = eta * [3, 3, 3, 0.8, 0.8, 3]
-    nu_r_dot = 2 * nu_r_dot
-    a = Actuation.from_names(*masks, R_E)
-    rot = jacobian(eta[3:])
-    nu = nu_r + np.concatenate([rot[:3, :3].T @ current(t)[0], np.zeros(3)])
-    eta_dot = rot @ nu
-
-    def v_adr(h):
-        return law(a, t + h, eta + h * eta_dot, nu_r + h * nu_r_dot).v_adr
-
-    h = 1e-5
-    fd = (v_adr(h) - v_adr(-h)) / (2 * h)
-    r = law(a, t, eta, nu_r)
-    exact = r.drift + r.coupling @ nu_r_dot[list(a.unactuated)]
-    np.testing.assert_allclose(exact, fd, rtol=1e-6, atol=1e-6)
-
-
-@pytest.mark.parametrize("masks", MASKS[:2], ids=lambda m: f"{m[0]}/{m[1]}")
-@settings(max_examples=25, deadline=None)
-@given(st.floats(0, 100), st.lists(st.floats(-1, 1), min_size=6, max_size=6))
-def test_v_adr_equals_the_kinematic_controller_when_unactuated_velocities_are_zero(masks, t, pose):
-    """With nu_r[hu] = 0 (the kinematic model's assumption) V_adr is that of control.KinematicController."""
-    pose = np.asarray(pose) * [3, 3, 3, 0.8, 0.8, 3]
-    a = Actuation.from_names(*masks, R_E)
-    ref = Reference(Spiral(), LookAt())
-    cur = (0.1, 0.05, -0.02)
-    k = len(a.actuated)
-    expected = KinematicController(a, 2.0, ref, ConstantCurrent(cur)).command(t, pose)
-    eta_d, deta_d = (np.asarray(v) for v in ref(t))
-    nu_r = np.zeros(6)
-    nu_r[list(a.actuated)] = 7.0  # the law does not read the actuated entries
-    r = kinematic_law_rate(a, np.full(k, 2.0), pose, nu_r, eta_d, deta_d, np.zeros(6), cur)
-    np.testing.assert_allclose(r.v_adr, expected.v_adr, rtol=1e-10, atol=1e-10)
-    np.testing.assert_allclose(r.error, expected.error, atol=1e-12)
-
-
-@settings(max_examples=40, deadline=None)
-@given(st.lists(st.floats(-1.2, 1.2), min_size=3, max_size=3), st.lists(st.floats(-2, 2), min_size=3, max_size=3))
-def test_j2_rate_is_the_derivative_of_j2(att, rate):
-    att, rate = np.asarray(att), np.asarray(rate)
-    h = 1e-6
-    fd = (j2(att + h * rate) - j2(att - h * rate)) / (2 * h)
-    np.testing.assert_allclose(j2_rate(att, rate), fd, rtol=1e-6, atol=1e-7)
-
-
 def _random_spd(rng, n=6):
     a = rng.normal(size=(n, n))
     return a @ a.T + n * np.eye(n)
+
+
+def _law(masks, lam):
+    """A kinematic law on the spiral looking ahead, in a time-varying current."""
+    current = ExpressionCurrent([parse("0.1 + 0.05*sin(0.8*t)", "c"), parse("0.05 - 0.03*sin(0.8*t)", "c"),
+                                 parse("0.02", "c")], ["", "", ""])
+    return KinematicController(Actuation.from_names(*masks, R_E), lam, Reference(Spiral(), Tangent()), current)
 
 
 @pytest.mark.parametrize("masks", MASKS[:2], ids=lambda m: f"{m[0]}/{m[1]}")
 def test_computed_torque_gives_the_requested_actuated_accelerations(masks):
     """M^-1 (tau - n) satisfies (D1) with the unactuated accelerations it causes itself."""
     rng = np.random.default_rng(1)
-    a = Actuation.from_names(*masks, R_E)
-    k = len(a.actuated)
+    k = len(Actuation.from_names(*masks, R_E).actuated)
+    law = _law(masks, rng.uniform(0.5, 3, size=k))
+    a = law.actuation
     act, un = list(a.actuated), list(a.unactuated)
     for _ in range(20):
         mass = _random_spd(rng)
         basis = np.eye(6)[:, act] if k < 6 else None
         ct = ComputedTorque(a, rng.uniform(0.5, 3, size=k), mass, basis)
         eta, nu_r, bias = rng.normal(size=6) * 0.5, rng.normal(size=6), rng.normal(size=6) * 10
-        r = law(a, rng.uniform(0, 20), eta, nu_r)
+        r = law.rate(rng.uniform(0, 20), eta, nu_r)
         tau = ct(r, nu_r, bias)
         acc = np.linalg.solve(mass, tau - bias)
-        v_adr_dot = r.drift + r.coupling @ acc[un]
-        np.testing.assert_allclose(acc[act], v_adr_dot + ct.gain * (r.v_adr - nu_r[act]), rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(acc[act], r.drift + r.coupling @ acc[un] + ct.gain * (r.v_adr - nu_r[act]),
+                                   rtol=1e-9, atol=1e-9)
         np.testing.assert_allclose(tau[un], 0.0, atol=1e-9)  # only the forces the thrusters can make
 
 
@@ -146,23 +93,23 @@ def test_too_few_thruster_forces_is_refused():
 
 @pytest.mark.parametrize("masks", MASKS, ids=lambda m: f"{m[0]}/{m[1]}")
 def test_float_kernel_equals_the_numpy_statement(masks):
-    """velocity_kernel.DynamicLawKernel computes the same tau, V_adr and error as the NumPy law."""
+    """velocity_kernel.DynamicLawKernel gives the tau, V_adr and error of kinematic_law_rate + ComputedTorque."""
     from auvtrack.velocity_kernel import DynamicLawKernel
 
     rng = np.random.default_rng(2)
-    a = Actuation.from_names(*masks, R_E)
-    k = len(a.actuated)
+    k = len(Actuation.from_names(*masks, R_E).actuated)
     lam, kv = rng.uniform(0.5, 3, size=k), rng.uniform(0.5, 3, size=k)
+    law = _law(masks, lam)
     mass = _random_spd(rng)
     basis = np.linalg.qr(rng.normal(size=(6, k)))[0] if k < 6 else np.eye(6)
-    kernel = DynamicLawKernel(a, lam, kv, np.linalg.inv(mass), basis)
-    ct = ComputedTorque(a, kv, mass, basis)
+    kernel = DynamicLawKernel(law.actuation, lam, kv, np.linalg.inv(mass), basis)
+    ct = ComputedTorque(law.actuation, kv, mass, basis)
     for _ in range(20):
         t = rng.uniform(0, 30)
         eta, nu_r, bias = rng.normal(size=6) * 0.6, rng.normal(size=6), rng.normal(size=6) * 10
-        ref, cur = reference(t), current(t)
-        r = kinematic_law_rate(a, lam, eta, nu_r, *ref, *cur)
-        tau, v_adr, err = kernel(eta.tolist(), nu_r.tolist(), *(x.tolist() for x in ref), *(x.tolist() for x in cur),
+        r = law.rate(t, eta, nu_r)
+        jet = [list(v) for v in law.reference.jet(t)]
+        tau, v_adr, err = kernel(eta.tolist(), nu_r.tolist(), *jet, law.current(t), law.current.rate(t),
                                  bias.tolist())
         np.testing.assert_allclose(v_adr, r.v_adr, rtol=1e-11, atol=1e-11)
         np.testing.assert_allclose(err, r.error, rtol=1e-11, atol=1e-12)
@@ -171,19 +118,11 @@ def test_float_kernel_equals_the_numpy_statement(masks):
 
 # ------------------------------------------------------------------ closed loop with a known model
 def _model():
-    """A REMUS-like hull about O with the CG below it (numbers of dynamics.md, rounded)."""
-    from auvtrack.vehicles.rigid_body import coriolis_from_mass, restoring_forces, rigid_body_mass
+    """The Figure 6 AUV's REMUS hull about O (CO), CG 2 cm below it: M and n(x) = C nu_r + D nu_r + g."""
+    from auvtrack.vehicles import get
 
-    m, r_g = 31.0, np.array([0.0, 0.0, 0.02])
-    mass = rigid_body_mass(m, [0.11, 3.45, 3.45], r_g) + np.diag([0.9, 29.0, 29.0, 0.03, 4.9, 4.9])
-    d_lin, d_quad = np.diag([1.5, 2.0, 40.0, 0.5, 10.0, 5.0]), np.diag([3.0, 60.0, 60.0, 0.1, 5.0, 5.0])
-    weight = m * 9.81
-
-    def bias(eta, nu_r):
-        return (coriolis_from_mass(mass, nu_r) @ nu_r + (d_lin + d_quad * np.abs(nu_r)) @ nu_r
-                + restoring_forces(eta[3:], weight, weight, r_g, np.zeros(3)))
-
-    return mass, bias
+    model = get("four-thruster-auv").model
+    return model.mass_matrix, lambda eta, nu_r: np.asarray(model.forces_list(list(eta), list(nu_r)))
 
 
 def test_closed_loop_velocity_error_decays_at_kv_and_e_converges():

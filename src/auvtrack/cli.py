@@ -149,6 +149,10 @@ def _check(args) -> int:
         from .sweeps import parse_sweep
 
         print(parse_sweep(scenario.document, scenario.name).describe())
+    if scenario.dynamics is not None:
+        from .thrust_check import thrust_report
+
+        print("\n".join(thrust_report(scenario)))
     return 0
 
 

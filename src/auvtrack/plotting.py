@@ -221,9 +221,12 @@ FIGURES = {
 
 def save_all(result: Result, folder: str | Path) -> list[Path]:
     """Write the PNG figures of a run into ``folder``; return their paths."""
+    from .dynamic_plots import FIGURES as DYNAMIC
+    from .dynamic_plots import is_dynamic
+
     folder = Path(folder)
     written = []
-    for name, make in FIGURES.items():
+    for name, make in {**FIGURES, **(DYNAMIC if is_dynamic(result) else {})}.items():
         path = folder / name
         make(result).savefig(path)
         written.append(path)

@@ -125,6 +125,14 @@ def report_html(result: Result) -> str:
     vel_groups = [g for g in vel_groups if g[1]]
     figures = [_paths_figure(result), _series_figure(result, err_groups, "tracking error", log_norm=True),
                _series_figure(result, vel_groups, "commands and free states")]
+    if "u_cmd" in result.data:  # a dynamic run: thrusts, and the velocity loop commanded against achieved
+        thrusts = sorted((n for n in result.data if n.startswith("thrust_")), key=lambda n: int(n[7:]))
+        loop = [(f"{n} relative to the water: commanded V_adr and achieved", [(f"{n}_cmd", f"{n} commanded"),
+                                                                             (n, f"{n} achieved")],
+                 "m/s" if n in LINEAR else "rad/s") for n in LINEAR + ANGULAR if n in actuated]
+        figures += [_series_figure(result, [("thrust of each thruster (limits: summary.json)",
+                                             [(n, n) for n in thrusts], "N")], "thrusters"),
+                    _series_figure(result, loop, "velocities commanded and achieved")]
     parts = [fig.to_html(full_html=False, include_plotlyjs=(i == 0), config={"displaylogo": False})
              for i, fig in enumerate(figures)]
     title = html.escape(f"auvtrack: {result.scenario}")
@@ -134,9 +142,7 @@ def report_html(result: Result) -> str:
 <style>{PAGE_STYLE}</style></head><body>
 <h1>{title}</h1>
 {_table(_summary_rows(result))}
-{parts[0]}
-{parts[1]}
-{parts[2]}
+{"".join(parts)}
 <details><summary>scenario document</summary><pre>{document}</pre></details>
 </body></html>
 """

@@ -170,8 +170,31 @@ class Result:
             "controlled": list(self.controlled),
             "integration": {"nfev": self.nfev, "steps": self.steps, "wall_time_s": self.wall_time},
             "metrics": self.metrics(),
+            **({"thrust": self.thrust()} if self.thrust() else {}),
             "settings": self.settings,
         }
+
+    def thrust(self) -> dict:
+        """Thruster use of a dynamic run: peak of each as a fraction of its limit, and time saturated.
+
+        The fraction is ``max(f / max_thrust, f / min_thrust)`` over the run
+        (1 = at a limit); ``time_saturated_s`` counts the samples flagged
+        ``saturated`` times the sample interval. Empty for a kinematic run.
+        """
+        limits = self.settings.get("dynamics", {}).get("thrust_limits") if isinstance(self.settings, dict) else None
+        if not limits or "thrust_1" not in self.data:
+            return {}
+        peak, fraction = {}, {}
+        for i, (lo, hi) in enumerate(limits):
+            f = self.data[f"thrust_{i + 1}"]
+            name = f"thrust_{i + 1}"
+            peak[name] = float(np.abs(f).max())
+            ratios = [f.max() / hi if hi else 0.0, f.min() / lo if lo else 0.0]
+            fraction[name] = float(max(ratios)) if all(math.isfinite(v) for v in (lo, hi)) else None
+        dt = float(self.t[1] - self.t[0]) if self.t.size > 1 else 0.0
+        saturated = self.data.get("saturated", np.zeros(1))
+        return {"peak_N": peak, "peak_fraction_of_limit": fraction,
+                "time_saturated_s": float(np.count_nonzero(saturated) * dt)}
 
     # ------------------------------------------------------------ export
     def to_csv(self, path: str | Path) -> None:

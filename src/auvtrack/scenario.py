@@ -22,6 +22,7 @@ from .catalog import REQUIRED, Kind
 from .checks import is_number, number, vector
 from .control import KinematicController, _gains
 from .currents import ConstantCurrent, ExpressionCurrent
+from .dynamics_spec import Dynamics, dynamic_loop, read_dynamics
 from .errors import ConfigError, NotRealizableError
 from .expressions import CONSTANTS, FUNCTIONS, parse
 from .integrate import METHODS
@@ -131,6 +132,7 @@ class Scenario:
     as_printed: bool = False
     document: dict = field(default_factory=dict, compare=False, repr=False)
     thrusters: ThrustAnalysis | None = field(default=None, compare=False, repr=False)
+    dynamics: Dynamics | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self):
         for name, kind, what in (("actuation", Actuation, "an Actuation"), ("reference", Reference, "a Reference "
@@ -163,13 +165,18 @@ class Scenario:
             self.actuation, self.gain, self.reference, self.current, as_printed=self.as_printed
         )
 
-    def plant(self) -> KinematicPlant:
-        """The vehicle model of this scenario: the kinematic plant (eq. 8-10) in its current."""
+    def plant(self):
+        """The vehicle model of this scenario in its current: kinematic (eq. 8-10), or Fossen's with dynamics."""
+        if self.dynamics is not None:
+            return self.dynamics.plant(self.current)
         return KinematicPlant(self.actuation, self.current)
 
     def closed_loop(self) -> ClosedLoop:
-        """Plant and law composed: the ``f(t, x)`` the integrator sees."""
-        return ClosedLoop(self.controller(), self.plant())
+        """Plant, law and (with dynamics) the velocity and allocation stages: the ``f(t, x)`` the integrator sees."""
+        law = self.controller()
+        if self.dynamics is not None:
+            return dynamic_loop(law, self.plant(), self.dynamics.stages(law), self.dynamics.rate)
+        return ClosedLoop(law, self.plant())
 
     def check_signals(self, n: int = 11) -> None:
         """Refuse a reference or current that is undefined or infinite somewhere on [0, t_final].
@@ -271,7 +278,6 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
 
     veh = top.table("vehicle", required=True)
     actuation, thrust = _vehicle(veh)
-    veh.finish()
     he = actuation.he
     try:
         actuation.check()
@@ -289,7 +295,6 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
             where = f"controller.gain[{i}]" if isinstance(gain_raw, list) else "controller.gain"
             raise ConfigError(where, f"each gain must be a finite number > 0, got {g!r}")
     as_printed = ctl.boolean("as_printed", False)
-    ctl.finish()
 
     ref = top.table("reference", required=True)
     parameters = _parameters(ref)
@@ -301,6 +306,9 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
 
     ini = top.table("initial")
     pose = ini.vector("position", 3, [0.0, 0.0, 0.0]) + ini.vector("attitude", 3, [0.0, 0.0, 0.0])
+    dynamics = read_dynamics(veh, ctl, ini, _thrusters(veh))
+    veh.finish()
+    ctl.finish()
     ini.finish()
 
     sim = top.table("simulation")
@@ -317,7 +325,7 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
     sim.finish()
 
     try:
-        return Scenario(
+        scenario = Scenario(
             name=name,
             description=description,
             actuation=actuation,
@@ -329,16 +337,27 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
             as_printed=as_printed,
             document=document,
             thrusters=thrust,
+            dynamics=dynamics,
         )
     except ConfigError as exc:
         if exc.key not in _FILE_KEYS:
             raise
         raise type(exc)(_FILE_KEYS[exc.key], exc.message) from None
+    if dynamics is not None:
+        scenario.closed_loop()  # checks K_v counts and that the thrusters can steer the actuated velocities
+    return scenario
 
 
 def _actuated(veh: Table):
-    """ha from ``actuated`` names, a ``thrusters`` preset, or ``[[vehicle.thruster]]`` tables."""
+    """ha from ``actuated`` names, a ``thrusters`` preset, ``[[vehicle.thruster]]`` tables or a built-in vehicle."""
     given = [k for k in ("actuated", "thrusters", "thruster") if veh.has(k)]
+    dyn = veh.raw("dynamics") if veh.has("dynamics") else None
+    builtin = dyn.get("model") if isinstance(dyn, dict) else None
+    if not given and isinstance(builtin, str):
+        from .vehicles import get
+
+        analysis = analyse(get(builtin).thrusters)  # the built-in vehicle's own thrusters
+        return analysis.ha, analysis
     if len(given) != 1:
         what = "none of" if not given else "more than one of"
         raise ConfigError("vehicle", f"{what} actuated, thrusters, thruster: give exactly one")
@@ -347,22 +366,35 @@ def _actuated(veh: Table):
     if given[0] == "thrusters":
         preset = veh.string("thrusters", choices=PRESETS)
         return _preset(preset)
-    else:
-        items = veh.raw("thruster")
-        if not isinstance(items, list) or not items:
-            raise ConfigError("vehicle.thruster", "expected one or more [[vehicle.thruster]] tables")
-        thrusters = []
-        for i, item in enumerate(items):
-            tab = Table(item, f"vehicle.thruster[{i}]")
-            position = tab.vector("position", 3)
-            direction = tab.vector("direction", 3)
-            if not any(direction):
-                raise ConfigError(f"vehicle.thruster[{i}].direction", "must not be the zero vector")
-            max_thrust = tab.number("max_thrust", None, positive=True) if tab.has("max_thrust") else None
-            tab.finish()
-            thrusters.append(Thruster(position, direction, max_thrust))
-    analysis = analyse(thrusters)
+    analysis = analyse(_thrusters(veh))
     return analysis.ha, analysis
+
+
+def _thrusters(veh: Table) -> tuple[Thruster, ...]:
+    """The thrusters ``[vehicle]`` gives: a preset or ``[[vehicle.thruster]]`` tables; empty otherwise."""
+    if veh.has("thrusters"):
+        return PRESETS[veh.string("thrusters", choices=PRESETS)]
+    if not veh.has("thruster"):
+        return ()
+    items = veh.raw("thruster")
+    if not isinstance(items, list) or not items:
+        raise ConfigError("vehicle.thruster", "expected one or more [[vehicle.thruster]] tables")
+    thrusters = []
+    for i, item in enumerate(items):
+        tab = Table(item, f"vehicle.thruster[{i}]")
+        position = tab.vector("position", 3)
+        direction = tab.vector("direction", 3)
+        if not any(direction):
+            raise ConfigError(f"vehicle.thruster[{i}].direction", "must not be the zero vector")
+        max_thrust = tab.number("max_thrust", None, positive=True) if tab.has("max_thrust") else None
+        min_thrust = tab.number("min_thrust") if tab.has("min_thrust") else None
+        lag = tab.number("time_constant", 0.0, minimum=0.0)
+        tab.finish()
+        try:
+            thrusters.append(Thruster(position, direction, max_thrust, min_thrust, lag))
+        except ConfigError as err:
+            raise ConfigError(f"vehicle.thruster[{i}].{err.key}", err.message) from None
+    return tuple(thrusters)
 
 
 def _preset(preset: str):

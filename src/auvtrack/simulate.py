@@ -35,12 +35,19 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     """
     loop = scenario.closed_loop()
     sim = scenario.simulation
-    max_step = sim.max_step if sim.max_step is not None else 1.0 / max(scenario.gain)
+    fastest = max(scenario.gain + (scenario.dynamics.velocity_gain if scenario.dynamics is not None else ()))
+    max_step = sim.max_step if sim.max_step is not None else 1.0 / fastest
     if sim.t_final / max_step > sim.max_steps:
         raise ConfigError("simulation", f"t_final / max_step = {sim.t_final / max_step:.3g} steps exceeds max_steps = "
                           f"{sim.max_steps} (max_step is 1 / max(gain) unless set): shorten the run or lower the gain")
-    trajectory = solve(loop, loop.initial_state(scenario.initial_pose), sim.t_final, sim.sample, method=sim.method,
-                       rtol=sim.rtol, atol=sim.atol, max_steps=sim.max_steps, max_step=max_step, progress=progress)
+    options = dict(method=sim.method, rtol=sim.rtol, atol=sim.atol, max_steps=sim.max_steps, max_step=max_step,
+                   progress=progress)
+    if scenario.dynamics is not None and scenario.dynamics.rate:
+        from .dynamic_loop import solve_sampled
+
+        trajectory = solve_sampled(loop, loop.initial_state(scenario.initial_pose), sim.t_final, sim.sample, **options)
+    else:
+        trajectory = solve(loop, loop.initial_state(scenario.initial_pose), sim.t_final, sim.sample, **options)
     return summarize(scenario, loop, trajectory, max_step)
 
 
@@ -80,6 +87,12 @@ def summarize(scenario: Scenario, loop: ClosedLoop, trajectory: Trajectory, max_
             "max_step": max_step,
         },
     }
+    if scenario.dynamics is not None:
+        from .thrusters import thrust_limits
+
+        settings["dynamics"] = scenario.dynamics.describe()
+        lower, upper = thrust_limits(scenario.dynamics.thrusters)
+        settings["dynamics"]["thrust_limits"] = [[float(lo), float(hi)] for lo, hi in zip(lower, upper)]
     dense = trajectory.dense
     return Result(
         scenario=scenario.name,
