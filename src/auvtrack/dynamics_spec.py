@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -66,7 +67,7 @@ class Dynamics:
         Built-in vehicle name, or "" for numbers given in the file.
     """
 
-    model: object
+    model: Any
     thrusters: tuple = ()
     velocity_gain: tuple[float, ...] = (1.0,)
     model_factors: dict = field(default_factory=dict)

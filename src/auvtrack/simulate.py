@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 from .actuation import OUTPUT_NAMES, VELOCITY_NAMES
 from .core import Trajectory, sample_times, solve
@@ -40,14 +41,16 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     if sim.t_final / max_step > sim.max_steps:
         raise ConfigError("simulation", f"t_final / max_step = {sim.t_final / max_step:.3g} steps exceeds max_steps = "
                           f"{sim.max_steps} (max_step is 1 / max(gain) unless set): shorten the run or lower the gain")
-    options = dict(method=sim.method, rtol=sim.rtol, atol=sim.atol, max_steps=sim.max_steps, max_step=max_step,
-                   progress=progress)
+    x0 = loop.initial_state(scenario.initial_pose)
     if scenario.dynamics is not None and scenario.dynamics.rate:
-        from .dynamic_loop import solve_sampled
+        from .dynamic_loop import SampledLoop, solve_sampled
 
-        trajectory = solve_sampled(loop, loop.initial_state(scenario.initial_pose), sim.t_final, sim.sample, **options)
+        assert isinstance(loop, SampledLoop)
+        trajectory = solve_sampled(loop, x0, sim.t_final, sim.sample, method=sim.method, rtol=sim.rtol, atol=sim.atol,
+                                   max_steps=sim.max_steps, max_step=max_step, progress=progress)
     else:
-        trajectory = solve(loop, loop.initial_state(scenario.initial_pose), sim.t_final, sim.sample, **options)
+        trajectory = solve(loop, x0, sim.t_final, sim.sample, method=sim.method, rtol=sim.rtol, atol=sim.atol,
+                           max_steps=sim.max_steps, max_step=max_step, progress=progress)
     return summarize(scenario, loop, trajectory, max_step)
 
 
@@ -68,7 +71,7 @@ def summarize(scenario: Scenario, loop: ClosedLoop, trajectory: Trajectory, max_
     sim = scenario.simulation
     data = loop.outputs(trajectory.t, trajectory.states)
     act = scenario.actuation
-    settings = {
+    settings: dict[str, Any] = {
         "description": scenario.description,
         "actuated": [n for n, a in zip(VELOCITY_NAMES, act.ha) if a],
         "controlled": [n for n, c in zip(OUTPUT_NAMES, act.he) if c],

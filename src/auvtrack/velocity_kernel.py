@@ -15,8 +15,8 @@ Tests check it against the NumPy statement at random states.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
-from operator import mul
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -27,10 +27,6 @@ from .kinematics import j1_entries
 __all__ = ["DynamicLawKernel", "invert_small", "generate"]
 
 _TWO_PI = 2.0 * math.pi
-
-
-def _dot(a, b) -> float:
-    return sum(map(mul, a, b))
 
 
 def invert_small(a: list[list[float]]) -> list[list[float]]:
@@ -260,10 +256,10 @@ class DynamicLawKernel:
         # Without unactuated velocities L = I: L M^-1 G is constant, invert it once.
         fixed = np.linalg.inv(m_inv @ g) if not self.un else None
         self.source = generate(act, self.un, self.ctl, self.r_e, self.lam, self.kv, m_inv, g, fixed)
-        namespace = {"cos": math.cos, "sin": math.sin, "remainder": math.remainder, "TWO_PI": _TWO_PI,
+        namespace: dict[str, Any] = {"cos": math.cos, "sin": math.sin, "remainder": math.remainder, "TWO_PI": _TWO_PI,
                      "j1_entries": j1_entries, "invert_small": invert_small}
         exec(compile(self.source, "<auvtrack.velocity_kernel>", "exec"), namespace)  # our own generated code
-        self._law = namespace["law"]
+        self._law: Callable[..., tuple[list[float], list[float], list[float]]] = namespace["law"]
 
     def __call__(self, eta: Sequence[float], nu_r: Sequence[float], eta_d: Sequence[float],
                  deta_d: Sequence[float], ddeta_d: Sequence[float], vc: Sequence[float], dvc: Sequence[float],
