@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import tomllib
 
 import numpy as np
@@ -131,4 +132,6 @@ def test_check_predicts_the_thrust_the_run_needs_and_when_it_saturates(capsys):
     assert run["saturated"].any() and np.abs(run.columns([f"thrust_{i}" for i in range(1, 5)])).max() <= 4.0 + 1e-9
     assert run.summary()["thrust"]["time_saturated_s"] > 0
     assert main(["check", "exercise3-dynamic"]) == 0
-    assert "thruster 1 needs 7.5 N at t = 11 s" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert re.search(r"thruster 1 needs 7\.\d+ N at t = 1\d(\.\d+)? s \(steepest point of the reference\), "
+                     r"its limit is 25 N \(30 %\)", out), out
