@@ -146,7 +146,7 @@ def test_show_prints_a_loadable_scenario(tmp_path):
 @pytest.mark.parametrize("csv, summary, text", [
     (None, None, "not a saved run (trajectory.csv, summary.json missing)"),
     ("t,x\n", "{}", "not a saved run of auvtrack (columns y, z"),
-    ("garbage\n1,2\n3\n", "{}", "cannot read the saved run"),
+    ("garbage\n1,2\n3\n", "{}", "not a saved run of auvtrack (columns t, x, y, z ... missing)"),
     ("t,x\n0,1\n", "{", "cannot read the saved run"),
 ])
 def test_remaking_from_something_that_is_not_a_run(tmp_path, csv, summary, text):

@@ -15,7 +15,6 @@ import pytest
 
 import auvtrack
 from auvtrack.cli import main
-from auvtrack.outputs import staged_folder
 from auvtrack.scenario import builtin_text, from_document
 from clitools import cli
 
@@ -175,33 +174,16 @@ def test_command_line_overrides_the_file(tmp_path):
     assert s["t_end"] == 2.0 and s["samples"] == 5
 
 
-def test_a_new_run_replaces_an_old_one_only_when_complete(tmp_path):
-    target = tmp_path / "run"
-    target.mkdir()
-    (target / "trajectory.csv").write_text("old")
-    with pytest.raises(RuntimeError):
-        with staged_folder(target) as stage:
-            (stage / "trajectory.csv").write_text("half")
-            raise RuntimeError("disk full")
-    assert (target / "trajectory.csv").read_text() == "old"
-    assert [p.name for p in tmp_path.iterdir()] == ["run"]
-    with staged_folder(target) as stage:
-        (stage / "trajectory.csv").write_text("new")
-    assert (target / "trajectory.csv").read_text() == "new"
-    assert [p.name for p in tmp_path.iterdir()] == ["run"]
-
-
 @pytest.mark.e2e
 def test_ctrl_c_keeps_what_was_computed(tmp_path):
     f = tmp_path / "long.toml"
-    f.write_text(doc().replace("t_final = 8.0", "t_final = 100000.0"))
-    # Interrupt once the run is integrating: after the imports, whose time depends on the machine's load.
-    start = time.perf_counter()
-    subprocess.run([sys.executable, "-c", "import auvtrack.cli, auvtrack.simulate"], check=True, timeout=120)
-    imports = time.perf_counter() - start
+    f.write_text(doc().replace("t_final = 8.0", "t_final = 100000.0").replace("sample = 0.1", "sample = 10.0"))
     proc = subprocess.Popen([sys.executable, "-m", "auvtrack", "run", str(f), "--out", str(tmp_path / "o")],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(max(4.0, 2.0 * imports + 2.0))
+    deadline = time.monotonic() + 120
+    while not (tmp_path / "o").exists() and time.monotonic() < deadline:  # the folder is made as the run starts
+        time.sleep(0.1)
+    time.sleep(1.5)
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, out + err

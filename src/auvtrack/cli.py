@@ -1,25 +1,33 @@
 """The ``auvtrack`` command.
 
-Exit status: 0 success; 2 bad input (one line ``error: ...`` on stderr, no
+Exit status: 0 success; 1 internal error (a bug: one line naming a log file
+with the traceback); 2 bad input (one line ``error: ...`` on stderr, no
 traceback); 3 the run failed part-way (what was computed is written, status
-"failed"); 130 interrupted with Ctrl-C (what was computed is written).
+"failed"); 130 interrupted with Ctrl-C, 143 with SIGTERM (what was computed is
+written, status "interrupted").
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 from collections.abc import Callable
+import tempfile
+import traceback
 from pathlib import Path
 
-from . import __version__
+from . import __version__, interrupts
 from .errors import ConfigError, NotRealizableError
+from .outputs import OutputRefused
 
+EXIT_INTERNAL = 1
 EXIT_BAD_INPUT = 2
 EXIT_FAILED = 3
 EXIT_INTERRUPTED = 130
 DEFAULT_SCENARIO = "exercise3"
+MAX_MESSAGE = 400  #: characters of an error line
 
 
 class _Parser(argparse.ArgumentParser):
@@ -47,13 +55,20 @@ def build_parser() -> argparse.ArgumentParser:
 
     run = sub.add_parser("run", help="simulate a scenario and write its results")
     run.add_argument("scenario", nargs="?", default=DEFAULT_SCENARIO, help=f"scenario (default {DEFAULT_SCENARIO})")
-    run.add_argument("--out", metavar="DIR", help="output folder (default out/SCENARIO)")
+    run.add_argument("--out", metavar="DIR", help="output folder (default out/SCENARIO): a new or empty folder, or "
+                     "one auvtrack made; other folders are refused unless --force is given")
+    run.add_argument("--force", action="store_true",
+                     help="write into an existing folder that auvtrack did not make: only auvtrack's own files "
+                     "(trajectory.csv, summary.json, *.png, report.html, animation.*) are replaced there, "
+                     "nothing else is touched")
     run.add_argument("--t-final", type=_positive, metavar="S", help="end time, s")
     run.add_argument("--rtol", type=_positive, metavar="R", help="relative tolerance")
     run.add_argument("--atol", type=_positive, metavar="A", help="absolute tolerance")
     run.add_argument("--sample", type=_positive, metavar="DT", help="output interval, s (default 0.1)")
     run.add_argument("--method", metavar="NAME", help="solve_ivp method (RK45, DOP853, Radau, ...)")
     run.add_argument("--sweep-run", type=int, metavar="K", help="make run K of the file's [sweep] in full")
+    run.add_argument("--max-wall-time", type=_positive, metavar="S",
+                     help="wall-clock budget of the integration, s (default 30; the run fails when it is spent)")
     _video_options(run)
 
     for name, text in (("plot", "re-make the PNG figures of a saved run"),
@@ -84,7 +99,30 @@ def _video_options(cmd) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``auvtrack`` command; returns the exit status."""
+    """Entry point of the ``auvtrack`` command; returns the exit status.
+
+    Ctrl-C and SIGTERM are acted on at safe points (:mod:`auvtrack.interrupts`);
+    any exception that is not a user's error ends in one line naming a log file
+    that holds the traceback (:func:`internal_error`).
+    """
+    backend = os.environ.get("MPLBACKEND")
+    os.environ["MPLBACKEND"] = "agg"  # files only: never a window, whatever the environment says
+    try:
+        with interrupts.deferred_signals():
+            try:
+                return _main(argv)
+            except KeyboardInterrupt:
+                signum = interrupts.received() or getattr(sys.exc_info()[1], "signum", 2)
+                print("interrupted", file=sys.stderr)
+                return interrupts.exit_status(signum)
+    finally:
+        if backend is None:
+            os.environ.pop("MPLBACKEND", None)
+        else:
+            os.environ["MPLBACKEND"] = backend
+
+
+def _main(argv: list[str] | None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
@@ -110,36 +148,59 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as exc:
         print(error_line(getattr(args, "scenario", None), exc), file=sys.stderr)
         return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
-    except OSError as exc:  # e.g. --out in a folder one cannot write to
+    except OSError as exc:  # e.g. a disk full while writing
         where = f"{exc.filename}: " if exc.filename else ""
-        print(f"error: {where}{exc.strerror or exc}", file=sys.stderr)
+        print(_one_line(f"error: {where}{exc.strerror or exc}"), file=sys.stderr)
         return EXIT_BAD_INPUT
+    except MemoryError:
+        print("error: out of memory", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except Exception as exc:  # the last resort: a bug, told in one line, the traceback in a file
+        return internal_error(exc)
+
+
+def internal_error(exc: BaseException) -> int:
+    """Print ``error: internal error: ...`` with the path of a log of the full traceback; return 1."""
+    text = "".join(traceback.format_exception(exc))
+    try:
+        fd, log = tempfile.mkstemp(prefix="auvtrack-crash-", suffix=".log")
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(f"auvtrack {__version__}, argv {sys.argv!r}\n{text}")
+        where = f"the traceback is in {log}"
+    except OSError:
+        where = "no log could be written"
+    print(_one_line(f"error: internal error: {type(exc).__name__}: {exc}", f" ({where}; please report it)"),
+          file=sys.stderr)
+    return EXIT_INTERNAL
+
+
+def _one_line(text: str, tail: str = "") -> str:
+    text = " ".join(text.split())
+    if len(text) > MAX_MESSAGE:
+        text = text[: MAX_MESSAGE - 3] + "..."
+    return text + tail
 
 
 def error_line(source: str | None, exc: ConfigError) -> str:
     """``error: FILE: key: what is wrong`` on one line (FILE when the scenario is a file)."""
-    text = " ".join(str(exc).split())
-    if source and (source.endswith(".toml") or Path(source).exists()):
-        return f"error: {source}: {text}"
-    return f"error: {text}"
+    text = str(exc)
+    if source and not isinstance(exc, OutputRefused) and (source.endswith(".toml") or Path(source).exists()):
+        return _one_line(f"error: {source}: {text}")
+    return _one_line(f"error: {text}")
 
 
 def _check(args) -> int:
-    import tomllib
-
-    from .scenario import builtin_names, builtin_text, load, vehicle_analysis
+    from .budget import check_work
+    from .scenario import load, parse_toml, source_text, vehicle_analysis
 
     try:
         scenario = load(args.scenario)
     except NotRealizableError as exc:
-        text = builtin_text(args.scenario) if args.scenario in builtin_names() else Path(args.scenario).read_text()
-        actuation, thrust = vehicle_analysis(tomllib.loads(text))
+        actuation, thrust = vehicle_analysis(parse_toml(source_text(args.scenario)[0]))
         _print_analysis(actuation, thrust)
         print(error_line(args.scenario, exc), file=sys.stderr)
         return EXIT_BAD_INPUT
+    check_work(scenario)  # what run would refuse, check refuses
     print(f"{args.scenario}: valid scenario: {scenario.description or scenario.name}")
     _print_analysis(scenario.actuation, scenario.thrusters)
     sim = scenario.simulation
@@ -174,10 +235,9 @@ def _list() -> int:
 
 
 def _run(args) -> int:
-    from .outputs import staged_folder
-    from .plotting import save_all
+    from .budget import check_work
+    from .outputs import RunFolder
     from .progress import progress_bar
-    from .report import write_report
     from .scenario import load
     from .simulate import simulate
 
@@ -188,30 +248,60 @@ def _run(args) -> int:
     else:
         scenario, default_out = load(args.scenario), ""
     scenario = scenario.with_simulation(
-        t_final=args.t_final, rtol=args.rtol, atol=args.atol, sample=args.sample, method=args.method
+        t_final=args.t_final, rtol=args.rtol, atol=args.atol, sample=args.sample, method=args.method,
+        max_wall_time=args.max_wall_time,
     )
+    check_work(scenario)
     out = Path(args.out) if args.out else Path("out") / (scenario.name + default_out)
-    with progress_bar(scenario.simulation.t_final, "simulating", unit="s") as update:
-        result = simulate(scenario, progress=update)
-    with staged_folder(out) as stage:
-        result.to_csv(stage / "trajectory.csv")
-        result.to_json(stage / "summary.json")
-        written = ["trajectory.csv", "summary.json"] + [p.name for p in save_all(result, stage)]
-        written.append(write_report(result, stage / "report.html").name)
-        video_interrupted = False
-        if not args.no_video and result.t.size > 1 and result.status != "interrupted":
-            video = stage / f"animation.{args.video}"
-            try:
-                written.append(_animate(result, video).name)
-            except KeyboardInterrupt:  # keep the complete files, drop the partial video
-                video.unlink(missing_ok=True)
-                video_interrupted = True
-    _print_summary(result, out, written)
-    if video_interrupted:
-        print("the animation was interrupted; the other files are complete", file=sys.stderr)
-    if result.status == "interrupted" or video_interrupted:
-        return EXIT_INTERRUPTED
+    interrupts.checkpoint()
+    with RunFolder(out, force=args.force) as folder:
+        with progress_bar(scenario.simulation.t_final, "simulating", unit="s") as update:
+            result = simulate(scenario, progress=_checked(update))
+        # The data first, so that nothing after it (pictures, Ctrl-C) can lose the integration.
+        with folder.file("trajectory.csv") as tmp:
+            result.to_csv(tmp)
+        with folder.file("summary.json") as tmp:
+            result.to_json(tmp)
+        late = _write_views(result, folder, None if args.no_video else args.video)
+    _print_summary(result, out, folder.written)
+    signum = interrupts.received()
+    if late is not None:
+        print(f"{late}; trajectory.csv and summary.json are complete", file=sys.stderr)
+    if result.status == "interrupted" or late is not None:
+        return interrupts.exit_status(signum or 2)
     return 0 if result.ok else EXIT_FAILED
+
+
+def _checked(update):
+    """A progress callback that is also a safe point for Ctrl-C and SIGTERM."""
+    def progress(position: float) -> None:
+        interrupts.checkpoint()
+        update(position)
+
+    return progress
+
+
+def _write_views(result, folder, video: str | None) -> str | None:
+    """Pictures, report and video of a run, each written whole or not at all.
+
+    Returns None, or the reason the rest was given up (Ctrl-C or SIGTERM).
+    """
+    from .plotting import FIGURES
+    from .report import write_report
+
+    targets = [(name, lambda p, make=make: make(result).savefig(p)) for name, make in FIGURES.items()]
+    targets.append(("report.html", lambda p: write_report(result, p)))
+    if video and result.t.size > 1 and result.status != "interrupted":
+        targets.append((f"animation.{video}", lambda p: _animate(result, p)))
+    try:
+        for name, make in targets:
+            interrupts.checkpoint()
+            with folder.file(name) as tmp:
+                make(tmp)
+    except KeyboardInterrupt as exc:
+        interrupts.consume()
+        return f"interrupted ({exc.args[0] if exc.args else 'SIGINT'}) while writing {name}"
+    return None
 
 
 def _animate(result, path: Path) -> Path:
@@ -220,38 +310,32 @@ def _animate(result, path: Path) -> Path:
 
     animation = animation_for(result, path.suffix.lstrip("."))
     with progress_bar(len(animation), f"rendering {path.name}", unit="frames") as update:
-        return animation.write(path, progress=update)
+        return animation.write(path, progress=_checked(update))
 
 
 def _remake(args) -> int:
-    from .outputs import replaced_file
+    from .outputs import RunFolder
     from .plotting import FIGURES
     from .report import write_report
-    from .result import COLUMNS, Result
+    from .saved import load_saved_run
 
-    folder = Path(args.folder)
-    missing = [n for n in ("trajectory.csv", "summary.json") if not (folder / n).is_file()]
-    if missing:
-        raise ConfigError("", f"{folder}: not a saved run ({', '.join(missing)} missing)")
-    try:
-        result = Result.load(folder)
-    except (ValueError, KeyError, OSError) as exc:
-        raise ConfigError("", f"{folder}: cannot read the saved run: {exc}") from None
-    absent = [c for c in COLUMNS if c not in result.data]
-    if absent or result.t.size == 0:
-        what = f"columns {', '.join(absent[:4])} missing" if absent else "no rows"
-        raise ConfigError("", f"{folder}/trajectory.csv: not a saved run of auvtrack ({what})")
+    folder_path = Path(args.folder)
+    result = load_saved_run(folder_path)
     targets: list[tuple[str, Callable[[Path], object]]]
     if args.command == "plot":
         targets = [(name, _figure_writer(make, result)) for name, make in FIGURES.items()]
     elif args.command == "report":
         targets = [("report.html", lambda p: write_report(result, p))]
     else:
+        if result.t.size < 2:
+            raise ConfigError("", f"{folder_path}/trajectory.csv: one row only, nothing to animate")
         targets = [(f"animation.{args.video}", lambda p: _animate(result, p))]
-    for name, make in targets:
-        with replaced_file(folder / name) as tmp:
-            make(tmp)
-    print(f"wrote {folder}/: {', '.join(name for name, _ in targets)}")
+    with RunFolder(folder_path, create=False) as folder:
+        for name, make in targets:
+            interrupts.checkpoint()
+            with folder.file(name) as tmp:
+                make(tmp)
+    print(f"wrote {folder_path}/: {', '.join(name for name, _ in targets)}")
     return 0
 
 

@@ -75,6 +75,7 @@ def solve(
     atol: float = 1e-9,
     max_steps: int = 500_000,
     max_step: float = math.inf,
+    max_wall_time: float = math.inf,
     progress: Callable[[float], None] | None = None,
 ) -> Trajectory:
     """Integrate ``dx/dt = fun(t, x)`` from ``x(0) = x0`` and sample it every ``sample`` s.
@@ -86,7 +87,7 @@ def solve(
     x0 : array_like, shape (nx,)
     t_final, sample : float
         End time and output interval, s.
-    method, rtol, atol, max_steps, max_step
+    method, rtol, atol, max_steps, max_step, max_wall_time
         As in :func:`auvtrack.integrate.integrate`.
     progress : callable, optional
         Called with the simulated time after each step.
@@ -100,7 +101,7 @@ def solve(
     x0 = np.asarray(x0, dtype=float)
     start = time.perf_counter()
     run = integrate(fun, (0.0, t_final), x0, method=method, rtol=rtol, atol=atol, max_steps=max_steps,
-                    max_step=max_step, progress=progress)
+                    max_step=max_step, max_wall_time=max_wall_time, progress=progress)
     wall = time.perf_counter() - start
     if run.solution is None:
         dense: Callable[[NDArray], NDArray] = _Constant(x0)

@@ -9,6 +9,7 @@ when it fails or is interrupted with Ctrl-C, which ``solve_ivp`` cannot.
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -64,6 +65,7 @@ def integrate(
     pitch_limit: float = math.radians(89.9),
     max_steps: int = 500_000,
     max_step: float = math.inf,
+    max_wall_time: float = math.inf,
     progress: Callable[[float], None] | None = None,
 ) -> Integration:
     """Integrate ``dx/dt = fun(t, x)`` for a 6-state pose with pitch at index 4.
@@ -86,6 +88,8 @@ def integrate(
     max_steps : int
         Stop (status "failed") after this many steps: a guard against a stiff
         problem (a huge gain) taking for ever with an explicit method.
+    max_wall_time : float
+        Stop (status "failed") once this many seconds of wall time are spent.
     progress : callable, optional
         Called with the current time after each accepted step.
 
@@ -98,6 +102,7 @@ def integrate(
     pieces = []
     status, message, t_end = "ok", "completed", t0
     solver = None
+    deadline = time.perf_counter() + max_wall_time
     try:
         solver = METHODS[method](fun, t0, np.asarray(x0, dtype=float), tf, rtol=rtol, atol=atol, max_step=max_step)
         while solver.status == "running":
@@ -124,13 +129,20 @@ def integrate(
                 message = (f"step limit reached: {max_steps} steps by t = {t_end:.6g} s (a stiff problem? try a "
                            "smaller gain, looser tolerances or method = 'Radau')")
                 break
+            if time.perf_counter() > deadline and solver.status == "running":
+                status = "failed"
+                message = (f"time budget reached: {max_wall_time:g} s of integration by t = {t_end:.6g} s "
+                           f"({len(pieces)} steps; raise simulation.max_wall_time, or try a smaller gain or a "
+                           "smoother reference)")
+                break
             if progress is not None:
                 progress(solver.t)
     except SimulationFailed as exc:
         status, message = "failed", str(exc)
     except (ArithmeticError, ValueError) as exc:  # e.g. a reference expression out of its domain
         status, message = "failed", f"evaluation failed after t = {t_end:.6g} s: {exc}"
-    except KeyboardInterrupt:
-        status, message = "interrupted", f"interrupted by the user at t = {t_end:.6g} s"
+    except KeyboardInterrupt as exc:
+        who = f"by {exc.args[0]}" if exc.args and str(exc.args[0]).startswith("SIG") else "by the user"
+        status, message = "interrupted", f"interrupted {who} at t = {t_end:.6g} s"
     solution = OdeSolution(ts, pieces) if pieces else None
     return Integration(solution, t_end, status, message, solver.nfev if solver else 0, len(pieces))

@@ -25,6 +25,7 @@ from .currents import ConstantCurrent, ExpressionCurrent
 from .dynamics_spec import Dynamics, dynamic_loop, read_dynamics
 from .errors import ConfigError, NotRealizableError
 from .expressions import CONSTANTS, FUNCTIONS, parse
+from .inputs import read_text
 from .integrate import METHODS
 from .loop import ClosedLoop
 from .parts import Current
@@ -51,7 +52,13 @@ class SimulationSettings:
     method : str
         A ``solve_ivp`` method name.
     max_steps : int
-        Step limit (a guard against stiff problems taking for ever).
+        Step limit (a guard against stiff problems taking for ever); ``t_final /
+        max_step`` above it is refused before the run.
+    max_wall_time : float
+        Wall-clock budget of the integration, s: the run ends as failed when it
+        is spent (a fast-varying reference or a stiff loop needs far more steps
+        than ``t_final / max_step``). The default keeps any run within about a
+        minute (docs/scenarios.md).
     max_step : float or None
         Largest step, s. None (the default) means 1 / max(Lambda): the error
         dynamics de/dt = -Lambda e then stay inside the stability region of
@@ -70,9 +77,10 @@ class SimulationSettings:
     method: str = "DOP853"
     max_steps: int = 500_000
     max_step: float | None = None
+    max_wall_time: float = 30.0
 
     def __post_init__(self):
-        for name in ("t_final", "rtol", "atol", "sample"):
+        for name in ("t_final", "rtol", "atol", "sample", "max_wall_time"):
             object.__setattr__(self, name, number(getattr(self, name), f"simulation.{name}", positive=True))
         if self.sample > self.t_final:
             raise ConfigError("simulation.sample", f"must not exceed t_final = {self.t_final:g}, got {self.sample:g}")
@@ -229,22 +237,28 @@ def read_document(name_or_path: str) -> tuple[dict, str]:
     ConfigError
         Unknown name, unreadable or malformed file.
     """
+    text, name = source_text(name_or_path)
+    return parse_toml(text), name
+
+
+def source_text(name_or_path: str) -> tuple[str, str]:
+    """``(text, name)`` of a built-in scenario or of a scenario file (regular, at most 1 MB)."""
     if name_or_path in builtin_names():
-        text, name = builtin_text(name_or_path), name_or_path
-    else:
-        path = FsPath(name_or_path)
-        if path.suffix != ".toml" and not path.exists():
-            raise ConfigError("", f"unknown scenario {name_or_path!r} (built-in: {', '.join(builtin_names())})")
-        try:
-            text = path.read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as exc:
-            raise ConfigError("", f"cannot read file: {getattr(exc, 'strerror', None) or exc}") from None
-        name = path.stem
+        return builtin_text(name_or_path), name_or_path
+    path = FsPath(name_or_path)
+    if path.suffix != ".toml" and not path.exists():
+        raise ConfigError("", f"unknown scenario {name_or_path!r} (built-in: {', '.join(builtin_names())})")
+    return read_text(path), path.stem
+
+
+def parse_toml(text: str) -> dict:
+    """The document of a TOML text; malformed or absurdly nested text is a ConfigError."""
     try:
-        document = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError("", f"malformed TOML: {exc}") from None
-    return document, name
+    except RecursionError:
+        raise ConfigError("", "malformed TOML: nested too deeply") from None
 
 
 #: Top-level tables; [sweep] is read by :mod:`auvtrack.sweeps` (a single run ignores it).
@@ -321,6 +335,7 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
         method=sim.string("method", d.method, choices=METHODS),
         max_steps=sim.raw("max_steps", d.max_steps),
         max_step=sim.raw("max_step", d.max_step),
+        max_wall_time=sim.raw("max_wall_time", d.max_wall_time),
     )
     sim.finish()
 

@@ -1,0 +1,55 @@
+"""The work a run may cost, checked before it starts: one rule for ``run``, ``check`` and :func:`simulate`.
+
+Two limits are known before integrating, and are refused up front (a ConfigError):
+
+* steps: the integrator takes at least ``t_final / max_step`` steps, which must
+  not exceed ``simulation.max_steps`` (``max_step`` is ``1 / max(gain)`` unless
+  set, so a huge gain or a tiny ``max_step`` is refused here);
+* rows: ``trajectory.csv`` holds ``t_final / sample + 1`` rows, at most
+  :data:`MAX_ROWS` (sampling and writing cost about 0.1-0.25 ms a row, so the cap
+  keeps them within about 10-25 s and the CSV within about 60 MB).
+
+The third limit, ``simulation.max_wall_time``, bounds the integration's wall time
+while it runs (a fast-varying reference or a stiff loop takes many more steps
+than ``t_final / max_step``); see :func:`auvtrack.integrate.integrate`.
+"""
+
+from __future__ import annotations
+
+from .errors import ConfigError
+
+__all__ = ["MAX_ROWS", "effective_max_step", "check_work"]
+
+MAX_ROWS = 100_000  #: rows of trajectory.csv
+
+
+def effective_max_step(scenario) -> float:
+    """The largest integrator step, s: ``simulation.max_step``, or ``1 / max(gain)`` when unset."""
+    sim = scenario.simulation
+    dynamics = getattr(scenario, "dynamics", None)
+    fastest = max(tuple(scenario.gain) + (tuple(dynamics.velocity_gain) if dynamics is not None else ()))
+    return sim.max_step if sim.max_step is not None else 1.0 / fastest
+
+
+def check_work(scenario) -> None:
+    """Refuse a scenario whose run would exceed the step budget or the row cap.
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Raises
+    ------
+    ConfigError
+        Naming the settings to change.
+    """
+    sim = scenario.simulation
+    max_step = effective_max_step(scenario)
+    steps = sim.t_final / max_step
+    if steps > sim.max_steps:
+        raise ConfigError("simulation", f"t_final / max_step = {steps:.3g} steps exceeds max_steps = "
+                          f"{sim.max_steps} (max_step is 1 / max(gain) unless set): shorten the run or lower the gain")
+    rows = sim.t_final / sim.sample + 1
+    if rows > MAX_ROWS:
+        raise ConfigError("simulation.sample", f"t_final / sample = {rows - 1:.3g} rows for trajectory.csv, more than "
+                          f"the cap of {MAX_ROWS}: raise sample or shorten t_final")

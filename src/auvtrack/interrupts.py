@@ -1,0 +1,93 @@
+"""Ctrl-C and SIGTERM at safe points only.
+
+Python's default SIGINT handler raises KeyboardInterrupt at whatever bytecode is
+running, which can be inside a weakref callback or a finaliser, where Python
+swallows it ("Exception ignored ... KeyboardInterrupt") and the run goes on. Under
+:func:`deferred_signals`, a signal only records itself; the work loops (each
+integrator step, each block of samples, each output file, each video frame) call
+:func:`checkpoint`, which raises :class:`Interrupted` there. A second signal while
+the first is still pending raises at once (a user who insists is not made to wait).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import signal
+import threading
+from collections.abc import Iterator
+
+__all__ = ["Interrupted", "checkpoint", "deferred_signals", "pending", "consume", "received", "exit_status"]
+
+_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+_pending: list[int] = []  # received and not yet acted on
+_received: list[int] = []  # every signal received within deferred_signals
+
+
+class Interrupted(KeyboardInterrupt):
+    """Raised at a safe point after SIGINT (Ctrl-C) or SIGTERM.
+
+    Parameters
+    ----------
+    signum : int
+        The signal received.
+    """
+
+    def __init__(self, signum: int = signal.SIGINT):
+        self.signum = signum
+        super().__init__(signal.Signals(signum).name)
+
+
+def _handler(signum, frame) -> None:
+    _received.append(signum)
+    if _pending:
+        raise Interrupted(signum)
+    _pending.append(signum)
+
+
+def checkpoint() -> None:
+    """Raise :class:`Interrupted` if a signal arrived since the last :func:`consume`."""
+    if _pending:
+        raise Interrupted(_pending[0])
+
+
+def pending() -> int | None:
+    """The signal waiting to be acted on, or None."""
+    return _pending[0] if _pending else None
+
+
+def consume() -> int | None:
+    """Forget the pending signal (it has been acted on) and return it."""
+    signum = pending()
+    _pending.clear()
+    return signum
+
+
+def received() -> int | None:
+    """The first signal received within :func:`deferred_signals` (acted on or not), or None."""
+    return _received[0] if _received else None
+
+
+def exit_status(signum: int) -> int:
+    """The shell's convention: 128 + signal number (130 for SIGINT, 143 for SIGTERM)."""
+    return 128 + int(signum)
+
+
+@contextlib.contextmanager
+def deferred_signals() -> Iterator[None]:
+    """Within the block, SIGINT and SIGTERM are recorded, and acted on at :func:`checkpoint`.
+
+    Outside the main thread (where handlers cannot be installed) it does nothing.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {s: signal.signal(s, _handler) for s in _SIGNALS}
+    _pending.clear()
+    _received.clear()
+    try:
+        yield
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+        _pending.clear()
+        _received.clear()
