@@ -44,3 +44,21 @@ def saved_run(tmp_path_factory):
     out = cli_process("run", "--t-final", "30", cwd=cwd)
     assert out.returncode == 0, out.stderr
     return out, cwd / "out" / "exercise3"
+
+
+@pytest.fixture(autouse=True)
+def no_internal_error(request, monkeypatch):
+    """Fail any test whose input reaches the command line's last-resort handler (a bug, not a user's error)."""
+    import auvtrack.cli as cli
+
+    calls = []
+    original = cli.internal_error
+
+    def record(exc):
+        calls.append(exc)
+        return original(exc)
+
+    monkeypatch.setattr(cli, "internal_error", record)
+    yield
+    if request.node.get_closest_marker("internal_error_expected") is None:
+        assert not calls, f"an input reached the last-resort handler: {calls[0]!r}"

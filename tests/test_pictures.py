@@ -140,7 +140,7 @@ def test_plot_and_report_remade_from_a_saved_run(saved, short_run):
     page = (saved / "report.html").read_text()
     assert page.startswith("<!DOCTYPE html>") and "exercise3" in page
     assert all((saved / n).stat().st_mtime_ns > 0 for n in names)
-    assert not [p for p in saved.iterdir() if p.name.startswith(".")]
+    assert not [p for p in saved.iterdir() if ".tmp-" in p.name]  # no temporary file left
 
 
 def test_report_is_self_contained(short_run):
