@@ -1,7 +1,23 @@
-"""``python -m auvtrack`` runs the command line."""
+"""``python -m auvtrack`` and the ``auvtrack`` command: the command line's entry point.
+
+Ctrl-C and SIGTERM are recorded from the first line on, before the imports,
+so that a signal at any moment ends the command cleanly (exit 130 or 143),
+never in a traceback printed from inside an import.
+"""
 
 import sys
 
-from .cli import main
+from . import interrupts
 
-sys.exit(main())
+interrupts.install_early()
+
+from .cli import main as _main  # noqa: E402
+
+
+def main() -> int:
+    """Run the command line; return its exit status."""
+    return _main()
+
+
+if __name__ == "__main__":
+    sys.exit(main())

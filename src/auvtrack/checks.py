@@ -13,7 +13,22 @@ from typing import Any
 
 from .errors import ConfigError
 
-__all__ = ["is_number", "number", "vector"]
+__all__ = ["is_number", "number", "vector", "check_magnitude", "MAX_MAGNITUDE", "MIN_MAGNITUDE"]
+
+MAX_MAGNITUDE = 1e9  #: largest |number| in a scenario (m, s, 1/s, m/s, ...)
+MIN_MAGNITUDE = 1e-15  #: smallest nonzero |number|: below it, products underflow and quotients overflow
+
+
+def check_magnitude(key: str, v: float) -> float:
+    """Refuse a number no scenario means: beyond 1e9 or, unless zero, below 1e-15 in magnitude.
+
+    Such values (waypoints at 1e16 m, a speed of 1e-320 m/s, a direction of
+    1e-200) overflow or underflow inside the computation; refusing them where
+    every number is read is the one rule that keeps every later computation finite.
+    """
+    if abs(v) > MAX_MAGNITUDE or (v != 0 and abs(v) < MIN_MAGNITUDE):
+        raise ConfigError(key, f"{v:g} is out of range (0, or 1e-15 <= |x| <= 1e9)")
+    return v
 
 
 def is_number(value: Any) -> bool:
@@ -28,6 +43,7 @@ def number(value: Any, key: str, *, positive: bool = False, minimum: float | Non
     v = float(value)
     if not math.isfinite(v):
         raise ConfigError(key, f"must be finite, got {v}")
+    check_magnitude(key, v)
     if positive and v <= 0:
         raise ConfigError(key, f"must be > 0, got {v:g}")
     if minimum is not None and v < minimum:
@@ -44,7 +60,7 @@ def vector(value: Any, n: int, key: str) -> tuple[float, ...]:
     if items is None or len(items) != n or not all(is_number(v) or _is_numpy_number(v) for v in items) or not all(
             math.isfinite(float(v)) for v in items):
         raise ConfigError(key, f"expected {n} finite numbers, got {value!r}")
-    return tuple(float(v) for v in items)
+    return tuple(check_magnitude(f"{key}[{i}]", float(v)) for i, v in enumerate(items))
 
 
 def _is_numpy_number(v: Any) -> bool:

@@ -68,7 +68,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--method", metavar="NAME", help="solve_ivp method (RK45, DOP853, Radau, ...)")
     run.add_argument("--sweep-run", type=int, metavar="K", help="make run K of the file's [sweep] in full")
     run.add_argument("--max-wall-time", type=_positive, metavar="S",
-                     help="wall-clock budget of the integration, s (default 30; the run fails when it is spent)")
+                     help="wall-clock budget of the integration and sampling, s (default 30; the run fails when "
+                     "it is spent)")
     _video_options(run)
 
     for name, text in (("plot", "re-make the PNG figures of a saved run"),
@@ -110,7 +111,9 @@ def main(argv: list[str] | None = None) -> int:
     try:
         with interrupts.deferred_signals():
             try:
-                return _main(argv)
+                code = _main(argv)
+                interrupts.checkpoint()  # a signal that came when no loop was there to see it
+                return code
             except KeyboardInterrupt:
                 signum = interrupts.received() or getattr(sys.exc_info()[1], "signum", 2)
                 print("interrupted", file=sys.stderr)
@@ -125,6 +128,7 @@ def main(argv: list[str] | None = None) -> int:
 def _main(argv: list[str] | None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    interrupts.checkpoint()
     try:
         if args.command == "list":
             return _list()
@@ -298,6 +302,7 @@ def _write_views(result, folder, video: str | None) -> str | None:
             interrupts.checkpoint()
             with folder.file(name) as tmp:
                 make(tmp)
+        interrupts.checkpoint()
     except KeyboardInterrupt as exc:
         interrupts.consume()
         return f"interrupted ({exc.args[0] if exc.args else 'SIGINT'}) while writing {name}"
@@ -335,6 +340,7 @@ def _remake(args) -> int:
             interrupts.checkpoint()
             with folder.file(name) as tmp:
                 make(tmp)
+        interrupts.checkpoint()
     print(f"wrote {folder_path}/: {', '.join(name for name, _ in targets)}")
     return 0
 

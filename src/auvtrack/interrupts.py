@@ -16,7 +16,8 @@ import signal
 import threading
 from collections.abc import Iterator
 
-__all__ = ["Interrupted", "checkpoint", "deferred_signals", "pending", "consume", "received", "exit_status"]
+__all__ = ["Interrupted", "checkpoint", "deferred_signals", "pending", "consume", "received", "exit_status",
+           "install_early"]
 
 _SIGNALS = (signal.SIGINT, signal.SIGTERM)
 _pending: list[int] = []  # received and not yet acted on
@@ -72,6 +73,16 @@ def exit_status(signum: int) -> int:
     return 128 + int(signum)
 
 
+def install_early() -> None:
+    """Record SIGINT and SIGTERM from now on (the program's entry point, before its imports).
+
+    :func:`deferred_signals` then keeps what was recorded, and the command
+    acts on it at its first safe point.
+    """
+    for s in _SIGNALS:
+        signal.signal(s, _handler)
+
+
 @contextlib.contextmanager
 def deferred_signals() -> Iterator[None]:
     """Within the block, SIGINT and SIGTERM are recorded, and acted on at :func:`checkpoint`.
@@ -82,8 +93,9 @@ def deferred_signals() -> Iterator[None]:
         yield
         return
     previous = {s: signal.signal(s, _handler) for s in _SIGNALS}
-    _pending.clear()
-    _received.clear()
+    if any(h is not _handler for h in previous.values()):  # not installed early: start afresh
+        _pending.clear()
+        _received.clear()
     try:
         yield
     finally:

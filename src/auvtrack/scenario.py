@@ -19,7 +19,7 @@ from .bundled import builtin_names, builtin_text
 from .catalog import ATTITUDES as ATTITUDE_KINDS
 from .catalog import PATHS as PATH_KINDS
 from .catalog import REQUIRED, Kind
-from .checks import is_number, number, vector
+from .checks import check_magnitude, is_number, number, vector
 from .control import KinematicController, _gains
 from .currents import ConstantCurrent, ExpressionCurrent
 from .dynamics_spec import Dynamics, dynamic_loop, read_dynamics
@@ -55,8 +55,8 @@ class SimulationSettings:
         Step limit (a guard against stiff problems taking for ever); ``t_final /
         max_step`` above it is refused before the run.
     max_wall_time : float
-        Wall-clock budget of the integration, s: the run ends as failed when it
-        is spent (a fast-varying reference or a stiff loop needs far more steps
+        Wall-clock budget of the integration and the sampling, s: the run ends
+        as failed when it is spent (a fast-varying reference or a stiff loop needs far more steps
         than ``t_final / max_step``). The default keeps any run within about a
         minute (docs/scenarios.md).
     max_step : float or None
@@ -308,6 +308,7 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
         if not isinstance(g, (int, float)) or isinstance(g, bool) or not math.isfinite(g) or g <= 0:
             where = f"controller.gain[{i}]" if isinstance(gain_raw, list) else "controller.gain"
             raise ConfigError(where, f"each gain must be a finite number > 0, got {g!r}")
+        check_magnitude(f"controller.gain[{i}]" if isinstance(gain_raw, list) else "controller.gain", float(g))
     as_printed = ctl.boolean("as_printed", False)
 
     ref = top.table("reference", required=True)

@@ -11,7 +11,7 @@ import math
 from collections.abc import Iterable, Mapping
 from typing import Any
 
-from .checks import is_number
+from .checks import check_magnitude, is_number
 from .checks import number as _number
 from .errors import ConfigError
 
@@ -70,7 +70,7 @@ class Table:
         for i, item in enumerate(v):
             if not _is_number(item) or not math.isfinite(float(item)):
                 raise ConfigError(f"{self.key(name)}[{i}]", f"expected a finite number, got {item!r}")
-            out.append(float(item))
+            out.append(check_magnitude(f"{self.key(name)}[{i}]", float(item)))
         return tuple(out)
 
     def string(self, name: str, default=_MISSING, *, choices: Iterable[str] | None = None) -> str:
