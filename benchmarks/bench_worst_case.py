@@ -46,7 +46,7 @@ HEAVY = "sin(exp(cos(tan(sinh(atan(exp(sin(cos(log(sqrt(t*t+1)))))))))))"
 DOCUMENTS = {
     "fast": dict(gain=5.0, x="sin(1000000*t)", y="0.1*t", t_final=200.0, sample=0.1, extra="max_step = inf"),
     "stiff": dict(gain=1e6, x="cos(0.1*t)", y="sin(0.1*t)", t_final=200.0, sample=0.1, extra="max_step = inf"),
-    "heavy": dict(gain=5.0, x=HEAVY, y=HEAVY.replace("sin(cos", "cos(sin"), t_final=10000.0, sample=0.1,
+    "heavy": dict(gain=5.0, x=HEAVY, y=HEAVY.replace("sin(cos", "cos(sin"), t_final=9999.0, sample=0.1,
                   extra=""),
 }
 

@@ -48,8 +48,15 @@ def saved_run(tmp_path_factory):
 
 @pytest.fixture(autouse=True)
 def no_internal_error(request, monkeypatch):
-    """Fail any test whose input reaches the command line's last-resort handler (a bug, not a user's error)."""
+    """Fail any test whose input reaches the command line's last-resort handler (a bug, not a user's error).
+
+    In-process calls are recorded here; commands run as subprocesses inherit
+    AUVTRACK_RAISE_INTERNAL_ERRORS and print the traceback that tests look for.
+    """
     import auvtrack.cli as cli
+
+    if request.node.get_closest_marker("internal_error_expected") is None:
+        monkeypatch.setenv("AUVTRACK_RAISE_INTERNAL_ERRORS", "1")
 
     calls = []
     original = cli.internal_error

@@ -164,7 +164,13 @@ def _main(argv: list[str] | None) -> int:
 
 
 def internal_error(exc: BaseException) -> int:
-    """Print ``error: internal error: ...`` with the path of a log of the full traceback; return 1."""
+    """Print ``error: internal error: ...`` with the path of a log of the full traceback; return 1.
+
+    With the environment variable ``AUVTRACK_RAISE_INTERNAL_ERRORS`` set (the test
+    suite sets it), the exception propagates instead, traceback and all.
+    """
+    if os.environ.get("AUVTRACK_RAISE_INTERNAL_ERRORS"):
+        raise exc
     text = "".join(traceback.format_exception(exc))
     try:
         fd, log = tempfile.mkstemp(prefix="auvtrack-crash-", suffix=".log")
@@ -295,6 +301,8 @@ def _write_views(result, folder, video: str | None) -> str | None:
 
     targets = [(name, lambda p, make=make: make(result).savefig(p)) for name, make in FIGURES.items()]
     targets.append(("report.html", lambda p: write_report(result, p)))
+    if result.t.size == 0:  # not even the first row could be computed: nothing to draw
+        targets = []
     if video and result.t.size > 1 and result.status != "interrupted":
         targets.append((f"animation.{video}", lambda p: _animate(result, p)))
     try:
