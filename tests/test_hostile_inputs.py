@@ -471,7 +471,7 @@ def test_broken_saved_runs_end_in_one_line_naming_the_file(sandbox, capsys, save
 MOMENTS = {  # where to raise the signal: (module, attribute) wrapped so that it signals first
     "loading": ("auvtrack.scenario", "from_document"),
     "integrating": ("auvtrack.simulate", "_Guarded.__call__"),
-    "sampling": ("auvtrack.simulate", "sample_signals"),
+    "sampling": ("auvtrack.loop", "ClosedLoop.outputs"),
     "writing the csv": ("auvtrack.result", "Result.to_csv"),
     "drawing": ("auvtrack.plotting", "errors_figure"),  # (in FIGURES)
     "the report": ("auvtrack.report", "write_report"),
