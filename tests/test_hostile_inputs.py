@@ -221,7 +221,7 @@ def test_files_that_are_not_small_regular_text_are_refused_at_once(sandbox, caps
     (sandbox / "dir.toml").mkdir()
     with open(sandbox / "sparse.toml", "wb") as fh:  # 10 GB, without writing them
         fh.truncate(10**10)
-    (sandbox / "big.toml").write_text("# " + "x" * 1_000_001)
+    (sandbox / "big.toml").write_text("# " + "x" * 256_001)
     (sandbox / "latin1.toml").write_bytes(document().encode() + b"# \xe9t\xe9\n")
     (sandbox / "empty.toml").write_text("")
     (sandbox / "nul.toml").write_bytes(b"\x00" * 100)
@@ -234,8 +234,15 @@ def test_files_that_are_not_small_regular_text_are_refused_at_once(sandbox, caps
                 "mixed": "[{a = " * (depth // 2) + "1" + "}]" * (depth // 2)}[kind]
         (sandbox / f"deep{depth}.toml").write_text(document() + f"extra = {body}\n")
         names.append(f"deep{depth}.toml")
-    (sandbox / "headers.toml").write_text("[" + ".".join(["a"] * 20000) + "]\n")
-    names.append("headers.toml")
+    for name, text in {  # dotted keys, on which Python's TOML parser is quadratic
+        "header": "[" + ".".join(["a"] * 20000) + "]\n",
+        "spaced": "[" + " . ".join(["a"] * 20000) + "]\n",
+        "quoted": "[" + ".".join(['"a"'] * 20000) + "]\n",
+        "key": ".".join(["a"] * 50000) + " = 1\n",
+        "inline": "a = {" + ".".join(["b"] * 50000) + " = 1}\n",
+    }.items():
+        (sandbox / f"dotted-{name}.toml").write_text(text)
+        names.append(f"dotted-{name}.toml")
     for name in names:
         for command in ("check", "run"):
             run(sandbox, capsys, [command, name, "--no-video"] if command == "run" else [command, name], None,

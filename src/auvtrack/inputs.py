@@ -15,7 +15,7 @@ from .errors import ConfigError
 
 __all__ = ["read_text", "MAX_SCENARIO_BYTES"]
 
-MAX_SCENARIO_BYTES = 1_000_000  #: a scenario is a few kB
+MAX_SCENARIO_BYTES = 256_000  #: a scenario is a few kB; Python's TOML parser reads about 0.5 MB/s
 
 
 def read_text(path: str | Path, limit: int = MAX_SCENARIO_BYTES, what: str = "file") -> str:

@@ -7,6 +7,7 @@ The built-in scenarios are TOML files shipped in ``auvtrack/scenarios/``;
 from __future__ import annotations
 
 import math
+import re
 import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path as FsPath
@@ -242,7 +243,7 @@ def read_document(name_or_path: str) -> tuple[dict, str]:
 
 
 def source_text(name_or_path: str) -> tuple[str, str]:
-    """``(text, name)`` of a built-in scenario or of a scenario file (regular, at most 1 MB)."""
+    """``(text, name)`` of a built-in scenario or of a scenario file (regular, at most 256 kB)."""
     if name_or_path in builtin_names():
         return builtin_text(name_or_path), name_or_path
     path = FsPath(name_or_path)
@@ -251,8 +252,15 @@ def source_text(name_or_path: str) -> tuple[str, str]:
     return read_text(path), path.stem
 
 
+MAX_KEY_PARTS = 64  #: dotted parts of one key or table header (Python's TOML parser is quadratic in them)
+_KEY_DOT = re.compile(r"""(?<=[A-Za-z_\-"'\]])\s*\.\s*(?=[A-Za-z_\-"'\[])""")
+
+
 def parse_toml(text: str) -> dict:
     """The document of a TOML text; malformed or absurdly nested text is a ConfigError."""
+    for number, row in enumerate(text.splitlines(), start=1):
+        if len(_KEY_DOT.findall(row)) >= MAX_KEY_PARTS:  # a dot between key characters, not in a number
+            raise ConfigError("", f"malformed TOML: line {number}: a key of more than {MAX_KEY_PARTS} dotted parts")
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
