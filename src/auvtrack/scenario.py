@@ -258,9 +258,9 @@ _KEY_DOT = re.compile(r"""(?<=[A-Za-z_\-"'\]])\s*\.\s*(?=[A-Za-z_\-"'\[])""")
 
 def parse_toml(text: str) -> dict:
     """The document of a TOML text; malformed or absurdly nested text is a ConfigError."""
-    for number, row in enumerate(text.splitlines(), start=1):
+    for lineno, row in enumerate(text.splitlines(), start=1):
         if len(_KEY_DOT.findall(row)) >= MAX_KEY_PARTS:  # a dot between key characters, not in a number
-            raise ConfigError("", f"malformed TOML: line {number}: a key of more than {MAX_KEY_PARTS} dotted parts")
+            raise ConfigError("", f"malformed TOML: line {lineno}: a key of more than {MAX_KEY_PARTS} dotted parts")
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
