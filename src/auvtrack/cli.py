@@ -13,9 +13,9 @@ import argparse
 import math
 import os
 import sys
-from collections.abc import Callable
 import tempfile
 import traceback
+from collections.abc import Callable
 from pathlib import Path
 
 from . import __version__, interrupts
@@ -115,7 +115,8 @@ def main(argv: list[str] | None = None) -> int:
                 interrupts.checkpoint()  # a signal that came when no loop was there to see it
                 return code
             except KeyboardInterrupt:
-                signum = interrupts.received() or getattr(sys.exc_info()[1], "signum", 2)
+                received = interrupts.received()
+                signum = received if received is not None else int(getattr(sys.exc_info()[1], "signum", 2))
                 print("interrupted", file=sys.stderr)
                 return interrupts.exit_status(signum)
     finally:
@@ -299,7 +300,10 @@ def _write_views(result, folder, video: str | None) -> str | None:
     from .plotting import FIGURES
     from .report import write_report
 
-    targets = [(name, lambda p, make=make: make(result).savefig(p)) for name, make in FIGURES.items()]
+    def figure(make: Callable) -> Callable[[Path], object]:
+        return lambda p: make(result).savefig(p)
+
+    targets: list[tuple[str, Callable[[Path], object]]] = [(name, figure(make)) for name, make in FIGURES.items()]
     targets.append(("report.html", lambda p: write_report(result, p)))
     if result.t.size == 0:  # not even the first row could be computed: nothing to draw
         targets = []

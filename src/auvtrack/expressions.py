@@ -46,9 +46,10 @@ _BINARY = {ast.Add: sp.Add, ast.Sub: lambda a, b: a - b, ast.Mult: sp.Mul, ast.D
            ast.Pow: sp.Pow}
 _FLOAT_BINARY = {ast.Add: lambda a, b: a + b, ast.Sub: lambda a, b: a - b, ast.Mult: lambda a, b: a * b,
                  ast.Div: lambda a, b: a / b, ast.Pow: lambda a, b: a ** b}
-_MATH = {"sin": math.sin, "cos": math.cos, "tan": math.tan, "asin": math.asin, "acos": math.acos,
-         "atan": math.atan, "atan2": math.atan2, "sinh": math.sinh, "cosh": math.cosh, "tanh": math.tanh,
-         "exp": math.exp, "log": math.log, "sqrt": math.sqrt, "abs": abs}
+_MATH: dict[str, Callable[..., float]] = {
+    "sin": math.sin, "cos": math.cos, "tan": math.tan, "asin": math.asin, "acos": math.acos,
+    "atan": math.atan, "atan2": math.atan2, "sinh": math.sinh, "cosh": math.cosh, "tanh": math.tanh,
+    "exp": math.exp, "log": math.log, "sqrt": math.sqrt, "abs": abs}
 
 
 def _describe(node: ast.AST, text: str) -> str:
@@ -224,7 +225,8 @@ class CompiledVector:
     """
 
     def __init__(self, exprs: Sequence[sp.Expr], order: int, keys: Sequence[str]):
-        rows, sizes = [], []
+        rows: list[sp.Expr] = []
+        sizes: list[int] = []
         total, n = 0, len(exprs)
         for k in range(order + 1):
             for i, (expr, key) in enumerate(zip(exprs, keys)):
