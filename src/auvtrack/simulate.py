@@ -48,8 +48,9 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     start = time.perf_counter()
     x0 = loop.initial_state(scenario.initial_pose)
     f = _Guarded(loop, scenario)
-    options = dict(method=sim.method, rtol=sim.rtol, atol=sim.atol, max_steps=sim.max_steps, max_step=max_step,
-                   progress=progress)
+    options: dict[str, Any] = dict(method=sim.method, rtol=sim.rtol, atol=sim.atol, max_steps=sim.max_steps,
+                                   max_step=max_step,
+                                   progress=progress)
     if scenario.dynamics is not None and scenario.dynamics.rate:
         from .dynamic_loop import SampledLoop, solve_sampled
 
