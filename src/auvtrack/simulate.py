@@ -84,7 +84,10 @@ def summarize(scenario: Scenario, loop: ClosedLoop, trajectory: Trajectory, max_
     Ctrl-C leaves no time for, are cut, and the status says so.
     """
     sim = scenario.simulation
-    data, problem = _sample(scenario, loop, trajectory.t, trajectory.dense, deadline)
+    if getattr(scenario, "dynamics", None) is not None:  # the dynamic cascade samples its own states (zero-order hold)
+        data, problem = loop.outputs(trajectory.t, trajectory.states), None
+    else:
+        data, problem = _sample(scenario, loop, trajectory.t, trajectory.dense, deadline)
     status, message = trajectory.status, trajectory.message
     if problem is not None and status != "interrupted":
         status, message = problem
