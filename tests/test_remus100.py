@@ -333,3 +333,22 @@ def test_constructor_refuses_bad_settings(key, value):
     with pytest.raises(ConfigError) as err:
         Remus100(**{key: value})
     assert err.value.key == key
+
+
+@pytest.mark.parametrize("axes", ["yaw", "full"])
+def test_current_rate_is_the_time_derivative_of_the_body_axis_current(axes):
+    # Along a motion eta(t) (eta_dot = J(eta) nu) in a current v_c(t), the model's nu_c1_dot is d/dt of its
+    # nu_c1; for the heading-only rotation of the published model that holds when p = q = 0 (then r = psi_dot).
+    from auvtrack.kinematics import jacobian
+    model, rng = remus100(current_axes=axes), np.random.default_rng(13)
+    for _ in range(20):
+        eta, nu, _, _ = random_state(rng)
+        if axes == "yaw":
+            eta[3:5] = 0.0
+            nu[3:5] = 0.0
+        v0, a0 = rng.normal(size=3), rng.normal(size=3)
+        h, eta_dot = 1e-6, jacobian(eta[3:]) @ nu
+        ahead = model.current_velocity(eta + h * eta_dot, nu, v0 + h * a0)[0]
+        behind = model.current_velocity(eta - h * eta_dot, nu, v0 - h * a0)[0]
+        _, rate = model.current_velocity(eta, nu, v0, a0)
+        assert np.allclose(rate, (ahead - behind) / (2 * h), rtol=1e-6, atol=1e-8)

@@ -152,7 +152,8 @@ class Remus100:
         self.time_constants = np.array([fin_time_constant, fin_time_constant, rpm_time_constant])
 
     # ------------------------------------------------------------------ current
-    def current_velocity(self, eta: ArrayLike, nu: ArrayLike, current: ArrayLike | None) -> tuple[NDArray, NDArray]:
+    def current_velocity(self, eta: ArrayLike, nu: ArrayLike, current: ArrayLike | None,
+                         current_rate: ArrayLike | None = None) -> tuple[NDArray, NDArray]:
         """The current in body axes and its rate of change.
 
         Parameters
@@ -163,30 +164,35 @@ class Remus100:
             Velocity of O, body axes (m/s, rad/s).
         current : array_like, shape (3,), or None
             Inertial (NED) current velocity, m/s; None for still water.
+        current_rate : array_like, shape (3,), optional
+            Its time derivative in inertial axes, m/s^2, for a current that
+            changes in time (default constant); turned into body axes like the current.
 
         Returns
         -------
         nu_c1, nu_c1_dot : ndarray, shape (3,)
             Linear current velocity in body axes (m/s) and its time derivative (m/s^2).
         """
-        c, c_dot = self._current(eta, nu, current)
+        c, c_dot = self._current(eta, nu, current, current_rate)
         return np.array(c), np.array(c_dot)
 
-    def _current(self, eta, nu, current) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    def _current(self, eta, nu, current, current_rate=None) -> tuple[tuple[float, ...], tuple[float, ...]]:
         if current is None:
             return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
         vx, vy, vz = (float(v) for v in current)
+        ax, ay, az = (0.0, 0.0, 0.0) if current_rate is None else (float(v) for v in current_rate)
         psi = float(eta[5])
         cp, sp = math.cos(psi), math.sin(psi)
         p, q, r = float(nu[3]), float(nu[4]), float(nu[5])
         if self.current_axes == "yaw":
             uc, vc = cp * vx + sp * vy, -sp * vx + cp * vy
-            return (uc, vc, vz), (r * vc, -r * uc, 0.0)
+            return (uc, vc, vz), (r * vc + cp * ax + sp * ay, -r * uc - sp * ax + cp * ay, az)
         phi, theta = float(eta[3]), float(eta[4])
         rows = j1_entries(math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), cp, sp)
         uc, vc, wc = (rows[0][i] * vx + rows[1][i] * vy + rows[2][i] * vz for i in range(3))
-        # d/dt (J1^T v_c) = -omega x (J1^T v_c) = nu_c1 x omega
-        return (uc, vc, wc), (vc * r - wc * q, wc * p - uc * r, uc * q - vc * p)
+        au, av, aw = (rows[0][i] * ax + rows[1][i] * ay + rows[2][i] * az for i in range(3))
+        # d/dt (J1^T v_c) = J1^T v_c_dot - omega x (J1^T v_c) = J1^T v_c_dot + nu_c1 x omega
+        return (uc, vc, wc), (au + vc * r - wc * q, av + wc * p - uc * r, aw + uc * q - vc * p)
 
     # ------------------------------------------------------------------ forces
     def clip_controls(self, controls: ArrayLike) -> NDArray:
@@ -267,7 +273,7 @@ class Remus100:
 
     # ------------------------------------------------------------------ dynamics
     def acceleration(self, eta: ArrayLike, nu: ArrayLike, controls: ArrayLike,
-                     current: ArrayLike | None = None) -> NDArray:
+                     current: ArrayLike | None = None, current_rate: ArrayLike | None = None) -> NDArray:
         """Acceleration nu_dot of O in body axes, shape (6,).
 
         Parameters
@@ -281,6 +287,8 @@ class Remus100:
             (rad), propeller speed (rpm); clipped to the limits.
         current : array_like, shape (3,), optional
             Inertial (NED) current velocity, m/s; default still water.
+        current_rate : array_like, shape (3,), optional
+            Its inertial time derivative, m/s^2; default a constant current.
 
         Returns
         -------
@@ -289,7 +297,7 @@ class Remus100:
         """
         eta = np.asarray(eta, dtype=float)
         nu = np.asarray(nu, dtype=float)
-        (uc, vc, wc), c_dot = self._current(eta, nu, current)
+        (uc, vc, wc), c_dot = self._current(eta, nu, current, current_rate)
         nu_r = nu - np.array([uc, vc, wc, 0.0, 0.0, 0.0])
         tau = self._hull_tau(eta, nu_r)
         tau += self._actuator_tau(nu[:3].tolist(), nu_r[:3].tolist(), controls)
