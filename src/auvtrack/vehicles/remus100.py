@@ -217,7 +217,9 @@ class Remus100:
         ndarray, shape (6,)
             (X, Y, Z, K, M, N) in N and N m.
         """
-        return np.array(self._actuator_tau([float(v) for v in nu[:3]], [float(v) for v in nu_r[:3]], controls))
+        nu1 = np.asarray(nu, dtype=float)[:3].tolist()
+        nu_r1 = np.asarray(nu_r, dtype=float)[:3].tolist()
+        return np.array(self._actuator_tau(nu1, nu_r1, np.asarray(controls, dtype=float)))
 
     def _actuator_tau(self, nu1, nu_r1, controls) -> tuple[float, ...]:
         fin_limit, rpm_limit = self._fin_limit, self._rpm_limit

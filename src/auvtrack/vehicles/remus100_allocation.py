@@ -75,7 +75,7 @@ def allocate(model: Remus100, nu: ArrayLike, nu_r: ArrayLike, wanted: ArrayLike)
     """
     nu = np.asarray(nu, dtype=float)
     nu_r = np.asarray(nu_r, dtype=float)
-    x_wanted, m_wanted, n_wanted = (float(v) for v in wanted)
+    x_wanted, m_wanted, n_wanted = np.asarray(wanted, dtype=float).tolist()
     ur, vr, wr = nu_r[:3]
     rudder, planes = model.rudder, model.stern_planes
     delta_r, sat_r = rudder.angle_for_lift(ur * ur + vr * vr, n_wanted / rudder.x)
@@ -107,8 +107,8 @@ def fin_authority(relative_speed: ArrayLike, model: Remus100 | None = None) -> t
     """
     model = model or Remus100()
     u2 = np.asarray(relative_speed, dtype=float) ** 2
-    return (abs(model.stern_planes.x) * model.stern_planes.max_lift(u2),
-            abs(model.rudder.x) * model.rudder.max_lift(u2))
+    return (abs(model.stern_planes.x) * np.asarray(model.stern_planes.max_lift(u2)),
+            abs(model.rudder.x) * np.asarray(model.rudder.max_lift(u2)))
 
 
 def speed_for_moments(pitch: ArrayLike, yaw: ArrayLike, model: Remus100 | None = None) -> NDArray:
