@@ -54,13 +54,15 @@ def build_parser() -> argparse.ArgumentParser:
     sub.add_parser("list", help="list the built-in scenarios")
 
     run = sub.add_parser("run", help="simulate a scenario and write its results")
-    run.add_argument("scenario", nargs="?", default=DEFAULT_SCENARIO, help=f"scenario (default {DEFAULT_SCENARIO})")
+    run.add_argument("scenario", nargs="?", default=DEFAULT_SCENARIO, metavar="SCENARIO",
+                     help=f"a built-in name (see 'auvtrack list') or a scenario file FILE.toml "
+                          f"(default {DEFAULT_SCENARIO})")
     run.add_argument("--out", metavar="DIR", help="output folder (default out/SCENARIO): a new or empty folder, or "
                      "one auvtrack made; other folders are refused unless --force is given")
     run.add_argument("--force", action="store_true",
                      help="write into an existing folder that auvtrack did not make: only auvtrack's own files "
-                     "(trajectory.csv, summary.json, *.png, report.html, animation.*) are replaced there, "
-                     "nothing else is touched")
+                     "(trajectory.csv, transient.csv, summary.json, *.png, report.html, animation.*) are replaced "
+                     "there, nothing else is touched")
     run.add_argument("--t-final", type=_positive, metavar="S", help="end time, s")
     run.add_argument("--rtol", type=_positive, metavar="R", help="relative tolerance")
     run.add_argument("--atol", type=_positive, metavar="A", help="absolute tolerance")
@@ -81,7 +83,7 @@ def build_parser() -> argparse.ArgumentParser:
             cmd.add_argument("--video", choices=("mp4", "gif"), default="mp4", help="format (default mp4)")
 
     show = sub.add_parser("show", help="print a built-in scenario's TOML (a starting point to copy)")
-    show.add_argument("scenario")
+    show.add_argument("scenario", metavar="NAME", help="a built-in name (see 'auvtrack list')")
 
     from .sweeps.command import add_parser as add_sweep
 
@@ -128,16 +130,15 @@ def main(argv: list[str] | None = None) -> int:
 
 def _main(argv: list[str] | None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, extra = parser.parse_known_args(argv)
+    if extra:
+        _unrecognized(parser, args.command, extra)
     interrupts.checkpoint()
     try:
         if args.command == "list":
             return _list()
         if args.command == "show":
-            from .bundled import builtin_text
-
-            sys.stdout.write(builtin_text(args.scenario))
-            return 0
+            return _show(args.scenario)
         if args.command == "run":
             return _run(args)
         if args.command in ("plot", "animate", "report"):
@@ -192,6 +193,29 @@ def _one_line(text: str, tail: str = "") -> str:
     return text + tail
 
 
+def _unrecognized(parser: argparse.ArgumentParser, command: str | None, extra: list[str]) -> None:
+    """Exit 2 naming the first unknown argument, a close option of the command, and its help."""
+    import difflib
+
+    sub = parser._subparsers._group_actions[0].choices.get(command) if command and parser._subparsers else None
+    target = sub or parser
+    word = extra[0]
+    options = [o for action in target._actions for o in action.option_strings]
+    close = difflib.get_close_matches(word.split("=")[0], options, n=1, cutoff=0.6)
+    hint = f" (did you mean {close[0]}?)" if close else ""
+    target.exit(EXIT_BAD_INPUT, f"error: unrecognized argument {word}{hint}; see '{target.prog} --help'\n")
+
+
+def _show(name: str) -> int:
+    from .bundled import builtin_names, builtin_text
+
+    if name not in builtin_names() and (name.endswith(".toml") or Path(name).exists()):
+        raise ConfigError("", f"'show' prints a built-in scenario ({', '.join(builtin_names())}); "
+                          f"to see a file, use: cat {name}")
+    sys.stdout.write(builtin_text(name))
+    return 0
+
+
 def error_line(source: str | None, exc: ConfigError) -> str:
     """``error: FILE: key: what is wrong`` on one line (FILE when the scenario is a file)."""
     text = str(exc)
@@ -202,6 +226,7 @@ def error_line(source: str | None, exc: ConfigError) -> str:
 
 def _check(args) -> int:
     from .budget import check_work
+    from .follow_checks import follow_warnings
     from .scenario import load, parse_toml, source_text, vehicle_analysis
 
     try:
@@ -212,7 +237,10 @@ def _check(args) -> int:
         print(error_line(args.scenario, exc), file=sys.stderr)
         return EXIT_BAD_INPUT
     check_work(scenario)  # what run would refuse, check refuses
-    print(f"{args.scenario}: valid scenario: {scenario.description or scenario.name}")
+    warnings = follow_warnings(scenario)
+    verdict = f"valid scenario, with {len(warnings)} warning{'s' * (len(warnings) > 1)}" if warnings else \
+        "valid scenario"
+    print(f"{args.scenario}: {verdict}: {scenario.description or scenario.name}")
     _print_analysis(scenario.actuation, scenario.thrusters)
     sim = scenario.simulation
     print(f"simulation: t = 0 .. {sim.t_final:g} s, {sim.method} rtol {sim.rtol:g} atol {sim.atol:g}, "
@@ -225,12 +253,16 @@ def _check(args) -> int:
         from .thrust_check import thrust_report
 
         print("\n".join(thrust_report(scenario)))
+    for line in warnings:
+        print(f"warning: {line}")
     return 0
 
 
 def _print_analysis(actuation, thrust) -> None:
     if thrust is not None:
         print(thrust.describe())
+    else:
+        print("thrust configuration matrix B: none (the vehicle names its actuated velocities; no thrusters given)")
     print(actuation.describe())
     print(f"verdict: {actuation.verdict()}")
 
@@ -248,7 +280,9 @@ def _list() -> int:
 def _run(args) -> int:
     from .budget import check_work
     from .outputs import RunFolder
+    from .panels import picture_times
     from .progress import progress_bar
+    from .result import FINE_FILE
     from .scenario import load
     from .simulate import simulate
 
@@ -273,6 +307,8 @@ def _run(args) -> int:
             result.to_csv(tmp)
         with folder.file("summary.json") as tmp:
             result.to_json(tmp)
+        with folder.file(FINE_FILE) as tmp:  # what the pictures draw beyond the samples, for `plot` later
+            result.save_fine(tmp, picture_times(result))
         late = _write_views(result, folder, None if args.no_video else args.video)
     _print_summary(result, out, folder.written)
     signum = interrupts.received()

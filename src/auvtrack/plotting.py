@@ -3,7 +3,8 @@
 Every function takes a :class:`~auvtrack.result.Result` and returns a
 :class:`matplotlib.figure.Figure`, so that a notebook can show it; ``save_all``
 writes the PNG files of ``auvtrack run``. Figures are made without pyplot, so
-nothing here touches a global backend or needs closing.
+nothing here touches a global backend or needs closing. The time-series
+panels come from :mod:`auvtrack.panels`, which the report draws too.
 """
 
 from __future__ import annotations
@@ -13,41 +14,54 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
+from .panels import Panel, error_panels, velocity_panels, waypoints
 from .result import Result
-from .signals import ANGLES, ANGULAR, LINEAR, POSITIONS, SYMBOL
 
-__all__ = ["trajectory_figure", "errors_figure", "velocities_figure", "save_all", "equal_box", "FIGURES"]
+__all__ = ["trajectory_figure", "errors_figure", "velocities_figure", "save_all", "view_box", "FIGURES"]
+
+#: Colours of the paths, shared with the video and the report.
+PATH_COLORS = {"reference": "#d62728", "head": "#1f77b4", "cg": "#ff7f0e"}
 
 
-def equal_box(*clouds: np.ndarray, pad: float = 0.05) -> tuple[np.ndarray, float]:
-    """Centre and half-width of a cube holding every point of ``clouds`` ((n, 3) each)."""
+def view_box(*clouds: np.ndarray, pad: float = 0.05, min_fraction: float = 0.4) -> tuple[np.ndarray, np.ndarray]:
+    """Centre and half-widths of a box around every point of ``clouds`` ((n, 3) each), m.
+
+    The box fits the motion (a flat path gets a flat box) but no side is
+    shorter than ``min_fraction`` of the longest, so that a straight line
+    still has room around it. Drawn with :func:`set_ned_axes`, which gives
+    every axis the same scale.
+
+    Returns
+    -------
+    centre : ndarray, shape (3,)
+    half : ndarray, shape (3,)
+        Half-width of each side, > 0.
+    """
     pts = np.vstack([np.asarray(c).reshape(-1, 3) for c in clouds])
     lo, hi = pts.min(axis=0), pts.max(axis=0)
-    centre = (lo + hi) / 2
-    half = max(float((hi - lo).max()) / 2 * (1 + pad), 1e-3)
-    return centre, half
+    half = (hi - lo) / 2 * (1 + pad)
+    half = np.maximum(half, max(float(half.max()), 1e-3) * min_fraction)
+    return (lo + hi) / 2, half
 
 
-def _set_ned_axes(ax, centre: np.ndarray, half: float) -> None:
-    ax.set_xlim(centre[0] - half, centre[0] + half)
-    ax.set_ylim(centre[1] - half, centre[1] + half)
-    # NED: z points down, so draw larger z lower.
-    ax.set_zlim(centre[2] + half, centre[2] - half)
-    ax.set_box_aspect((1, 1, 1))
+def set_ned_axes(ax, centre: np.ndarray, half: np.ndarray, zoom: float = 1.0) -> None:
+    """Limits ``centre +- half`` at one scale on all three axes; NED: larger z is drawn lower."""
+    half = np.broadcast_to(np.asarray(half, dtype=float), (3,))
+    ax.set_xlim(centre[0] - half[0], centre[0] + half[0])
+    ax.set_ylim(centre[1] - half[1], centre[1] + half[1])
+    ax.set_zlim(centre[2] + half[2], centre[2] - half[2])
+    ax.set_box_aspect(tuple(half / half.max()), zoom=zoom)
     ax.set_xlabel("x north (m)")
     ax.set_ylabel("y east (m)")
-    ax.set_zlabel("z down (m)")
-
-
-COLORS = {"x": "tab:blue", "y": "tab:orange", "z": "tab:green", "phi": "tab:purple", "theta": "tab:brown",
-          "psi": "tab:pink", "u": "tab:blue", "v": "tab:orange", "w": "tab:green", "p": "tab:purple",
-          "q": "tab:brown", "r": "tab:pink"}
+    ax.set_zlabel("z down (m)", labelpad=10)
+    ax.tick_params(axis="z", pad=4)
 
 
 def trajectory_figure(result: Result) -> Figure:
-    """3D paths of the reference (dashed), of E and of the CG, start and end marked.
+    """3D paths of the reference (dashed), of E and of the CG, start, end and waypoints marked.
 
-    Equal scale on all axes; NED made visible: z (down) is drawn downwards.
+    Equal scale on all axes, the box fitted to the motion; NED made visible:
+    z (down) is drawn downwards.
 
     Returns
     -------
@@ -59,157 +73,109 @@ def trajectory_figure(result: Result) -> Figure:
     cg = result.columns(["x", "y", "z"])
     fig = Figure(figsize=(8, 7.5), dpi=100)
     ax = fig.add_subplot(projection="3d")
-    ax.plot(*cg.T, color="0.55", lw=1.0, label="centre of gravity")
-    ax.plot(*head.T, color="tab:blue", lw=2.2, alpha=0.85, label="head E")
-    ax.plot(*ref.T, "--", color="tab:red", lw=1.3, dashes=(4, 3), label="reference of E")
+    ax.plot(*cg.T, color=PATH_COLORS["cg"], lw=1.4, label="centre of gravity (CG)")
+    ax.plot(*head.T, color=PATH_COLORS["head"], lw=2.2, alpha=0.85, label="head E")
+    ax.plot(*ref.T, "--", color=PATH_COLORS["reference"], lw=1.3, dashes=(4, 3), label="reference of E")
     ax.scatter(*head[0], color="tab:green", s=45, marker="o", label="start of E", depthshade=False)
     ax.scatter(*head[-1], color="black", s=55, marker="X", label="end of E", depthshade=False)
-    centre, half = equal_box(ref, head, cg)
-    _set_ned_axes(ax, centre, half)
+    marks = waypoints(result)
+    if len(marks):
+        ax.scatter(*marks.T, s=60, marker="D", facecolors="none", edgecolors="black", linewidths=1.3,
+                   label="waypoints", depthshade=False)
+    centre, half = view_box(ref, head, cg, marks)
+    set_ned_axes(ax, centre, half, zoom=0.95)
     status = "" if result.ok else f" [{result.status}]"
     ax.set_title(f"{result.scenario}{status}: paths, inertial frame (NED, z down)")
     ax.legend(loc="upper left", fontsize=9)
-    fig.subplots_adjust(left=0.02, right=0.95, bottom=0.04, top=0.95)
+    fig.subplots_adjust(left=0.0, right=0.9, bottom=0.02, top=0.95)
     return fig
 
 
-def _transient_end(result: Result) -> float:
-    """A few time constants of the slowest gain, or the whole run if shorter."""
-    gains = result.settings.get("gain") or [1.0]
-    return float(min(result.t[-1], 8.0 / min(gains))) if result.t.size > 1 else 1.0
+def draw_panel(ax, panel: Panel, legend: str = "upper right") -> None:
+    """Draw one :class:`~auvtrack.panels.Panel` on Matplotlib axes: curves, range, peaks, levels."""
+    for s in panel.series:
+        ax.plot(s.t, s.y, color=s.color, lw=s.width, ls="--" if s.dash else "-", label=s.label)
+    if panel.log:
+        ax.set_yscale("log")
+    for k, level in enumerate(panel.levels):
+        ax.axhline(level.y, color="0.3", lw=1.0, ls=":")
+        ax.annotate(level.label, xy=(0.98, level.y), xycoords=("axes fraction", "data"), ha="right",
+                    va="bottom" if k % 2 == 0 else "top", xytext=(0, 4 if k % 2 == 0 else -4),
+                    textcoords="offset points", fontsize=7.5, color="0.15",
+                    bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.8))
+    if panel.ylim is not None:
+        ax.set_ylim(*panel.ylim)
+        _mark_peaks(ax, panel)
+    elif not panel.log:
+        ax.axhline(0, color="0.6", lw=0.7)
+    ax.set_ylabel(panel.ylabel)
+    ax.set_xlabel("t (s)")
+    ax.set_title(panel.title, fontsize=10, loc="left")
+    ax.grid(alpha=0.3, which="both" if panel.log else "major")
+    ncol = 1 if panel.log else min(len(panel.series), 5)
+    ax.legend(loc=legend, fontsize=8, ncol=ncol, framealpha=0.85)
+
+
+def _mark_peaks(ax, panel: Panel) -> None:
+    """A triangle on the axis edge where each peak left the range, and one box listing the peaks."""
+    lo, hi = panel.ylim
+    if not panel.peaks:
+        return
+    for peak in panel.peaks:
+        up = peak.y > hi
+        ax.plot([peak.t], [hi if up else lo], "^" if up else "v", color=peak.color, ms=10, clip_on=False,
+                markeredgecolor="black", zorder=5)
+    lines = [f"{'▲' if p.y > hi else '▼'} {p.label} reaches {p.y:.3g} {p.unit} at t = {p.t:.2g} s"
+             for p in panel.peaks]
+    top = sum(p.y > hi for p in panel.peaks) >= len(panel.peaks) / 2
+    ax.text(0.08, 0.95 if top else 0.05, "off scale (the law has no limits):\n"
+            + "\n".join(lines), transform=ax.transAxes, fontsize=8, va="top" if top else "bottom", ha="left",
+            bbox=dict(boxstyle="round,pad=0.3", fc="white", ec="0.4", alpha=0.92), zorder=6)
+
+
+def _panel_figure(panels: list[Panel], title: str, subtitle: str = "") -> Figure:
+    """Full-width panels stacked, pairs of half panels side by side."""
+    rows: list[list[Panel]] = []
+    for p in panels:
+        if p.half and rows and len(rows[-1]) == 1 and rows[-1][0].half:
+            rows[-1].append(p)
+        else:
+            rows.append([p])
+    n = max(len(rows), 1)
+    fig = Figure(figsize=(9, 2.8 * n + 0.7), dpi=100)
+    grid = fig.add_gridspec(n, 2)
+    for i, row in enumerate(rows):
+        if len(row) == 1:
+            draw_panel(fig.add_subplot(grid[i, :]), row[0], legend="upper right" if row[0].peaks else "best")
+        else:
+            for j, p in enumerate(row):
+                draw_panel(fig.add_subplot(grid[i, j]), p, legend="upper right" if j == 0 else "lower left")
+    fig.suptitle(title + (f"\n{subtitle}" if subtitle else ""), fontsize=12 if not subtitle else 11)
+    fig.tight_layout()
+    return fig
 
 
 def errors_figure(result: Result) -> Figure:
     """Tracking error of E against time: components and norm, and the norm on a log scale.
 
-    The linear panels show the transient (8 time constants); the log panel the
-    whole run, where exponential convergence is a straight line of slope
-    -lambda (drawn dashed for reference when all gains are equal).
+    The linear panels show the transient (8 time constants, from the fine
+    samples); the log panels the convergence, where exponential decay is a
+    straight line of slope -lambda (drawn dashed when all gains are equal),
+    and the whole run, with the level the error settles at explained (the
+    integrator's tolerance, or a steady error).
     """
-    t = result.t
-    pos = [n for n in result.controlled if n in POSITIONS]
-    ang = [n for n in result.controlled if n in ANGLES]
-    rows = (1 if pos else 0) + (1 if ang else 0) + 1
-    fig = Figure(figsize=(9, 2.6 * rows + 0.6), dpi=100)
-    grid = fig.add_gridspec(rows, 2)
-    axes = [fig.add_subplot(grid[i, :]) for i in range(rows - 1)]
-    axes += [fig.add_subplot(grid[rows - 1, 0]), fig.add_subplot(grid[rows - 1, 1])]
-    t_tr = _transient_end(result)
-    fine = result.at(np.linspace(0.0, t_tr, 600))  # the dense output where there is one
-    k = 0
-    norms = {}
-    for group, unit, label in ((pos, "m", "position"), (ang, "rad", "angle")):
-        if not group:
-            continue
-        ax = axes[k]
-        k += 1
-        names = [f"err_{n}" for n in group]
-        norms[label] = (np.linalg.norm(result.columns(names), axis=1), unit)
-        errs = np.column_stack([fine[c] for c in names])
-        for n, e in zip(group, errs.T):
-            ax.plot(fine["t"], e, color=COLORS[n], lw=1.3, label=f"{SYMBOL.get(n, n)}")
-        ax.plot(fine["t"], np.linalg.norm(errs, axis=1), color="black", lw=1.6, alpha=0.8, label="norm")
-        ax.axhline(0, color="0.6", lw=0.7)
-        ax.set_ylabel(f"{label} error ({unit})")
-        ax.set_title(f"{label} error of E, eta_d - eta_E (first {t_tr:.3g} s)", fontsize=10, loc="left")
-        ax.legend(loc="upper right", fontsize=8, ncol=len(group) + 1)
-        ax.grid(alpha=0.3)
-    floor = 1e-16
-    gains = result.settings.get("gain") or []
-    t_conv = float(min(t[-1], 30.0 / min(gains))) if gains else t[-1]
-    early = result.at(np.linspace(0.0, t_conv, 600))
-    for ax, tt, span, title in ((axes[k], early["t"], early, f"convergence (first {t_conv:.3g} s)"),
-                                (axes[k + 1], t, result.data, "whole run")):
-        for label, (_, unit) in norms.items():
-            group = pos if label == "position" else ang
-            norm = np.linalg.norm(np.column_stack([span[f"err_{n}"] for n in group]), axis=1)
-            ax.semilogy(tt, np.maximum(norm, floor), lw=1.5, color="black" if label == "position" else "tab:purple",
-                        label=f"|{label} error| ({unit})")
-        if gains and len(set(gains)) == 1 and norms and title.startswith("convergence"):
-            norm0 = max(n[0][0] for n in norms.values())
-            if norm0 > 0:
-                ax.semilogy(tt, np.maximum(norm0 * np.exp(-gains[0] * tt), floor), ls="--", color="tab:red", lw=1,
-                            label=f"e0 exp(-{gains[0]:g} t)")
-        ax.set_ylim(bottom=max(floor, ax.get_ylim()[0]))
-        ax.set_xlabel("t (s)")
-        ax.set_title(f"error norm, log scale: {title}", fontsize=10, loc="left")
-        ax.grid(alpha=0.3, which="both")
-    axes[k].set_ylabel("error norm")
-    axes[k].legend(loc="upper right", fontsize=8)
-    fig.suptitle(f"{result.scenario}: tracking error of E", fontsize=12)
-    fig.tight_layout()
-    return fig
+    return _panel_figure(error_panels(result), f"{result.scenario}: tracking error of E")
 
 
 def velocities_figure(result: Result) -> Figure:
-    """Commanded velocities (V_adr on the actuated entries) and the states nobody controls.
+    """Commanded velocities (V_adr on the actuated entries) and the outputs nobody controls.
 
-    Y ranges are set by the signals after the transient; an initial peak that
-    would flatten the rest is noted in the legend instead.
+    Y ranges are set by the steady motion; a start-up peak left off the scale
+    is marked on the axis edge with its value. Free angles are in degrees,
+    continuous (not wrapped to +-180 deg).
     """
-    t = result.t
-    actuated = [n for n in LINEAR + ANGULAR if n in _actuated(result)]
-    free = [n for n in POSITIONS + ANGLES if n not in result.controlled]
-    groups = [(g, u) for g, u in (([n for n in actuated if n in LINEAR], "m/s"),
-                                   ([n for n in actuated if n in ANGULAR], "rad/s")) if g]
-    panels = len(groups) + (1 if free else 0)
-    fig = Figure(figsize=(9, 2.6 * max(panels, 1) + 0.6), dpi=100)
-    axes = fig.subplots(max(panels, 1), 1, squeeze=False)[:, 0]
-    late = t >= min(_transient_end(result), 0.5 * t[-1])
-    for ax, (group, unit) in zip(axes, groups):
-        for n in group:
-            v = result[n]
-            ax.plot(t, v, color=COLORS[n], lw=1.3, label=n)
-        _robust_ylim(ax, result.columns(group), late, unit)
-        ax.set_ylabel(f"V_adr ({unit})")
-        ax.set_title(f"commanded {'linear' if unit == 'm/s' else 'angular'} velocities relative to the water "
-                     "(eq. 38)", fontsize=10, loc="left")
-        ax.legend(loc="best", fontsize=8, ncol=4)
-        ax.grid(alpha=0.3)
-    if free:
-        ax = axes[len(groups)]
-        for n in free:
-            if n in ANGLES:
-                ax.plot(t, _wrapped_degrees(result[n]), color=COLORS[n], lw=1.4, label=f"{SYMBOL[n]} (deg)")
-                ax.set_ylim(-185, 185)
-                ax.set_yticks(range(-180, 181, 90))
-            else:
-                ax.plot(t, result[f"{n}e"], color=COLORS[n], lw=1.4, label=f"{n} of E (m)")
-        ax.set_title("uncontrolled outputs, free to drift: " + ", ".join(free), fontsize=10, loc="left")
-        ax.legend(loc="upper right", fontsize=8)
-        ax.grid(alpha=0.3)
-    axes[-1].set_xlabel("t (s)")
-    fig.suptitle(f"{result.scenario}: commands and free states", fontsize=12)
-    fig.tight_layout()
-    return fig
-
-
-def _wrapped_degrees(angle: np.ndarray) -> np.ndarray:
-    """Degrees in [-180, 180), with NaN breaks where the wrap jumps (no vertical lines)."""
-    deg = np.remainder(np.degrees(angle) + 180.0, 360.0) - 180.0
-    jumps = np.abs(np.diff(deg)) > 180.0
-    deg[1:][jumps] = np.nan
-    return deg
-
-
-def _actuated(result: Result) -> list[str]:
-    names = result.settings.get("actuated")
-    if names:
-        return list(names)
-    return [n for n in LINEAR + ANGULAR if np.any(result[n] != 0)]
-
-
-def _robust_ylim(ax, values: np.ndarray, late: np.ndarray, unit: str) -> None:
-    """Fit the y range to the signals after the transient; note a peak left off the scale."""
-    if not late.any():
-        return
-    lo, hi = float(values[late].min()), float(values[late].max())
-    pad = 0.1 * max(hi - lo, 1e-3)
-    lo, hi = lo - pad, hi + pad
-    peak = float(np.abs(values).max())
-    if peak > 3 * max(abs(lo), abs(hi)):
-        ax.set_ylim(lo, hi)
-        ax.plot([], [], " ", label=f"initial peak {peak:.3g} {unit} off scale")
+    return _panel_figure(velocity_panels(result), f"{result.scenario}: commands and free states",
+                         "the kinematic law has no velocity or thrust limits: its start-up commands are unbounded")
 
 
 FIGURES = {

@@ -144,7 +144,8 @@ class LookAt(Attitude):
     the top of the vehicle (body -z axis) towards ``pa``.
 
     The rate of phi is the exact derivative (errata, bug 3):
-    ``dphi = (dz drho - rho dz_r) / (rho^2 + dz^2)``, with ``dz = z - pa_z``.
+    ``dphi = (zeta drho - rho dz) / (rho^2 + zeta^2)``, with ``zeta = z - pa_z``
+    and ``drho``, ``dz`` the rates of ``rho`` and ``z``.
     Undefined where the path passes over ``pa`` (rho = 0) or moves vertically.
     """
 

@@ -1,19 +1,22 @@
 """``report.html``: one self-contained page (Plotly, all JavaScript inlined, works offline).
 
-An interactive 3D view of the paths (rotate, zoom), the error and velocity time
-series, and a table of the scenario's settings and the run's metrics.
+An interactive 3D view of the paths (rotate, zoom), the panels of the PNG
+figures (:mod:`auvtrack.panels`: the same signals, units and default y ranges,
+the steady motion rather than the start-up peak; Plotly's double click shows
+everything), a table of the scenario's settings and the run's metrics, and the
+scenario as TOML.
 """
 
 from __future__ import annotations
 
 import html
-import json
 from pathlib import Path
 
-import numpy as np
-
+from .panels import COLORS, Panel, Series, error_panels, velocity_panels, waypoints
+from .plotting import PATH_COLORS
 from .result import Result
-from .signals import ANGLES, ANGULAR, LINEAR, POSITIONS, metric_label
+from .signals import ANGULAR, LINEAR
+from .toml_text import dumps
 
 __all__ = ["report_html", "write_report", "PAGE_STYLE"]
 
@@ -33,18 +36,23 @@ def _paths_figure(result: Result):
 
     fig = go.Figure()
     for cols, name, style in (
-        (("xe_ref", "ye_ref", "ze_ref"), "reference of E", dict(color="#d62728", width=3, dash="dash")),
-        (("xe", "ye", "ze"), "head E", dict(color="#1f77b4", width=5)),
-        (("x", "y", "z"), "centre of gravity", dict(color="#7f7f7f", width=3)),
+        (("xe_ref", "ye_ref", "ze_ref"), "reference of E", dict(color=PATH_COLORS["reference"], width=3,
+                                                                dash="dash")),
+        (("xe", "ye", "ze"), "head E", dict(color=PATH_COLORS["head"], width=5)),
+        (("x", "y", "z"), "centre of gravity (CG)", dict(color=PATH_COLORS["cg"], width=3)),
     ):
         x, y, z = (result[c] for c in cols)
         fig.add_trace(go.Scatter3d(x=x, y=y, z=z, mode="lines", name=name, line=style,
                                    customdata=result.t, hovertemplate="t = %{customdata:.2f} s<br>"
                                    "x = %{x:.3f} m<br>y = %{y:.3f} m<br>z = %{z:.3f} m<extra>" + name + "</extra>"))
     head = result.columns(["xe", "ye", "ze"])
-    for k, label, color in ((0, "start", "#2ca02c"), (-1, "end", "black")):
+    for k, label, color in ((0, "start of E", "#2ca02c"), (-1, "end of E", "black")):
         fig.add_trace(go.Scatter3d(x=[head[k, 0]], y=[head[k, 1]], z=[head[k, 2]], mode="markers", name=label,
                                    marker=dict(size=5, color=color)))
+    marks = waypoints(result)
+    if len(marks):
+        fig.add_trace(go.Scatter3d(x=marks[:, 0], y=marks[:, 1], z=marks[:, 2], mode="markers", name="waypoints",
+                                   marker=dict(size=6, symbol="diamond-open", color="black")))
     fig.update_layout(
         title="paths in the inertial frame (NED: z down is drawn down); drag to rotate, scroll to zoom",
         height=640, margin=dict(l=0, r=0, t=50, b=0),
@@ -54,27 +62,37 @@ def _paths_figure(result: Result):
     return fig
 
 
-def _series_figure(result: Result, groups, title: str, log_norm: bool = False):
+def _panels_figure(panels: list[Panel], title: str):
+    """The panels stacked, one row each, with their default ranges, peak marks and levels."""
     import plotly.graph_objects as go
     from plotly.subplots import make_subplots
 
-    rows = len(groups) + (1 if log_norm else 0)
-    fig = make_subplots(rows=rows, cols=1, shared_xaxes=True, vertical_spacing=0.06,
-                        subplot_titles=[g[0] for g in groups] + (["error norms, log scale"] if log_norm else []))
-    for row, (_, columns, unit) in enumerate(groups, start=1):
-        for col, label in columns:
-            fig.add_trace(go.Scatter(x=result.t, y=result[col], name=label, mode="lines",
-                                     legendgroup=str(row)), row=row, col=1)
-        fig.update_yaxes(title_text=unit, row=row, col=1)
-    if log_norm:
-        for name, cols in (("position", [c for _, cs, _ in groups for c, _ in cs if c[4:] in POSITIONS]),
-                           ("angle", [c for _, cs, _ in groups for c, _ in cs if c[4:] in ANGLES])):
-            if cols:
-                norm = np.maximum(np.linalg.norm(result.columns(cols), axis=1), 1e-16)
-                fig.add_trace(go.Scatter(x=result.t, y=norm, name=f"|{name} error|", mode="lines"), row=rows, col=1)
-        fig.update_yaxes(type="log", row=rows, col=1)
-    fig.update_xaxes(title_text="t (s)", row=rows, col=1)
-    fig.update_layout(title=title, height=260 * rows + 80, margin=dict(l=60, r=20, t=70, b=40))
+    rows = max(len(panels), 1)
+    fig = make_subplots(rows=rows, cols=1, vertical_spacing=0.32 / rows, subplot_titles=[p.title for p in panels])
+    for row, panel in enumerate(panels, start=1):
+        for s in panel.series:
+            fig.add_trace(go.Scatter(x=s.t, y=s.y, name=s.label, mode="lines", legendgroup=panel.key,
+                                     legendgrouptitle_text=panel.ylabel,
+                                     line=dict(color=s.color, width=s.width, dash="dash" if s.dash else None)),
+                          row=row, col=1)
+        fig.update_yaxes(title_text=panel.ylabel, type="log" if panel.log else "linear",
+                         exponentformat="power", row=row, col=1)
+        if panel.ylim is not None:
+            fig.update_yaxes(range=list(panel.ylim), row=row, col=1)
+            for peak in panel.peaks:
+                edge = panel.ylim[1] if peak.y > panel.ylim[1] else panel.ylim[0]
+                fig.add_annotation(x=peak.t, y=edge, row=row, col=1, showarrow=True, arrowhead=2,
+                                   arrowcolor=peak.color, ax=70, ay=25 if edge == panel.ylim[1] else -25,
+                                   text=f"{peak.label} reaches {peak.y:.3g} {peak.unit} at t = {peak.t:.2g} s "
+                                        "(off scale; double-click to see all)",
+                                   bgcolor="white", bordercolor="#888", font=dict(size=11), xanchor="left")
+        for level in panel.levels:
+            fig.add_hline(y=level.y, line=dict(color="#555", dash="dot", width=1), row=row, col=1,
+                          annotation_text=level.label.replace("\n", " "), annotation_position="top right",
+                          annotation_font_size=10)
+        fig.update_xaxes(title_text="t (s)", row=row, col=1)
+    fig.update_layout(title=title, height=300 * rows + 80, margin=dict(l=70, r=20, t=70, b=40),
+                      legend=dict(groupclick="toggleitem", tracegroupgap=18))
     return fig
 
 
@@ -103,47 +121,56 @@ def _summary_rows(result: Result) -> list[tuple[str, str]]:
                  f"{s['integration']['wall_time_s'] * 1e3:.1f} ms"),
     ]
     for key, m in s["metrics"].items():
-        label, unit = metric_label(key)
-        label = label if key.startswith("position") else f"{label} of E"
+        unit = "m" if key.startswith("position") else "rad"
+        label = "position error of E" if unit == "m" else f"{key.split('_')[0]} error of E"
         rows.append((f"{label} ({unit})", f"final {m['final']:.3g} {unit}, max over the last 90 %: "
                                             f"{m['max_last_90pct']:.3g} {unit}"))
     return rows
 
 
+def _scenario_text(result: Result) -> str:
+    document = result.settings.get("document", {})
+    try:
+        return dumps(document) if isinstance(document, dict) else str(document)
+    except TypeError:
+        return str(document)
+
+
+def _dynamic_panels(result: Result) -> list[Panel]:
+    """Thrust of each thruster, and each actuated velocity commanded (V_adr) against achieved."""
+    palette = list(COLORS.values())
+    thrusts = sorted((n for n in result.data if n.startswith("thrust_")), key=lambda n: int(n[7:]))
+    panels = [Panel("thrusts", "thrust of each thruster (limits: summary.json)", "thrust (N)",
+                    [Series(n, result.t, result[n], palette[i % len(palette)]) for i, n in enumerate(thrusts)])]
+    actuated = result.settings.get("actuated") or list(LINEAR + ANGULAR)
+    for n in LINEAR + ANGULAR:
+        if n in actuated and f"{n}_cmd" in result.data:
+            unit = "m/s" if n in LINEAR else "rad/s"
+            panels.append(Panel(f"loop-{n}", f"{n} relative to the water: commanded V_adr and achieved",
+                                f"{n} ({unit})", [Series(f"{n} commanded", result.t, result[f"{n}_cmd"], "#d62728",
+                                                         dash=True), Series(f"{n} achieved", result.t, result[n],
+                                                                            COLORS[n])]))
+    return panels
+
+
 def report_html(result: Result) -> str:
     """The whole report as one HTML string (Plotly's JavaScript inlined once)."""
-    controlled = result.controlled
-    err_groups = [(f"{label} error of E, eta_d - eta_E", [(f"err_{n}", n) for n in names if n in controlled], unit)
-                  for label, names, unit in (("position", POSITIONS, "m"), ("angle", ANGLES, "rad"))]
-    err_groups = [g for g in err_groups if g[1]]
-    actuated = result.settings.get("actuated") or list(LINEAR + ANGULAR)
-    vel_groups = [(f"commanded {label} velocities V_adr (eq. 38)", [(n, n) for n in names if n in actuated], unit)
-                  for label, names, unit in (("linear", LINEAR, "m/s"), ("angular", ANGULAR, "rad/s"))]
-    free = [n for n in ANGLES if n not in controlled]
-    if free:
-        vel_groups.append(("uncontrolled angles (free to drift)", [(n, n) for n in free], "rad"))
-    vel_groups = [g for g in vel_groups if g[1]]
-    figures = [_paths_figure(result), _series_figure(result, err_groups, "tracking error", log_norm=True),
-               _series_figure(result, vel_groups, "commands and free states")]
+    figures = [_paths_figure(result), _panels_figure(error_panels(result), "tracking error of E"),
+               _panels_figure(velocity_panels(result), "commands and free states (the kinematic law has no "
+                              "velocity or thrust limits)")]
     if "u_cmd" in result.data:  # a dynamic run: thrusts, and the velocity loop commanded against achieved
-        thrusts = sorted((n for n in result.data if n.startswith("thrust_")), key=lambda n: int(n[7:]))
-        loop = [(f"{n} relative to the water: commanded V_adr and achieved", [(f"{n}_cmd", f"{n} commanded"),
-                                                                             (n, f"{n} achieved")],
-                 "m/s" if n in LINEAR else "rad/s") for n in LINEAR + ANGULAR if n in actuated]
-        figures += [_series_figure(result, [("thrust of each thruster (limits: summary.json)",
-                                             [(n, n) for n in thrusts], "N")], "thrusters"),
-                    _series_figure(result, loop, "velocities commanded and achieved")]
+        figures.append(_panels_figure(_dynamic_panels(result), "thrusters, and velocities commanded and achieved"))
     parts = [fig.to_html(full_html=False, include_plotlyjs=(i == 0), config={"displaylogo": False})
              for i, fig in enumerate(figures)]
     title = html.escape(f"auvtrack: {result.scenario}")
-    document = html.escape(json.dumps(result.settings.get("document", {}), indent=2))
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{title}</title>
 <style>{PAGE_STYLE}</style></head><body>
 <h1>{title}</h1>
 {_table(_summary_rows(result))}
 {"".join(parts)}
-<details><summary>scenario document</summary><pre>{document}</pre></details>
+<details><summary>scenario (TOML, as <code>auvtrack run</code> reads it)</summary>
+<pre>{html.escape(_scenario_text(result))}</pre></details>
 </body></html>
 """
 

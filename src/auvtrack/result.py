@@ -21,7 +21,10 @@ from numpy.typing import NDArray
 
 from .signals import KINEMATIC_COLUMNS, Signal, signals_for
 
-__all__ = ["Result", "COLUMNS", "read_csv"]
+__all__ = ["Result", "COLUMNS", "read_csv", "write_csv", "Interpolated", "FINE_FILE"]
+
+#: File of a saved run holding extra samples at the times the pictures need (columns of trajectory.csv).
+FINE_FILE = "transient.csv"
 
 #: Column names of a kinematic run's ``trajectory.csv``, in order (meanings, units and frames:
 #: :data:`auvtrack.signals.KNOWN`). A run's own columns are ``[s.name for s in result.signals]``.
@@ -121,8 +124,9 @@ class Result:
         """Every column at arbitrary times within the run, shape (m,) each.
 
         Exact, from the integrator's dense output, for a run made in this
-        process; interpolated linearly between samples for a run read back
-        with :meth:`load`.
+        process; for a run read back with :meth:`load`, interpolated linearly
+        between its samples and those of ``transient.csv`` (exact at the
+        times saved there, see :meth:`save_fine`).
         """
         times = np.clip(np.asarray(times, dtype=float), self.t[0], self.t[-1])
         if self.dense is not None:
@@ -203,12 +207,16 @@ class Result:
         Floats are written with ``repr`` (shortest round-trip), so they read
         back bit for bit.
         """
-        names = self.names
-        rows = np.column_stack([self.data[c] for c in names]).tolist()
-        with open(path, "w", newline="", encoding="utf-8") as fh:
-            w = csv.writer(fh, lineterminator="\n")
-            w.writerow(names)
-            w.writerows([repr(v) for v in row] for row in rows)
+        write_csv(path, self.data, self.names)
+
+    def save_fine(self, path: str | Path, times: NDArray) -> None:
+        """Write every column at ``times`` (s, shape (m,)) to ``path``, in the format of ``trajectory.csv``.
+
+        :meth:`load` reads this file back as ``transient.csv``, so that
+        pictures re-made from the files draw the same fine samples as the
+        run's own.
+        """
+        write_csv(path, self.at(times), self.names)
 
     @classmethod
     def from_csv(cls, path: str | Path, scenario: str | None = None, controlled: Iterable[str] = ()) -> Result:
@@ -251,9 +259,15 @@ class Result:
         folder = Path(folder)
         summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
         integ = summary.get("integration", {})
+        data = read_csv(folder / "trajectory.csv")
+        dense = None
+        if (folder / FINE_FILE).is_file():
+            fine = read_csv(folder / FINE_FILE)
+            if set(fine) >= set(data) and fine["t"].size:
+                dense = Interpolated({k: np.concatenate([data[k], fine[k]]) for k in data})
         return cls(
             scenario=summary.get("scenario", folder.name),
-            data=read_csv(folder / "trajectory.csv"),
+            data=data,
             controlled=tuple(summary.get("controlled", ())),
             status=summary.get("status", "ok"),
             message=summary.get("message", ""),
@@ -261,7 +275,42 @@ class Result:
             steps=integ.get("steps", 0),
             wall_time=integ.get("wall_time_s", 0.0),
             settings=summary.get("settings", {}),
+            dense=dense,
         )
+
+
+class Interpolated:
+    """Columns at any time, interpolated linearly between samples (exact at the samples).
+
+    Parameters
+    ----------
+    samples : dict of str to ndarray, shape (n,)
+        Columns including ``"t"``, in any order of time (sorted here; for a
+        repeated time the first sample is kept).
+    """
+
+    def __init__(self, samples: dict[str, NDArray]):
+        t, first = np.unique(samples["t"], return_index=True)
+        self.samples = {k: np.asarray(v, dtype=float)[first] for k, v in samples.items()}
+        self.samples["t"] = t
+
+    def __call__(self, times: NDArray) -> dict[str, NDArray]:
+        t = self.samples["t"]
+        return {k: (times.copy() if k == "t" else np.interp(times, t, v)) for k, v in self.samples.items()}
+
+
+def write_csv(path: str | Path, data: dict[str, NDArray], names: Iterable[str]) -> None:
+    """Write the columns ``names`` of ``data`` as CSV: header, then one row per sample.
+
+    Floats are written with ``repr`` (shortest round-trip), so they read back
+    bit for bit.
+    """
+    names = tuple(names)
+    rows = np.column_stack([data[c] for c in names]).tolist()
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh, lineterminator="\n")
+        w.writerow(names)
+        w.writerows([repr(v) for v in row] for row in rows)
 
 
 def read_csv(path: str | Path) -> dict[str, NDArray]:

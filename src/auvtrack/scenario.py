@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from .actuation import OUTPUT_NAMES, VELOCITY_NAMES, Actuation, parse_mask
-from .bundled import builtin_names, builtin_text
+from .bundled import builtin_names, builtin_text, unknown_scenario
 from .catalog import ATTITUDES as ATTITUDE_KINDS
 from .catalog import PATHS as PATH_KINDS
 from .catalog import REQUIRED, Kind
@@ -26,6 +26,7 @@ from .currents import ConstantCurrent, ExpressionCurrent
 from .dynamics_spec import Dynamics, dynamic_loop, read_dynamics
 from .errors import ConfigError, NotRealizableError
 from .expressions import CONSTANTS, FUNCTIONS, parse
+from .follow_checks import vertical_tangent
 from .inputs import read_text
 from .integrate import METHODS
 from .loop import ClosedLoop
@@ -194,6 +195,7 @@ class Scenario:
         law uses, so that a bad expression is caught before the integration.
         """
         times = np.linspace(0.0, self.simulation.t_final, n)
+        vertical_tangent(self.reference, times)
         parts: list[Any] = [self.reference.path, self.reference.attitude, self.current]
         for part in parts:
             if hasattr(part, "check"):
@@ -248,7 +250,7 @@ def source_text(name_or_path: str) -> tuple[str, str]:
         return builtin_text(name_or_path), name_or_path
     path = FsPath(name_or_path)
     if path.suffix != ".toml" and not path.exists():
-        raise ConfigError("", f"unknown scenario {name_or_path!r} (built-in: {', '.join(builtin_names())})")
+        raise unknown_scenario(name_or_path)
     return read_text(path), path.stem
 
 
@@ -382,6 +384,8 @@ def _actuated(veh: Table):
 
         analysis = analyse(get(builtin).thrusters)  # the built-in vehicle's own thrusters
         return analysis.ha, analysis
+    if not given:
+        veh.refuse_misspelt("actuated", "thrusters", "thruster")
     if len(given) != 1:
         what = "none of" if not given else "more than one of"
         raise ConfigError("vehicle", f"{what} actuated, thrusters, thruster: give exactly one")

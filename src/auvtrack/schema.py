@@ -51,9 +51,18 @@ class Table:
         self.used.add(name)
         if name not in self.data:
             if default is _MISSING:
+                self.refuse_misspelt(name)
                 raise ConfigError(self.key(name), "missing")
             return default
         return self.data[name]
+
+    def refuse_misspelt(self, *names: str) -> None:
+        """Before "missing": refuse a key of the table that was probably meant to be one of ``names``."""
+        unread = [k for k in self.data if k not in self.used and isinstance(k, str)]
+        for key in unread:
+            close = difflib.get_close_matches(key, names, n=1, cutoff=0.6)
+            if close:
+                raise ConfigError(self.key(key), f"unknown key (did you mean {close[0]!r}?)")
 
     def table(self, name: str, required: bool = False) -> Table:
         value = self.raw(name, _MISSING if required else {})
