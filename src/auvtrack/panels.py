@@ -23,6 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .result import Result
+from .signals import describe
 
 __all__ = ["Series", "Peak", "Panel", "Level", "error_panels", "velocity_panels", "picture_times",
            "transient_end", "steady_start", "steady_range", "waypoints", "symbol", "ERROR_PANELS",
@@ -36,14 +37,13 @@ ANGULAR = ("p", "q", "r")
 COLORS = {"x": "#1f77b4", "y": "#ff7f0e", "z": "#2ca02c", "phi": "#9467bd", "theta": "#8c564b",
           "psi": "#e377c2", "u": "#1f77b4", "v": "#ff7f0e", "w": "#2ca02c", "p": "#9467bd",
           "q": "#8c564b", "r": "#e377c2"}
-SYMBOL = {"phi": "φ", "theta": "θ", "psi": "ψ"}
 #: Samples of each fine panel (transient and convergence), saved in transient.csv.
 FINE_SAMPLES = 600
 
 
 def symbol(name: str) -> str:
-    """The display name of a signal: Greek letters for the angles, else the name."""
-    return SYMBOL.get(name, name)
+    """The display name of a signal (:mod:`auvtrack.signals`): Greek letters for the angles, else the name."""
+    return describe(name).display
 
 
 @dataclass(frozen=True)

@@ -149,7 +149,7 @@ def _panel_figure(panels: list[Panel], title: str, subtitle: str = "") -> Figure
             draw_panel(fig.add_subplot(grid[i, :]), row[0], legend="upper right" if row[0].peaks else "best")
         else:
             for j, p in enumerate(row):
-                draw_panel(fig.add_subplot(grid[i, j]), p, legend="upper right" if j == 0 else "lower left")
+                draw_panel(fig.add_subplot(grid[i, j]), p, legend="upper right" if j == 0 else "best")
     fig.suptitle(title + (f"\n{subtitle}" if subtitle else ""), fontsize=12 if not subtitle else 11)
     fig.tight_layout()
     return fig
