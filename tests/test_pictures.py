@@ -183,7 +183,7 @@ def test_gif_palette_keeps_the_blues_and_the_heading_apart(short_run):
     from PIL import Image
 
     from auvtrack.animation import TRIAD_COLORS
-    from auvtrack.plotting import PATH_COLORS
+    from auvtrack.panels import PATH_COLORS
 
     anim = Animation(short_run, duration=0.5, fps=10, size=(320, 240))
     colours = [PATH_COLORS["head"], TRIAD_COLORS[0], anim.current_lines[0].get_color()]

@@ -18,7 +18,8 @@ from matplotlib.colors import to_rgb
 from matplotlib.figure import Figure
 
 from .kinematics import j1
-from .plotting import PATH_COLORS, set_ned_axes, view_box
+from .panels import PATH_COLORS
+from .plotting import set_ned_axes, view_box
 from .result import Result
 
 __all__ = ["Animation", "animation_for", "write_video"]

@@ -23,20 +23,18 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .result import Result
-from .signals import describe
+from .signals import ANGLES, ANGULAR, LINEAR, POSITIONS, describe
 
 __all__ = ["Series", "Peak", "Panel", "Level", "error_panels", "velocity_panels", "picture_times",
            "transient_end", "steady_start", "steady_range", "waypoints", "symbol", "ERROR_PANELS",
            "VELOCITY_PANELS"]
 
-POSITIONS = ("x", "y", "z")
-ANGLES = ("phi", "theta", "psi")
-LINEAR = ("u", "v", "w")
-ANGULAR = ("p", "q", "r")
 #: Matplotlib's tab10, as hex so that Plotly reads them too.
 COLORS = {"x": "#1f77b4", "y": "#ff7f0e", "z": "#2ca02c", "phi": "#9467bd", "theta": "#8c564b",
           "psi": "#e377c2", "u": "#1f77b4", "v": "#ff7f0e", "w": "#2ca02c", "p": "#9467bd",
           "q": "#8c564b", "r": "#e377c2"}
+#: Colours of the paths in the 3D pictures (PNG, video, report).
+PATH_COLORS = {"reference": "#d62728", "head": "#1f77b4", "cg": "#ff7f0e"}
 #: Samples of each fine panel (transient and convergence), saved in transient.csv.
 FINE_SAMPLES = 600
 

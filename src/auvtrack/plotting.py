@@ -14,13 +14,11 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from .panels import Panel, error_panels, velocity_panels, waypoints
+from .panels import PATH_COLORS, Panel, error_panels, velocity_panels, waypoints
 from .result import Result
 
 __all__ = ["trajectory_figure", "errors_figure", "velocities_figure", "save_all", "view_box", "FIGURES"]
 
-#: Colours of the paths, shared with the video and the report.
-PATH_COLORS = {"reference": "#d62728", "head": "#1f77b4", "cg": "#ff7f0e"}
 
 
 def view_box(*clouds: np.ndarray, pad: float = 0.05, min_fraction: float = 0.4) -> tuple[np.ndarray, np.ndarray]:

@@ -12,10 +12,9 @@ from __future__ import annotations
 import html
 from pathlib import Path
 
-from .panels import COLORS, Panel, Series, error_panels, velocity_panels, waypoints
-from .plotting import PATH_COLORS
+from .panels import COLORS, PATH_COLORS, Panel, Series, error_panels, velocity_panels, waypoints
 from .result import Result
-from .signals import ANGULAR, LINEAR
+from .signals import ANGULAR, LINEAR, metric_label
 from .toml_text import dumps
 
 __all__ = ["report_html", "write_report", "PAGE_STYLE"]
@@ -121,8 +120,8 @@ def _summary_rows(result: Result) -> list[tuple[str, str]]:
                  f"{s['integration']['wall_time_s'] * 1e3:.1f} ms"),
     ]
     for key, m in s["metrics"].items():
-        unit = "m" if key.startswith("position") else "rad"
-        label = "position error of E" if unit == "m" else f"{key.split('_')[0]} error of E"
+        label, unit = metric_label(key)
+        label = label if key.startswith("position") else f"{label} of E"
         rows.append((f"{label} ({unit})", f"final {m['final']:.3g} {unit}, max over the last 90 %: "
                                             f"{m['max_last_90pct']:.3g} {unit}"))
     return rows
