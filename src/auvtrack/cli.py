@@ -31,6 +31,9 @@ MAX_MESSAGE = 400  #: characters of an error line
 
 
 class _Parser(argparse.ArgumentParser):
+    #: The parser of each command (set on the top-level parser only).
+    commands: dict[str, argparse.ArgumentParser] = {}
+
     def error(self, message: str):  # one line, exit status 2
         self.exit(EXIT_BAD_INPUT, f"error: {message} (see '{self.prog} --help')\n")
 
@@ -91,6 +94,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     check = sub.add_parser("check", help="validate a scenario and print its actuation analysis, without simulating")
     check.add_argument("scenario", help="built-in name or FILE.toml")
+    parser.commands = dict(sub._name_parser_map)  # for messages about a command's own options
     return parser
 
 
@@ -197,8 +201,8 @@ def _unrecognized(parser: argparse.ArgumentParser, command: str | None, extra: l
     """Exit 2 naming the first unknown argument, a close option of the command, and its help."""
     import difflib
 
-    sub = parser._subparsers._group_actions[0].choices.get(command) if command and parser._subparsers else None
-    target = sub or parser
+    commands: dict[str, argparse.ArgumentParser] = getattr(parser, "commands", {})
+    target = commands.get(command or "", parser)
     word = extra[0]
     options = [o for action in target._actions for o in action.option_strings]
     close = difflib.get_close_matches(word.split("=")[0], options, n=1, cutoff=0.6)

@@ -116,9 +116,9 @@ def draw_panel(ax, panel: Panel, legend: str = "upper right") -> None:
 
 def _mark_peaks(ax, panel: Panel) -> None:
     """A triangle on the axis edge where each peak left the range, and one box listing the peaks."""
-    lo, hi = panel.ylim
-    if not panel.peaks:
+    if panel.ylim is None or not panel.peaks:
         return
+    lo, hi = panel.ylim
     for peak in panel.peaks:
         up = peak.y > hi
         ax.plot([peak.t], [hi if up else lo], "^" if up else "v", color=peak.color, ms=10, clip_on=False,
