@@ -83,10 +83,11 @@ def restoring_forces(attitude: ArrayLike, weight: float, buoyancy: float, r_g: A
     r_g, r_b : array_like, shape (3,)
         CG and centre of buoyancy from O, body axes, m.
     """
-    phi, theta = float(attitude[0]), float(attitude[1])
+    angles = np.asarray(attitude, dtype=float)
+    phi, theta = float(angles[0]), float(angles[1])
     sf, cf, st, ct = np.sin(phi), np.cos(phi), np.sin(theta), np.cos(theta)
-    xg, yg, zg = (float(v) for v in r_g)
-    xb, yb, zb = (float(v) for v in r_b)
+    xg, yg, zg = (float(v) for v in np.asarray(r_g, dtype=float))
+    xb, yb, zb = (float(v) for v in np.asarray(r_b, dtype=float))
     w, b = weight, buoyancy
     return np.array([
         (w - b) * st,
