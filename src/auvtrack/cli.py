@@ -337,13 +337,14 @@ def _write_views(result, folder, video: str | None) -> str | None:
 
     Returns None, or the reason the rest was given up (Ctrl-C or SIGTERM).
     """
-    from .plotting import FIGURES
+    from .plotting import figures_for
     from .report import write_report
 
     def figure(make: Callable) -> Callable[[Path], object]:
         return lambda p: make(result).savefig(p)
 
-    targets: list[tuple[str, Callable[[Path], object]]] = [(name, figure(make)) for name, make in FIGURES.items()]
+    targets: list[tuple[str, Callable[[Path], object]]] = [(name, figure(make))
+                                                           for name, make in figures_for(result).items()]
     targets.append(("report.html", lambda p: write_report(result, p)))
     if result.t.size == 0:  # not even the first row could be computed: nothing to draw
         targets = []
@@ -372,7 +373,7 @@ def _animate(result, path: Path) -> Path:
 
 def _remake(args) -> int:
     from .outputs import RunFolder
-    from .plotting import FIGURES
+    from .plotting import figures_for
     from .report import write_report
     from .saved import load_saved_run
 
@@ -380,7 +381,7 @@ def _remake(args) -> int:
     result = load_saved_run(folder_path)
     targets: list[tuple[str, Callable[[Path], object]]]
     if args.command == "plot":
-        targets = [(name, _figure_writer(make, result)) for name, make in FIGURES.items()]
+        targets = [(name, _figure_writer(make, result)) for name, make in figures_for(result).items()]
     elif args.command == "report":
         targets = [("report.html", lambda p: write_report(result, p))]
     else:

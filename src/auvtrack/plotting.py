@@ -17,7 +17,7 @@ from matplotlib.figure import Figure
 from .panels import PATH_COLORS, Panel, error_panels, velocity_panels, waypoints
 from .result import Result
 
-__all__ = ["trajectory_figure", "errors_figure", "velocities_figure", "save_all", "view_box", "FIGURES"]
+__all__ = ["trajectory_figure", "errors_figure", "velocities_figure", "save_all", "view_box", "FIGURES", "figures_for"]
 
 
 
@@ -183,14 +183,19 @@ FIGURES = {
 }
 
 
-def save_all(result: Result, folder: str | Path) -> list[Path]:
-    """Write the PNG figures of a run into ``folder``; return their paths."""
+def figures_for(result: Result) -> dict:
+    """``{file name: function Result -> Figure}`` of the PNGs of ``result`` (a dynamic run has two more)."""
     from .dynamic_plots import FIGURES as DYNAMIC
     from .dynamic_plots import is_dynamic
 
+    return {**FIGURES, **(DYNAMIC if is_dynamic(result) else {})}
+
+
+def save_all(result: Result, folder: str | Path) -> list[Path]:
+    """Write the PNG figures of a run into ``folder``; return their paths."""
     folder = Path(folder)
     written = []
-    for name, make in {**FIGURES, **(DYNAMIC if is_dynamic(result) else {})}.items():
+    for name, make in figures_for(result).items():
         path = folder / name
         make(result).savefig(path)
         written.append(path)

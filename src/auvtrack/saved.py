@@ -11,6 +11,7 @@ import csv
 import io
 import json
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -19,7 +20,7 @@ from .actuation import OUTPUT_NAMES, VELOCITY_NAMES
 from .budget import MAX_ROWS
 from .errors import ConfigError
 from .inputs import read_text
-from .result import COLUMNS, Result
+from .result import COLUMNS, FINE_FILE, Interpolated, Result
 
 __all__ = ["load_saved_run"]
 
@@ -88,25 +89,31 @@ def _check_summary(path: Path, summary) -> None:
                 raise _bad(path, f"{prefix}{key}: expected {what}, got {json.dumps(table[key])[:60]}")
 
 
+#: Columns a dynamic run writes after the kinematic ones (NaN allowed there: commands of unactuated DOFs).
+_DYNAMIC_COLUMN = re.compile(r"(u|v|w|p|q|r)_cmd|tau_[XYZKMN]|thrust_[1-9][0-9]{0,2}|saturated")
+
+
 def _check_csv(path: Path, text: str) -> dict[str, np.ndarray]:
     reader = csv.reader(io.StringIO(text))
     header = next(reader, None)
     if header is None:
         raise _bad(path, "empty file (no header, no rows)")
-    if tuple(header) != COLUMNS:
+    extra = header[len(COLUMNS):]
+    if tuple(header[:len(COLUMNS)]) != COLUMNS or not all(_DYNAMIC_COLUMN.fullmatch(c) for c in extra) \
+            or len(set(extra)) != len(extra):
         absent = [c for c in COLUMNS if c not in header]
         what = f"columns {', '.join(absent[:4])}{' ...' if len(absent) > 4 else ''} missing" if absent else \
             "columns not those auvtrack writes"
         raise _bad(path, f"not a saved run of auvtrack ({what})")
     rows = []
     for line, row in enumerate(reader, start=2):
-        if len(row) != len(COLUMNS):
-            raise _bad(path, f"line {line}: {len(row)} values, expected {len(COLUMNS)}")
+        if len(row) != len(header):
+            raise _bad(path, f"line {line}: {len(row)} values, expected {len(header)}")
         try:
             values = [float(v) for v in row]
         except ValueError:
             raise _bad(path, f"line {line}: a value is not a number") from None
-        if not all(math.isfinite(v) for v in values):
+        if not all(math.isfinite(v) for v in values[:len(COLUMNS)]) or any(math.isinf(v) for v in values):
             raise _bad(path, f"line {line}: a value is not finite")
         rows.append(values)
     if not rows:
@@ -115,7 +122,7 @@ def _check_csv(path: Path, text: str) -> dict[str, np.ndarray]:
     t = table[:, 0]
     if t[0] < 0 or np.any(np.diff(t) <= 0):
         raise _bad(path, "times t must start at 0 or later and increase from row to row")
-    return {name: table[:, i].copy() for i, name in enumerate(COLUMNS)}
+    return {name: table[:, i].copy() for i, name in enumerate(header)}
 
 
 def load_saved_run(folder: str | Path) -> Result:
@@ -129,7 +136,8 @@ def load_saved_run(folder: str | Path) -> Result:
     Returns
     -------
     Result
-        Without dense output: :meth:`Result.at` interpolates between rows.
+        Its :meth:`Result.at` interpolates between the rows and the fine samples of
+        ``transient.csv`` when the run wrote one (so ``plot`` redraws the run's pictures).
 
     Raises
     ------
@@ -149,6 +157,11 @@ def load_saved_run(folder: str | Path) -> Result:
         raise _bad(summary_path, f"cannot read the saved run: not JSON ({' '.join(str(exc).split())[:80]})") from None
     _check_summary(summary_path, summary)
     data = _check_csv(folder / "trajectory.csv", _read(folder / "trajectory.csv", MAX_CSV_BYTES))
+    dense = None
+    if (folder / FINE_FILE).is_file():  # the fine samples the run's pictures drew (transient panels)
+        fine = _check_csv(folder / FINE_FILE, _read(folder / FINE_FILE, MAX_CSV_BYTES))
+        if set(fine) == set(data):
+            dense = Interpolated({k: np.concatenate([data[k], fine[k]]) for k in data})
     integ = summary.get("integration", {})
     return Result(
         scenario=summary.get("scenario", folder.name),
@@ -160,4 +173,5 @@ def load_saved_run(folder: str | Path) -> Result:
         steps=int(integ.get("steps", 0)),
         wall_time=float(integ.get("wall_time_s", 0.0)),
         settings=summary.get("settings", {}),
+        dense=dense,
     )

@@ -1,0 +1,40 @@
+"""A dynamic run through the command: its own pictures are written, and `plot` reads the saved run back."""
+
+import csv
+import json
+
+import numpy as np
+
+from clitools import cli
+
+
+def test_dynamic_run_writes_and_replots_its_pictures(tmp_path):
+    out = tmp_path / "run"
+    done = cli("run", "exercise3-dynamic", "--t-final", "4", "--no-video", "--out", out)
+    assert done.returncode == 0, done.stderr
+    for name in ("thrusters.png", "velocity_tracking.png", "transient.csv"):
+        assert (out / name).stat().st_size > 0
+    with open(out / "trajectory.csv", newline="") as fh:
+        header = next(csv.reader(fh))
+    thrusters = [c for c in header if c.startswith("thrust_")]
+    assert len(thrusters) == 4 and "u_cmd" in header and "saturated" in header
+    before = {n: (out / n).read_bytes() for n in ("errors.png", "thrusters.png", "velocity_tracking.png")}
+    for name in before:  # spoil them: plot must write them again, the same as the run did
+        (out / name).write_bytes(b"")
+    again = cli("plot", out)
+    assert again.returncode == 0, again.stderr
+    assert {n: (out / n).read_bytes() for n in before} == before
+    summary = json.loads((out / "summary.json").read_text())
+    fractions = summary["thrust"]["peak_fraction_of_limit"]
+    data = np.genfromtxt(out / "trajectory.csv", delimiter=",", names=True)
+    peak = max(np.abs(data[n]).max() for n in thrusters)
+    assert max(fractions.values()) * 25.0 >= peak * 0.999  # 25 N is the Figure 6 AUV's forward limit
+
+    # A column that no run of auvtrack writes: not a saved run, said in one line.
+    text = (out / "trajectory.csv").read_text().splitlines()
+    text[0] += ",bogus"
+    text[1:] = [row + ",0" for row in text[1:]]
+    (out / "trajectory.csv").write_text("\n".join(text) + "\n")
+    refused = cli("plot", out)
+    assert refused.returncode == 2 and "trajectory.csv" in refused.stderr
+    assert len(refused.stderr.strip().splitlines()) == 1
