@@ -39,7 +39,10 @@ def test_rate_is_the_total_derivative_for_any_velocity_state(masks, eta, t, nu_r
     h = 1e-6
     v_adr = lambda s: law.command(t + s, eta + s * eta_dot, nu_r + s * nu_r_dot).v_adr  # noqa: E731
     fd = (v_adr(h) - v_adr(-h)) / (2 * h)
-    np.testing.assert_allclose(rate.drift + rate.coupling @ nu_r_dot[unact], fd, rtol=1e-6, atol=2e-7)
+    exact = rate.drift + rate.coupling @ nu_r_dot[unact]
+    # Central differences carry round-off of about eps |V_adr| / h, spread over all components: compare
+    # normwise (a wrong term would be off by O(1) relative, not 1e-6).
+    assert np.linalg.norm(exact - fd) <= 1e-6 * (1.0 + np.linalg.norm(fd)), (exact, fd)
     np.testing.assert_allclose(rate.v_adr, v_adr(0.0), rtol=1e-12, atol=1e-12)
 
 
