@@ -255,28 +255,10 @@ class Result:
 
     @classmethod
     def load(cls, folder: str | Path) -> Result:
-        """Read back a run saved by :meth:`to_csv` and :meth:`to_json` in ``folder``."""
-        folder = Path(folder)
-        summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
-        integ = summary.get("integration", {})
-        data = read_csv(folder / "trajectory.csv")
-        dense = None
-        if (folder / FINE_FILE).is_file():
-            fine = read_csv(folder / FINE_FILE)
-            if set(fine) >= set(data) and fine["t"].size:
-                dense = Interpolated({k: np.concatenate([data[k], fine[k]]) for k in data})
-        return cls(
-            scenario=summary.get("scenario", folder.name),
-            data=data,
-            controlled=tuple(summary.get("controlled", ())),
-            status=summary.get("status", "ok"),
-            message=summary.get("message", ""),
-            nfev=integ.get("nfev", 0),
-            steps=integ.get("steps", 0),
-            wall_time=integ.get("wall_time_s", 0.0),
-            settings=summary.get("settings", {}),
-            dense=dense,
-        )
+        """Read back and check a run saved in ``folder`` (see :func:`auvtrack.saved.load_saved_run`)."""
+        from .saved import load_saved_run
+
+        return load_saved_run(folder)
 
 
 class Interpolated:
