@@ -38,3 +38,20 @@ def test_dynamic_run_writes_and_replots_its_pictures(tmp_path):
     refused = cli("plot", out)
     assert refused.returncode == 2 and "trajectory.csv" in refused.stderr
     assert len(refused.stderr.strip().splitlines()) == 1
+
+
+def test_the_velocity_panels_of_a_dynamic_run_draw_v_adr_not_the_achieved_velocities():
+    import tomllib
+
+    import auvtrack
+    from auvtrack.panels import velocity_panels
+    from auvtrack.scenario import builtin_text, from_document
+
+    document = tomllib.loads(builtin_text("exercise3-dynamic"))
+    document["initial"]["velocity"] = [0.0] * 6  # from rest: the velocities lag V_adr at first
+    result = auvtrack.simulate(from_document(document, "from-rest").with_simulation(t_final=2.0))
+    assert np.abs(result["u"] - result["u_cmd"]).max() > 1e-3
+    drawn = {s.label: s for p in velocity_panels(result) if p.key.startswith("velocity-") for s in p.series}
+    assert set(drawn) == {"u", "q", "r"}
+    for name, series in drawn.items():
+        np.testing.assert_array_equal(series.y, result[f"{name}_cmd"])

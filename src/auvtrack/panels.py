@@ -259,14 +259,17 @@ def _commands(result: Result) -> list[Panel]:
     panels = []
     t0 = steady_start(result)
     fine = result.at(np.linspace(0.0, transient_end(result), FINE_SAMPLES))
+    # A kinematic run's velocities are V_adr itself; a dynamic run keeps V_adr in the ``*_cmd`` columns
+    # (its ``u ... r`` are what the vehicle achieved: velocity_tracking.png compares the two).
+    column = "{}_cmd" if "u_cmd" in result.data else "{}"
     for kind, names, unit in (("linear", LINEAR, "m/s"), ("angular", ANGULAR, "rad/s")):
         group = [n for n in names if n in actuated]
         if not group:
             continue
-        series = [Series(n, result.t, result[n], COLORS[n]) for n in group]
+        series = [Series(n, result.t, result[column.format(n)], COLORS[n]) for n in group]
         panel = Panel(f"velocity-{kind}", f"commanded {kind} velocities relative to the water, V_adr (eq. 38)",
                       f"V_adr ({unit})", series)
-        panels.append(_clip(panel, t0, unit, [(fine["t"], fine[n]) for n in group]))
+        panels.append(_clip(panel, t0, unit, [(fine["t"], fine[column.format(n)]) for n in group]))
     return panels
 
 

@@ -172,8 +172,11 @@ def velocities_figure(result: Result) -> Figure:
     is marked on the axis edge with its value. Free angles are in degrees,
     continuous (not wrapped to +-180 deg).
     """
-    return _panel_figure(velocity_panels(result), f"{result.scenario}: commands and free states",
-                         "the kinematic law has no velocity or thrust limits: its start-up commands are unbounded")
+    if "u_cmd" in result.data:
+        note = "V_adr is what the kinematic law asks of the velocity loop; velocity_tracking.png shows what it achieved"
+    else:
+        note = "the kinematic law has no velocity or thrust limits: its start-up commands are unbounded"
+    return _panel_figure(velocity_panels(result), f"{result.scenario}: commands and free states", note)
 
 
 FIGURES = {
