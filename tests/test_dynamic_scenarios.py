@@ -135,3 +135,14 @@ def test_check_predicts_the_thrust_the_run_needs_and_when_it_saturates(capsys):
     out = capsys.readouterr().out
     assert re.search(r"thruster 1 needs 7\.\d+ N at t = 1\d(\.\d+)? s \(steepest point of the reference\), "
                      r"its limit is 25 N \(30 %\)", out), out
+
+
+def test_a_sampled_controller_is_bounded_like_any_run():
+    # Each controller sample restarts the integrator: t_final x rate samples count against max_steps.
+    with pytest.raises(ConfigError, match=r"controller\.rate: t_final x rate = 2e\+09"):
+        auvtrack.simulate(scenario("exercise3-dynamic", controller={"rate": 1e7}))
+    # And the wall-time budget covers all the samples together, not each one.
+    s = scenario("exercise3-dynamic", controller={"rate": 2000.0}, simulation={"max_wall_time": 0.5})
+    r = auvtrack.simulate(s)
+    assert r.status == "failed" and r.message.startswith("time budget reached: 0.5 s")
+    assert 0 < r.t[-1] < s.simulation.t_final

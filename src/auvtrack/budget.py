@@ -5,6 +5,8 @@ Two limits are known before integrating, and are refused up front (a ConfigError
 * steps: the integrator takes at least ``t_final / max_step`` steps, which must
   not exceed ``simulation.max_steps`` (``max_step`` is ``1 / max(gain)`` unless
   set, so a huge gain or a tiny ``max_step`` is refused here);
+* samples of a sampled controller (``controller.rate``): each starts the
+  integrator again, so ``t_final * rate`` counts against ``max_steps`` too;
 * rows: ``trajectory.csv`` holds ``t_final / sample + 1`` rows, at most
   :data:`MAX_ROWS` (sampling and writing cost about 0.1-0.25 ms a row, so the cap
   keeps them within about 10-25 s and the CSV within about 60 MB).
@@ -49,6 +51,12 @@ def check_work(scenario) -> None:
     if steps > sim.max_steps:
         raise ConfigError("simulation", f"t_final / max_step = {steps:.3g} steps exceeds max_steps = "
                           f"{sim.max_steps} (max_step is 1 / max(gain) unless set): shorten the run or lower the gain")
+    rate = dynamics.rate if (dynamics := getattr(scenario, "dynamics", None)) is not None else None
+    if rate and sim.t_final * rate > sim.max_steps:
+        # A sampled controller restarts the integrator at each sample instant: a step at least per interval.
+        raise ConfigError("controller.rate", f"t_final x rate = {sim.t_final * rate:.3g} controller samples, each at "
+                          f"least one integrator step, exceeds max_steps = {sim.max_steps}: lower the rate or "
+                          "shorten the run")
     rows = sim.t_final / sim.sample + 1
     if rows > MAX_ROWS:
         raise ConfigError("simulation.sample", f"t_final / sample = {rows - 1:.3g} rows for trajectory.csv, more than "

@@ -80,7 +80,8 @@ class SampledLoop(DynamicLoop):
         return data
 
 
-def solve_sampled(loop: SampledLoop, x0, t_final: float, sample: float, **kwargs) -> Trajectory:
+def solve_sampled(loop: SampledLoop, x0, t_final: float, sample: float, *, max_steps: int = 500_000,
+                  max_wall_time: float = math.inf, **kwargs) -> Trajectory:
     """Integrate a sampled loop interval by interval, the input held on each (zero-order hold).
 
     Parameters
@@ -89,8 +90,12 @@ def solve_sampled(loop: SampledLoop, x0, t_final: float, sample: float, **kwargs
     x0 : array_like, shape (nx,)
     t_final, sample : float
         End time and output interval, s.
+    max_steps : int, optional
+        Integrator steps allowed over the whole run (all intervals together).
+    max_wall_time : float, optional
+        Wall time allowed over the whole run, s; then the run ends "failed".
     **kwargs
-        ``method, rtol, atol, max_step, max_steps, progress`` of
+        ``method, rtol, atol, max_step, progress`` of
         :func:`auvtrack.integrate.integrate`, used on each interval.
 
     Returns
@@ -108,8 +113,16 @@ def solve_sampled(loop: SampledLoop, x0, t_final: float, sample: float, **kwargs
     rhs = loop.plant.rhs
     for k in range(n):
         a, b = k * period, min((k + 1) * period, t_final)
+        left = start + max_wall_time - time.perf_counter()
+        if left <= 0 or steps >= max_steps:
+            status = "failed"
+            message = (_budget_message(max_wall_time, a, steps) if left <= 0 else
+                       f"step limit reached: {max_steps} steps by t = {a:.6g} s (lower controller.rate or "
+                       "shorten the run)")
+            break
         u = loop.control(a, x.tolist())
-        run = integrate(lambda t, y, u=u: rhs(t, y.tolist(), u), (a, b), x, **kwargs)
+        run = integrate(lambda t, y, u=u: rhs(t, y.tolist(), u), (a, b), x, max_steps=max_steps - steps,
+                        max_wall_time=left, **kwargs)
         nfev += run.nfev + 1
         steps += run.steps
         if run.solution is not None:
@@ -119,9 +132,16 @@ def solve_sampled(loop: SampledLoop, x0, t_final: float, sample: float, **kwargs
             x = run.solution(t_end)
         if run.status != "ok":
             status, message = run.status, run.message
+            if message.startswith("time budget reached"):  # it was given what was left: state the whole budget
+                message = _budget_message(max_wall_time, run.t_end, steps)
             break
     wall = time.perf_counter() - start
     solution = OdeSolution(ts, pieces)
     loop.dense = solution
     t = sample_times(t_end, sample)
     return Trajectory(t, solution(t).T, solution, t_end, status, message, nfev, steps, wall)
+
+
+def _budget_message(max_wall_time: float, t: float, steps: int) -> str:
+    return (f"time budget reached: {max_wall_time:g} s of integration by t = {t:.6g} s ({steps} steps over the "
+            "controller's samples; raise simulation.max_wall_time, or lower controller.rate)")

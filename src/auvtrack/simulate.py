@@ -55,7 +55,7 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
         from .dynamic_loop import SampledLoop, solve_sampled
 
         assert isinstance(loop, SampledLoop)
-        trajectory = solve_sampled(loop, x0, sim.t_final, sim.sample, **options)
+        trajectory = solve_sampled(loop, x0, sim.t_final, sim.sample, max_wall_time=sim.max_wall_time, **options)
     else:
         trajectory = solve(f, x0, sim.t_final, sim.sample, max_wall_time=sim.max_wall_time, **options)
     if trajectory.status == "interrupted":
