@@ -88,8 +88,10 @@ class ClosedLoop:
         t = np.asarray(t, dtype=float)
         states = np.asarray(states, dtype=float).reshape(len(t), -1)
         commands = []
+        # A plant in a current that changes in time measures nu_r at the sample's time (``measure_at``).
+        measure_at = getattr(self.plant, "measure_at", None)
         for tk, xk in zip(t.tolist(), states.tolist()):
-            eta, nu_r = self._measure(xk)
+            eta, nu_r = measure_at(tk, xk) if measure_at else self._measure(xk)
             commands.append(self.controller.command(tk, eta, nu_r))
         values: list[list[Any]] = [commands]
         for stage in self.stages:

@@ -17,7 +17,9 @@ Conventions every plant keeps:
 * ``measure(x)`` gives ``eta`` and ``nu_r``, the body velocities relative to
   the water (body axes). A plant without velocity states (the kinematic one)
   reports zeros: the lecture's assumption for the unactuated velocities, the
-  only entries the law reads;
+  only entries the law reads. A plant whose state holds the velocity over
+  ground (so that nu_r needs the current at that instant) may also offer
+  ``measure_at(t, x)``, which the loop's outputs prefer;
 * ``rhs`` and ``measure`` take and return plain sequences of floats (the fast
   path of the integrator); ``outputs`` works on stacks of samples.
 """

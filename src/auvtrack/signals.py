@@ -24,6 +24,8 @@ __all__ = [
     "KINEMATIC_COLUMNS",
     "OUTPUT_NAMES",
     "VELOCITY_NAMES",
+    "ACTUATOR_NAMES",
+    "ACTUATORS",
     "POSITIONS",
     "ANGLES",
     "LINEAR",
@@ -99,7 +101,19 @@ def _make() -> tuple[Signal, ...]:
 
 #: The signals of the kinematic cascade, in the column order of ``trajectory.csv``.
 KNOWN: tuple[Signal, ...] = _make()
-_BY_NAME = {s.name: s for s in KNOWN}
+
+#: Fin and propeller columns of a vehicle steered by a rudder and stern planes (the REMUS 100):
+#: actual positions, then the commands (within the limits).
+ACTUATOR_NAMES = ("delta_r", "delta_s", "n_rpm", "delta_r_cmd", "delta_s_cmd", "n_rpm_cmd")
+ACTUATORS: tuple[Signal, ...] = (
+    Signal("delta_r", "rad", "body", "rudder angle, actual (positive turns the bow to starboard)", "δ_r"),
+    Signal("delta_s", "rad", "body", "stern-plane angle, actual (positive pitches the nose down)", "δ_s"),
+    Signal("n_rpm", "rpm", "", "propeller speed, actual", "n"),
+    Signal("delta_r_cmd", "rad", "body", "rudder angle commanded (within the limit)", "δ_r commanded"),
+    Signal("delta_s_cmd", "rad", "body", "stern-plane angle commanded (within the limit)", "δ_s commanded"),
+    Signal("n_rpm_cmd", "rpm", "", "propeller speed commanded (within the limit)", "n commanded"),
+)
+_BY_NAME = {s.name: s for s in KNOWN + ACTUATORS}
 _RANK = {s.name: i for i, s in enumerate(KNOWN)}
 
 #: Column names of a kinematic run, in order.

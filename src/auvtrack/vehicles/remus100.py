@@ -30,6 +30,7 @@ constant inertial current at any attitude.
 from __future__ import annotations
 
 import math
+from operator import mul
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -39,7 +40,7 @@ from ..kinematics import j1_entries
 from .fins import Fin
 from .hull import CrossFlowDrag, hull_lift_drag, spheroid_k_factors
 from .propeller import Propeller
-from .rigid_body import coriolis_from_mass, restoring_forces, rigid_body_mass
+from .rigid_body import coriolis_from_mass, restoring_entries, rigid_body_mass
 
 __all__ = ["Remus100", "remus100", "CA_ZEROED"]
 
@@ -124,6 +125,7 @@ class Remus100:
             basis[j] = coriolis_from_mass(self.rigid_body_mass, e) + c_a
         # shape (36, 6): C(nu) = (basis @ nu).reshape(6, 6)
         self._coriolis_basis = np.ascontiguousarray(basis.reshape(6, 36).T)
+        self._coriolis_nu = _compile_quadratic(basis)
 
         # Linear damping from time constants (surge, sway, heave: 20 s; yaw: 1 s)
         # and damping ratios (roll 0.3, pitch 0.8) at the restoring frequencies.
@@ -135,6 +137,8 @@ class Remus100:
                                         mdiag[5] / 1.0])
 
         self._damping = self.linear_damping.tolist()
+        self._r_gb = (tuple(self.r_g.tolist()), tuple(self.r_b.tolist()))
+        self._m_inv = self.mass_inverse.tolist()
 
         # Hull: wing area 70 % of L d, parasitic drag Cd = 0.42 on the frontal area.
         self.wing_area = 0.7 * LENGTH * DIAMETER
@@ -255,19 +259,24 @@ class Remus100:
         return self._hull_tau(np.asarray(eta, dtype=float), np.asarray(nu_r, dtype=float))
 
     def _hull_tau(self, eta: NDArray, nu_r: NDArray) -> NDArray:
-        # Scalar arithmetic where NumPy's per-call overhead would dominate: this is the integrator's hot path.
-        ur, vr, wr, p, q, r = nu_r.tolist()
+        return np.array(self._hull_list(eta.tolist(), nu_r.tolist()))
+
+    def _hull_list(self, eta, nu_r) -> list[float]:
+        """:meth:`hull_forces` on sequences of floats, as a list: the integrator's hot path (no NumPy)."""
+        ur, vr, wr, p, q, r = nu_r
         speed = math.sqrt(ur * ur + vr * vr + wr * wr)
         x_h, z_h = hull_lift_drag(ur, wr, speed, rho=self.rho, span=self.diameter, area=self.wing_area,
                                   cd0=self.cd0)
         y_cf, n_cf = self.cross_flow(vr, r)
         fade = math.exp(-3.0 * speed)
         d = self._damping
-        out = (self._coriolis_basis @ nu_r).reshape(6, 6) @ nu_r
-        out += restoring_forces(eta[3:6], self.weight, self.buoyancy, self.r_g, self.r_b)
-        out -= (x_h - fade * d[0] * ur, y_cf - fade * d[1] * vr, z_h - d[2] * wr, -d[3] * p, -d[4] * q,
-                n_cf - d[5] * r)
-        return -out
+        c0, c1, c2, c3, c4, c5 = self._coriolis_nu(ur, vr, wr, p, q, r)
+        g0, g1, g2, g3, g4, g5 = self._restoring(eta[3], eta[4])
+        return [x_h - fade * d[0] * ur - c0 - g0, y_cf - fade * d[1] * vr - c1 - g1, z_h - d[2] * wr - c2 - g2,
+                -d[3] * p - c3 - g3, -d[4] * q - c4 - g4, n_cf - d[5] * r - c5 - g5]
+
+    def _restoring(self, phi: float, theta: float) -> tuple[float, ...]:
+        return restoring_entries(phi, theta, self.weight, self.buoyancy, *self._r_gb)
 
     def coriolis(self, nu_r: ArrayLike) -> NDArray:
         """C(nu_r) = C_RB + C_A with the published C_A entries zeroed, shape (6, 6)."""
@@ -297,15 +306,23 @@ class Remus100:
         ndarray, shape (6,)
             ``nu_dot = nu_c_dot + M^-1 (tau_act + hull_forces)``, m/s^2 and rad/s^2.
         """
-        eta = np.asarray(eta, dtype=float)
-        nu = np.asarray(nu, dtype=float)
-        (uc, vc, wc), c_dot = self._current(eta, nu, current, current_rate)
-        nu_r = nu - np.array([uc, vc, wc, 0.0, 0.0, 0.0])
-        tau = self._hull_tau(eta, nu_r)
-        tau += self._actuator_tau(nu[:3].tolist(), nu_r[:3].tolist(), controls)
-        nu_dot = self.mass_inverse @ tau
-        nu_dot[:3] += c_dot
-        return nu_dot
+        return np.array(self.acceleration_list([float(v) for v in np.asarray(eta, dtype=float)],
+                                               [float(v) for v in np.asarray(nu, dtype=float)], controls,
+                                               current, current_rate))
+
+    def acceleration_list(self, eta, nu, controls, current=None, current_rate=None) -> list[float]:
+        """:meth:`acceleration` on sequences of floats, returning a list of 6 floats: the fast path."""
+        (uc, vc, wc), (a0, a1, a2) = self._current(eta, nu, current, current_rate)
+        u, v, w = nu[0], nu[1], nu[2]
+        nu_r = [u - uc, v - vc, w - wc, nu[3], nu[4], nu[5]]
+        hull = self._hull_list(eta, nu_r)
+        act = self._actuator_tau((u, v, w), (nu_r[0], nu_r[1], nu_r[2]), controls)
+        tau = [h + f for h, f in zip(hull, act)]
+        out = [sum(map(mul, row, tau)) for row in self._m_inv]
+        out[0] += a0
+        out[1] += a1
+        out[2] += a2
+        return out
 
     def actuator_rates(self, actual: ArrayLike, commanded: ArrayLike) -> NDArray:
         """Rates of the actuator positions: first-order lags towards the clipped command, shape (3,).
@@ -326,6 +343,29 @@ class Remus100:
             rad/s, rad/s, rpm/s.
         """
         return (self.clip_controls(commanded) - np.asarray(actual, dtype=float)) / self.time_constants
+
+
+def _compile_quadratic(basis: NDArray):
+    """``C(nu) nu`` as a compiled function of the six floats of nu, from ``basis[j] = C(e_j)``.
+
+    ``(C(nu) nu)_i = sum_jk C(e_j)[i, k] nu_j nu_k``: the terms with the same
+    pair {j, k} are added and the zero ones left out (17 products for the
+    REMUS 100), written out as straight-line source (as :mod:`._kernel` does).
+    """
+    names = ("u", "v", "w", "p", "q", "r")
+    rows = []
+    for i in range(6):
+        coef: dict[tuple[int, int], float] = {}
+        for j in range(6):
+            for k in range(6):
+                key = (min(j, k), max(j, k))
+                coef[key] = coef.get(key, 0.0) + float(basis[j, i, k])
+        terms = [f"{c!r}*{names[j]}*{names[k]}" for (j, k), c in sorted(coef.items()) if c != 0.0]
+        rows.append(" + ".join(terms) or "0.0")
+    src = "def coriolis_nu(u, v, w, p, q, r):\n    return (" + ", ".join(rows) + ")\n"
+    namespace: dict = {}
+    exec(compile(src, "<auvtrack.vehicles.remus100>", "exec"), namespace)  # our own generated code
+    return namespace["coriolis_nu"]
 
 
 def remus100(**options) -> Remus100:

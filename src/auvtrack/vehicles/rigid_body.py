@@ -8,12 +8,14 @@ of O (x forward, y starboard, z down); forces in N, moments in N m.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..kinematics import skew
 
-__all__ = ["rigid_body_mass", "coriolis_from_mass", "restoring_forces"]
+__all__ = ["rigid_body_mass", "coriolis_from_mass", "restoring_forces", "restoring_entries"]
 
 
 def rigid_body_mass(mass: float, inertia_cg: ArrayLike, r_g: ArrayLike) -> NDArray:
@@ -84,16 +86,24 @@ def restoring_forces(attitude: ArrayLike, weight: float, buoyancy: float, r_g: A
         CG and centre of buoyancy from O, body axes, m.
     """
     angles = np.asarray(attitude, dtype=float)
-    phi, theta = float(angles[0]), float(angles[1])
-    sf, cf, st, ct = np.sin(phi), np.cos(phi), np.sin(theta), np.cos(theta)
     xg, yg, zg = (float(v) for v in np.asarray(r_g, dtype=float))
     xb, yb, zb = (float(v) for v in np.asarray(r_b, dtype=float))
+    return np.array(restoring_entries(float(angles[0]), float(angles[1]), weight, buoyancy, (xg, yg, zg),
+                                      (xb, yb, zb)))
+
+
+def restoring_entries(phi: float, theta: float, weight: float, buoyancy: float,
+                      r_g: tuple[float, float, float], r_b: tuple[float, float, float]) -> tuple[float, ...]:
+    """:func:`restoring_forces` on floats (roll and pitch in rad, r_g and r_b as 3 floats): 6 floats, N and N m."""
+    sf, cf, st, ct = math.sin(phi), math.cos(phi), math.sin(theta), math.cos(theta)
+    xg, yg, zg = r_g
+    xb, yb, zb = r_b
     w, b = weight, buoyancy
-    return np.array([
+    return (
         (w - b) * st,
         -(w - b) * ct * sf,
         -(w - b) * ct * cf,
         -(yg * w - yb * b) * ct * cf + (zg * w - zb * b) * ct * sf,
         (zg * w - zb * b) * st + (xg * w - xb * b) * ct * cf,
         -(xg * w - xb * b) * ct * sf - (yg * w - yb * b) * st,
-    ])
+    )
