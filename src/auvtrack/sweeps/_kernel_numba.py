@@ -8,19 +8,21 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
+
+from ._trig_numba import sincos
 
 TWO_PI = 2.0 * math.pi
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def reference(t, ip, fp, w, o):
     """``Reference.__call__`` for Spiral with LookAt (0), Tangent (1) or Fixed (2): eta_d, deta_d into w[o:o+12].
 
     The attitude is computed only when the angles are controlled (ip[5]).
     """
     r, om, cx, cy, cz, c = fp[12], fp[13], fp[14], fp[15], fp[16], fp[17]
-    s, co = math.sin(om * t), math.cos(om * t)
+    s, co = sincos(om * t)
     p0, p1, p2 = cx + r * s, cy - r * co, cz + c * t
     d0, d1, d2 = r * om * co, r * om * s, c
     a0, a1, a2 = -r * om * om * s, r * om * om * co, 0.0
@@ -50,18 +52,19 @@ def reference(t, ip, fp, w, o):
         w[o + 9], w[o + 10], w[o + 11] = 0.0, (-h * a2 + d2 * dh) / (h2 + d2 * d2), dpsi
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _rotation(x):
     """``j1_entries`` of the pose x, row-major, and cos/sin of phi and theta."""
-    cf, sf, ct, st = math.cos(x[3]), math.sin(x[3]), math.cos(x[4]), math.sin(x[4])
-    cp, sp = math.cos(x[5]), math.sin(x[5])
+    sf, cf = sincos(x[3])
+    st, ct = sincos(x[4])
+    sp, cp = sincos(x[5])
     R = (cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st,
          sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf,
          -st, ct * sf, ct * cf)
     return R, cf, sf, ct, st
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def rhs(t, x, ip, fp, out, w):
     """``ClosedLoop.__call__`` of the kinematic plant and ``KinematicController._law`` (block case, constant current).
 
@@ -99,13 +102,10 @@ def rhs(t, x, ip, fp, out, w):
     for j in range(m):
         q = ip[12 + j]
         w[24 + k + j] = (vc0 if q == 0 else vc1 if q == 1 else vc2) if q < 3 else 0.0
-    d = k + m
-    for r in range(d):
+    for r in range(6):  # k + m = 6: a fixed-size product, unrolled by the compiler
         acc = 0.0
-        for c in range(d):
-            v = fp[23 + r * d + c]
-            if v != 0.0:
-                acc += v * w[24 + c]
+        for c in range(6):
+            acc += fp[23 + 6 * r + c] * w[24 + c]
         w[30 + r] = acc
     uu, vv, ww = w[30 + ip[18]], w[30 + ip[19]], w[30 + ip[20]]
     p, q, r = w[30 + ip[21]], w[30 + ip[22]], w[30 + ip[23]]
@@ -170,7 +170,7 @@ def _sample(t, y, ip, fp, thr, is_last, acc, w):
         acc[8], acc[9], acc[10] = w[0], w[1], w[2]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _stage(t, y, h, K, A, C, s, ip, fp, tmp, w):
     """Stage s of ``rk_step``: ``K[s] = f(t + C[s] h, y + h sum_j A[s, j] K[j])``."""
     for i in range(6):
@@ -342,8 +342,8 @@ def integrate_one(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD,
         out[4 + i] = acc[i]
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def integrate_batch(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD, pitch_limit, out):
-    """``integrate_one`` for each run (row) of the batch."""
-    for r in range(x0.shape[0]):
+    """``integrate_one`` for each run (row) of the batch, the runs shared among Numba's threads."""
+    for r in prange(x0.shape[0]):
         integrate_one(x0[r], ip[r], fp[r], rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD, pitch_limit, out[r])

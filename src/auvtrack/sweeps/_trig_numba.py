@@ -1,0 +1,58 @@
+"""Sine and cosine of one angle together, in straight-line Numba code, for the compiled kernels.
+
+``math.sin`` and ``math.cos`` are calls into the C library (about 20 ns each
+here, and the kernels need four pairs per right-hand side). :func:`sincos`
+computes both from one range reduction and two short polynomials: musl's (and
+FreeBSD's fdlibm) ``__rem_pio2`` medium-size reduction and the kernels
+``__sin`` / ``__cos`` on [-pi/4, pi/4], whose error is below one unit in the
+last place. Arguments of magnitude above 1e5 rad go to the C library.
+
+Tests hold it to ``math.sin`` / ``math.cos`` to 1e-15 on random angles.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+_TOINT = 1.5 / 2.220446049250313e-16
+_INVPIO2 = 6.36619772367581382433e-01
+_PIO2_1 = 1.57079632673412561417e+00  # first 33 bits of pi/2
+_PIO2_1T = 6.07710050650619224932e-11  # pi/2 - _PIO2_1
+_S1, _S2, _S3 = -1.66666666666666324348e-01, 8.33333333332248946124e-03, -1.98412698298579493134e-04
+_S4, _S5, _S6 = 2.75573137070700676789e-06, -2.50507602534068634195e-08, 1.58969099521155010221e-10
+_C1, _C2, _C3 = 4.16666666666666019037e-02, -1.38888888888741095749e-03, 2.48015872894767294178e-05
+_C4, _C5, _C6 = -2.75573143513906633035e-07, 2.08757232129817482790e-09, -1.13596475577881948265e-11
+
+
+@njit(cache=True, inline="always")
+def sincos(x):
+    """``(sin(x), cos(x))`` of an angle x (rad), each within one unit in the last place."""
+    if not abs(x) < 1e5:  # large or not finite: the C library
+        return math.sin(x), math.cos(x)
+    fn = x * _INVPIO2 + _TOINT - _TOINT  # nearest integer to x / (pi/2)
+    n = int(fn)
+    r = x - fn * _PIO2_1
+    w = fn * _PIO2_1T
+    y0 = r - w
+    y1 = (r - y0) - w  # tail of the reduced argument y0 + y1, |y0| <= pi/4
+    z = y0 * y0
+    zz = z * z
+    # __sin(y0, y1, 1)
+    rs = _S2 + z * (_S3 + z * _S4) + z * zz * (_S5 + z * _S6)
+    v = z * y0
+    s = y0 - ((z * (0.5 * y1 - v * rs) - y1) - v * _S1)
+    # __cos(y0, y1)
+    rc = z * (_C1 + z * (_C2 + z * _C3)) + zz * zz * (_C4 + z * (_C5 + z * _C6))
+    hz = 0.5 * z
+    wc = 1.0 - hz
+    c = wc + (((1.0 - wc) - hz) + (z * rc - y0 * y1))
+    q = n & 3
+    if q == 0:
+        return s, c
+    if q == 1:
+        return c, -s
+    if q == 2:
+        return -s, -c
+    return -c, s
