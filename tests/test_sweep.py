@@ -241,3 +241,36 @@ def test_check_validates_and_describes_the_sweep(tmp_path, capsys):
     assert main(["check", str(path)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "impossible range (component 0): lo = 0.2 > hi = 0.1" in err
+
+
+def test_the_sweep_folder_is_protected_like_a_run_folder(tmp_path, capsys):
+    import fcntl
+    import os
+
+    path = tmp_path / "ex3.toml"
+    path.write_text(BASE.replace("t_final = 4.0", "t_final = 1.0") + SWEEP.replace("runs = 3", "runs = 1"))
+    foreign = tmp_path / "mine"
+    foreign.mkdir()
+    (foreign / "notes.txt").write_text("mine")
+    assert main(["sweep", str(path), "--out", str(foreign)]) == 2
+    assert "not made by auvtrack sweep" in capsys.readouterr().err
+    assert sorted(p.name for p in foreign.iterdir()) == ["notes.txt"]
+    assert main(["sweep", str(path), "--out", str(foreign), "--force"]) == 0  # only its own files written there
+    assert (foreign / "notes.txt").read_text() == "mine" and (foreign / "runs.parquet").is_file()
+    marker = json.loads((foreign / ".auvtrack-run.json").read_text())
+    assert marker["kind"] == "sweep" and "runs.parquet" in marker["files"]
+    # a folder it made is used again (resumed) without --force; a run's folder is not a sweep's
+    assert main(["sweep", str(path), "--out", str(foreign)]) == 0
+    run_folder = tmp_path / "run"
+    assert main(["run", str(path), "--out", str(run_folder), "--no-video", "--t-final", "1"]) == 0
+    capsys.readouterr()
+    assert main(["sweep", str(path), "--out", str(run_folder)]) == 2
+    assert "not made by auvtrack sweep" in capsys.readouterr().err
+    # one process at a time: a folder locked by another command is refused
+    fd = os.open(foreign, os.O_RDONLY | os.O_DIRECTORY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        assert main(["sweep", str(path), "--out", str(foreign)]) == 2
+        assert "another auvtrack command is writing into this folder" in capsys.readouterr().err
+    finally:
+        os.close(fd)

@@ -38,7 +38,7 @@ def test_compiled_right_hand_side_is_the_python_one_on_random_states(name):
     assert kernel.supports(sc) is None
     rng = np.random.default_rng(5)
     loop = sc.closed_loop()
-    ip, fp = kernel.pack(sc)
+    _, ip, fp = kernel.pack(sc)
     for _ in range(200):
         x = np.concatenate([rng.normal(0, 3, 3), rng.uniform(-3, 3, 3)])
         x[4] = rng.uniform(-1.4, 1.4)
@@ -51,8 +51,8 @@ def test_compiled_right_hand_side_is_the_python_one_on_random_states(name):
 def test_whole_compiled_runs_take_scipys_steps_and_give_its_metrics(name, method):
     sc = scenario(name, t_final=12.0, rtol=1e-6, atol=1e-6, method=method)
     alone = auvtrack.simulate(sc)
-    ip, fp = kernel.pack(sc)
-    out = dict(zip(kernel.OUTPUTS, kernel.integrate_batch(np.array([sc.initial_pose]), ip[None], fp[None])[0]))
+    x0, ip, fp = kernel.pack(sc)
+    out = dict(zip(kernel.OUTPUTS, kernel.integrate_batch(x0[None], ip[None], fp[None])[0]))
     assert out["status"] == 0 and out["t_end"] == 12.0
     assert (out["nfev"], out["steps"]) == (alone.nfev, alone.steps)
     np.testing.assert_allclose([out["xe_end"], out["ye_end"], out["ze_end"]],
@@ -102,3 +102,39 @@ def test_what_the_kernel_does_not_cover_is_named():
     assert kernel.supports(from_document(tomllib.loads(text), "c")) == "path ExpressionPath"
     assert kernel.supports(auvtrack.load("lecture-program")) == "as_printed"
     assert kernel.supports(scenario("exercise3", method="Radau")) == "method Radau"
+
+
+def test_sincos_is_the_c_librarys_sine_and_cosine():
+    from auvtrack.sweeps._trig_numba import sincos
+
+    rng = np.random.default_rng(3)
+    for x in np.concatenate([rng.uniform(-4, 4, 3000), rng.uniform(-2e5, 2e5, 1000), [0.0, -0.0, np.pi / 4]]):
+        s, c = sincos(float(x))
+        assert abs(s - np.sin(x)) <= 2e-16 and abs(c - np.cos(x)) <= 2e-16, x
+
+
+def test_runs_packed_in_bulk_give_the_rows_of_runs_built_one_by_one(monkeypatch):
+    from auvtrack.sweeps import bulk
+
+    text = CASES["exercise3"].replace("t_final = 200.0", "t_final = 5.0") + """
+[sweep]
+runs = 6
+seed = 1
+[sweep.vary]
+"controller.gain" = { normal = [1.0, 0.6] }
+"current.velocity" = { uniform = [[-0.2, -0.2, 0.0], [0.2, 0.2, 0.0]] }
+"initial.position" = { normal = [[-0.5, 0.0, 0.0], [0.2, 0.2, 0.1]] }
+"initial.attitude" = { normal = [[0.0, 0.0, 0.0], [0.2, 0.2, 0.2]] }
+"""
+    spec = parse_sweep(tomllib.loads(text), "ex3")
+    assert bulk.plan(spec) is not None
+    fast = run_chunk(spec, range(spec.total))
+    monkeypatch.setattr(bulk, "plan", lambda spec: None)
+    slow = run_chunk(spec, range(spec.total))
+    assert [r["status"] for r in fast] == [r["status"] for r in slow]
+    assert {r["status"] for r in fast} == {"ok", "invalid"}  # this seed draws gains below zero
+    for a, b in zip(fast, slow):
+        assert a.keys() == b.keys()
+        for key, value in a.items():
+            if key != "wall_time_s":
+                assert value == b[key], key

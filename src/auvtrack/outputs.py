@@ -70,8 +70,8 @@ def replaced_file(target: str | Path) -> Iterator[Path]:
         tmp.unlink(missing_ok=True)
 
 
-def _marker_files(folder: Path) -> list[str] | None:
-    """Files listed by the marker of ``folder``, or None when it has no valid marker."""
+def _marker_files(folder: Path, own: tuple[str, ...] = OWN_FILES, kind: str = "run") -> list[str] | None:
+    """Files listed by the marker of ``folder`` (those of ``own``), or None when it has no valid marker of ``kind``."""
     path = folder / MARKER
     try:
         if not path.is_file() or path.stat().st_size > 100_000:
@@ -81,7 +81,9 @@ def _marker_files(folder: Path) -> list[str] | None:
         return None
     if not isinstance(data, dict) or data.get("written_by") != "auvtrack" or not isinstance(data.get("files"), list):
         return None
-    return [f for f in data["files"] if f in OWN_FILES]
+    if data.get("kind", "run") != kind:
+        return None
+    return [f for f in data["files"] if f in own]
 
 
 def _forbidden(resolved: Path) -> str | None:
@@ -108,6 +110,13 @@ class RunFolder:
     create : bool
         Create the folder (with its parents) if it does not exist; when False it
         must exist and hold a saved run (``plot``, ``animate``, ``report``).
+    own : tuple of str
+        The files this command may write (default :data:`OWN_FILES`, a run's).
+    folders : tuple of str
+        Sub-folders it may write into (their content is the command's own).
+    kind : str
+        What the folder holds, written in the marker (``"run"``, ``"sweep"``): a
+        folder of another kind is not one this command made.
 
     Raises
     ------
@@ -115,8 +124,12 @@ class RunFolder:
         On entering, when the folder may not be used (exit status 2 at the command line).
     """
 
-    def __init__(self, path: str | Path, *, force: bool = False, create: bool = True):
+    def __init__(self, path: str | Path, *, force: bool = False, create: bool = True,
+                 own: tuple[str, ...] = OWN_FILES, folders: tuple[str, ...] = (), kind: str = "run"):
         self.given = Path(path)
+        self.kind = kind
+        self.own = tuple(own)
+        self.folders = tuple(folders)
         self.path = Path(os.path.abspath(path))
         self.force = force
         self.create = create
@@ -174,11 +187,15 @@ class RunFolder:
         self._lock = fd
 
     def _admit(self) -> None:
-        for name in OWN_FILES:
+        for name in self.own:
             p = self.path / name
             if os.path.lexists(p) and not (p.is_file() or p.is_symlink()):
                 raise OutputRefused(self.given, f"{name} exists there and is not a regular file")
-        self._previous = _marker_files(self.path)
+        for name in self.folders:
+            p = self.path / name
+            if os.path.lexists(p) and (p.is_symlink() or not p.is_dir()):
+                raise OutputRefused(self.given, f"{name} exists there and is not a folder")
+        self._previous = _marker_files(self.path, self.own, self.kind)
         if self._previous is not None or self.force:
             return
         if not self.create:  # plot, animate, report: a saved run of auvtrack, marked or not
@@ -186,18 +203,25 @@ class RunFolder:
         entries = sorted(os.listdir(self.path))
         if entries:
             shown = ", ".join(repr(e) for e in entries[:3]) + (", ..." if len(entries) > 3 else "")
-            raise OutputRefused(self.given, f"folder exists and was not made by auvtrack (it holds {shown}); "
+            made = "auvtrack" if self.kind == "run" else f"auvtrack {self.kind}"
+            raise OutputRefused(self.given, f"folder exists and was not made by {made} (it holds {shown}); "
                                 "choose a new folder, or pass --force to let auvtrack replace only its own files "
                                 "there")
 
     # ------------------------------------------------------------- writing
     @contextlib.contextmanager
     def file(self, name: str) -> Iterator[Path]:
-        """Yield a temporary path for the file ``name`` of :data:`OWN_FILES`; it replaces the old one on success."""
-        if name not in OWN_FILES:
+        """Yield a temporary path for the file ``name`` of :attr:`own`; it replaces the old one on success."""
+        if name not in self.own:
             raise ValueError(f"not a file auvtrack writes: {name!r}")
         with replaced_file(self.path / name) as tmp:
             yield tmp
+        self.record(name)
+
+    def record(self, name: str) -> None:
+        """Note that the file ``name`` of :attr:`own` was written (by a writer of its own), for the marker."""
+        if name not in self.own:
+            raise ValueError(f"not a file auvtrack writes: {name!r}")
         if name not in self.written:
             self.written.append(name)
 
@@ -219,9 +243,10 @@ class RunFolder:
                     (self.path / name).unlink(missing_ok=True)
             files = list(self.written)
         else:  # pictures re-made in a saved run: the others stay
-            files = [n for n in OWN_FILES if n in previous or n in self.written or (self.path / n).exists()]
+            files = [n for n in self.own if n in previous or n in self.written or (self.path / n).exists()]
         with replaced_file(self.path / MARKER) as tmp:
-            tmp.write_text(json.dumps({"written_by": "auvtrack", "files": files}, indent=1) + "\n",
+            marker = {"written_by": "auvtrack", "files": files} | ({} if self.kind == "run" else {"kind": self.kind})
+            tmp.write_text(json.dumps(marker, indent=1) + "\n",
                            encoding="utf-8")
 
     def _remove_created(self) -> None:

@@ -13,6 +13,7 @@ The parts: :mod:`.spec` (the ``[sweep]`` table, values of run K), :mod:`.runs`
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -89,7 +90,8 @@ def sweep(
     scheduler : str, optional
         Run on the Dask cluster at this address (``tcp://HOST:8786``).
     out : path, optional
-        Keep the chunk files there, and skip runs already there.
+        Keep the chunk files there, and skip runs already there (a foreign
+        non-empty folder is refused; the folder is locked while the sweep runs).
     chunk_size : int, optional
         Runs per task.
     engine : {"auto", "scipy"}
@@ -114,14 +116,20 @@ def sweep(
     from .engine import run_sweep
     from .executors import executor_for
     from .spec import parse_sweep
+    from .store import sweep_folder
 
     document, name = _document(scenario)
     table: dict[str, Any] = {"vary": vary, "seed": seed}
     if runs is not None:
         table["runs"] = runs
     spec = parse_sweep({**{k: v for k, v in document.items() if k != "sweep"}, "sweep": table}, name)
-    with executor_for(workers, scheduler) as executor:
-        outcome = run_sweep(spec, out=out, executor=executor, chunk_size=chunk_size, engine=engine)
+    with contextlib.ExitStack() as stack:
+        folder = stack.enter_context(sweep_folder(out)) if out is not None else None
+        with executor_for(workers, scheduler) as executor:
+            outcome = run_sweep(spec, out=out, executor=executor, chunk_size=chunk_size, engine=engine,
+                                admitted=folder is not None)
+        if folder is not None:
+            folder.record("sweep.json")
     if outcome.interrupted:
         raise KeyboardInterrupt
     return outcome.frame

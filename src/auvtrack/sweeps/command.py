@@ -30,6 +30,8 @@ def add_parser(sub) -> None:
     where.add_argument("--scheduler", metavar="ADDRESS", help="run on the Dask cluster at ADDRESS (tcp://HOST:8786)")
     cmd.add_argument("--engine", choices=("auto", "scipy"), default="auto",
                      help="auto: the compiled batch integrator where it applies (default); scipy: simulate every run")
+    cmd.add_argument("--force", action="store_true", help="also write into an existing folder auvtrack did not make "
+                     "(only a sweep's own files are replaced there)")
     cmd.add_argument("--chunk-size", type=_count, metavar="N", help="runs per task (default: 4 tasks a worker, "
                      "at most 256)")
 
@@ -41,16 +43,26 @@ def main(args) -> int:
     from .engine import run_sweep
     from .executors import executor_for
     from .outputs import sweep_summary, write_outputs
+    from .runs import warm_up
+    from .store import sweep_folder
 
     spec = load_sweep(args.scenario)
     out = Path(args.out) if args.out else Path("out") / f"{spec.name}-sweep"
-    with executor_for(args.workers, args.scheduler) as executor:
-        with progress_bar(spec.total, "sweep", unit="runs") as update:
-            outcome = run_sweep(spec, out=out, executor=executor, chunk_size=args.chunk_size, progress=update,
-                                 engine=args.engine)
-    summary = sweep_summary(outcome.frame, spec, wall_time=outcome.wall_time, made=outcome.made,
-                            skipped=outcome.skipped, workers=outcome.workers, interrupted=outcome.interrupted)
-    written = write_outputs(out, outcome.frame, spec, summary)
+    with sweep_folder(out, force=args.force) as folder:
+        with executor_for(args.workers, args.scheduler) as executor:
+            ready = warm_up(spec) if args.engine == "auto" and executor.workers == 1 and executor.threads is None \
+                else None
+            if ready is not None:
+                print(f"compiled kernel ready in {ready:.2f} s (loaded from the disk cache, or compiled on first use)")
+            with progress_bar(spec.total, "sweep", unit="runs") as update:
+                outcome = run_sweep(spec, out=out, executor=executor, chunk_size=args.chunk_size, progress=update,
+                                     engine=args.engine, admitted=True)
+        summary = sweep_summary(outcome.frame, spec, wall_time=outcome.wall_time, made=outcome.made,
+                                skipped=outcome.skipped, workers=outcome.workers, interrupted=outcome.interrupted)
+        summary["kernel_ready_s"] = ready
+        written = write_outputs(out, outcome.frame, spec, summary)
+        for name in ("sweep.json", *written):
+            folder.record(name)
     counts = ", ".join(f"{v} {k}" for k, v in summary["counts"].items()) or "no runs"
     rate = f", {summary['runs_per_second']:.4g} runs/s" if summary["runs_per_second"] else ""
     print(f"{spec.name}: {summary['runs_done']} of {spec.total} runs ({counts}); {outcome.made} made in "

@@ -65,6 +65,7 @@ def run_sweep(
     progress: Callable[[float], None] | None = None,
     chunk_fn: Callable | None = None,
     engine: str = "auto",
+    admitted: bool = False,
 ) -> SweepRun:
     """Make every run of ``spec`` not already in ``out``.
 
@@ -83,6 +84,8 @@ def run_sweep(
         ``chunk_fn(spec, indices) -> rows``; default :func:`~auvtrack.sweeps.runs.run_chunk`.
     engine : {"auto", "scipy"}
         Passed to :func:`~auvtrack.sweeps.runs.run_chunk`: the compiled kernel where it applies, or never.
+    admitted : bool
+        ``out`` is a :func:`~auvtrack.sweeps.store.sweep_folder` the caller holds (refusals and lock done).
     """
     import pandas as pd
 
@@ -91,11 +94,13 @@ def run_sweep(
     done: set[int] = set()
     if out is not None:
         store = ChunkStore(out, {"fingerprint": fingerprint({"sweep": _identity(spec)}), "scenario": spec.name,
-                                 "runs_total": spec.total})
+                                 "runs_total": spec.total}, admitted=admitted)
         done = store.done()
     pending = [k for k in range(spec.total) if k not in done]
     size = chunk_size or default_chunk_size(len(pending), executor.workers)
-    fn = functools.partial(chunk_fn, spec) if chunk_fn else functools.partial(run_chunk, spec, engine=engine)
+    threads = getattr(executor, "threads", None)
+    fn = functools.partial(chunk_fn, spec) if chunk_fn else functools.partial(run_chunk, spec, engine=engine,
+                                                                            threads=threads)
     rows: list[dict] = []
     finished = len(done)
     interrupted = False

@@ -17,9 +17,10 @@ __all__ = ["InProcess", "DaskExecutor", "executor_for"]
 
 
 class InProcess:
-    """Run each item here, one after the other."""
+    """Run each item here, one after the other (a compiled kernel's runs on every core: ``threads`` None)."""
 
     workers = 1
+    threads: int | None = None
 
     def map_unordered(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
         for item in items:
@@ -44,6 +45,9 @@ class DaskExecutor:
     cluster : optional
         A cluster this executor started and closes (``LocalCluster``).
     """
+
+    #: Numba threads in a task: one, as each worker is a single-threaded process.
+    threads: int | None = 1
 
     def __init__(self, client, cluster=None):
         self.client = client

@@ -30,7 +30,8 @@ import math
 
 import numpy as np
 
-__all__ = ["available", "supports", "pack", "integrate_batch", "rhs", "OUTPUTS", "METHOD_CODES"]
+__all__ = ["available", "supports", "pack", "set_gain", "integrate_batch", "rhs", "use_threads", "OUTPUTS",
+           "METHOD_CODES", "SLOTS"]
 
 METHOD_CODES = {"RK45": 0, "DOP853": 1}
 PATH_CODES = {"Spiral": 0}
@@ -73,8 +74,10 @@ def supports(scenario) -> str | None:
     return None
 
 
-def pack(scenario) -> tuple[np.ndarray, np.ndarray]:
-    """The law's parameters as ``(ip, fp)``: int64 (N_IP,) and float64 (N_FP,) arrays.
+def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The initial state and the law's parameters, ``(x0, ip, fp)``: float64 (6,), int64 (N_IP,), float64 (N_FP,).
+
+    x0: the CG pose at t = 0 (m, rad).
 
     ip: path, attitude, k, m, has_pos, has_ang, controlled[6], unactuated[6], scatter[6].
     fp: gains[6], r_E[3], current[3], path[8], attitude[3], combine[(k+m)^2], sim[6].
@@ -112,7 +115,31 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray]:
     fp[59:64] = (sim.t_final, sim.rtol, sim.atol, max_step, sim.sample)
     ip[24] = METHOD_CODES[sim.method]
     ip[25] = sim.max_steps
-    return ip, fp
+    return np.array(scenario.initial_pose, dtype=float), ip, fp
+
+
+#: Where :mod:`.bulk` writes a varied key's components: ``("x0" or "fp", first index)``.
+SLOTS = {"current.velocity": ("fp", 9), "initial.position": ("x0", 0), "initial.attitude": ("x0", 3)}
+
+
+def set_gain(scenario, fp: np.ndarray, gain: np.ndarray) -> None:
+    """Write one gain per run (shape (n,), 1/s) into packed ``fp`` (n, N_FP), with max_step = 1/gain."""
+    fp[:, 0:len(scenario.actuation.controlled)] = gain[:, None]
+    if scenario.simulation.max_step is None:
+        fp[:, 62] = 1.0 / gain
+
+
+def row_metrics(v: dict[str, float], he) -> dict[str, float]:
+    """A run's columns from its :data:`OUTPUTS` ``v`` (those of ``simulate``'s row), for the outputs ``he`` controls."""
+    row = {"t_end": v["t_end"], "nfev": int(v["nfev"]), "steps": int(v["steps"]), "xe_end": v["xe_end"],
+           "ye_end": v["ye_end"], "ze_end": v["ze_end"]}
+    if any(he[:3]):
+        row.update({"position_error_m.final": v["pos_final"], "position_error_m.max_last_90pct": v["pos_max"]})
+    for i, name in enumerate(("phi", "theta", "psi")):
+        if he[3 + i]:
+            row.update({f"{name}_error_rad.final": v[f"{name}_final"],
+                        f"{name}_error_rad.max_last_90pct": v[f"{name}_max"]})
+    return row
 
 
 def _tableaux():
@@ -145,6 +172,22 @@ def _compiled():
     return _KERNEL
 
 
+def warm() -> None:
+    """Load the compiled kernel (from the disk cache, or compile it): one short run of exercise3."""
+    from ..scenario import load
+
+    x0, ip, fp = pack(load("exercise3").with_simulation(t_final=0.2))
+    integrate_batch(x0[None], ip[None], fp[None])
+
+
+def use_threads(threads: int | None) -> None:
+    """Let ``threads`` Numba threads (all when None) share the runs of the next batches."""
+    import numba
+
+    most = int(numba.config.NUMBA_NUM_THREADS)  # type: ignore[attr-defined]
+    numba.set_num_threads(most if threads is None else max(1, min(threads, most)))
+
+
 def rhs(t: float, x: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> np.ndarray:
     """The compiled right-hand side at one state: d/dt of the CG pose, shape (6,)."""
     out = np.empty(6)
@@ -152,7 +195,7 @@ def rhs(t: float, x: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> np.ndarray:
     return out
 
 
-def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> np.ndarray:
+def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int | None = None) -> np.ndarray:
     """Integrate runs together, each with its own adaptive step.
 
     Parameters
@@ -161,6 +204,8 @@ def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> np.ndarra
         Initial CG poses (m, rad).
     ip, fp : ndarray, shape (n, N_IP), (n, N_FP)
         :func:`pack` of each run.
+    threads : int, optional
+        Numba threads sharing the runs (default: all, one per core).
 
     Returns
     -------
@@ -172,6 +217,7 @@ def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> np.ndarra
     """
     rk, dop = _tableaux()
     out = np.full((len(x0), len(OUTPUTS)), np.nan)
+    use_threads(threads)
     _compiled().integrate_batch(np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(ip),
                                 np.ascontiguousarray(fp), *rk, *dop, math.radians(89.9), out)
     return out

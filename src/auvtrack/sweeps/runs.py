@@ -43,9 +43,9 @@ def flatten_metrics(metrics: dict) -> dict[str, float]:
     return out
 
 
-def _row(spec: SweepSpec, k: int) -> dict[str, Any]:
+def _row(spec: SweepSpec, k: int, values: dict[str, Any] | None = None) -> dict[str, Any]:
     grid, sample = divmod(k, spec.runs)
-    return {"run": k, "grid": grid, "sample": sample, **spec.row_values(k)}
+    return {"run": k, "grid": grid, "sample": sample, **spec.row_values(k, values)}
 
 
 def _simulated(row: dict[str, Any], scenario) -> dict[str, Any]:
@@ -91,7 +91,8 @@ def run_one(spec: SweepSpec, k: int) -> dict[str, Any]:
     return _simulated(row, scenario)
 
 
-def run_chunk(spec: SweepSpec, indices: Sequence[int], engine: str = "auto") -> list[dict[str, Any]]:
+def run_chunk(spec: SweepSpec, indices: Sequence[int], engine: str = "auto",
+              threads: int | None = None) -> list[dict[str, Any]]:
     """Rows of the runs ``indices``, in that order (the task a worker runs).
 
     Parameters
@@ -100,53 +101,84 @@ def run_chunk(spec: SweepSpec, indices: Sequence[int], engine: str = "auto") -> 
     indices : sequence of int
     engine : {"auto", "scipy"}
         See :data:`ENGINES`. Both give the same rows to the integrator's
-        rounding (the kernel takes SciPy's steps); ``engine`` says which made each.
+        rounding (the kernels take SciPy's steps); ``engine`` says which made each.
+    threads : int, optional
+        Threads of a compiled kernel (default: one per core; 1 on a Dask worker).
+
+    Notes
+    -----
+    With ``engine="auto"`` and only :data:`~auvtrack.sweeps.bulk.BULK_KEYS`
+    varied, the runs are packed in bulk (:mod:`.bulk`: one scenario built);
+    otherwise each run's scenario is built through the loader.
     """
-    rows = [_row(spec, int(k)) for k in indices]
-    batch = []
+    from . import bulk
+
+    indices = [int(k) for k in indices]
+    values = [spec.values(k) for k in indices]
+    rows = [_row(spec, k, v) for k, v in zip(indices, values)]
+    plan = bulk.plan(spec) if engine == "auto" else None
+    if plan is None:
+        _per_run(spec, rows, engine, threads)
+        return rows
+    x0, ip, fp, ok = bulk.packed_runs(plan, spec, indices, values)
+    fast = [i for i in range(len(rows)) if ok[i]]
+    he = plan.scenario.actuation.he
+    _kernel_rows(plan.kernel, spec, [rows[i] for i in fast], [he] * len(fast), x0[fast], ip[fast], fp[fast], threads)
+    _per_run(spec, [rows[i] for i in range(len(rows)) if not ok[i]], engine, threads)
+    return rows
+
+
+def warm_up(spec: SweepSpec) -> float | None:
+    """Seconds to make the compiled kernel of this sweep ready (loaded from disk or compiled); None without one."""
+    from ..scenario import from_document
+    from . import bulk
+
+    try:
+        module = bulk.kernel_for(from_document(spec.base, spec.name))
+    except ConfigError:
+        return None
+    if module is None:
+        return None
+    start = time.perf_counter()
+    module.warm()
+    return time.perf_counter() - start
+
+
+def _per_run(spec: SweepSpec, rows: list[dict[str, Any]], engine: str, threads: int | None) -> None:
+    """Each run's scenario through the loader; the runs a kernel covers made there, together."""
+    import numpy as np
+
+    from .bulk import kernel_for
+
+    batches: dict[Any, list] = {}
     for row in rows:
         try:
             scenario = spec.scenario(row["run"])
         except ConfigError as exc:
             _invalid(row, exc)
             continue
-        if engine == "auto" and _compiled_covers(scenario):
-            batch.append((row, scenario))
+        module = kernel_for(scenario) if engine == "auto" else None
+        if module is None:
+            _simulated(row, scenario)
         else:
-            _simulated(row, scenario)
-    if batch:
-        _compiled_batch(batch)
-    return rows
+            batches.setdefault(module, []).append((row, scenario, module.pack(scenario)))
+    for module, batch in batches.items():
+        x0, ip, fp = (np.array([b[2][i] for b in batch]) for i in range(3))
+        _kernel_rows(module, spec, [b[0] for b in batch], [b[1].actuation.he for b in batch], x0, ip, fp, threads)
 
 
-def _compiled_covers(scenario) -> bool:
-    from .kernel import available, supports
-
-    return available() and supports(scenario) is None
-
-
-def _compiled_batch(batch: list) -> None:
-    import numpy as np
-
-    from .kernel import OUTPUTS, integrate_batch, pack
-
-    packed = [pack(scenario) for _, scenario in batch]
-    x0 = np.array([scenario.initial_pose for _, scenario in batch], dtype=float)
+def _kernel_rows(module, spec: SweepSpec, rows: list[dict[str, Any]], he: list, x0, ip, fp,
+                 threads: int | None) -> None:
+    """Integrate packed runs in ``module``'s kernel and fill their rows; a run not "ok" there is re-made by simulate."""
+    if not rows:
+        return
     start = time.perf_counter()
-    out = integrate_batch(x0, np.array([p[0] for p in packed]), np.array([p[1] for p in packed]))
-    each = (time.perf_counter() - start) / len(batch)
-    for (row, scenario), values in zip(batch, out):
-        v = dict(zip(OUTPUTS, values.tolist()))
-        if v["status"] != 0:  # gimbal lock, step limit, ...: SciPy's run gives the exact time and message
-            _simulated(row, scenario)
+    out = module.integrate_batch(x0, ip, fp, threads=threads)
+    each = (time.perf_counter() - start) / len(rows)
+    for row, mask, values in zip(rows, he, out):
+        v = dict(zip(module.OUTPUTS, values.tolist()))
+        if v["status"] != 0:  # gimbal lock, step limit, saturation, ...: SciPy's run gives the exact time and message
+            _simulated(row, spec.scenario(row["run"]))
             continue
-        row.update(status="ok", message="completed", engine="compiled", t_end=v["t_end"], nfev=int(v["nfev"]),
-                   steps=int(v["steps"]), wall_time_s=each, xe_end=v["xe_end"], ye_end=v["ye_end"],
-                   ze_end=v["ze_end"])
-        he = scenario.actuation.he
-        if any(he[:3]):
-            row.update({"position_error_m.final": v["pos_final"], "position_error_m.max_last_90pct": v["pos_max"]})
-        for name in ("phi", "theta", "psi"):
-            if he[3:][("phi", "theta", "psi").index(name)]:
-                row.update({f"{name}_error_rad.final": v[f"{name}_final"],
-                            f"{name}_error_rad.max_last_90pct": v[f"{name}_max"]})
+        row.update(status="ok", message="completed", engine="compiled", wall_time_s=each)
+        row.update(module.row_metrics(v, mask))

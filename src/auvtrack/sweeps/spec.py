@@ -141,10 +141,10 @@ class SweepSpec:
                 out[v.key] = v.draw(rng)
         return {v.key: out[v.key] for v in self.vary}
 
-    def row_values(self, k: int) -> dict[str, Any]:
-        """The varied values of run ``k`` as columns: vectors split into components."""
+    def row_values(self, k: int, values: dict[str, Any] | None = None) -> dict[str, Any]:
+        """The varied values of run ``k`` (or the given ``values(k)``) as columns: vectors split into components."""
         row: dict[str, Any] = {}
-        for v, value in zip(self.vary, self.values(k).values()):
+        for v, value in zip(self.vary, (self.values(k) if values is None else values).values()):
             row.update(zip(v.columns(), [value] if v.size is None else value))
         return row
 

@@ -18,10 +18,25 @@ from typing import Any
 
 from ..errors import ConfigError
 
-__all__ = ["ChunkStore", "fingerprint", "OWN_FILES"]
+__all__ = ["ChunkStore", "fingerprint", "OWN_FILES", "sweep_folder"]
 
 #: Files of a sweep folder that auvtrack writes (and may replace).
 OWN_FILES = ("sweep.json", "chunks", "runs.parquet", "runs.csv", "sweep.png", "summary.json", "report.html")
+
+
+def sweep_folder(folder: str | Path, force: bool = False):
+    """The sweep's output folder with the protection of a run's (:class:`~auvtrack.outputs.RunFolder`).
+
+    A new, empty or sweep folder of auvtrack is used; a foreign non-empty one
+    is refused unless ``force``; the folder is locked while the sweep writes
+    (a second sweep into it is refused). A folder holding ``sweep.json`` (a
+    sweep, whose fingerprint :class:`ChunkStore` then checks) is accepted.
+    """
+    from ..outputs import RunFolder
+
+    files = tuple(f for f in OWN_FILES if f != "chunks")
+    return RunFolder(folder, force=force or (Path(folder) / "sweep.json").is_file(), own=files,
+                     folders=("chunks",), kind="sweep")
 
 
 def fingerprint(document: dict) -> str:
@@ -53,6 +68,8 @@ class ChunkStore:
         ``DIR``; created if absent.
     identity : dict
         ``{"fingerprint": ..., "scenario": ..., "runs_total": ...}`` of the sweep.
+    admitted : bool
+        A :func:`sweep_folder` already accepted the folder (its contents are not checked again here).
 
     Raises
     ------
@@ -60,7 +77,7 @@ class ChunkStore:
         ``DIR`` holds another sweep, or files that are not a sweep's.
     """
 
-    def __init__(self, folder: str | Path, identity: dict[str, Any]):
+    def __init__(self, folder: str | Path, identity: dict[str, Any], admitted: bool = False):
         self.folder = Path(folder)
         self.chunks = self.folder / "chunks"
         marker = self.folder / "sweep.json"
@@ -72,7 +89,7 @@ class ChunkStore:
             if held.get("fingerprint") != identity["fingerprint"]:
                 raise ConfigError("--out", f"{self.folder} holds the results of a different sweep (scenario "
                                   f"{held.get('scenario')!r}); give another --out or remove that folder")
-        elif self.folder.exists():
+        elif self.folder.exists() and not admitted:
             if not self.folder.is_dir():
                 raise ConfigError("--out", f"{self.folder} is not a folder")
             if any(self.folder.iterdir()):
