@@ -56,7 +56,7 @@ def main(runs: int = 10_000) -> None:
           f"{whole * 1e3:.0f} ms, {res.nfev} evaluations ({res.steps} steps, max_step 1/gain = 0.1 s), "
           f"{per_rhs * 1e6:.1f} us per Python evaluation")
 
-    ip, fp = kernel.pack(sc)
+    _, ip, fp = kernel.pack(sc)
     start = time.perf_counter()
     kernel.integrate_batch(x0[None], ip[None], fp[None])
     warm = time.perf_counter() - start
