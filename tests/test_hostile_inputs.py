@@ -591,3 +591,19 @@ def test_the_last_resort_handler_writes_the_traceback_to_a_log(sandbox, capsys, 
     log = Path(err.split("the traceback is in ")[1].split(";")[0])
     assert "Traceback" in log.read_text() and "a bug" in log.read_text()
     log.unlink()
+
+
+@pytest.mark.parametrize("sweep", [
+    'runs = 1000000000\nseed = 1\n[sweep.vary]\n"controller.gain" = { uniform = [1.0, 5.0] }',
+    "[sweep.vary]\n" + "\n".join(f'"{key}" = [{", ".join(str(1.0 + i) for i in range(32))}]'
+                                 for key in ("controller.gain", "reference.radius", "reference.omega",
+                                             "simulation.t_final")),
+])
+def test_a_sweep_of_more_runs_than_the_cap_is_refused_before_anything_is_written(sandbox, capsys, sweep):
+    from auvtrack.scenario import builtin_text
+    from auvtrack.sweeps.spec import MAX_RUNS
+
+    (sandbox / "big.toml").write_text(builtin_text("exercise3") + "\n[sweep]\n" + sweep + "\n")
+    run(sandbox, capsys, ["sweep", "big.toml", "--out", "sweep-out"], out="sweep-out", expect=2)
+    assert not (sandbox / "sweep-out").exists()
+    assert 32**4 > MAX_RUNS  # the grid above is over the cap as well (1,048,576 runs)

@@ -27,11 +27,13 @@ from ..errors import ConfigError
 from ..scenario import Scenario, from_document
 from ..schema import Table
 
-__all__ = ["Vary", "SweepSpec", "parse_sweep", "set_key", "get_key"]
+__all__ = ["Vary", "SweepSpec", "parse_sweep", "set_key", "get_key", "MAX_RUNS"]
 
 _SEGMENT = re.compile(r"^([A-Za-z_][A-Za-z0-9_-]*)((?:\[\d+\])*)$")
 _MISSING = object()
 DISTRIBUTIONS = ("uniform", "normal")
+#: Most runs one sweep may have (at about 2-10 ms a run, an hour or more of work).
+MAX_RUNS = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -344,6 +346,10 @@ def parse_sweep(document: dict, name: str = "scenario", *, check: bool = True) -
     table.finish()
     base = {k: v for k, v in document.items() if k != "sweep"}
     spec = SweepSpec(base=base, name=name, vary=items, runs=runs, seed=seed)
+    if spec.total > MAX_RUNS:
+        sizes = " x ".join(str(len(v.params)) for v in spec.grid)
+        raise ConfigError("sweep", f"{spec.total:,} runs ({sizes or 1} grid point(s) x {runs} sample(s)) exceeds the "
+                          f"cap of {MAX_RUNS:,} runs per sweep: split it into several sweeps")
     if check:
         spec.check()
     return spec
