@@ -607,3 +607,12 @@ def test_a_sweep_of_more_runs_than_the_cap_is_refused_before_anything_is_written
     run(sandbox, capsys, ["sweep", "big.toml", "--out", "sweep-out"], out="sweep-out", expect=2)
     assert not (sandbox / "sweep-out").exists()
     assert 32**4 > MAX_RUNS  # the grid above is over the cap as well (1,048,576 runs)
+
+
+@pytest.mark.parametrize("where", [["--workers", "10000"], ["--scheduler", "nonsense"], ["--scheduler", "tcp://:x"]])
+def test_impossible_places_to_run_a_sweep_are_one_line_refusals(sandbox, capsys, where):
+    from auvtrack.scenario import builtin_text
+
+    sweep = '[sweep]\n[sweep.vary]\n"controller.gain" = [1.0, 2.0]\n'
+    (sandbox / "s.toml").write_text(builtin_text("exercise3") + "\n" + sweep)
+    run(sandbox, capsys, ["sweep", "s.toml", "--out", "sweep-out", *where], out="sweep-out", expect=2)

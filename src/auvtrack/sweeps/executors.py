@@ -8,12 +8,16 @@ remote (``--scheduler tcp://HOST:8786``).
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
 from ..errors import ConfigError
 
-__all__ = ["InProcess", "DaskExecutor", "executor_for"]
+__all__ = ["InProcess", "DaskExecutor", "executor_for", "MAX_WORKERS_PER_CORE"]
+
+#: ``--workers`` may start at most this many local processes per core (each one a Python with NumPy and the kernel).
+MAX_WORKERS_PER_CORE = 4
 
 
 class InProcess:
@@ -58,7 +62,11 @@ class DaskExecutor:
         """Start a ``LocalCluster`` of ``workers`` processes with one thread each."""
         from distributed import Client, LocalCluster
 
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+        try:
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+        except (OSError, RuntimeError, TimeoutError) as exc:
+            raise ConfigError("--workers", f"could not start a local Dask cluster of {workers} processes: "
+                              f"{str(exc).strip() or type(exc).__name__}") from None
         return cls(Client(cluster), cluster)
 
     @classmethod
@@ -68,6 +76,8 @@ class DaskExecutor:
 
         try:
             client = Client(address, timeout=timeout)
+        except ValueError as exc:  # distributed's parse of the address
+            raise ConfigError("--scheduler", f"not a scheduler address ({exc}): expected tcp://HOST:PORT") from None
         except (OSError, TimeoutError) as exc:
             raise ConfigError("--scheduler", f"cannot reach the Dask scheduler at {address}: {exc}") from None
         return cls(client)
@@ -107,5 +117,9 @@ def executor_for(workers: int | None = None, scheduler: str | None = None):
     if workers is not None:
         if workers < 1:
             raise ConfigError("--workers", f"must be >= 1, got {workers}")
+        cap = MAX_WORKERS_PER_CORE * (os.cpu_count() or 1)
+        if workers > cap:
+            raise ConfigError("--workers", f"{workers} local processes on {os.cpu_count()} cores: at most {cap} "
+                              f"({MAX_WORKERS_PER_CORE} per core); for more, use a cluster (--scheduler)")
         return DaskExecutor.local(workers)
     return InProcess()
