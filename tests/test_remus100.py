@@ -352,3 +352,14 @@ def test_current_rate_is_the_time_derivative_of_the_body_axis_current(axes):
         behind = model.current_velocity(eta - h * eta_dot, nu, v0 - h * a0)[0]
         _, rate = model.current_velocity(eta, nu, v0, a0)
         assert np.allclose(rate, (ahead - behind) / (2 * h), rtol=1e-6, atol=1e-8)
+
+
+@pytest.mark.parametrize("argument, value", [("eta", [0.0] * 5), ("nu", [0.0] * 6 + [1.0]), ("controls", [0.0, 0.0]),
+                                             ("controls", [0.0, 0.0, float("nan")]), ("current", [0.1, 0.2]),
+                                             ("current_rate", [0.0, float("inf"), 0.0]), ("eta", "abcdef")])
+def test_accelerations_refuse_a_wrong_shape_or_a_non_finite_value_naming_the_argument(argument, value):
+    args = {"eta": [0.0] * 6, "nu": [1.0, 0, 0, 0, 0, 0], "controls": [0.0, 0.0, 1000.0], "current": [0.1, 0.0, 0.0],
+            "current_rate": [0.0, 0.0, 0.0]}
+    args[argument] = value
+    with pytest.raises(ValueError, match=rf"^{argument}: expected \d finite numbers"):
+        remus100().acceleration(**args)

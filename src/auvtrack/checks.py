@@ -13,7 +13,7 @@ from typing import Any
 
 from .errors import ConfigError
 
-__all__ = ["is_number", "number", "vector", "check_magnitude", "MAX_MAGNITUDE", "MIN_MAGNITUDE"]
+__all__ = ["is_number", "number", "vector", "finite_floats", "check_magnitude", "MAX_MAGNITUDE", "MIN_MAGNITUDE"]
 
 MAX_MAGNITUDE = 1e9  #: largest |number| in a scenario (m, s, 1/s, m/s, ...)
 MIN_MAGNITUDE = 1e-15  #: smallest nonzero |number|: below it, products underflow and quotients overflow
@@ -52,7 +52,15 @@ def number(value: Any, key: str, *, positive: bool = False, minimum: float | Non
 
 
 def vector(value: Any, n: int, key: str) -> tuple[float, ...]:
-    """``value`` as ``n`` finite floats (any sequence, a NumPy array included)."""
+    """``value`` as ``n`` finite floats (any sequence, a NumPy array included), each of a sane magnitude."""
+    return tuple(check_magnitude(f"{key}[{i}]", v) for i, v in enumerate(finite_floats(value, n, key)))
+
+
+def finite_floats(value: Any, n: int, key: str) -> list[float]:
+    """``value`` as a list of ``n`` finite floats (any sequence, a NumPy array included); no magnitude rule.
+
+    For states handed to a model (``eta``, ``nu``, ``controls``), where tiny values are legitimate.
+    """
     try:
         items = list(value)
     except TypeError:
@@ -60,7 +68,7 @@ def vector(value: Any, n: int, key: str) -> tuple[float, ...]:
     if items is None or len(items) != n or not all(is_number(v) or _is_numpy_number(v) for v in items) or not all(
             math.isfinite(float(v)) for v in items):
         raise ConfigError(key, f"expected {n} finite numbers, got {value!r}")
-    return tuple(check_magnitude(f"{key}[{i}]", float(v)) for i, v in enumerate(items))
+    return [float(v) for v in items]
 
 
 def _is_numpy_number(v: Any) -> bool:

@@ -35,6 +35,7 @@ from operator import mul
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..checks import finite_floats
 from ..errors import ConfigError
 from ..kinematics import j1_entries
 from .fins import Fin
@@ -305,10 +306,16 @@ class Remus100:
         -------
         ndarray, shape (6,)
             ``nu_dot = nu_c_dot + M^-1 (tau_act + hull_forces)``, m/s^2 and rad/s^2.
+
+        Raises
+        ------
+        ConfigError
+            (a ValueError) naming the argument that is not the right number of finite numbers.
         """
-        return np.array(self.acceleration_list([float(v) for v in np.asarray(eta, dtype=float)],
-                                               [float(v) for v in np.asarray(nu, dtype=float)], controls,
-                                               current, current_rate))
+        return np.array(self.acceleration_list(
+            finite_floats(eta, 6, "eta"), finite_floats(nu, 6, "nu"), finite_floats(controls, 3, "controls"),
+            None if current is None else finite_floats(current, 3, "current"),
+            None if current_rate is None else finite_floats(current_rate, 3, "current_rate")))
 
     def acceleration_list(self, eta, nu, controls, current=None, current_rate=None) -> list[float]:
         """:meth:`acceleration` on sequences of floats, returning a list of 6 floats: the fast path."""
