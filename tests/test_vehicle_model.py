@@ -175,3 +175,25 @@ def test_a_scaled_model_scales_each_part():
     with pytest.raises(ConfigError) as err:
         model.scaled(damping=0.0)
     assert err.value.key == "damping"
+
+
+_STILL = {"eta": [0.0] * 6, "nu": [0.0] * 6, "tau": [0.0] * 6}
+_RELATIVE = {"eta": [0.0] * 6, "nu_r": [0.0] * 6, "tau": [0.0] * 6}
+
+
+@pytest.mark.parametrize("method, args, bad", [
+    ("acceleration", _STILL, ("tau", [0.0, 0.0])),
+    ("acceleration", _STILL, ("eta", np.zeros(5))),
+    ("acceleration", _STILL, ("current_inertial", [0.1, float("nan"), 0])),
+    ("relative_acceleration", _RELATIVE, ("tau", np.array([0.0] * 5 + [np.inf]))),
+    ("relative_acceleration", _RELATIVE, ("nu_r", np.zeros((6, 1)))),
+    ("forces", {"eta": [0.0] * 6, "nu_r": [0.0] * 6}, ("nu_r", [0.0] * 7)),
+])
+def test_the_array_api_refuses_a_wrong_shape_or_a_non_finite_value_naming_the_argument(method, args, bad):
+    from auvtrack import vehicles
+
+    model = vehicles.get("bluerov2-heavy").model
+    args = dict(args)
+    args[bad[0]] = bad[1]
+    with pytest.raises(ValueError, match=rf"^{bad[0]}: expected \d finite numbers"):
+        getattr(model, method)(**args)

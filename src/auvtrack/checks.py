@@ -61,14 +61,20 @@ def finite_floats(value: Any, n: int, key: str) -> list[float]:
 
     For states handed to a model (``eta``, ``nu``, ``controls``), where tiny values are legitimate.
     """
-    try:
-        items = list(value)
-    except TypeError:
-        items = None
-    if items is None or len(items) != n or not all(is_number(v) or _is_numpy_number(v) for v in items) or not all(
-            math.isfinite(float(v)) for v in items):
+    dtype = getattr(value, "dtype", None)
+    if dtype is not None and dtype.kind in "iuf" and getattr(value, "shape", None) == (n,):
+        items = [float(v) for v in value.tolist()]  # a NumPy vector: its numbers are numbers
+    else:
+        try:
+            items = list(value)
+        except TypeError:
+            items = []
+        if not all(is_number(v) or _is_numpy_number(v) for v in items):
+            items = []
+        items = [float(v) for v in items]
+    if len(items) != n or not all(map(math.isfinite, items)):
         raise ConfigError(key, f"expected {n} finite numbers, got {value!r}")
-    return [float(v) for v in items]
+    return items
 
 
 def _is_numpy_number(v: Any) -> bool:

@@ -39,6 +39,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..checks import finite_floats
 from ..errors import ConfigError
 from ..kinematics import j1_entries
 from ._kernel import compile_kernels
@@ -76,10 +77,6 @@ def _positive(value, name: str) -> float:
     if not (v > 0 and math.isfinite(v)):
         raise ConfigError(name, f"must be > 0, got {value!r}")
     return v
-
-
-def _floats(x) -> list[float]:
-    return x.tolist() if isinstance(x, np.ndarray) else [float(v) for v in x]
 
 
 class VehicleModel:
@@ -276,11 +273,12 @@ class VehicleModel:
         ndarray, shape (6,)
             Body axes, N and N m about O.
         """
-        return np.array(self.forces_list(_floats(eta), _floats(nu_r)))
+        return np.array(self.forces_list(finite_floats(eta, 6, "eta"), finite_floats(nu_r, 6, "nu_r")))
 
     def relative_acceleration(self, eta: ArrayLike, nu_r: ArrayLike, tau: ArrayLike) -> NDArray:
         """``nu_r_dot = M^-1 (tau - C(nu_r) nu_r - D(nu_r) nu_r - g(eta))``, shape (6,), m/s^2 and rad/s^2."""
-        return np.array(self.relative_acceleration_list(_floats(eta), _floats(nu_r), _floats(tau)))
+        return np.array(self.relative_acceleration_list(finite_floats(eta, 6, "eta"), finite_floats(nu_r, 6, "nu_r"),
+                                                        finite_floats(tau, 6, "tau")))
 
     def acceleration(self, eta: ArrayLike, nu: ArrayLike, tau: ArrayLike,
                      current_inertial: ArrayLike = (0.0, 0.0, 0.0),
@@ -307,9 +305,10 @@ class VehicleModel:
             ``nu_dot``, m/s^2 and rad/s^2, with ``nu_r = nu - (J1^T v_c, 0)``
             and ``nu_c_dot = (-omega x J1^T v_c + J1^T dv_c/dt, 0)``.
         """
-        vc = _floats(current_inertial)
-        vcd = _floats(current_rate_inertial)
-        return np.array(self.acceleration_list(_floats(eta), _floats(nu), _floats(tau),
+        vc = finite_floats(current_inertial, 3, "current_inertial")
+        vcd = finite_floats(current_rate_inertial, 3, "current_rate_inertial")
+        return np.array(self.acceleration_list(finite_floats(eta, 6, "eta"), finite_floats(nu, 6, "nu"),
+                                               finite_floats(tau, 6, "tau"),
                                                vc if any(vc) else None, vcd if any(vcd) else None))
 
     def kinetic_energy(self, nu_r: ArrayLike) -> float:
