@@ -160,6 +160,17 @@ class DepthHeadingAutopilot:
         delta_r = (g.t_nomoto * r_r_dot + r_r - g.k_d * sigma - g.k_sigma * switch) / g.k_nomoto
         return delta_r, -delta_s, z - z_d, e_theta, e_psi
 
+    def references(self, eta: ArrayLike, state: ArrayLike) -> tuple:
+        """What the loops track at the states ``state``: ``(z_d, theta_d, psi_d)``.
+
+        ``z_d`` (m, NED) and ``psi_d`` (rad) are the reference models' outputs;
+        ``theta_d`` (rad) is the pitch the PI depth loop asks of the pitch loop
+        at the pose ``eta``. ``eta`` (6, ...) and ``state`` (7, ...) may hold
+        many samples along their last axis; the results then are arrays (...).
+        """
+        g, e, s = self.gains, np.asarray(eta, dtype=float), np.asarray(state, dtype=float)
+        return s[0], g.kp_z * ((e[2] - s[0]) + s[1] / g.t_z), s[4]
+
     def _jerk(self, s) -> float:
         g = self.gains
         wn, zeta = g.wn_heading, g.zeta_heading
@@ -169,6 +180,7 @@ class DepthHeadingAutopilot:
     def reset(self) -> None:
         """Back to rest: every state zero, no sample taken yet."""
         self.state = np.zeros(self.n_states)
+        self.sample_state = np.zeros(self.n_states)
         self._last_sample = -1
         self._held = np.array([0.0, 0.0, self.rpm])
 
@@ -191,6 +203,7 @@ class DepthHeadingAutopilot:
         # the depth filter is advanced first (exactly), the other states after the outputs
         s[0] = math.exp(-h * g.wn_depth) * s[0] + (1.0 - math.exp(-h * g.wn_depth)) * self.depth
         delta_r, delta_s, e_z, e_theta, e_psi = self._law(eta, nu, s)
+        self.sample_state = s.copy()  # the states this sample's outputs came from
         jerk = self._jerk(s)
         s[1] += h * e_z
         s[2] += h * e_theta

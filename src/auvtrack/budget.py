@@ -26,11 +26,13 @@ MAX_ROWS = 100_000  #: rows of trajectory.csv
 
 
 def effective_max_step(scenario) -> float:
-    """The largest integrator step, s: ``simulation.max_step``, or ``1 / max(gain)`` when unset."""
+    """The largest integrator step, s: ``simulation.max_step``, or the scenario's default when unset.
+
+    The default of a kinematic or dynamic scenario is ``1 / max(gain, velocity_gain)``; a setpoint scenario
+    has none (``inf``).
+    """
     sim = scenario.simulation
-    dynamics = getattr(scenario, "dynamics", None)
-    fastest = max(tuple(scenario.gain) + (tuple(dynamics.velocity_gain) if dynamics is not None else ()))
-    return sim.max_step if sim.max_step is not None else 1.0 / fastest
+    return sim.max_step if sim.max_step is not None else scenario.default_max_step()
 
 
 def check_work(scenario) -> None:

@@ -175,6 +175,7 @@ class Result:
             "integration": {"nfev": self.nfev, "steps": self.steps, "wall_time_s": self.wall_time},
             "metrics": self.metrics(),
             **({"thrust": self.thrust()} if self.thrust() else {}),
+            **({"manoeuvre": self.manoeuvre()} if self.manoeuvre() else {}),
             "settings": self.settings,
         }
 
@@ -199,6 +200,18 @@ class Result:
         saturated = self.data.get("saturated", np.zeros(1))
         return {"peak_N": peak, "peak_fraction_of_limit": fraction,
                 "time_saturated_s": float(np.count_nonzero(saturated) * dt)}
+
+    def manoeuvre(self) -> dict:
+        """A setpoint run's change of depth and heading: settling, overshoot, fin activity (:mod:`.manoeuvre`).
+
+        Empty unless the run's controller has setpoints (``settings.controller``).
+        """
+        ctl = self.settings.get("controller") if isinstance(self.settings, dict) else None
+        if not isinstance(ctl, dict) or "depth_m" not in ctl or self.t.size < 2:
+            return {}
+        from .manoeuvre import manoeuvre_metrics
+
+        return manoeuvre_metrics(self.data, float(ctl["depth_m"]), math.radians(float(ctl["heading_deg"])))
 
     # ------------------------------------------------------------ export
     def to_csv(self, path: str | Path) -> None:

@@ -11,11 +11,12 @@ import re
 import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path as FsPath
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .actuation import OUTPUT_NAMES, VELOCITY_NAMES, Actuation, parse_mask
+from .autopilot_spec import controller_type
 from .bundled import builtin_names, builtin_text, unknown_scenario
 from .catalog import ATTITUDES as ATTITUDE_KINDS
 from .catalog import PATHS as PATH_KINDS
@@ -35,6 +36,9 @@ from .plant import KinematicPlant
 from .references import LectureProgramSpiral, Reference
 from .schema import Table
 from .thrusters import PRESETS, ThrustAnalysis, Thruster, analyse
+
+if TYPE_CHECKING:
+    from .setpoint_scenario import SetpointScenario
 
 __all__ = ["Scenario", "SimulationSettings", "load", "read_document", "builtin_names", "builtin_text", "from_document"]
 
@@ -215,13 +219,54 @@ class Scenario:
             if not all(math.isfinite(c) for c in current):
                 raise ConfigError("current.velocity", f"not finite at t = {t:g} s")
 
+    @property
+    def controlled(self) -> tuple[str, ...]:
+        """Names of the controlled outputs of E."""
+        return tuple(n for n, c in zip(OUTPUT_NAMES, self.actuation.he) if c)
+
+    def default_max_step(self) -> float:
+        """The largest step when ``simulation.max_step`` is unset: ``1 / max(gain, velocity_gain)``, s."""
+        dynamics = self.dynamics
+        return 1.0 / max(tuple(self.gain) + (tuple(dynamics.velocity_gain) if dynamics is not None else ()))
+
+    def summary_settings(self, max_step: float) -> dict:
+        """The settings ``summary.json`` records (``max_step``: the one the integrator was allowed, s)."""
+        sim, act = self.simulation, self.actuation
+        settings: dict[str, Any] = {
+            "description": self.description,
+            "actuated": [n for n, a in zip(VELOCITY_NAMES, act.ha) if a],
+            "controlled": list(self.controlled),
+            "control_point": list(act.control_point),
+            "gain": list(self.gain),
+            "current_inertial": self.current.describe(),
+            "initial_pose": list(self.initial_pose),
+            "document": self.document,
+            "simulation": {
+                "t_final": sim.t_final,
+                "rtol": sim.rtol,
+                "atol": sim.atol,
+                "sample": sim.sample,
+                "method": sim.method,
+                "max_steps": sim.max_steps,
+                "max_step": max_step,
+                "max_wall_time": sim.max_wall_time,
+            },
+        }
+        if self.dynamics is not None:
+            from .thrusters import thrust_limits
+
+            settings["dynamics"] = self.dynamics.describe()
+            lower, upper = thrust_limits(self.dynamics.thrusters)
+            settings["dynamics"]["thrust_limits"] = [[float(lo), float(hi)] for lo, hi in zip(lower, upper)]
+        return settings
+
     def with_simulation(self, **overrides: Any) -> Scenario:
         """A copy with some simulation settings replaced (None values are ignored)."""
         changes = {k: v for k, v in overrides.items() if v is not None}
         return replace(self, simulation=replace(self.simulation, **changes))
 
 
-def load(name_or_path: str) -> Scenario:
+def load(name_or_path: str) -> Scenario | SetpointScenario:
     """Load a built-in scenario by name, or a TOML file by path.
 
     Raises
@@ -287,14 +332,21 @@ def _sized(value, n: int) -> bool:
     return hasattr(value, "__len__") and not isinstance(value, (str, bytes)) and len(value) == n
 
 
-def from_document(document: dict, name: str = "scenario") -> Scenario:
+def from_document(document: dict, name: str = "scenario") -> Scenario | SetpointScenario:
     """Validate a TOML document (as a dict) and build the :class:`Scenario`.
+
+    With ``controller.type = "depth-heading"`` it is a
+    :class:`~auvtrack.setpoint_scenario.SetpointScenario` instead.
 
     Raises
     ------
     ConfigError
         The first problem found, naming its key.
     """
+    if controller_type(document) != "kinematic":  # a setpoint controller (autopilot_spec.CONTROLLER_TYPES)
+        from .setpoint_scenario import from_document as setpoint_document
+
+        return setpoint_document(document, name)
     top = Table(document, "")
     top.used.update(TOP_KEYS)
     top.finish()
@@ -312,6 +364,7 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
                                  "which the kinematic law cannot use)") from None
 
     ctl = top.table("controller", required=True)
+    ctl.raw("type", "kinematic")
     gain_raw = ctl.raw("gain")
     gains = gain_raw if isinstance(gain_raw, list) else [gain_raw]
     for i, g in enumerate(gains):
@@ -336,19 +389,7 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
     ctl.finish()
     ini.finish()
 
-    sim = top.table("simulation")
-    d = SimulationSettings()
-    simulation = SimulationSettings(  # the settings check themselves: the reader only translates
-        t_final=sim.raw("t_final", d.t_final),
-        rtol=sim.raw("rtol", d.rtol),
-        atol=sim.raw("atol", d.atol),
-        sample=sim.raw("sample", d.sample),
-        method=sim.string("method", d.method, choices=METHODS),
-        max_steps=sim.raw("max_steps", d.max_steps),
-        max_step=sim.raw("max_step", d.max_step),
-        max_wall_time=sim.raw("max_wall_time", d.max_wall_time),
-    )
-    sim.finish()
+    simulation = read_simulation(top.table("simulation"), SimulationSettings())
 
     try:
         scenario = Scenario(
@@ -372,6 +413,22 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
     if dynamics is not None:
         scenario.closed_loop()  # checks K_v counts and that the thrusters can steer the actuated velocities
     return scenario
+
+
+def read_simulation(sim: Table, d: SimulationSettings) -> SimulationSettings:
+    """The ``[simulation]`` table, ``d`` giving the defaults (the settings check themselves)."""
+    simulation = SimulationSettings(
+        t_final=sim.raw("t_final", d.t_final),
+        rtol=sim.raw("rtol", d.rtol),
+        atol=sim.raw("atol", d.atol),
+        sample=sim.raw("sample", d.sample),
+        method=sim.string("method", d.method, choices=METHODS),
+        max_steps=sim.raw("max_steps", d.max_steps),
+        max_step=sim.raw("max_step", d.max_step),
+        max_wall_time=sim.raw("max_wall_time", d.max_wall_time),
+    )
+    sim.finish()
+    return simulation
 
 
 def _actuated(veh: Table):

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from .actuation import OUTPUT_NAMES, VELOCITY_NAMES
+from .actuation import OUTPUT_NAMES
 from .budget import check_work, effective_max_step
 from .core import Trajectory, sample_times, solve
 from .errors import SimulationFailed
@@ -22,11 +22,13 @@ from .interrupts import checkpoint, consume
 from .loop import ClosedLoop
 from .result import Result
 from .scenario import Scenario
+from .setpoint_loop import SetpointLoop
+from .setpoint_scenario import SetpointScenario
 
 __all__ = ["simulate", "summarize", "sample_times"]
 
 
-def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = None) -> Result:
+def simulate(scenario: Scenario | SetpointScenario, *, progress: Callable[[float], None] | None = None) -> Result:
     """Simulate a scenario.
 
     Parameters
@@ -51,7 +53,11 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     options: dict[str, Any] = dict(method=sim.method, rtol=sim.rtol, atol=sim.atol, max_steps=sim.max_steps,
                                    max_step=max_step,
                                    progress=progress)
-    if scenario.dynamics is not None and scenario.dynamics.rate:
+    if getattr(loop, "sampled", False):  # a setpoint controller sampled with a zero-order hold
+        from .held import solve_held
+
+        trajectory = solve_held(loop, x0, sim.t_final, sim.sample, max_wall_time=sim.max_wall_time, **options)
+    elif scenario.dynamics is not None and scenario.dynamics.rate:
         from .dynamic_loop import SampledLoop, solve_sampled
 
         assert isinstance(loop, SampledLoop)
@@ -63,7 +69,7 @@ def simulate(scenario: Scenario, *, progress: Callable[[float], None] | None = N
     return summarize(scenario, loop, trajectory, max_step, deadline=start + sim.max_wall_time)
 
 
-def summarize(scenario: Scenario, loop: ClosedLoop, trajectory: Trajectory, max_step: float,
+def summarize(scenario: Scenario | SetpointScenario, loop: ClosedLoop | SetpointLoop, trajectory: Trajectory, max_step: float,
               deadline: float = math.inf) -> Result:
     """The summary step: signals at the samples, settings and status, as a :class:`Result`.
 
@@ -83,52 +89,24 @@ def summarize(scenario: Scenario, loop: ClosedLoop, trajectory: Trajectory, max_
     Rows that cannot be computed (a value not finite), or that the budget or a
     Ctrl-C leaves no time for, are cut, and the status says so.
     """
-    sim = scenario.simulation
-    if getattr(scenario, "dynamics", None) is not None:  # the dynamic cascade samples its own states (zero-order hold)
-        data, problem = loop.outputs(trajectory.t, trajectory.states), None
-    else:
+    if isinstance(scenario, Scenario) and scenario.dynamics is None:
         data, problem = _sample(scenario, loop, trajectory.t, trajectory.dense, deadline)
+    else:  # the dynamic cascade and the setpoint loops sample their own states (zero-order hold)
+        data, problem = loop.outputs(trajectory.t, trajectory.states), None
     status, message = trajectory.status, trajectory.message
     if problem is not None and status != "interrupted":
         status, message = problem
-    act = scenario.actuation
-    settings: dict[str, Any] = {
-        "description": scenario.description,
-        "actuated": [n for n, a in zip(VELOCITY_NAMES, act.ha) if a],
-        "controlled": [n for n, c in zip(OUTPUT_NAMES, act.he) if c],
-        "control_point": list(act.control_point),
-        "gain": list(scenario.gain),
-        "current_inertial": scenario.current.describe(),
-        "initial_pose": list(scenario.initial_pose),
-        "document": scenario.document,
-        "simulation": {
-            "t_final": sim.t_final,
-            "rtol": sim.rtol,
-            "atol": sim.atol,
-            "sample": sim.sample,
-            "method": sim.method,
-            "max_steps": sim.max_steps,
-            "max_step": max_step,
-            "max_wall_time": sim.max_wall_time,
-        },
-    }
-    if scenario.dynamics is not None:
-        from .thrusters import thrust_limits
-
-        settings["dynamics"] = scenario.dynamics.describe()
-        lower, upper = thrust_limits(scenario.dynamics.thrusters)
-        settings["dynamics"]["thrust_limits"] = [[float(lo), float(hi)] for lo, hi in zip(lower, upper)]
     dense = trajectory.dense
     return Result(
         scenario=scenario.name,
         data=data,
-        controlled=tuple(n for n, c in zip(OUTPUT_NAMES, scenario.actuation.he) if c),
+        controlled=tuple(scenario.controlled),
         status=status,
         message=message,
         nfev=trajectory.nfev,
         steps=trajectory.steps,
         wall_time=trajectory.wall_time,
-        settings=settings,
+        settings=scenario.summary_settings(max_step),
         signals=loop.signals,
         dense=lambda times: loop.outputs(times, dense(times).T),
     )
@@ -165,7 +143,7 @@ def _finite(v) -> bool:
 def blame(scenario: Scenario, t: float) -> str | None:
     """What is undefined, complex or not finite at time ``t``: the reference, its rates, or the current."""
     try:
-        eta, deta = scenario.reference(t)
+        eta, deta = scenario.reference(t) if hasattr(scenario, "reference") else ((), ())  # none for an autopilot
     except EvaluationError as exc:  # an expression: its message names the key
         return str(exc)
     except (ArithmeticError, ValueError, TypeError) as exc:

@@ -1,0 +1,110 @@
+"""How a vehicle flew a change of depth and heading: time to settle, overshoot, fin activity.
+
+The numbers of ``summary.json``'s ``manoeuvre`` table for a setpoint run, and
+of the comparison of the two control philosophies on the REMUS 100
+(``benchmarks/bench_remus100_compare.py``, docs/remus100.md); they read only
+columns, so any run with ``z``, ``psi`` and the fin columns (``delta_r``,
+``delta_s``, actual, rad; ``delta_r_cmd``, ``delta_s_cmd``, commanded after
+clipping, rad) is measured the same way.
+
+Definitions, for a step of an output from ``y0`` (its value at t = 0) to the
+target ``y1``:
+
+- **settling time**: the first time after which ``|y - y1|`` stays within the
+  band, ``band`` (default 2 %) of the step ``|y1 - y0|``, to the end of the run;
+  None when the run ends outside it;
+- **overshoot**: the largest excursion beyond ``y1`` in the direction of the
+  step, as a percentage of the step (0 when it never passes the target);
+- **final error**: ``y1 - y`` at the end (heading wrapped to [-180, 180) deg);
+- **fin activity**, per fin: RMS angle (deg), total travel ``int |d delta / dt| dt``
+  from the samples (deg), the largest angle (deg) and the time its command
+  sits at the limit (s).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["step_response", "fin_activity", "manoeuvre_metrics"]
+
+
+def step_response(t: NDArray, y: NDArray, target: float, band: float = 0.02) -> dict:
+    """Settling time (s or None), overshoot (% of the step) and final error of one output.
+
+    Parameters
+    ----------
+    t, y : ndarray, shape (n,)
+        Times (s) and the output (its unit), with the step starting from ``y[0]``.
+    target : float
+        Where the output is sent.
+    band : float
+        Half-width of the settling band as a fraction of the step.
+    """
+    t, y = np.asarray(t, dtype=float), np.asarray(y, dtype=float)
+    step = target - y[0]
+    width = band * abs(step)
+    outside = np.abs(y - target) > width
+    if outside[-1]:
+        settle = None
+    elif not outside.any():
+        settle = float(t[0])
+    else:
+        settle = float(t[int(np.nonzero(outside)[0][-1]) + 1])
+    beyond = (y - target) * math.copysign(1.0, step) if step else np.zeros_like(y)
+    overshoot = float(max(0.0, beyond.max()) / abs(step) * 100.0) if step else 0.0
+    return {"settling_time_s": settle, "overshoot_pct": overshoot, "final_error": float(target - y[-1]),
+            "band": width}
+
+
+def fin_activity(t: NDArray, actual: NDArray, commanded: NDArray | None, limit: float) -> dict:
+    """RMS angle, total travel, peak (deg) and time at the limit (s) of one fin (angles in rad)."""
+    t, a = np.asarray(t, dtype=float), np.asarray(actual, dtype=float)
+    dt = np.diff(t)
+    rms = math.sqrt(float(np.sum(0.5 * (a[1:] ** 2 + a[:-1] ** 2) * dt)) / (t[-1] - t[0])) if t.size > 1 else 0.0
+    at_limit = 0.0
+    if commanded is not None and t.size > 1:
+        c = np.abs(np.asarray(commanded, dtype=float)) >= limit * (1.0 - 1e-9)
+        at_limit = float(np.sum(dt[c[:-1]]))
+    return {"rms_deg": math.degrees(rms), "travel_deg": math.degrees(float(np.sum(np.abs(np.diff(a))))),
+            "peak_deg": math.degrees(float(np.abs(a).max())), "time_at_limit_s": at_limit}
+
+
+def manoeuvre_metrics(data: Mapping[str, NDArray], depth: float, heading: float, *, band: float = 0.02,
+                      fin_limit: float = math.radians(15.0)) -> dict:
+    """The ``manoeuvre`` table of a run sent to ``depth`` (m) and ``heading`` (rad).
+
+    Parameters
+    ----------
+    data : mapping of str to ndarray, shape (n,)
+        Columns of a run: ``t``, ``z``, ``psi``, and the fin columns when present.
+    depth, heading : float
+        Targets, m (NED) and rad.
+    band : float
+        Settling band, fraction of each step.
+    fin_limit : float
+        The fins' limit, rad.
+
+    Returns
+    -------
+    dict
+        ``depth`` (m) and ``heading`` (deg): settling time, overshoot, final error;
+        ``fins``: per fin, :func:`fin_activity`; ``band_pct``.
+    """
+    t = np.asarray(data["t"], dtype=float)
+    psi = np.degrees(np.unwrap(np.asarray(data["psi"], dtype=float)))
+    target = math.degrees(heading)
+    target = psi[0] + ((target - psi[0] + 180.0) % 360.0 - 180.0)  # the nearest turn
+    out: dict = {"band_pct": band * 100.0,
+                 "depth_m": step_response(t, data["z"], depth, band),
+                 "heading_deg": step_response(t, psi, target, band)}
+    fins = {}
+    for name in ("delta_r", "delta_s"):
+        if name in data:
+            fins[name] = fin_activity(t, data[name], data.get(f"{name}_cmd"), fin_limit)
+    if fins:
+        out["fins"] = fins
+    return out
