@@ -18,7 +18,7 @@ from matplotlib.colors import to_rgb
 from matplotlib.figure import Figure
 
 from .kinematics import j1
-from .panels import PATH_COLORS
+from .panels import PATH_COLORS, path_labels
 from .plotting import set_ned_axes, view_box
 from .result import Result
 
@@ -95,11 +95,12 @@ class Animation:
         self.axis_lengths = tuple(f * scale for f in TRIAD_LENGTHS)
         self.axis_length = self.axis_lengths[0]
         set_ned_axes(ax, centre, half + self.axis_lengths[1], zoom=1.05)
-        ax.plot(*ref.T, "--", color=PATH_COLORS["reference"], lw=1.2, dashes=(4, 3), label="reference of E")
-        (self.path_line,) = ax.plot([], [], [], color=PATH_COLORS["head"], lw=1.6, label="path of E")
+        labels = path_labels(self.result)
+        ax.plot(*ref.T, "--", color=PATH_COLORS["reference"], lw=1.2, dashes=(4, 3), label=labels["reference"])
+        (self.path_line,) = ax.plot([], [], [], color=PATH_COLORS["head"], lw=1.6, label=labels["path"])
         (self.hull_line,) = ax.plot([], [], [], color="0.55", lw=6, solid_capstyle="round", alpha=0.8,
-                                    label="hull (CG to E)")
-        (self.head_marker,) = ax.plot([], [], [], "o", color="#d62728", ms=5, label="E")
+                                    label=labels["hull"])
+        (self.head_marker,) = ax.plot([], [], [], "o", color="#d62728", ms=5, label=labels["marker"])
         self.triad = [ax.plot([], [], [], color=c, lw=lw)[0] for c, lw in zip(TRIAD_COLORS, (3.2, 2.0, 2.0))]
         for line, name in zip(self.triad, ("body x (heading)", "body y", "body z")):
             line.set_label(name)
@@ -112,7 +113,8 @@ class Animation:
             label = f"current ({'max ' if varying else ''}{peak:.2g} m/s)"
             self.current_lines = [ax.plot([], [], [], color=CURRENT_COLOR, lw=2.6, label=label)[0],
                                   ax.plot([], [], [], color=CURRENT_COLOR, lw=2.6)[0]]
-        self.figure.text(0.5, 0.965, f"{self.result.scenario}: head E and its body axes", ha="center", fontsize=12)
+        self.figure.text(0.5, 0.965, f"{self.result.scenario}: {labels['head']} and its body axes", ha="center",
+                         fontsize=12)
         self.time_text = self.figure.text(0.98, 0.915, "", ha="right", fontsize=12, family="monospace")
         self.figure.legend(loc="upper left", fontsize=9, bbox_to_anchor=(0.01, 0.93), frameon=False)
         self.figure.subplots_adjust(left=0.06, right=0.98, bottom=0.06, top=0.93)

@@ -53,7 +53,7 @@ def check_work(scenario) -> None:
     if steps > sim.max_steps:
         raise ConfigError("simulation", f"t_final / max_step = {steps:.3g} steps exceeds max_steps = "
                           f"{sim.max_steps} (max_step is 1 / max(gain) unless set): shorten the run or lower the gain")
-    rate = dynamics.rate if (dynamics := getattr(scenario, "dynamics", None)) is not None else None
+    rate = scenario.sample_rate
     if rate and sim.t_final * rate > sim.max_steps:
         # A sampled controller restarts the integrator at each sample instant: a step at least per interval.
         raise ConfigError("controller.rate", f"t_final x rate = {sim.t_final * rate:.3g} controller samples, each at "

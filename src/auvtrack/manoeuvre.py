@@ -29,7 +29,7 @@ from collections.abc import Mapping
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["step_response", "fin_activity", "manoeuvre_metrics"]
+__all__ = ["step_response", "fin_activity", "manoeuvre_metrics", "manoeuvre_lines"]
 
 
 def step_response(t: NDArray, y: NDArray, target: float, band: float = 0.02) -> dict:
@@ -108,3 +108,19 @@ def manoeuvre_metrics(data: Mapping[str, NDArray], depth: float, heading: float,
     if fins:
         out["fins"] = fins
     return out
+
+
+def manoeuvre_lines(table: Mapping) -> list[tuple[str, str]]:
+    """``(label, text)`` lines of a :func:`manoeuvre_metrics` table, for the command line and the report."""
+    lines = []
+    for key, what, unit in (("depth_m", "depth", "m"), ("heading_deg", "heading", "deg")):
+        m = table.get(key)
+        if not m:
+            continue
+        settle = f"{m['settling_time_s']:.1f} s" if m["settling_time_s"] is not None else "not settled"
+        lines.append((f"{what}", f"final error {m['final_error']:.3g} {unit}, settles within {table['band_pct']:g} % "
+                      f"of the step (+-{m['band']:.3g} {unit}) at {settle}, overshoot {m['overshoot_pct']:.2g} %"))
+    for name, f in table.get("fins", {}).items():
+        lines.append((f"fin {name}", f"RMS {f['rms_deg']:.2f} deg, peak {f['peak_deg']:.2f} deg, travel "
+                      f"{f['travel_deg']:.1f} deg, at the limit {f['time_at_limit_s']:.2f} s"))
+    return lines

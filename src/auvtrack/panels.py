@@ -25,7 +25,8 @@ from numpy.typing import NDArray
 from .result import Result
 from .signals import ANGLES, ANGULAR, LINEAR, POSITIONS, describe
 
-__all__ = ["Series", "Peak", "Panel", "Level", "error_panels", "velocity_panels", "picture_times",
+__all__ = ["Series", "Peak", "Panel", "Level", "is_setpoint", "path_labels", "PATH_LABELS", "error_panels",
+           "velocity_panels", "picture_times",
            "transient_end", "steady_start", "steady_range", "waypoints", "symbol", "ERROR_PANELS",
            "VELOCITY_PANELS"]
 
@@ -35,6 +36,13 @@ COLORS = {"x": "#1f77b4", "y": "#ff7f0e", "z": "#2ca02c", "phi": "#9467bd", "the
           "q": "#8c564b", "r": "#e377c2"}
 #: Colours of the paths in the 3D pictures (PNG, video, report).
 PATH_COLORS = {"reference": "#d62728", "head": "#1f77b4", "cg": "#ff7f0e"}
+#: Labels of the 3D paths (PNG, video, report): the kinematic cascade's, and a setpoint run's, whose
+#: controlled point is O and whose reference is the track at the depth reference z_d.
+PATH_LABELS = {"reference": "reference of E", "head": "head E", "cg": "centre of gravity (CG)",
+               "start": "start of E", "end": "end of E", "path": "path of E", "hull": "hull (CG to E)", "marker": "E"}
+SETPOINT_PATH_LABELS = {"reference": "depth reference z_d along the track", "head": "hull centre O",
+                        "cg": "hull centre O", "start": "start", "end": "end", "path": "path of O",
+                        "hull": "hull", "marker": "O"}
 #: Samples of each fine panel (transient and convergence), saved in transient.csv.
 FINE_SAMPLES = 600
 
@@ -106,6 +114,17 @@ class Panel:
     peaks: list[Peak] = field(default_factory=list)
     levels: list[Level] = field(default_factory=list)
     half: bool = False
+
+
+def is_setpoint(result: Result) -> bool:
+    """True for a run of a setpoint controller (``controller.type = "depth-heading"``: its settings name setpoints)."""
+    ctl = result.settings.get("controller") if isinstance(result.settings, dict) else None
+    return isinstance(ctl, dict) and "depth_m" in ctl
+
+
+def path_labels(result: Result) -> dict[str, str]:
+    """Labels of the paths of ``result`` in the 3D pictures (:data:`PATH_LABELS` keys)."""
+    return SETPOINT_PATH_LABELS if is_setpoint(result) else PATH_LABELS
 
 
 def transient_end(result: Result) -> float:

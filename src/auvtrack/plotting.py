@@ -14,10 +14,11 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from .panels import PATH_COLORS, Panel, error_panels, velocity_panels, waypoints
+from .panels import PATH_COLORS, Panel, error_panels, is_setpoint, path_labels, velocity_panels, waypoints
 from .result import Result
 
-__all__ = ["trajectory_figure", "errors_figure", "velocities_figure", "save_all", "view_box", "FIGURES", "figures_for"]
+__all__ = ["trajectory_figure", "errors_figure", "velocities_figure", "depth_heading_figure", "save_all", "view_box",
+           "FIGURES", "SETPOINT_FIGURES", "figures_for"]
 
 
 
@@ -69,13 +70,15 @@ def trajectory_figure(result: Result) -> Figure:
     ref = result.columns(["xe_ref", "ye_ref", "ze_ref"])
     head = result.columns(["xe", "ye", "ze"])
     cg = result.columns(["x", "y", "z"])
+    labels = path_labels(result)
     fig = Figure(figsize=(8, 7.5), dpi=100)
     ax = fig.add_subplot(projection="3d")
-    ax.plot(*cg.T, color=PATH_COLORS["cg"], lw=1.4, label="centre of gravity (CG)")
-    ax.plot(*head.T, color=PATH_COLORS["head"], lw=2.2, alpha=0.85, label="head E")
-    ax.plot(*ref.T, "--", color=PATH_COLORS["reference"], lw=1.3, dashes=(4, 3), label="reference of E")
-    ax.scatter(*head[0], color="tab:green", s=45, marker="o", label="start of E", depthshade=False)
-    ax.scatter(*head[-1], color="black", s=55, marker="X", label="end of E", depthshade=False)
+    if labels["cg"] != labels["head"]:
+        ax.plot(*cg.T, color=PATH_COLORS["cg"], lw=1.4, label=labels["cg"])
+    ax.plot(*head.T, color=PATH_COLORS["head"], lw=2.2, alpha=0.85, label=labels["head"])
+    ax.plot(*ref.T, "--", color=PATH_COLORS["reference"], lw=1.3, dashes=(4, 3), label=labels["reference"])
+    ax.scatter(*head[0], color="tab:green", s=45, marker="o", label=labels["start"], depthshade=False)
+    ax.scatter(*head[-1], color="black", s=55, marker="X", label=labels["end"], depthshade=False)
     marks = waypoints(result)
     if len(marks):
         ax.scatter(*marks.T, s=60, marker="D", facecolors="none", edgecolors="black", linewidths=1.3,
@@ -179,11 +182,20 @@ def velocities_figure(result: Result) -> Figure:
     return _panel_figure(velocity_panels(result), f"{result.scenario}: commands and free states", note)
 
 
+def depth_heading_figure(result: Result) -> Figure:
+    """A setpoint run: depth, heading and pitch against their reference models, the setpoints marked."""
+    from .setpoint_panels import setpoint_panels
+
+    return _panel_figure(setpoint_panels(result), f"{result.scenario}: depth and heading autopilots")
+
+
 FIGURES = {
     "trajectory.png": trajectory_figure,
     "errors.png": errors_figure,
     "velocities.png": velocities_figure,
 }
+#: The PNGs of a setpoint run (no tracking error of E, no V_adr: its references are its reference models).
+SETPOINT_FIGURES = {"trajectory.png": trajectory_figure, "depth_heading.png": depth_heading_figure}
 
 
 def figures_for(result: Result) -> dict:
@@ -191,7 +203,8 @@ def figures_for(result: Result) -> dict:
     from .dynamic_plots import FIGURES as DYNAMIC
     from .dynamic_plots import is_dynamic
 
-    return {**FIGURES, **(DYNAMIC if is_dynamic(result) else {})}
+    base = SETPOINT_FIGURES if is_setpoint(result) else FIGURES
+    return {**base, **(DYNAMIC if is_dynamic(result) else {})}
 
 
 def save_all(result: Result, folder: str | Path) -> list[Path]:

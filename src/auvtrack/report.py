@@ -12,7 +12,18 @@ from __future__ import annotations
 import html
 from pathlib import Path
 
-from .panels import COLORS, PATH_COLORS, Panel, Series, error_panels, velocity_panels, waypoints
+from .manoeuvre import manoeuvre_lines
+from .panels import (
+    COLORS,
+    PATH_COLORS,
+    Panel,
+    Series,
+    error_panels,
+    is_setpoint,
+    path_labels,
+    velocity_panels,
+    waypoints,
+)
 from .result import Result
 from .signals import ANGULAR, LINEAR, metric_label
 from .toml_text import dumps
@@ -34,18 +45,18 @@ def _paths_figure(result: Result):
     import plotly.graph_objects as go
 
     fig = go.Figure()
-    for cols, name, style in (
-        (("xe_ref", "ye_ref", "ze_ref"), "reference of E", dict(color=PATH_COLORS["reference"], width=3,
-                                                                dash="dash")),
-        (("xe", "ye", "ze"), "head E", dict(color=PATH_COLORS["head"], width=5)),
-        (("x", "y", "z"), "centre of gravity (CG)", dict(color=PATH_COLORS["cg"], width=3)),
-    ):
+    labels = path_labels(result)
+    paths = [(("xe_ref", "ye_ref", "ze_ref"), labels["reference"], dict(color=PATH_COLORS["reference"], width=3,
+                                                                       dash="dash")),
+             (("xe", "ye", "ze"), labels["head"], dict(color=PATH_COLORS["head"], width=5)),
+             (("x", "y", "z"), labels["cg"], dict(color=PATH_COLORS["cg"], width=3))]
+    for cols, name, style in paths[:2] if labels["cg"] == labels["head"] else paths:
         x, y, z = (result[c] for c in cols)
         fig.add_trace(go.Scatter3d(x=x, y=y, z=z, mode="lines", name=name, line=style,
                                    customdata=result.t, hovertemplate="t = %{customdata:.2f} s<br>"
                                    "x = %{x:.3f} m<br>y = %{y:.3f} m<br>z = %{z:.3f} m<extra>" + name + "</extra>"))
     head = result.columns(["xe", "ye", "ze"])
-    for k, label, color in ((0, "start of E", "#2ca02c"), (-1, "end of E", "black")):
+    for k, label, color in ((0, labels["start"], "#2ca02c"), (-1, labels["end"], "black")):
         fig.add_trace(go.Scatter3d(x=[head[k, 0]], y=[head[k, 1]], z=[head[k, 2]], mode="markers", name=label,
                                    marker=dict(size=5, color=color)))
     marks = waypoints(result)
@@ -119,11 +130,14 @@ def _summary_rows(result: Result) -> list[tuple[str, str]]:
         ("cost", f"{s['integration']['nfev']} evaluations, {s['integration']['steps']} steps, "
                  f"{s['integration']['wall_time_s'] * 1e3:.1f} ms"),
     ]
+    if "controller" in st:
+        rows.insert(3, ("controller", ", ".join(f"{k} {v}" for k, v in st["controller"].items() if k != "gains")))
     for key, m in s["metrics"].items():
         label, unit = metric_label(key)
         label = label if key.startswith("position") else f"{label} of E"
         rows.append((f"{label} ({unit})", f"final {m['final']:.3g} {unit}, max over the last 90 %: "
                                             f"{m['max_last_90pct']:.3g} {unit}"))
+    rows += [(label, text) for label, text in manoeuvre_lines(s.get("manoeuvre", {}))]
     return rows
 
 
@@ -154,9 +168,15 @@ def _dynamic_panels(result: Result) -> list[Panel]:
 
 def report_html(result: Result) -> str:
     """The whole report as one HTML string (Plotly's JavaScript inlined once)."""
-    figures = [_paths_figure(result), _panels_figure(error_panels(result), "tracking error of E"),
-               _panels_figure(velocity_panels(result), "commands and free states (the kinematic law has no "
-                              "velocity or thrust limits)")]
+    if is_setpoint(result):
+        from .setpoint_panels import setpoint_panels
+
+        figures = [_paths_figure(result), _panels_figure(setpoint_panels(result), "depth and heading against the "
+                                                         "autopilot's reference models")]
+    else:
+        figures = [_paths_figure(result), _panels_figure(error_panels(result), "tracking error of E"),
+                   _panels_figure(velocity_panels(result), "commands and free states (the kinematic law has no "
+                                  "velocity or thrust limits)")]
     if "u_cmd" in result.data:  # a dynamic run: thrusts, and the velocity loop commanded against achieved
         figures.append(_panels_figure(_dynamic_panels(result), "thrusters, and velocities commanded and achieved"))
     parts = [fig.to_html(full_html=False, include_plotlyjs=(i == 0), config={"displaylogo": False})

@@ -224,6 +224,11 @@ class Scenario:
         """Names of the controlled outputs of E."""
         return tuple(n for n, c in zip(OUTPUT_NAMES, self.actuation.he) if c)
 
+    @property
+    def sample_rate(self) -> float | None:
+        """Rate of a sampled controller, Hz (``controller.rate`` of a dynamic scenario); None: continuous."""
+        return self.dynamics.rate if self.dynamics is not None else None
+
     def default_max_step(self) -> float:
         """The largest step when ``simulation.max_step`` is unset: ``1 / max(gain, velocity_gain)``, s."""
         dynamics = self.dynamics

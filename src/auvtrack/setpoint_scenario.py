@@ -125,6 +125,11 @@ class SetpointScenario:
         changes = {k: v for k, v in overrides.items() if v is not None}
         return replace(self, simulation=replace(self.simulation, **changes))
 
+    @property
+    def sample_rate(self) -> float | None:
+        """Rate of the sampled controller, Hz; None: continuous."""
+        return self.controller.rate
+
     def default_max_step(self) -> float:
         """The largest step when ``simulation.max_step`` is unset: none (the solver chooses), s."""
         return math.inf

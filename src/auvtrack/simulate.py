@@ -69,8 +69,8 @@ def simulate(scenario: Scenario | SetpointScenario, *, progress: Callable[[float
     return summarize(scenario, loop, trajectory, max_step, deadline=start + sim.max_wall_time)
 
 
-def summarize(scenario: Scenario | SetpointScenario, loop: ClosedLoop | SetpointLoop, trajectory: Trajectory, max_step: float,
-              deadline: float = math.inf) -> Result:
+def summarize(scenario: Scenario | SetpointScenario, loop: ClosedLoop | SetpointLoop, trajectory: Trajectory,
+              max_step: float, deadline: float = math.inf) -> Result:
     """The summary step: signals at the samples, settings and status, as a :class:`Result`.
 
     Parameters
