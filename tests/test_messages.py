@@ -70,8 +70,11 @@ def test_check_warns_where_a_path_becomes_vertical(tmp_path, capsys):
 def test_check_prints_b_for_every_vehicle_and_no_false_warning(scenario, capsys):
     assert main(["check", scenario]) == 0
     out = capsys.readouterr().out
-    assert "thrust configuration matrix B" in out
     document = tomllib.loads(Path(scenario).read_text() if scenario.endswith(".toml") else builtin_text(scenario))
+    if document.get("controller", {}).get("type") == "depth-heading":  # fins and a propeller, no B to analyse
+        assert "depth-heading autopilot" in out and "warning:" not in out
+        return
+    assert "thrust configuration matrix B" in out
     vehicle = document["vehicle"]
     if "actuated" in vehicle:
         assert "B: none" in out

@@ -109,7 +109,10 @@ def read_depth_heading(ctl: Table) -> DepthHeadingSpec:
     table = ctl.table("gains")
     names = [f.name for f in fields(DepthHeadingGains)]
     overrides = {name: table.number(name) for name in names if table.has(name)}
-    table.finish()
+    table.refuse_misspelt(*names)
+    for key in table.data:
+        if key not in names:
+            raise ConfigError(table.key(key), f"unknown gain (valid: {', '.join(names)})")
     not_here = "not used with controller.type = 'depth-heading' (the autopilot has its own gains: [controller.gains])"
     ctl.finish({k: not_here for k in ("gain", "velocity_gain", "model", "as_printed")})
     try:

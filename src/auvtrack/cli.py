@@ -231,7 +231,7 @@ def error_line(source: str | None, exc: ConfigError) -> str:
 def _check(args) -> int:
     from .budget import check_work
     from .follow_checks import follow_warnings
-    from .scenario import load, parse_toml, source_text, vehicle_analysis
+    from .scenario import Scenario, load, parse_toml, source_text, vehicle_analysis
 
     try:
         scenario = load(args.scenario)
@@ -241,14 +241,17 @@ def _check(args) -> int:
         print(error_line(args.scenario, exc), file=sys.stderr)
         return EXIT_BAD_INPUT
     check_work(scenario)  # what run would refuse, check refuses
+    if not isinstance(scenario, Scenario):  # a setpoint controller: no E, no reference, no thrusters to analyse
+        print(f"{args.scenario}: valid scenario: {scenario.description or scenario.name}")
+        print("\n".join(scenario.describe_lines()))
+        _print_simulation(scenario)
+        return 0
     warnings = follow_warnings(scenario)
     verdict = f"valid scenario, with {len(warnings)} warning{'s' * (len(warnings) > 1)}" if warnings else \
         "valid scenario"
     print(f"{args.scenario}: {verdict}: {scenario.description or scenario.name}")
     _print_analysis(scenario.actuation, scenario.thrusters)
-    sim = scenario.simulation
-    print(f"simulation: t = 0 .. {sim.t_final:g} s, {sim.method} rtol {sim.rtol:g} atol {sim.atol:g}, "
-          f"samples every {sim.sample:g} s")
+    _print_simulation(scenario)
     if "sweep" in scenario.document:
         from .sweeps import parse_sweep
 
@@ -260,6 +263,13 @@ def _check(args) -> int:
     for line in warnings:
         print(f"warning: {line}")
     return 0
+
+
+def _print_simulation(scenario) -> None:
+    sim = scenario.simulation
+    how = (f"{sim.method} rtol {sim.rtol:g} atol {sim.atol:g}" if not scenario.sample_rate
+           else f"one RK4 step per controller sample ({scenario.sample_rate:g} Hz)")
+    print(f"simulation: t = 0 .. {sim.t_final:g} s, {how}, samples every {sim.sample:g} s")
 
 
 def _print_analysis(actuation, thrust) -> None:
@@ -287,9 +297,11 @@ def _run(args) -> int:
     from .panels import picture_times
     from .progress import progress_bar
     from .result import FINE_FILE
-    from .scenario import load
+    from .scenario import Scenario, load
+    from .setpoint_scenario import SetpointScenario
     from .simulate import simulate
 
+    scenario: Scenario | SetpointScenario
     if args.sweep_run is not None:
         from .sweeps import load_sweep
 

@@ -118,8 +118,7 @@ class Panel:
 
 def is_setpoint(result: Result) -> bool:
     """True for a run of a setpoint controller (``controller.type = "depth-heading"``: its settings name setpoints)."""
-    ctl = result.settings.get("controller") if isinstance(result.settings, dict) else None
-    return isinstance(ctl, dict) and "depth_m" in ctl
+    return bool(result.setpoints())
 
 
 def path_labels(result: Result) -> dict[str, str]:

@@ -142,10 +142,11 @@ class Result:
         """Error metrics of E: final value and maximum over the last 90 % of the run.
 
         Position: Euclidean norm over the controlled position components, m.
-        Angles: absolute error of each controlled angle, rad.
+        Angles: absolute error of each controlled angle, rad. Empty for a
+        setpoint run, which has no E (its numbers: :meth:`manoeuvre`).
         """
         t = self.t
-        if t.size == 0:
+        if t.size == 0 or self.setpoints():
             return {}
         tail = t >= 0.1 * t[-1]
         out: dict = {}
@@ -206,12 +207,17 @@ class Result:
 
         Empty unless the run's controller has setpoints (``settings.controller``).
         """
-        ctl = self.settings.get("controller") if isinstance(self.settings, dict) else None
-        if not isinstance(ctl, dict) or "depth_m" not in ctl or self.t.size < 2:
+        ctl = self.setpoints()
+        if not ctl or self.t.size < 2:
             return {}
         from .manoeuvre import manoeuvre_metrics
 
         return manoeuvre_metrics(self.data, float(ctl["depth_m"]), math.radians(float(ctl["heading_deg"])))
+
+    def setpoints(self) -> dict:
+        """``settings.controller`` of a setpoint run (depth_m, heading_deg, ...); empty otherwise."""
+        ctl = self.settings.get("controller") if isinstance(self.settings, dict) else None
+        return ctl if isinstance(ctl, dict) and "depth_m" in ctl else {}
 
     # ------------------------------------------------------------ export
     def to_csv(self, path: str | Path) -> None:

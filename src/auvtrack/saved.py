@@ -89,8 +89,10 @@ def _check_summary(path: Path, summary) -> None:
                 raise _bad(path, f"{prefix}{key}: expected {what}, got {json.dumps(table[key])[:60]}")
 
 
-#: Columns a dynamic run writes after the kinematic ones (NaN allowed there: commands of unactuated DOFs).
-_DYNAMIC_COLUMN = re.compile(r"(u|v|w|p|q|r)_cmd|tau_[XYZKMN]|thrust_[1-9][0-9]{0,2}|saturated")
+#: Columns a dynamic run writes after the kinematic ones (NaN allowed there: commands of unactuated DOFs); the
+#: REMUS 100's: velocities over ground and its actuators, actual and commanded.
+_DYNAMIC_COLUMN = re.compile(r"(u|v|w|p|q|r)_cmd|tau_[XYZKMN]|thrust_[1-9][0-9]{0,2}|saturated|[uvw]_g"
+                             r"|(delta_r|delta_s|n_rpm)(_cmd)?")
 
 
 def _check_csv(path: Path, text: str) -> dict[str, np.ndarray]:

@@ -25,6 +25,7 @@ from .autopilot_spec import DepthHeadingSpec, read_depth_heading
 from .checks import vector
 from .errors import ConfigError
 from .parts import Current
+from .scenario import TOP_KEYS, SimulationSettings, _current, read_simulation
 from .schema import Table
 
 __all__ = ["SetpointScenario", "from_document", "VEHICLES", "SIMULATION_DEFAULTS"]
@@ -33,7 +34,7 @@ __all__ = ["SetpointScenario", "from_document", "VEHICLES", "SIMULATION_DEFAULTS
 VEHICLES = ("remus100",)
 #: Simulation defaults of a setpoint run: LSODA, which switches to its stiff method for the 0.1-s fin lag
 #: (RK45 needs 3.6 times the evaluations, held back by stability, not accuracy; docs/remus100.md).
-SIMULATION_DEFAULTS = {"method": "LSODA", "rtol": 1e-6, "atol": 1e-8, "max_step": math.inf}
+SIMULATION_DEFAULTS = SimulationSettings(method="LSODA", rtol=1e-6, atol=1e-8, max_step=math.inf)
 _NOT_HERE = "not used with controller.type = 'depth-heading'"
 
 
@@ -67,7 +68,7 @@ class SetpointScenario:
     current: Current
     initial_pose: tuple[float, ...] = (0.0,) * 6
     initial_velocity: tuple[float, ...] = (0.0,) * 6
-    simulation: Any = None
+    simulation: SimulationSettings = SIMULATION_DEFAULTS
     current_axes: str = "yaw"
     vehicle: str = "remus100"
     document: dict = field(default_factory=dict, compare=False, repr=False)
@@ -78,10 +79,8 @@ class SetpointScenario:
     dynamics = None
 
     def __post_init__(self):
-        from .scenario import SimulationSettings
-
-        if self.simulation is None:
-            object.__setattr__(self, "simulation", SimulationSettings(**SIMULATION_DEFAULTS))
+        if not isinstance(self.simulation, SimulationSettings):
+            raise ConfigError("simulation", f"expected SimulationSettings, got {type(self.simulation).__name__}")
         if not isinstance(self.controller, DepthHeadingSpec):
             raise ConfigError("controller", f"expected a DepthHeadingSpec, got {type(self.controller).__name__}")
         if not isinstance(self.current, Current):
@@ -175,8 +174,6 @@ def from_document(document: dict, name: str = "scenario") -> SetpointScenario:
     ConfigError
         The first problem found, naming its key.
     """
-    from .scenario import TOP_KEYS, SimulationSettings, _current, read_simulation
-
     top = Table(document, "")
     top.used.update(TOP_KEYS)
     top.finish()
@@ -200,6 +197,6 @@ def from_document(document: dict, name: str = "scenario") -> SetpointScenario:
     pose = ini.vector("position", 3, [0.0, 0.0, 0.0]) + ini.vector("attitude", 3, [0.0, 0.0, 0.0])
     velocity = ini.vector("velocity", 6, [0.0] * 6)
     ini.finish()
-    simulation = read_simulation(top.table("simulation"), SimulationSettings(**SIMULATION_DEFAULTS))
+    simulation = read_simulation(top.table("simulation"), SIMULATION_DEFAULTS)
     return SetpointScenario(name, description, controller, current, pose, velocity, simulation, current_axes,
                             vehicle, document)

@@ -90,6 +90,7 @@ def summarize(scenario: Scenario | SetpointScenario, loop: ClosedLoop | Setpoint
     Ctrl-C leaves no time for, are cut, and the status says so.
     """
     if isinstance(scenario, Scenario) and scenario.dynamics is None:
+        assert isinstance(loop, ClosedLoop)
         data, problem = _sample(scenario, loop, trajectory.t, trajectory.dense, deadline)
     else:  # the dynamic cascade and the setpoint loops sample their own states (zero-order hold)
         data, problem = loop.outputs(trajectory.t, trajectory.states), None
@@ -121,7 +122,7 @@ class _Guarded:
     with the integration so far kept), naming what failed.
     """
 
-    def __init__(self, loop: ClosedLoop, scenario: Scenario):
+    def __init__(self, loop: ClosedLoop | SetpointLoop, scenario: Scenario | SetpointScenario):
         self.loop, self.scenario = loop, scenario
 
     def __call__(self, t: float, x: np.ndarray) -> list[float]:
@@ -140,7 +141,7 @@ def _finite(v) -> bool:
     return isinstance(v, (float, int, np.floating)) and math.isfinite(v)
 
 
-def blame(scenario: Scenario, t: float) -> str | None:
+def blame(scenario: Scenario | SetpointScenario, t: float) -> str | None:
     """What is undefined, complex or not finite at time ``t``: the reference, its rates, or the current."""
     try:
         eta, deta = scenario.reference(t) if hasattr(scenario, "reference") else ((), ())  # none for an autopilot

@@ -163,7 +163,11 @@ class SweepSpec:
             The run's values make an invalid scenario (e.g. a normal sample of
             a gain below zero).
         """
-        return from_document(self.document(k), self.name)
+        scenario = from_document(self.document(k), self.name)
+        if not isinstance(scenario, Scenario):
+            raise ConfigError("controller.type", "a [sweep] varies scenarios of the kinematic law (the default "
+                              "controller.type = 'kinematic'), not of an autopilot")
+        return scenario
 
     def describe(self) -> str:
         """One line for ``auvtrack check``: the size of the sweep and what varies."""
