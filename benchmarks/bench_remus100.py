@@ -1,17 +1,29 @@
-"""Speed of the REMUS 100 model: prints numbers, asserts nothing.
+"""Speed of the REMUS 100 under its autopilots: prints numbers, asserts nothing.
 
     python benchmarks/bench_remus100.py [REPEATS]
 
 PythonVehicleSimulator's default REMUS 100 run (30 m, 50 deg, 1525 rpm, a
-0.5 m/s current towards 170 deg, 200 s from rest), by Fossen's forward Euler at
-50 Hz and by ``solve_ivp`` at rtol 1e-6 (RK45 and LSODA), with the number of
-right-hand-side calls and the cost of one call: the vehicle's accelerations
-alone, and the whole closed-loop right-hand side (22 states). The runs' final
-states are printed against each other.
+0.5 m/s current towards 170 deg, 200 s from rest) as the built-in scenario
+``remus100-autopilot``, run through :func:`auvtrack.simulate` (the code
+``auvtrack run`` uses: the plant, the controller stage, the integrator, the
+summary step), against Fossen's own discretisation of the same model,
+forward Euler at 50 Hz (:func:`auvtrack.remus100_runs.euler_run`):
+
+- the scenario as shipped: continuous-time autopilot, LSODA at rtol 1e-6;
+- the same with RK45 (held back by the 0.1-s fin lag: stability, not accuracy);
+- the scenario sampled at 50 Hz with a zero-order hold, as published
+  (``controller.rate = 50``: one RK4 step per sample, :mod:`auvtrack.held`);
+- Fossen's forward Euler at 50 Hz.
+
+"integration" is the integrator's wall time (``Result.wall_time``, what
+``summary.json`` reports), "whole" adds building the loop and the summary step;
+CPU is this process's. Also the cost of one right-hand side, and each run's
+final state.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import statistics
@@ -20,22 +32,19 @@ import time
 
 import numpy as np
 
-from auvtrack.remus100_runs import AutopilotLoop, adaptive_run, euler_run, published_setup
+import auvtrack
+from auvtrack.remus100_runs import euler_run, published_setup
 
 
-def measure(fn, repeats, *args, **kwargs):
-    """Result, best wall time, median wall time and best CPU time of this process (s).
-
-    The CPU time is what the run costs on an idle machine; the wall time is larger when other
-    processes share the cores.
-    """
-    wall, cpu = [], []
+def measure(fn, repeats):
+    """The results of every repeat, best and median wall time, and best CPU time of this process (s)."""
+    wall, cpu, outs = [], [], []
     for _ in range(repeats):
         w, c = time.perf_counter(), time.process_time()
-        out = fn(*args, **kwargs)
+        outs.append(fn())
         wall.append(time.perf_counter() - w)
         cpu.append(time.process_time() - c)
-    return out, min(wall), statistics.median(wall), min(cpu)
+    return outs, min(wall), statistics.median(wall), min(cpu)
 
 
 def per_call(fn, n=20000) -> float:
@@ -46,33 +55,42 @@ def per_call(fn, n=20000) -> float:
     return (time.process_time() - start) / n
 
 
-def main(repeats: int = 5) -> None:
-    model, autopilot, current, t_final = published_setup()
-    print(f"numpy {np.__version__}, python {sys.version.split()[0]}; wall best and median, CPU best, "
-          f"of {repeats} runs; load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
-    eta = np.array([10.0, 5.0, 12.0, 0.02, -0.05, 0.8])
-    nu = np.array([2.3, 0.05, -0.02, 0.01, 0.005, 0.02])
-    controls = np.array([0.01, -0.02, 1525.0])
-    x = np.concatenate([eta, nu, controls, autopilot.initial_state()])
-    rhs = AutopilotLoop(model, autopilot, current)
-    acc = per_call(lambda: model.acceleration(eta, nu, controls, current))
-    whole = per_call(lambda: rhs(0.0, x))
-    print(f"one call (CPU): accelerations {acc * 1e6:.1f} us, whole closed-loop right-hand side {whole * 1e6:.1f} us")
+def variants():
+    """``{label: scenario}``: the shipped scenario, RK45, and sampled at 50 Hz."""
+    shipped = auvtrack.load("remus100-autopilot")
+    sampled = dataclasses.replace(shipped, controller=dataclasses.replace(shipped.controller, rate=50.0))
+    return {"continuous, LSODA rtol 1e-6 (shipped)": shipped,
+            "continuous, RK45 rtol 1e-6": shipped.with_simulation(method="RK45"),
+            "sampled 50 Hz, RK4 per sample": sampled}
 
-    euler, best, med, cpu = measure(euler_run, repeats, model, autopilot, current, t_final)
-    print(f"forward Euler 50 Hz, {t_final:.0f} s: wall {best:.3f} s (median {med:.3f}), CPU {cpu:.3f} s, "
+
+def main(repeats: int = 5) -> None:
+    print(f"numpy {np.__version__}, python {sys.version.split()[0]}; best and median wall, best CPU, of {repeats} "
+          f"runs; load average {' '.join(f'{v:.1f}' for v in os.getloadavg())} on {os.cpu_count()} cores")
+    shipped = auvtrack.load("remus100-autopilot")
+    loop = shipped.closed_loop()
+    x = np.array(loop.initial_state(shipped.initial_pose), dtype=float)
+    x[6], x[14] = 2.0, 1500.0
+    plant_x = x[:15].tolist()
+    plant = per_call(lambda: loop.plant.rhs(0.0, plant_x, [0.0, 0.0, 1525.0]))
+    print(f"one call (CPU): the plant's rhs {plant * 1e6:.1f} us, the whole 22-state closed loop "
+          f"{per_call(lambda: loop(0.0, x)) * 1e6:.1f} us")
+    finals = {}
+    for label, scenario in variants().items():
+        results, best, med, cpu = measure(lambda s=scenario: auvtrack.simulate(s), repeats)
+        result = results[-1]
+        print(f"{label:40s} integration {min(r.wall_time for r in results):.3f} s (wall, best), whole "
+              f"{best:.3f} s (median {med:.3f}), CPU {cpu:.3f} s; {result.nfev} right-hand sides, {result.steps} steps")
+        finals[label] = np.array([result[k][-1] for k in ("x", "y", "z", "psi")])
+    model, autopilot, current, t_final = published_setup()
+    runs, best, med, cpu = measure(lambda: euler_run(model, autopilot, current, t_final), repeats)
+    euler = runs[-1]
+    print(f"{'Fossen forward Euler 50 Hz':40s} whole {best:.3f} s (median {med:.3f}), CPU {cpu:.3f} s; "
           f"{euler.rhs_calls} acceleration calls")
-    runs = {"euler": euler}
-    for method in ("RK45", "LSODA"):
-        run, best, med, cpu = measure(adaptive_run, repeats, model, autopilot, current, t_final, rtol=1e-6,
-                                      method=method)
-        runs[method] = run
-        print(f"solve_ivp {method} rtol 1e-6, {t_final:.0f} s: wall {best:.3f} s (median {med:.3f}), "
-              f"CPU {cpu:.3f} s, {run.rhs_calls} right-hand-side calls")
-    for name, run in runs.items():
-        e = run.eta[-1]
-        print(f"  {name:6s} at {run.t[-1]:.0f} s: x {e[0]:.3f} m, y {e[1]:.3f} m, depth {e[2]:.3f} m, "
-              f"heading {math.degrees(e[5]):.3f} deg, u {run.nu[-1, 0]:.4f} m/s")
+    finals["Fossen forward Euler 50 Hz"] = np.array([*euler.eta[-1][:3], euler.eta[-1][5]])
+    for label, (xe, ye, ze, psi) in finals.items():
+        print(f"  {label:40s} at 200 s: x {xe:.3f} m, y {ye:.3f} m, depth {ze:.3f} m, heading "
+              f"{math.degrees(psi):.4f} deg")
 
 
 if __name__ == "__main__":
