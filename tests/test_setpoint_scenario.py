@@ -175,7 +175,9 @@ def document(**changes) -> dict:
     ({"vehicle__dynamics": {"model": "bluerov2-heavy"}}, "vehicle.dynamics.model", "remus100"),
     ({"vehicle__dynamics": {"model": "remus100", "current_axes": "pitch"}}, "vehicle.dynamics.current_axes",
      "yaw, full"),
-    ({"initial__velocity": [1.0, 0.0]}, "initial.velocity", "6 numbers"),
+    ({"initial__ground_velocity": [1.0, 0.0]}, "initial.ground_velocity", "6 numbers"),
+    ({"initial__velocity": [1.0] + [0.0] * 5}, "initial.ground_velocity", "not both"),
+    ({"initial__actuators": [0.0, 0.5, 0.0]}, "initial.actuators[1]", "beyond the limit"),
 ])
 def test_bad_keys_are_one_line_naming_the_key(tmp_path, changes, key, words):
     with pytest.raises(ConfigError) as err:
@@ -228,3 +230,14 @@ def test_the_video_draws_a_setpoint_run(run_scenario):
     anim = Animation(run_scenario(NAME, t_final=20.0), duration=0.5, fps=4, size=(320, 240))
     frame = anim.frame(len(anim) - 1)
     assert frame.shape == (240, 320, 3) and frame.std() > 0
+
+
+def test_initial_velocity_is_relative_to_the_water_unless_over_ground():
+    """At rest over ground (published) is nu_r = -nu_c: the water flows past the vehicle at 0.5 m/s."""
+    published = auvtrack.load(NAME)
+    c = math.radians(170.0)
+    water = from_document(document(initial__ground_velocity=None,
+                                   initial__velocity=[-0.5 * math.cos(c), -0.5 * math.sin(c), 0.0, 0.0, 0.0, 0.0]))
+    for s in (published, water):
+        x0 = s.closed_loop().initial_state(s.initial_pose)
+        assert x0[6:12] == pytest.approx([0.0] * 6, abs=1e-15) and x0[12:15] == [0.0, 0.0, 0.0]

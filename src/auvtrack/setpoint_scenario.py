@@ -52,7 +52,12 @@ class SetpointScenario:
     initial_pose : tuple of 6 float
         Pose of O (the hull centre) at t = 0: m, rad.
     initial_velocity : tuple of 6 float
-        nu at t = 0: velocity of O over ground, body axes (the published model's state).
+        Velocity of O at t = 0, body axes: relative to the water (nu_r, as in every dynamic scenario),
+        or over ground (nu, the published model's state) when ``velocity_over_ground``.
+    velocity_over_ground : bool
+        How :attr:`initial_velocity` is meant (file: ``[initial] ground_velocity`` instead of ``velocity``).
+    initial_actuators : tuple of 3 float
+        Actual rudder (rad), stern planes (rad), propeller (rpm) at t = 0; published: at rest, (0, 0, 0).
     simulation : SimulationSettings
     current_axes : {"yaw", "full"}
         How the model turns the current into body axes (published: ``"yaw"``).
@@ -69,6 +74,8 @@ class SetpointScenario:
     initial_pose: tuple[float, ...] = (0.0,) * 6
     initial_velocity: tuple[float, ...] = (0.0,) * 6
     simulation: SimulationSettings = SIMULATION_DEFAULTS
+    velocity_over_ground: bool = False
+    initial_actuators: tuple[float, ...] = (0.0, 0.0, 0.0)
     current_axes: str = "yaw"
     vehicle: str = "remus100"
     document: dict = field(default_factory=dict, compare=False, repr=False)
@@ -91,6 +98,13 @@ class SetpointScenario:
             raise ConfigError("initial.attitude[1]", "theta must be within +-89.9 deg (J2 is singular at +-90 deg)")
         object.__setattr__(self, "initial_pose", pose)
         object.__setattr__(self, "initial_velocity", vector(self.initial_velocity, 6, "initial.velocity"))
+        actuators = vector(self.initial_actuators, 3, "initial.actuators")
+        limits = (math.radians(15.0), math.radians(15.0), 1525.0)
+        for i, (value, limit) in enumerate(zip(actuators, limits)):
+            if abs(value) > limit * (1 + 1e-12):
+                raise ConfigError(f"initial.actuators[{i}]", f"beyond the limit {limit:.6g} (rudder and stern planes "
+                                  f"in rad, propeller in rpm), got {value:g}")
+        object.__setattr__(self, "initial_actuators", actuators)
         if self.vehicle not in VEHICLES:
             raise ConfigError("vehicle.dynamics.model", f"controller.type = 'depth-heading' flies "
                               f"{', '.join(VEHICLES)}, got {self.vehicle!r}")
@@ -106,10 +120,15 @@ class SetpointScenario:
             raise ConfigError(f"vehicle.dynamics.{exc.key}", exc.message) from None
 
     def plant(self):
-        """The 15-state REMUS 100 plant in this scenario's current."""
+        """The 15-state REMUS 100 plant in this scenario's current, started at the initial velocity and actuators."""
         from .remus100_plant import Remus100Plant
 
-        return Remus100Plant(self.model(), self.current, self.initial_velocity)
+        model = self.model()
+        nu = list(self.initial_velocity)
+        if not self.velocity_over_ground:  # nu = nu_r + nu_c, the current in body axes at the initial pose
+            nu_c1, _ = model.current_velocity(self.initial_pose, nu, self.current(0.0))
+            nu = [v + c for v, c in zip(nu, nu_c1.tolist() + [0.0] * 3)]
+        return Remus100Plant(model, self.current, nu, self.initial_actuators)
 
     def closed_loop(self):
         """The plant under a fresh autopilot: continuous, or sampled at ``controller.rate``."""
@@ -146,6 +165,8 @@ class SetpointScenario:
             "current_inertial": self.current.describe(),
             "initial_pose": list(self.initial_pose),
             "initial_velocity": list(self.initial_velocity),
+            "initial_velocity_frame": "over ground" if self.velocity_over_ground else "relative to the water",
+            "initial_actuators": list(self.initial_actuators),
             "document": self.document,
             "simulation": {"t_final": sim.t_final, "rtol": sim.rtol, "atol": sim.atol, "sample": sim.sample,
                            "method": "RK4 per sample (zero-order hold)" if self.controller.rate else sim.method,
@@ -195,8 +216,13 @@ def from_document(document: dict, name: str = "scenario") -> SetpointScenario:
     cur.finish()
     ini = top.table("initial")
     pose = ini.vector("position", 3, [0.0, 0.0, 0.0]) + ini.vector("attitude", 3, [0.0, 0.0, 0.0])
-    velocity = ini.vector("velocity", 6, [0.0] * 6)
+    if ini.has("velocity") and ini.has("ground_velocity"):
+        raise ConfigError("initial.ground_velocity", "give velocity (relative to the water) or ground_velocity "
+                          "(over ground), not both")
+    over_ground = ini.has("ground_velocity")
+    velocity = ini.vector("ground_velocity" if over_ground else "velocity", 6, [0.0] * 6)
+    actuators = ini.vector("actuators", 3, [0.0, 0.0, 0.0])
     ini.finish()
     simulation = read_simulation(top.table("simulation"), SIMULATION_DEFAULTS)
-    return SetpointScenario(name, description, controller, current, pose, velocity, simulation, current_axes,
-                            vehicle, document)
+    return SetpointScenario(name, description, controller, current, pose, velocity, simulation, over_ground,
+                            actuators, current_axes, vehicle, document)
