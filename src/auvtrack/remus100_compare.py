@@ -54,7 +54,7 @@ class ReferenceModelPath(Path):
     exp(-a) (1 + a + a^2 / 2))``, ``a = wn t``. Velocity, acceleration and jerk
     are exact closed forms; the position is their integral, computed once by
     DOP853 at rtol 1e-12 (dense output) over ``[0, t_end]`` and continued
-    straight after it.
+    straight after it with the velocity at ``t_end``.
 
     Parameters
     ----------
@@ -106,14 +106,15 @@ class ReferenceModelPath(Path):
         m = math if scalar else np
         tt = min(t, self.t_end) if scalar else np.minimum(t, self.t_end)
         p = self._position(tt)
-        psi, r, r_dot = self.heading(t)
-        _, dz, ddz, dddz = self.depth(t)
+        psi, r, r_dot = self.heading(tt)
+        _, dz, ddz, dddz = self.depth(tt)
         c, s, u = m.cos(psi), m.sin(psi), self.speed
         dp = (u * c + self.current[0], u * s + self.current[1], dz)
-        later = t - tt
+        later = t - tt  # after t_end: straight on with the velocity at t_end
+        on = 1.0 if scalar and later == 0 else (0.0 if scalar else (later == 0).astype(float))
         pos = tuple(float(p[i] + later * dp[i]) if scalar else p[i] + later * dp[i] for i in range(3))
-        ddp = (-u * s * r, u * c * r, ddz)
-        jerk = (-u * c * r * r - u * s * r_dot, -u * s * r * r + u * c * r_dot, dddz)
+        ddp = tuple(on * v for v in (-u * s * r, u * c * r, ddz))
+        jerk = tuple(on * v for v in (-u * c * r * r - u * s * r_dot, -u * s * r * r + u * c * r_dot, dddz))
         return (pos, dp, ddp, jerk)[: order + 1]
 
     def __call__(self, t):
