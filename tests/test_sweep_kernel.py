@@ -12,6 +12,7 @@ from auvtrack.scenario import builtin_text, from_document
 from auvtrack.sweeps import kernel
 from auvtrack.sweeps.runs import run_chunk
 from auvtrack.sweeps.spec import parse_sweep
+from kernel_helpers import assert_compiled_run_is_simulates
 
 FIXED = builtin_text("exercise3").replace('attitude = "look-at"\nlook_at = [0.0, 0.0, 0.0]',
                                           'attitude = "fixed"\nfixed = [0.1, -0.2, 0.3]')
@@ -50,16 +51,8 @@ def test_compiled_right_hand_side_is_the_python_one_on_random_states(name):
                                           ("fixed", "DOP853")])
 def test_whole_compiled_runs_take_scipys_steps_and_give_its_metrics(name, method):
     sc = scenario(name, t_final=12.0, rtol=1e-6, atol=1e-6, method=method)
-    alone = auvtrack.simulate(sc)
-    x0, ip, fp = kernel.pack(sc)
-    out = dict(zip(kernel.OUTPUTS, kernel.integrate_batch(x0[None], ip[None], fp[None])[0]))
-    assert out["status"] == 0 and out["t_end"] == 12.0
-    assert (out["nfev"], out["steps"]) == (alone.nfev, alone.steps)
-    np.testing.assert_allclose([out["xe_end"], out["ye_end"], out["ze_end"]],
-                               [alone["xe"][-1], alone["ye"][-1], alone["ze"][-1]], rtol=0, atol=1e-6)
-    m = alone.metrics()
-    assert out["pos_final"] == pytest.approx(m["position_error_m"]["final"], rel=1e-6, abs=1e-12)
-    assert out["pos_max"] == pytest.approx(m["position_error_m"]["max_last_90pct"], rel=1e-6, abs=1e-12)
+    out = assert_compiled_run_is_simulates(sc, kernel.pack)
+    m = out["metrics"]
     for a in ("phi", "theta", "psi"):
         if f"{a}_error_rad" in m:
             assert out[f"{a}_max"] == pytest.approx(m[f"{a}_error_rad"]["max_last_90pct"], rel=1e-6, abs=1e-12)

@@ -58,9 +58,9 @@ class Plan:
 
 def kernels() -> tuple:
     """The compiled kernels, in the order they are tried: modules with ``supports``, ``pack``, ..."""
-    from . import kernel
+    from . import dynamic_kernel, kernel
 
-    return (kernel,)
+    return (kernel, dynamic_kernel)
 
 
 def kernel_for(scenario) -> Any:

@@ -40,7 +40,7 @@ ATTITUDE_CODES = {"LookAt": 0, "Tangent": 1, "Fixed": 2}
 OUTPUTS = ("status", "t_end", "nfev", "steps", "pos_final", "pos_max", "phi_final", "phi_max", "theta_final",
            "theta_max", "psi_final", "psi_max", "xe_end", "ye_end", "ze_end")
 N_FP = 64
-N_IP = 32
+N_IP = 40
 
 
 def available() -> bool:
@@ -52,25 +52,36 @@ def available() -> bool:
 
 def supports(scenario) -> str | None:
     """Why the compiled path cannot make this scenario, or None when it can."""
-    from ..currents import ConstantCurrent
     from ..plant import KinematicPlant
     from ..references import LectureProgramSpiral
 
+    if scenario.dynamics is not None:
+        return "dynamics"
     if scenario.as_printed or isinstance(scenario.reference, LectureProgramSpiral):
         return "as_printed"
+    why = shared_support(scenario)
+    if why:
+        return why
+    if not scenario.actuation.block_complete:
+        return "he splits a block"
+    loop = scenario.closed_loop()
+    if not isinstance(loop.plant, KinematicPlant) or loop.stages:
+        return f"plant {type(loop.plant).__name__}" + (" with stages" if loop.stages else "")
+    return None
+
+
+def shared_support(scenario) -> str | None:
+    """What both kernels need: the spiral path, a covered attitude, a constant current, RK45 or DOP853."""
+    from ..currents import ConstantCurrent
+
     if type(scenario.reference.path).__name__ not in PATH_CODES:
         return f"path {type(scenario.reference.path).__name__}"
     if type(scenario.reference.attitude).__name__ not in ATTITUDE_CODES:
         return f"attitude {type(scenario.reference.attitude).__name__}"
     if not isinstance(scenario.current, ConstantCurrent):
         return "current not constant"
-    if not scenario.actuation.block_complete:
-        return "he splits a block"
     if scenario.simulation.method not in METHOD_CODES:
         return f"method {scenario.simulation.method}"
-    loop = scenario.closed_loop()
-    if not isinstance(loop.plant, KinematicPlant) or loop.stages:
-        return f"plant {type(loop.plant).__name__}" + (" with stages" if loop.stages else "")
     return None
 
 
@@ -79,7 +90,8 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
     x0: the CG pose at t = 0 (m, rad).
 
-    ip: path, attitude, k, m, has_pos, has_ang, controlled[6], unactuated[6], scatter[6].
+    ip: path, attitude, k, m, has_pos, has_ang, controlled[6], unactuated[6], scatter[6], method,
+    max_steps, kind (0: this kinematic loop).
     fp: gains[6], r_E[3], current[3], path[8], attitude[3], combine[(k+m)^2], sim[6].
     """
     a = scenario.actuation
@@ -110,12 +122,21 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     if m:
         combine[:k, k:] = -sh_inv @ a.shu
     fp[23:23 + (k + m) ** 2] = combine.ravel()
+    pack_simulation(scenario, ip, fp)
+    return np.array(scenario.initial_pose, dtype=float), ip, fp
+
+
+def pack_simulation(scenario, ip: np.ndarray, fp: np.ndarray) -> None:
+    """The integrator's settings into ``ip`` [24:26] (method, max_steps) and ``fp`` [59:64].
+
+    fp: t_final (s), rtol, atol, max_step (s, ``effective_max_step``), sample interval (s).
+    """
+    from ..budget import effective_max_step
+
     sim = scenario.simulation
-    max_step = sim.max_step if sim.max_step is not None else 1.0 / max(scenario.gain)
-    fp[59:64] = (sim.t_final, sim.rtol, sim.atol, max_step, sim.sample)
+    fp[59:64] = (sim.t_final, sim.rtol, sim.atol, effective_max_step(scenario), sim.sample)
     ip[24] = METHOD_CODES[sim.method]
     ip[25] = sim.max_steps
-    return np.array(scenario.initial_pose, dtype=float), ip, fp
 
 
 #: Where :mod:`.bulk` writes a varied key's components: ``("x0" or "fp", first index)``.
@@ -160,16 +181,11 @@ def _tableaux():
     return rk, dop
 
 
-_KERNEL = None
-
-
 def _compiled():
-    global _KERNEL
-    if _KERNEL is None:
-        from . import _kernel_numba
+    """The Numba integrator (compiled, or loaded from the disk cache, on first use)."""
+    from . import _integrator_numba
 
-        _KERNEL = _kernel_numba
-    return _KERNEL
+    return _integrator_numba
 
 
 def warm() -> None:
@@ -190,20 +206,22 @@ def use_threads(threads: int | None) -> None:
 
 def rhs(t: float, x: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> np.ndarray:
     """The compiled right-hand side at one state: d/dt of the CG pose, shape (6,)."""
+    from . import _kernel_numba
+
     out = np.empty(6)
-    _compiled().rhs(float(t), np.asarray(x, dtype=float), ip, fp, out, np.empty(48))
+    _kernel_numba.rhs(float(t), np.asarray(x, dtype=float), ip, fp, out, np.empty(48))
     return out
 
 
 def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int | None = None) -> np.ndarray:
-    """Integrate runs together, each with its own adaptive step.
+    """Integrate runs together, each with its own adaptive step (kinematic or dynamic: ``ip``'s kind).
 
     Parameters
     ----------
-    x0 : ndarray, shape (n, 6)
-        Initial CG poses (m, rad).
+    x0 : ndarray, shape (n, nx)
+        Initial states: CG poses (m, rad), or (eta, nu_r) of a dynamic run.
     ip, fp : ndarray, shape (n, N_IP), (n, N_FP)
-        :func:`pack` of each run.
+        :func:`pack` (or :func:`~auvtrack.sweeps.dynamic_kernel.pack`) of each run.
     threads : int, optional
         Numba threads sharing the runs (default: all, one per core).
 
@@ -211,8 +229,8 @@ def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int
     -------
     ndarray, shape (n, len(OUTPUTS))
         Per run: status (0 ok, 1 gimbal lock, 2 step limit, 3 step too small or
-        not finite), t_end (s), nfev, steps, final and max-over-the-last-90 %
-        errors of E (position norm, m; each angle, rad; NaN when not
+        not finite, 4 left what the kernel covers: a thrust limit), t_end (s),
+        nfev, steps, final and max-over-the-last-90 % errors of E (position norm, m; each angle, rad; NaN when not
         controlled), E's final position (m).
     """
     rk, dop = _tableaux()

@@ -1,0 +1,253 @@
+"""Numba code of :mod:`auvtrack.sweeps.dynamic_kernel`: the dynamic closed loop of one run.
+
+The equations of :class:`~auvtrack.dynamic_loop.DynamicLoop` with a
+:class:`~auvtrack.dynamic_plant.DynamicPlant`, the computed-torque law
+(:class:`~auvtrack.dynamic_control.VelocityStage`, i.e.
+:func:`~auvtrack.velocity_control.kinematic_law_rate` and
+:class:`~auvtrack.velocity_control.ComputedTorque`) and the pseudo-inverse step
+of the allocation (:class:`~auvtrack.dynamic_control.AllocationStage`), for
+E's position controlled (x, y, z) on a spiral in a constant current. The model
+terms are those of :mod:`auvtrack.vehicles._kernel` with the matrices read from
+``fp`` instead of inlined. Tests hold it to the Python right-hand side to
+1e-10 on random states.
+
+Packed parameters (:func:`auvtrack.sweeps.dynamic_kernel.pack`): ``fp`` as the
+kinematic kernel's for the law (gains [0:6], r_E [6:9], current [9:12], path
+[12:19], simulation [59:64]), K_v [23:29], then the plant's model at
+``PLANT``, the controller's at ``CONTROL`` (each M, M^-1, D_lin, D_quad as 36
+row-major numbers, W - B, W r_g - B r_b), the force basis G (6 x 6, k columns
+used) at ``BASIS``, the pseudo-inverse (8 x 6), B (6 x 8) and the thrust
+limits (8 + 8) at ``ALLOC``. ``ip``: k [2], controlled [6:12], unactuated
+[12:18], thrusters [27], actuated [28:34].
+"""
+
+from __future__ import annotations
+
+from numba import njit
+
+from ._kernel_numba import _rotation, reference
+from ._trig_numba import sincos
+
+PLANT, CONTROL, BASIS, ALLOC = 64, 212, 360, 396
+N_FP = 508
+MAX_THRUSTERS = 8
+#: Scratch space: reference [0:15], bias [20:26], tau [26:32], f [32:40], tau applied [40:46],
+#: N [64:100], N_dot [100:136], A^-1 / (L M^-1 G)^-1 [136:172], Gauss-Jordan [172:244],
+#: law vectors [250:300], L M^-1 [300:336], L M^-1 G [336:372], coupling [372:408].
+_N, _ND, _INV, _GJ, _V, _LM, _LMG, _CPL = 64, 100, 136, 172, 250, 300, 336, 372
+
+
+@njit(cache=True)
+def model_forces(fp, o, x, out, oo):
+    """``VehicleModel.forces_list(eta, nu_r)`` with x = (eta, nu_r, ...): C nu_r + D nu_r + g into out[oo:oo+6]."""
+    u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
+    ab0 = ab1 = ab2 = ab3 = ab4 = ab5 = 0.0
+    for j in range(6):
+        n = x[6 + j]
+        ab0 += fp[o + j] * n
+        ab1 += fp[o + 6 + j] * n
+        ab2 += fp[o + 12 + j] * n
+        ab3 += fp[o + 18 + j] * n
+        ab4 += fp[o + 24 + j] * n
+        ab5 += fp[o + 30 + j] * n
+    c = (q * ab2 - r * ab1, r * ab0 - p * ab2, p * ab1 - q * ab0,
+         v * ab2 - w * ab1 + q * ab5 - r * ab4, w * ab0 - u * ab2 + r * ab3 - p * ab5,
+         u * ab1 - v * ab0 + p * ab4 - q * ab3)
+    sf, cf = sincos(x[3])
+    st, ct = sincos(x[4])
+    dw, gx, gy, gz = fp[o + 144], fp[o + 145], fp[o + 146], fp[o + 147]
+    g = (dw * st, -dw * ct * sf, -dw * ct * cf, -gy * ct * cf + gz * ct * sf, gz * st + gx * ct * cf,
+         -gx * ct * sf - gy * st)
+    for i in range(6):
+        acc = c[i]
+        for j in range(6):
+            acc += fp[o + 72 + 6 * i + j] * x[6 + j]
+        for j in range(6):
+            n = x[6 + j]
+            acc += fp[o + 108 + 6 * i + j] * (abs(n) * n)
+        out[oo + i] = acc + g[i]
+
+
+@njit(cache=True)
+def _invert(w, a, k, inv):
+    """Inverse of the k x k matrix at w[a:] (row stride 6) into w[inv:] (stride 6), Gauss-Jordan with pivoting.
+
+    Returns False when it is singular.
+    """
+    g = _GJ
+    for i in range(k):
+        for j in range(k):
+            w[g + 12 * i + j] = w[a + 6 * i + j]
+            w[g + 12 * i + k + j] = 1.0 if i == j else 0.0
+    for col in range(k):
+        piv, best = col, abs(w[g + 12 * col + col])
+        for i in range(col + 1, k):
+            if abs(w[g + 12 * i + col]) > best:
+                piv, best = i, abs(w[g + 12 * i + col])
+        if best == 0.0:
+            return False
+        if piv != col:
+            for j in range(2 * k):
+                w[g + 12 * col + j], w[g + 12 * piv + j] = w[g + 12 * piv + j], w[g + 12 * col + j]
+        d = 1.0 / w[g + 12 * col + col]
+        for j in range(2 * k):
+            w[g + 12 * col + j] *= d
+        for i in range(k):
+            f = w[g + 12 * i + col]
+            if i != col and f != 0.0:
+                for j in range(2 * k):
+                    w[g + 12 * i + j] -= f * w[g + 12 * col + j]
+    for i in range(k):
+        for j in range(k):
+            w[inv + 6 * i + j] = w[g + 12 * i + k + j]
+    return True
+
+
+@njit(cache=True)
+def law(t, x, ip, fp, w):
+    """``VelocityStage.__call__``: tau (body axes, N, N m) into w[26:32] for the state x (eta, nu_r).
+
+    Eq. (37-38), their rate (D2) and the computed torque (D3) for E's position
+    controlled, as :func:`~auvtrack.velocity_control.kinematic_law_rate` and
+    :class:`~auvtrack.velocity_control.ComputedTorque`. Returns False when A or
+    L M^-1 G is singular.
+    """
+    R, cf, sf, ct, st = _rotation(x)
+    p, q, r = x[9], x[10], x[11]
+    vx, vy, vz = fp[9], fp[10], fp[11]
+    ex, ey, ez = fp[6], fp[7], fp[8]
+    reference(t, ip, fp, w, 0)  # eta_d [0:6], deta_d [6:12], path acceleration [12:15]
+    model_forces(fp, CONTROL, x, w, 20)  # bias of the controller's model
+    V = _V
+    # nu_c1 = J1^T v_c [V:V+3]; nu over ground [V+3:V+9]; -omega x nu_c1 [V+9:V+12]
+    for j in range(3):
+        w[V + j] = R[j] * vx + R[3 + j] * vy + R[6 + j] * vz
+    for j in range(6):
+        w[V + 3 + j] = x[6 + j] + (w[V + j] if j < 3 else 0.0)
+    c0, c1, c2 = w[V], w[V + 1], w[V + 2]
+    w[V + 9], w[V + 10], w[V + 11] = r * c1 - q * c2, p * c2 - r * c0, q * c0 - p * c1
+    k, m = ip[2], ip[3]
+    for n in range(k):
+        i = ip[6 + n]
+        r0, r1, r2 = R[3 * i], R[3 * i + 1], R[3 * i + 2]
+        # row i of P = J S: (R, -R S(r_E)); of P_dot: (R S(omega), -R S(omega) S(r_E))
+        o0, o1, o2 = r1 * r - r2 * q, r2 * p - r0 * r, r0 * q - r1 * p
+        row = (r0, r1, r2, -(r1 * ez - r2 * ey), -(r2 * ex - r0 * ez), -(r0 * ey - r1 * ex))
+        drow = (o0, o1, o2, -(o1 * ez - o2 * ey), -(o2 * ex - o0 * ez), -(o0 * ey - o1 * ex))
+        pn = 0.0
+        for j in range(6):
+            w[_N + 6 * n + j] = row[j]
+            w[_ND + 6 * n + j] = drow[j]
+            pn += row[j] * w[V + 3 + j]
+        e = w[i] - (x[i] + r0 * ex + r1 * ey + r2 * ez)
+        lam = fp[n]
+        w[V + 12 + n] = w[6 + i] + lam * e  # w of eq. (37)
+        w[V + 18 + n] = w[12 + i] + lam * (w[6 + i] - pn)  # its rate
+        for a in range(k):
+            w[_LMG + 6 * n + a] = row[ip[28 + a]]  # A, held in the L M^-1 G block for now
+    if not _invert(w, _LMG, k, _INV):
+        return False
+    # resid = w - B V_u; V_adt = A^-1 resid; nu_hat; B_u = -A^-1 B
+    for n in range(k):
+        s = w[V + 12 + n]
+        for b in range(m):
+            s -= w[_N + 6 * n + ip[12 + b]] * w[V + 3 + ip[12 + b]]
+        w[V + 24 + n] = s
+    for n in range(k):
+        s = 0.0
+        for a in range(k):
+            s += w[_INV + 6 * n + a] * w[V + 24 + a]
+        w[V + 30 + n] = s  # V_adt
+        for b in range(m):
+            s2 = 0.0
+            for a in range(k):
+                s2 += w[_INV + 6 * n + a] * w[_N + 6 * a + ip[12 + b]]
+            w[_CPL + 6 * n + b] = -s2
+    for j in range(6):
+        w[V + 36 + j] = w[V + 3 + j]
+    for n in range(k):
+        w[V + 36 + ip[28 + n]] = w[V + 30 + n]
+    # drift a = A^-1 (w_dot - N_dot nu_hat - B nu_c_dot[hu]) - nu_c_dot[ha]; rhs of (D3)
+    for n in range(k):
+        s = w[V + 18 + n]
+        for j in range(6):
+            s -= w[_ND + 6 * n + j] * w[V + 36 + j]
+        for b in range(m):
+            jb = ip[12 + b]
+            s -= w[_N + 6 * n + jb] * (w[V + 9 + jb] if jb < 3 else 0.0)
+        w[V + 24 + n] = s
+    for n in range(k):
+        ja = ip[28 + n]
+        s = 0.0
+        for a in range(k):
+            s += w[_INV + 6 * n + a] * w[V + 24 + a]
+        drift = s - (w[V + 9 + ja] if ja < 3 else 0.0)
+        v_adr = w[V + 30 + n] - (w[V + ja] if ja < 3 else 0.0)
+        total = drift + fp[23 + n] * (v_adr - x[6 + ja])
+        for i in range(6):  # L M^-1 = M^-1[ha] - B_u M^-1[hu] (controller's model)
+            lm = fp[CONTROL + 36 + 6 * ja + i]
+            for b in range(m):
+                lm -= w[_CPL + 6 * n + b] * fp[CONTROL + 36 + 6 * ip[12 + b] + i]
+            w[_LM + 6 * n + i] = lm
+            total += lm * w[20 + i]
+        w[V + 42 + n] = total
+    for n in range(k):
+        for a in range(k):
+            s = 0.0
+            for i in range(6):
+                s += w[_LM + 6 * n + i] * fp[BASIS + 6 * i + a]
+            w[_LMG + 6 * n + a] = s
+    if not _invert(w, _LMG, k, _INV):
+        return False
+    for n in range(k):
+        s = 0.0
+        for a in range(k):
+            s += w[_INV + 6 * n + a] * w[V + 42 + a]
+        w[V + 30 + n] = s  # w_f
+    for i in range(6):
+        s = 0.0
+        for a in range(k):
+            s += fp[BASIS + 6 * i + a] * w[V + 30 + a]
+        w[26 + i] = s
+    return True
+
+
+@njit(cache=True)
+def dynamic_rhs(t, x, ip, fp, out, w):
+    """``DynamicLoop.__call__``: d/dt of (eta, nu_r), shape (12,), into out.
+
+    Thrusts are the pseudo-inverse allocation of the law's tau; when one leaves
+    its limits (the allocator would then solve a QP) or the law is singular,
+    w[-1] is set and the run must be re-made by ``simulate``.
+    """
+    if not law(t, x, ip, fp, w):
+        w[w.shape[0] - 1] = 1.0
+    nt = ip[27]
+    a = ALLOC
+    for j in range(nt):
+        f = 0.0
+        for i in range(6):
+            f += fp[a + 6 * j + i] * w[26 + i]
+        if not (fp[a + 96 + j] <= f <= fp[a + 104 + j]):
+            w[w.shape[0] - 1] = 1.0
+        w[32 + j] = f
+    for i in range(6):
+        s = 0.0
+        for j in range(nt):
+            s += fp[a + 48 + MAX_THRUSTERS * i + j] * w[32 + j]
+        w[40 + i] = s
+    model_forces(fp, PLANT, x, w, 46)
+    for i in range(6):
+        acc = 0.0
+        for j in range(6):
+            acc += fp[PLANT + 36 + 6 * i + j] * (w[40 + j] - w[46 + j])
+        out[6 + i] = acc
+    R, cf, sf, ct, st = _rotation(x)
+    u, v, ww, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
+    out[0] = R[0] * u + R[1] * v + R[2] * ww + fp[9]
+    out[1] = R[3] * u + R[4] * v + R[5] * ww + fp[10]
+    out[2] = R[6] * u + R[7] * v + R[8] * ww + fp[11]
+    b = sf * q + cf * r
+    out[3] = p + b * st / ct
+    out[4] = cf * q - sf * r
+    out[5] = b / ct

@@ -1,0 +1,143 @@
+"""Compiled batch integration of the dynamic closed loop (Numba), for sweeps of dynamic scenarios.
+
+The closed loop of :class:`~auvtrack.dynamic_loop.DynamicLoop`: Fossen's model
+(:class:`~auvtrack.dynamic_plant.DynamicPlant`), the computed-torque velocity
+law on the controller's model and the pseudo-inverse thrust allocation, in
+:mod:`._dynamic_numba`, integrated by the same RK45 / DOP853 stepping as the
+kinematic kernel (:mod:`.kernel`, whose outputs and metrics it shares). Tests
+hold its right-hand side to ``DynamicLoop.__call__`` to 1e-10 on random states
+and whole runs to :func:`~auvtrack.simulate.simulate` to 1e-6 (E's final position).
+
+Coverage (:func:`supports`): a continuous controller (no ``controller.rate``),
+thrusters without lag (at most 8), E's position controlled (x, y, z: the angles'
+reference would need its second derivative), the spiral path, a constant
+current, RK45 or DOP853. A run whose allocation leaves the thrust limits (the
+allocator would solve a QP there) stops with status 4 and is re-made by
+:func:`~auvtrack.simulate.simulate`, as is every run not "ok" here.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _dynamic_numba as layout
+from .kernel import (
+    ATTITUDE_CODES,
+    N_IP,
+    OUTPUTS,
+    PATH_CODES,
+    available,
+    integrate_batch,
+    pack_simulation,
+    row_metrics,
+    shared_support,
+)
+
+__all__ = ["supports", "pack", "set_gain", "rhs", "warm", "SLOTS", "OUTPUTS", "available", "integrate_batch",
+           "row_metrics"]
+
+#: Where :mod:`.bulk` writes a varied key's components: ``("x0" or "fp", first index)``.
+SLOTS = {"current.velocity": ("fp", 9), "initial.position": ("x0", 0), "initial.attitude": ("x0", 3)}
+KIND_DYNAMIC = 1
+
+
+def supports(scenario) -> str | None:
+    """Why the compiled dynamic path cannot make this scenario, or None when it can."""
+    from ..dynamic_control import AllocationStage, VelocityStage
+    from ..dynamic_loop import DynamicLoop
+    from ..dynamic_plant import DynamicPlant
+
+    if scenario.dynamics is None:
+        return "no dynamics"
+    if scenario.dynamics.rate is not None:
+        return "sampled controller"
+    why = shared_support(scenario)
+    if why:
+        return why
+    if any(scenario.actuation.he[3:]) or not all(scenario.actuation.he[:3]):
+        return "controlled outputs other than x, y, z"
+    loop = scenario.closed_loop()
+    if type(loop) is not DynamicLoop or not isinstance(loop.plant, DynamicPlant):
+        return f"loop {type(loop).__name__}"
+    if [type(s) for s in loop.stages] != [VelocityStage, AllocationStage]:
+        return "stages other than velocity law and allocation"
+    plant = loop.plant
+    if not plant.thrusters or plant._lagged or len(plant.thrusters) > layout.MAX_THRUSTERS:
+        return "thrusters with lag, none, or more than 8"
+    return None
+
+
+def _model(fp: np.ndarray, at: int, model) -> None:
+    """M, M^-1, D_lin, D_quad (row-major), W - B and W r_g - B r_b of a VehicleModel into fp[at:at+148]."""
+    w, b = model.weight, model.buoyancy
+    fp[at:at + 144] = np.concatenate([model.mass_matrix.ravel(), model.mass_matrix_inv.ravel(),
+                                      model.linear_damping.ravel(), model.quadratic_damping.ravel()])
+    fp[at + 144] = w - b
+    fp[at + 145:at + 148] = w * model.r_g - b * model.r_b
+
+
+def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(x0, ip, fp)`` of a run: float64 (12,) (eta m, rad; nu_r m/s, rad/s), int64 (N_IP,), float64 (N_FP,)."""
+    loop = scenario.closed_loop()
+    velocity, allocation = loop.stages
+    plant = loop.plant
+    a = scenario.actuation
+    ctl, act, un = a.controlled, a.actuated, a.unactuated
+    k = len(ctl)
+    ip = np.zeros(N_IP, np.int64)
+    fp = np.zeros(layout.N_FP)
+    ip[0] = PATH_CODES[type(scenario.reference.path).__name__]
+    ip[1] = ATTITUDE_CODES[type(scenario.reference.attitude).__name__]
+    ip[2], ip[3], ip[4], ip[5] = k, len(un), 1, 0
+    ip[6:6 + k] = ctl
+    ip[12:12 + len(un)] = un
+    ip[26] = KIND_DYNAMIC
+    ip[27] = len(plant.thrusters)
+    ip[28:28 + len(act)] = act
+    fp[0:k] = scenario.gain
+    fp[6:9] = a.control_point
+    fp[9:12] = scenario.current.velocity
+    p = scenario.reference.path
+    fp[12:19] = (p.radius, p.omega, *p.center, p.climb_rate, 0.0)
+    fp[23:23 + len(act)] = velocity.velocity_gain
+    _model(fp, layout.PLANT, plant.model)
+    _model(fp, layout.CONTROL, velocity.model)
+    basis = np.zeros((6, 6))
+    basis[:, :k] = velocity.torque.basis
+    fp[layout.BASIS:layout.BASIS + 36] = basis.ravel()
+    n, most, at = len(plant.thrusters), layout.MAX_THRUSTERS, layout.ALLOC
+    pinv = np.zeros((most, 6))
+    pinv[:n] = allocation.allocator.pseudo_inverse
+    config = np.zeros((6, most))
+    config[:, :n] = plant.configuration
+    fp[at:at + 48] = pinv.ravel()
+    fp[at + 48:at + 96] = config.ravel()
+    fp[at + 96:at + 96 + n] = allocation.allocator.lower
+    fp[at + 104:at + 104 + n] = allocation.allocator.upper
+    pack_simulation(scenario, ip, fp)
+    return np.array(loop.initial_state(scenario.initial_pose), dtype=float), ip, fp
+
+
+def set_gain(scenario, fp: np.ndarray, gain: np.ndarray) -> None:
+    """Write one gain per run (shape (n,), 1/s) into packed ``fp`` (n, N_FP), with the max_step it implies."""
+    fp[:, 0:len(scenario.actuation.controlled)] = gain[:, None]
+    if scenario.simulation.max_step is None:
+        fp[:, 62] = 1.0 / np.maximum(gain, max(scenario.dynamics.velocity_gain))
+
+
+def rhs(t: float, x: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> tuple[np.ndarray, bool]:
+    """The compiled right-hand side at one state: (d/dt (eta, nu_r), shape (12,); within what it covers)."""
+    from ._integrator_numba import W_SIZE
+
+    out = np.empty(12)
+    w = np.zeros(W_SIZE)
+    layout.dynamic_rhs(float(t), np.asarray(x, dtype=float), ip, fp, out, w)
+    return out, w[-1] == 0.0
+
+
+def warm() -> None:
+    """Load the compiled kernel (from the disk cache, or compile it): one short run of exercise3-dynamic."""
+    from ..scenario import load
+
+    x0, ip, fp = pack(load("exercise3-dynamic").with_simulation(t_final=0.2))
+    integrate_batch(x0[None], ip[None], fp[None])

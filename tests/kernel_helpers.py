@@ -1,0 +1,27 @@
+"""Shared checks of the compiled sweep kernels against simulate."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import auvtrack
+from auvtrack.sweeps import kernel
+
+
+def assert_compiled_run_is_simulates(sc: auvtrack.Scenario, pack, atol: float = 1e-6) -> dict:
+    """One run of ``sc`` packed by ``pack`` in the kernel: SciPy's steps, E's final position and metrics.
+
+    Returns the kernel's outputs (:data:`~auvtrack.sweeps.kernel.OUTPUTS`) and the metrics of simulate.
+    """
+    alone = auvtrack.simulate(sc)
+    x0, ip, fp = pack(sc)
+    out = dict(zip(kernel.OUTPUTS, kernel.integrate_batch(x0[None], ip[None], fp[None])[0]))
+    assert out["status"] == 0 and out["t_end"] == sc.simulation.t_final
+    assert (out["nfev"], out["steps"]) == (alone.nfev, alone.steps)
+    np.testing.assert_allclose([out["xe_end"], out["ye_end"], out["ze_end"]],
+                               [alone["xe"][-1], alone["ye"][-1], alone["ze"][-1]], rtol=0, atol=atol)
+    m = alone.metrics()
+    assert out["pos_final"] == pytest.approx(m["position_error_m"]["final"], rel=1e-6, abs=1e-12)
+    assert out["pos_max"] == pytest.approx(m["position_error_m"]["max_last_90pct"], rel=1e-6, abs=1e-12)
+    return {**out, "metrics": m}
