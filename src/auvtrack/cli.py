@@ -247,9 +247,20 @@ def _check(args) -> int:
         _print_simulation(scenario)
         return 0
     warnings = follow_warnings(scenario)
+    fin_lines: list[str] = []
+    if scenario.dynamics is not None and scenario.dynamics.fins:
+        from .fin_check import fin_report
+
+        fin_lines, fin_warnings = fin_report(scenario)
+        warnings += fin_warnings
     verdict = f"valid scenario, with {len(warnings)} warning{'s' * (len(warnings) > 1)}" if warnings else \
         "valid scenario"
     print(f"{args.scenario}: {verdict}: {scenario.description or scenario.name}")
+    if scenario.dynamics is not None and scenario.dynamics.fins:
+        from .vehicles import get
+
+        print(f"vehicle: {scenario.dynamics.vehicle}: {get(scenario.dynamics.vehicle).description}; current turned "
+              f"into body axes by {'J1(eta)^T' if scenario.dynamics.model.current_axes == 'full' else 'the heading'}")
     _print_analysis(scenario.actuation, scenario.thrusters)
     _print_simulation(scenario)
     if "sweep" in scenario.document:
@@ -259,7 +270,7 @@ def _check(args) -> int:
     if scenario.dynamics is not None:
         from .thrust_check import thrust_report
 
-        print("\n".join(thrust_report(scenario)))
+        print("\n".join(thrust_report(scenario) + fin_lines))
     for line in warnings:
         print(f"warning: {line}")
     return 0

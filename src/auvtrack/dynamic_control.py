@@ -88,14 +88,21 @@ class VelocityStage:
 
     def __call__(self, t: float, x: Sequence[float], upstream: Any = None) -> VelocityCommand:
         """tau and V_adr at time ``t`` (s) for the plant state ``x`` (eta, nu_r, ...)."""
-        eta, nu_r = x[:6], x[6:12]
+        eta, nu_r, bias = self.measured(t, x)
         eta_d, deta_d, dd_eta_d = self._jet(t)
         if self._steady is not None:
             vc, dvc = self._steady, (0.0, 0.0, 0.0)
         else:
             vc, dvc = self._current(t), self._current.rate(t)
-        tau, v_adr, _ = self._kernel(eta, nu_r, eta_d, deta_d, dd_eta_d, vc, dvc, self._forces(eta, nu_r))
+        tau, v_adr, _ = self._kernel(eta, nu_r, eta_d, deta_d, dd_eta_d, vc, dvc, bias)
         return VelocityCommand(tau, v_adr)
+
+    def measured(self, t: float, x: Sequence[float]) -> tuple[Sequence[float], Sequence[float], list[float]]:
+        """``(eta, nu_r, n)`` the law reads from the state: pose, velocity relative to the water and the bias
+        ``n = C nu_r + D nu_r + g`` of the controller's model (6 each). Here ``x = (eta, nu_r, ...)``; a plant
+        with another state overrides this."""
+        eta, nu_r = x[:6], x[6:12]
+        return eta, nu_r, self._forces(eta, nu_r)
 
     def outputs(self, t: NDArray, states: NDArray, values: list) -> dict[str, NDArray]:
         """``u_cmd ... r_cmd``: V_adr on the actuated entries, NaN on the others, shape (n,) each."""

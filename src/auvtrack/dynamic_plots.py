@@ -1,4 +1,4 @@
-"""Figures of a dynamic run: each thruster's force against its limits, velocities commanded vs achieved.
+"""Figures of a dynamic run: thrusters or fins and propeller against their limits, velocities commanded vs achieved.
 
 Like :mod:`auvtrack.plotting`, every function takes a
 :class:`~auvtrack.result.Result` and returns a :class:`matplotlib.figure.Figure`;
@@ -12,7 +12,7 @@ from matplotlib.figure import Figure
 
 from .result import Result
 
-__all__ = ["thrusters_figure", "velocity_tracking_figure", "FIGURES", "is_dynamic"]
+__all__ = ["thrusters_figure", "velocity_tracking_figure", "actuators_figure", "FIGURES", "is_dynamic", "figures_of"]
 
 _NAMES = ("u", "v", "w", "p", "q", "r")
 
@@ -20,6 +20,45 @@ _NAMES = ("u", "v", "w", "p", "q", "r")
 def is_dynamic(result: Result) -> bool:
     """True for a run with thrusters or commanded velocities (a dynamic scenario)."""
     return "u_cmd" in result.data
+
+
+#: The fin and propeller columns: (actual, commanded, label, unit shown, factor from the column's unit).
+_ACTUATORS = (("delta_r", "delta_r_cmd", "rudder", "deg", 180.0 / np.pi),
+              ("delta_s", "delta_s_cmd", "stern planes", "deg", 180.0 / np.pi),
+              ("n_rpm", "n_rpm_cmd", "propeller", "rpm", 1.0))
+
+
+def actuators_figure(result: Result) -> Figure:
+    """Rudder, stern planes and propeller: commanded (dashed) and actual (solid) against the limits; saturated shaded.
+
+    Reads only the columns ``delta_r, delta_s, n_rpm`` and their ``*_cmd``
+    (rad, rad, rpm), so any run of a fin vehicle draws it (the cascade's or an
+    autopilot's). A sample is shaded where that actuator is commanded to its
+    limit.
+    """
+    t = result.t
+    limits = result.actuator_limits()
+    rows = [a for a in _ACTUATORS if a[0] in result.data]
+    fig = Figure(figsize=(9, 1.7 * max(len(rows), 1) + 1.0), dpi=100)
+    axes = fig.subplots(max(len(rows), 1), 1, sharex=True, squeeze=False)[:, 0]
+    for ax, (name, cmd, label, unit, k) in zip(axes, rows):
+        if cmd in result.data:
+            ax.plot(t, k * result[cmd], ls="--", color="k", lw=1.0, label="commanded")
+        ax.plot(t, k * result[name], color="tab:blue", lw=1.2, label="actual")
+        for value in (-limits[name], limits[name]):
+            ax.axhline(k * value, color="tab:red", ls="--", lw=0.9)
+        at_limit = result.at_limit(name)
+        if at_limit.any():
+            ax.fill_between(t, 0, 1, where=at_limit, color="tab:red", alpha=0.15, transform=ax.get_xaxis_transform())
+        ax.set_ylabel(f"{label} ({unit})")
+        ax.legend(loc="best", fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[0].set_title("fins and propeller: commanded and actual (lagged); dashed red: limits; shaded: at the limit",
+                      fontsize=10, loc="left")
+    axes[-1].set_xlabel("t (s)")
+    fig.suptitle(f"{result.scenario}: actuators", fontsize=12)
+    fig.tight_layout()
+    return fig
 
 
 def thrusters_figure(result: Result) -> Figure:
@@ -69,5 +108,20 @@ def velocity_tracking_figure(result: Result) -> Figure:
     return fig
 
 
-#: File name -> figure function, for dynamic runs.
-FIGURES = {"thrusters.png": thrusters_figure, "velocity_tracking.png": velocity_tracking_figure}
+#: File name -> figure function, for dynamic runs (each drawn when the run has its columns: :func:`figures_of`).
+FIGURES = {"thrusters.png": thrusters_figure, "velocity_tracking.png": velocity_tracking_figure,
+           "actuators.png": actuators_figure}
+
+
+def figures_of(result: Result) -> dict:
+    """The entries of :data:`FIGURES` that ``result`` has the columns for.
+
+    thrusters.png for a run with thrusters (``thrust_1``...), or a dynamic run
+    without fins (its page is then empty but says so); velocity_tracking.png
+    for a run with commanded velocities (``u_cmd``); actuators.png for a run
+    with fins (``delta_r``).
+    """
+    fins = "delta_r" in result.data
+    wanted = {"thrusters.png": "thrust_1" in result.data or (is_dynamic(result) and not fins),
+              "velocity_tracking.png": is_dynamic(result), "actuators.png": fins}
+    return {name: make for name, make in FIGURES.items() if wanted[name]}

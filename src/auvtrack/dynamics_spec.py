@@ -16,6 +16,10 @@ Its keys (docs/scenarios.md):
   ``added_mass``, ``damping``, ``buoyancy`` of the controller's model relative
   to the plant's (default 1: the model is known).
 - ``[initial] velocity``: nu_r at t = 0 (6 numbers, body axes, m/s and rad/s).
+- For a vehicle steered by fins (``model = "remus100"``): ``[vehicle.dynamics] current_axes``
+  ("full" or "yaw"), ``[initial] actuators`` (rudder rad, stern planes rad, propeller rpm at
+  t = 0; default: the controller's first command), ``[controller] actuator_lead`` (3 time
+  constants, s: command through the actuator lags, :mod:`auvtrack.remus100_cascade`).
 
 Without ``[vehicle.dynamics]`` these keys are refused and the scenario stays
 kinematic, unchanged.
@@ -32,10 +36,10 @@ import numpy as np
 from .errors import ConfigError
 from .schema import Table
 
-__all__ = ["Dynamics", "read_dynamics", "dynamic_loop", "CONTROLLER_KEYS", "MODEL_FACTORS"]
+__all__ = ["Dynamics", "read_dynamics", "dynamic_loop", "actuator_limits", "CONTROLLER_KEYS", "MODEL_FACTORS"]
 
 #: Keys of [controller] that only a dynamic scenario reads.
-CONTROLLER_KEYS = ("velocity_gain", "rate", "model")
+CONTROLLER_KEYS = ("velocity_gain", "rate", "model", "actuator_lead")
 #: Scale factors of [controller.model] and what each multiplies (``VehicleModel.scaled``).
 MODEL_FACTORS = {
     "mass": "the rigid-body mass and inertia (so the weight too)",
@@ -74,6 +78,13 @@ class Dynamics:
     rate: float | None = None
     initial_velocity: tuple[float, ...] = (0.0,) * 6
     vehicle: str = ""
+    initial_actuators: tuple[float, ...] | None = None
+    lead: tuple[float, ...] | None = None
+
+    @property
+    def fins(self) -> bool:
+        """True for a vehicle steered by fins and a propeller (the REMUS 100), not thrusters."""
+        return hasattr(self.model, "actuator_rates")
 
     def controller_model(self):
         """The model the velocity law uses: the plant's, scaled by :attr:`model_factors`."""
@@ -81,18 +92,46 @@ class Dynamics:
             return self.model
         return self.model.scaled(**self.model_factors)
 
-    def plant(self, current):
-        """The 12-state :class:`~auvtrack.dynamic_plant.DynamicPlant` (plus lagged thrusters) in the current."""
+    def plant(self, current, pose=(0.0,) * 6):
+        """The plant in the current: the 12-state :class:`~auvtrack.dynamic_plant.DynamicPlant` (plus lagged
+        thrusters), or the 15-state :class:`~auvtrack.remus100_plant.Remus100Plant` started at the pose
+        ``pose`` (6,) with nu_r = :attr:`initial_velocity` (and the actuators at :attr:`initial_actuators`,
+        zero if None: :meth:`loop` sets the controller's first command)."""
+        if self.fins:
+            from .remus100_plant import Remus100Plant
+
+            nu_c1, _ = self.model.current_velocity(pose, self.initial_velocity, current(0.0))
+            nu = [v + c for v, c in zip(self.initial_velocity, nu_c1.tolist() + [0.0] * 3)]
+            return Remus100Plant(self.model, current, nu, self.initial_actuators or (0.0, 0.0, 0.0))
         from .dynamic_plant import DynamicPlant
 
         return DynamicPlant(self.model, current, self.thrusters or None, self.initial_velocity)
 
-    def stages(self, law) -> list:
-        """Velocity control then allocation (or tau directly, without thrusters)."""
+    def loop(self, law, current, pose):
+        """The closed loop of law, plant and stages (:func:`dynamic_loop`).
+
+        A fin vehicle without ``[initial] actuators`` starts with its actuators
+        where the controller first commands them (at t = 0 on the initial
+        state), as a vehicle already under way would be.
+        """
+        plant = self.plant(current, pose)
+        loop = dynamic_loop(law, plant, self.stages(law, plant), self.rate)
+        if self.fins and self.initial_actuators is None:
+            plant.initial_actuators = tuple(float(v) for v in loop.control(0.0, loop.initial_state(pose)))
+        return loop
+
+    def stages(self, law, plant=None) -> list:
+        """Velocity control then allocation (or tau directly, without thrusters); ``plant`` for a fin vehicle."""
         from .allocation import Allocator
         from .dynamic_control import AllocationStage, ForceStage, VelocityStage
         from .thrusters import configuration_matrix
 
+        if self.fins:
+            from .remus100_cascade import FinAllocationStage, FinVelocityStage
+
+            plant = plant or self.plant(law.current)
+            return [FinVelocityStage(law, self.model, self.velocity_gain, plant),
+                    FinAllocationStage(self.model, plant, self.lead)]
         if self.thrusters:
             config = configuration_matrix(self.thrusters)
             return [VelocityStage(law, self.controller_model(), self.velocity_gain, config),
@@ -102,9 +141,18 @@ class Dynamics:
 
     def describe(self) -> dict:
         """For the summary's settings."""
-        return {"vehicle": self.vehicle or self.model.name, "velocity_gain": list(self.velocity_gain),
-                "controller_model": dict(self.model_factors), "rate_hz": self.rate,
-                "initial_velocity": list(self.initial_velocity), "thrusters": len(self.thrusters)}
+        out = {"vehicle": self.vehicle or self.model.name, "velocity_gain": list(self.velocity_gain),
+               "controller_model": dict(self.model_factors), "rate_hz": self.rate,
+               "initial_velocity": list(self.initial_velocity), "thrusters": len(self.thrusters)}
+        if self.fins:
+            out.update(actuator_limits=actuator_limits(self.model), current_axes=self.model.current_axes,
+                       actuator_lead_s=list(self.lead) if self.lead else None)
+        return out
+
+
+def actuator_limits(model) -> dict[str, float]:
+    """``{"delta_r": rad, "delta_s": rad, "n_rpm": rpm}``: the limits of a fin vehicle's actuators."""
+    return dict(zip(("delta_r", "delta_s", "n_rpm"), (float(v) for v in model.limits)))
 
 
 def dynamic_loop(law, plant, stages, rate: float | None = None):
@@ -137,6 +185,7 @@ def read_dynamics(veh: Table, ctl: Table, ini: Table, thrusters: tuple) -> Dynam
             raise ConfigError(ini.key("velocity"), "only for a dynamic scenario (add a [vehicle.dynamics] table)")
         return None
     from .vehicles import dynamics_from_table, get
+    from .vehicles.remus100 import Remus100
 
     raw = veh.raw("dynamics")
     if not isinstance(raw, dict):
@@ -152,8 +201,27 @@ def read_dynamics(veh: Table, ctl: Table, ini: Table, thrusters: tuple) -> Dynam
             where = ctl.key("velocity_gain") + (f"[{i}]" if isinstance(gain, list) else "")
             raise ConfigError(where, f"each gain must be a finite number > 0, got {g!r}")
     rate = ctl.number("rate", positive=True) if ctl.has("rate") else None
+    fins = isinstance(model, Remus100)
+    if fins and ctl.has("model"):
+        raise ConfigError(ctl.key("model"), f"not available for model = {name!r} (its controller uses the "
+                          "published model)")
     factors_table = ctl.table("model")
     factors = {k: factors_table.number(k, positive=True) for k in MODEL_FACTORS if factors_table.has(k)}
     factors_table.finish()
     velocity = ini.vector("velocity", 6, [0.0] * 6)
-    return Dynamics(model, tuple(thrusters), tuple(float(g) for g in gains), factors, rate, tuple(velocity), name)
+    actuators = lead = None
+    for table, key in ((ini, "actuators"), (ctl, "actuator_lead")):
+        if table.has(key) and not fins:
+            raise ConfigError(table.key(key), "only for a vehicle steered by fins (model = 'remus100')")
+    if isinstance(model, Remus100):
+        actuators = ini.vector("actuators", 3) if ini.has("actuators") else None
+        if actuators is not None:
+            for i, (value, limit) in enumerate(zip(actuators, model.limits.tolist())):
+                if abs(value) > limit:
+                    raise ConfigError(f"{ini.key('actuators')}[{i}]", f"beyond the limit {limit:g} "
+                                      f"(rudder and stern planes in rad, propeller in rpm), got {value:g}")
+        lead = ctl.vector("actuator_lead", 3) if ctl.has("actuator_lead") else None
+        if lead is not None and not all(v > 0 for v in lead):
+            raise ConfigError(ctl.key("actuator_lead"), f"expected 3 time constants > 0 (s), got {list(lead)}")
+    return Dynamics(model, tuple(thrusters), tuple(float(g) for g in gains), factors, rate, tuple(velocity), name,
+                    None if actuators is None else tuple(actuators), None if lead is None else tuple(lead))

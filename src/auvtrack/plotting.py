@@ -199,12 +199,11 @@ SETPOINT_FIGURES = {"trajectory.png": trajectory_figure, "depth_heading.png": de
 
 
 def figures_for(result: Result) -> dict:
-    """``{file name: function Result -> Figure}`` of the PNGs of ``result`` (a dynamic run has two more)."""
-    from .dynamic_plots import FIGURES as DYNAMIC
-    from .dynamic_plots import is_dynamic
+    """``{file name: function Result -> Figure}`` of the PNGs of ``result`` (a dynamic run has more)."""
+    from .dynamic_plots import figures_of
 
     base = SETPOINT_FIGURES if is_setpoint(result) else FIGURES
-    return {**base, **(DYNAMIC if is_dynamic(result) else {})}
+    return {**base, **figures_of(result)}
 
 
 def save_all(result: Result, folder: str | Path) -> list[Path]:

@@ -17,6 +17,7 @@ integrator) or an array ``t`` of shape (n,) (returns arrays of shape (n,)).
 
 from __future__ import annotations
 
+import bisect
 import math
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
@@ -423,7 +424,7 @@ def line(start, velocity) -> ExpressionPath:
     return ExpressionPath(*(p + v * T for p, v in zip(start, velocity)))
 
 
-@register(PATHS, "waypoints", Key("points", "raw"), "speed")
+@register(PATHS, "waypoints", Key("points", "raw"), "speed", "turn_radius")
 class Waypoints(Path):
     """A C2 cubic spline through waypoints, travelled at a nominal speed.
 
@@ -433,19 +434,36 @@ class Waypoints(Path):
     point it continues in a straight line with the end velocity. Derivatives
     are the spline's own, exact.
 
+    With ``turn_radius`` R > 0 the corners are rounded first (:func:`rounded_corners`):
+    each interior waypoint is replaced by a circular arc of radius R tangent to
+    both legs, and the straight stretches get points as dense, so that the spline
+    runs straight along the legs and turns on the arcs at the nominal speed (yaw
+    rate speed / R), as a vehicle steered by fins can. Without it the spline cuts
+    inside each corner and overshoots beyond it, with a turn as tight as the
+    points make it.
+
     Parameters
     ----------
     points : array_like, shape (n, 3)
         Waypoints, inertial NED, m (n >= 2, consecutive points distinct).
     speed : float
         Nominal speed along the path, m/s.
+    turn_radius : float
+        R, m: round the corners (0, the default: the spline through the points as given).
     """
 
-    def __init__(self, points, speed: float):
+    def __init__(self, points, speed: float, turn_radius: float = 0.0):
         from scipy.interpolate import CubicSpline
 
         pts = _points(points)
         speed = number(speed, "reference.speed", positive=True)
+        turn_radius = number(turn_radius, "reference.turn_radius")
+        if turn_radius < 0:
+            raise ConfigError("reference.turn_radius", f"must be >= 0 (0: corners as given), got {turn_radius:g}")
+        self.waypoints = pts
+        self.turn_radius = float(turn_radius)
+        if turn_radius > 0:
+            pts = rounded_corners(pts, turn_radius)
         steps = np.linalg.norm(np.diff(pts, axis=0), axis=1)
         self.points = pts
         self.speed = float(speed)
@@ -457,9 +475,32 @@ class Waypoints(Path):
         self.t_end = float(self.knots[-1])
         self._p_end = self.spline(self.t_end)
         self._v_end = self._d1(self.t_end)
+        # The pieces' coefficients as floats, for the scalar jet the integrator calls (no NumPy per call).
+        self._knots = self.knots.tolist()
+        self._coef = np.transpose(self.spline.c, (1, 2, 0)).tolist()  # [piece][axis][power 3..0]
+        self._end = (tuple(self._p_end.tolist()), tuple(self._v_end.tolist()))
+
+    def jet(self, t, order: int = 3) -> tuple[Vec3, ...]:
+        """As :meth:`Path.jet`; a float ``t`` is evaluated on floats (Horner on the piece), arrays by SciPy."""
+        if not isinstance(t, float):
+            return super().jet(t, order)  # arrays: __call__ and _jerk
+        if t > self.t_end:
+            (p_end, v_end), s = self._end, t - self.t_end
+            zero = (0.0, 0.0, 0.0)
+            return (tuple(p + s * v for p, v in zip(p_end, v_end)), v_end, zero, zero)[: order + 1]
+        i = min(max(bisect.bisect_right(self._knots, t) - 1, 0), len(self._coef) - 1)
+        h = t - self._knots[i]
+        out: list[list[float]] = [[], [], [], []]
+        for c3, c2, c1, c0 in self._coef[i]:
+            out[0].append(((c3 * h + c2) * h + c1) * h + c0)
+            out[1].append((3.0 * c3 * h + 2.0 * c2) * h + c1)
+            out[2].append(6.0 * c3 * h + 2.0 * c2)
+            out[3].append(6.0 * c3)
+        return tuple(tuple(v) for v in out[: order + 1])
 
     def __call__(self, t):
-        scalar = isinstance(t, (float, int))
+        if isinstance(t, (float, int)):
+            return self.jet(float(t), 2)
         tt = np.atleast_1d(np.asarray(t, dtype=float))
         inside = np.minimum(tt, self.t_end)
         p, dp, ddp = self.spline(inside), self._d1(inside), self._d2(inside)
@@ -468,17 +509,84 @@ class Waypoints(Path):
             p[after] = self._p_end + np.outer(tt[after] - self.t_end, self._v_end)
             dp[after] = self._v_end
             ddp[after] = 0.0
-        if scalar:
-            return tuple(p[0].tolist()), tuple(dp[0].tolist()), tuple(ddp[0].tolist())
         return tuple(p.T), tuple(dp.T), tuple(ddp.T)
 
     def _jerk(self, t):
         """Third derivative: piecewise constant inside (the spline's own), zero on the straight run after."""
-        scalar = isinstance(t, (float, int))
+        if isinstance(t, (float, int)):
+            return self.jet(float(t), 3)[3]
         tt = np.atleast_1d(np.asarray(t, dtype=float))
         j = self._d3(np.minimum(tt, self.t_end))
         j[tt > self.t_end] = 0.0
-        return tuple(j[0].tolist()) if scalar else tuple(j.T)
+        return tuple(j.T)
+
+
+def rounded_corners(points: np.ndarray, radius: float, max_angle: float = math.radians(15.0)) -> np.ndarray:
+    """Points along a polyline with every corner replaced by a circular arc of ``radius`` (m).
+
+    At an interior point with unit directions a (in) and b (out) turning by
+    ``theta = acos(a . b)``, the arc starts ``d = R tan(theta / 2)`` before the
+    corner and ends d after it, centred on the bisector at ``R / cos(theta / 2)``;
+    it is sampled every ``max_angle`` at most, and each straight stretch as
+    densely (every ``R max_angle``), so that the spline through them rings little
+    where a turn starts.
+
+    Parameters
+    ----------
+    points : ndarray, shape (n, 3)
+        The polyline, m (consecutive points distinct).
+    radius : float
+        R > 0, m.
+
+    Returns
+    -------
+    ndarray, shape (m, 3)
+
+    Raises
+    ------
+    ConfigError
+        Key ``reference.turn_radius`` when two arcs would overlap on a leg (R too large for it).
+    """
+    legs = np.diff(points, axis=0)
+    lengths = np.linalg.norm(legs, axis=1)
+    units = legs / lengths[:, None]
+    arcs = []  # per interior point: (tangent length d, sampled arc points)
+    for i in range(1, len(points) - 1):
+        a, b = units[i - 1], units[i]
+        theta = math.acos(min(1.0, max(-1.0, float(a @ b))))
+        if theta < 1e-9:
+            arcs.append((0.0, [points[i]]))
+            continue
+        if theta > math.pi - 1e-6:
+            raise ConfigError("reference.points", f"points[{i}] turns back on its leg (180 deg): give two corners")
+        d = radius * math.tan(theta / 2)
+        centre = points[i] + (b - a) / np.linalg.norm(b - a) * radius / math.cos(theta / 2)
+        u0, u1 = (points[i] - d * a - centre) / radius, (points[i] + d * b - centre) / radius
+        n = max(2, math.ceil(theta / max_angle))
+        arcs.append((d, [centre + radius * (math.sin((1 - s) * theta) * u0 + math.sin(s * theta) * u1)
+                         / math.sin(theta) for s in np.linspace(0.0, 1.0, n + 1)]))
+    spacing = radius * max_angle  # as the points of the arcs: the spline then rings little where a turn starts
+    out = [points[0]]
+    for i in range(len(legs)):
+        d_in = arcs[i - 1][0] if i > 0 else 0.0
+        d_out = arcs[i][0] if i < len(arcs) else 0.0
+        if d_in + d_out > lengths[i] * (1 + 1e-12):
+            raise ConfigError("reference.turn_radius", f"{radius:g} m is too large for the leg from points[{i}] "
+                              f"to points[{i + 1}] ({lengths[i]:.4g} m; its corners need {d_in + d_out:.4g} m)")
+        start, stop = points[i] + d_in * units[i], points[i + 1] - d_out * units[i]
+        straight = float(np.linalg.norm(stop - start))
+        n = math.ceil(straight / spacing - 1e-9)
+        out += [start + (stop - start) * k / n for k in range(1, n)] if n > 1 else []
+        if i < len(arcs):
+            out += arcs[i][1]
+        else:
+            out.append(points[-1])
+    # Keep the points distinct (an arc ends where the next straight stretch starts).
+    keep = [out[0]]
+    for p in out[1:]:
+        if np.linalg.norm(p - keep[-1]) > 1e-9 * max(1.0, radius):
+            keep.append(p)
+    return np.array(keep)
 
 
 def _points(points) -> np.ndarray:

@@ -12,6 +12,8 @@ from __future__ import annotations
 import html
 from pathlib import Path
 
+import numpy as np
+
 from .manoeuvre import manoeuvre_lines
 from .panels import (
     COLORS,
@@ -155,6 +157,13 @@ def _dynamic_panels(result: Result) -> list[Panel]:
     thrusts = sorted((n for n in result.data if n.startswith("thrust_")), key=lambda n: int(n[7:]))
     panels = [Panel("thrusts", "thrust of each thruster (limits: summary.json)", "thrust (N)",
                     [Series(n, result.t, result[n], palette[i % len(palette)]) for i, n in enumerate(thrusts)])]
+    if "delta_r" in result.data:  # fins and propeller instead of thrusters
+        panels = [Panel("fins", "rudder and stern planes, commanded and actual (limits: summary.json)", "angle (deg)",
+                        [Series(n, result.t, np.degrees(result[n]), palette[i % len(palette)], dash=n.endswith("_cmd"))
+                         for i, n in enumerate(("delta_r", "delta_r_cmd", "delta_s", "delta_s_cmd"))]),
+                  Panel("propeller", "propeller speed, commanded and actual", "n (rpm)",
+                        [Series(n, result.t, result[n], palette[i % len(palette)], dash=n.endswith("_cmd"))
+                         for i, n in enumerate(("n_rpm", "n_rpm_cmd"))])]
     actuated = result.settings.get("actuated") or list(LINEAR + ANGULAR)
     for n in LINEAR + ANGULAR:
         if n in actuated and f"{n}_cmd" in result.data:
@@ -178,7 +187,8 @@ def report_html(result: Result) -> str:
                    _panels_figure(velocity_panels(result), "commands and free states (the kinematic law has no "
                                   "velocity or thrust limits)")]
     if "u_cmd" in result.data:  # a dynamic run: thrusts, and the velocity loop commanded against achieved
-        figures.append(_panels_figure(_dynamic_panels(result), "thrusters, and velocities commanded and achieved"))
+        what = "fins and propeller" if "delta_r" in result.data else "thrusters"
+        figures.append(_panels_figure(_dynamic_panels(result), f"{what}, and velocities commanded and achieved"))
     parts = [fig.to_html(full_html=False, include_plotlyjs=(i == 0), config={"displaylogo": False})
              for i, fig in enumerate(figures)]
     title = html.escape(f"auvtrack: {result.scenario}")

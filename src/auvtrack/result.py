@@ -25,6 +25,8 @@ __all__ = ["Result", "COLUMNS", "read_csv", "write_csv", "Interpolated", "FINE_F
 
 #: File of a saved run holding extra samples at the times the pictures need (columns of trajectory.csv).
 FINE_FILE = "transient.csv"
+#: The REMUS 100's published actuator limits: rudder and stern planes (rad), propeller (rpm).
+PUBLISHED_ACTUATOR_LIMITS = {"delta_r": math.radians(15.0), "delta_s": math.radians(15.0), "n_rpm": 1525.0}
 
 #: Column names of a kinematic run's ``trajectory.csv``, in order (meanings, units and frames:
 #: :data:`auvtrack.signals.KNOWN`). A run's own columns are ``[s.name for s in result.signals]``.
@@ -177,6 +179,7 @@ class Result:
             "metrics": self.metrics(),
             **({"thrust": self.thrust()} if self.thrust() else {}),
             **({"manoeuvre": self.manoeuvre()} if self.manoeuvre() else {}),
+            **({"actuators": self.actuators()} if self.actuators() else {}),
             "settings": self.settings,
         }
 
@@ -218,6 +221,44 @@ class Result:
         """``settings.controller`` of a setpoint run (depth_m, heading_deg, ...); empty otherwise."""
         ctl = self.settings.get("controller") if isinstance(self.settings, dict) else None
         return ctl if isinstance(ctl, dict) and "depth_m" in ctl else {}
+    def actuator_limits(self) -> dict[str, float]:
+        """``{"delta_r": rad, "delta_s": rad, "n_rpm": rpm}`` of a fin vehicle: the summary's, else the published.
+
+        The published REMUS 100 limits (15 deg, 15 deg, 1525 rpm) stand in for a
+        run whose settings do not give them.
+        """
+        given = self.settings.get("dynamics", {}).get("actuator_limits") if isinstance(self.settings, dict) else None
+        limits = dict(PUBLISHED_ACTUATOR_LIMITS)
+        if isinstance(given, dict):
+            limits.update({k: float(v) for k, v in given.items() if k in limits})
+        return limits
+
+    def at_limit(self, name: str) -> NDArray:
+        """Mask (n,) of the samples at which actuator ``name`` is commanded to its limit (within 1e-9 of it)."""
+        command = self.data[f"{name}_cmd"] if f"{name}_cmd" in self.data else self.data[name]
+        return np.abs(command) >= self.actuator_limits()[name] * (1.0 - 1e-9)
+
+    def actuators(self) -> dict:
+        """Fin and propeller use of a run of a fin vehicle: peak of each as a fraction of its limit, time at it.
+
+        ``peak_fraction_of_limit``: ``max |actual| / limit`` (1 = at the limit);
+        ``time_saturated_s``: per actuator, the samples commanded to the limit
+        times the sample interval, and under ``"any"`` the samples the
+        allocation flagged ``saturated`` (or any actuator at its limit, when the
+        run has no such flag). Empty without the ``delta_r`` column.
+        """
+        if "delta_r" not in self.data:
+            return {}
+        limits = self.actuator_limits()
+        dt = float(self.t[1] - self.t[0]) if self.t.size > 1 else 0.0
+        names = [n for n in limits if n in self.data]
+        peak = {n: float(np.abs(self.data[n]).max()) for n in names}
+        fraction = {n: peak[n] / limits[n] for n in names}
+        at = {n: self.at_limit(n) for n in names}
+        flag = self.data["saturated"] > 0 if "saturated" in self.data else np.any(list(at.values()), axis=0)
+        seconds = {n: float(np.count_nonzero(m) * dt) for n, m in at.items()}
+        seconds["any"] = float(np.count_nonzero(flag) * dt)
+        return {"limits": limits, "peak": peak, "peak_fraction_of_limit": fraction, "time_saturated_s": seconds}
 
     # ------------------------------------------------------------ export
     def to_csv(self, path: str | Path) -> None:

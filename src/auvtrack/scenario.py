@@ -24,7 +24,7 @@ from .catalog import REQUIRED, Kind
 from .checks import check_magnitude, is_number, number, vector
 from .control import KinematicController, _gains
 from .currents import ConstantCurrent, ExpressionCurrent
-from .dynamics_spec import Dynamics, dynamic_loop, read_dynamics
+from .dynamics_spec import Dynamics, read_dynamics
 from .errors import ConfigError, NotRealizableError
 from .expressions import CONSTANTS, FUNCTIONS, parse
 from .follow_checks import vertical_tangent
@@ -182,14 +182,14 @@ class Scenario:
     def plant(self):
         """The vehicle model of this scenario in its current: kinematic (eq. 8-10), or Fossen's with dynamics."""
         if self.dynamics is not None:
-            return self.dynamics.plant(self.current)
+            return self.dynamics.plant(self.current, self.initial_pose)
         return KinematicPlant(self.actuation, self.current)
 
     def closed_loop(self) -> ClosedLoop:
         """Plant, law and (with dynamics) the velocity and allocation stages: the ``f(t, x)`` the integrator sees."""
         law = self.controller()
         if self.dynamics is not None:
-            return dynamic_loop(law, self.plant(), self.dynamics.stages(law), self.dynamics.rate)
+            return self.dynamics.loop(law, self.current, self.initial_pose)
         return ClosedLoop(law, self.plant())
 
     def check_signals(self, n: int = 11) -> None:
@@ -441,9 +441,13 @@ def _actuated(veh: Table):
     given = [k for k in ("actuated", "thrusters", "thruster") if veh.has(k)]
     dyn = veh.raw("dynamics") if veh.has("dynamics") else None
     builtin = dyn.get("model") if isinstance(dyn, dict) else None
-    if not given and isinstance(builtin, str):
-        from .vehicles import get
+    if isinstance(builtin, str):
+        from .vehicles import get, names
 
+        vehicle = get(builtin) if builtin in names() else None
+        if vehicle is not None and vehicle.actuated:  # steered by fins: its actuation is its own
+            return _own_actuation(veh, given, vehicle), None
+    if not given and isinstance(builtin, str):
         analysis = analyse(get(builtin).thrusters)  # the built-in vehicle's own thrusters
         return analysis.ha, analysis
     if not given:
@@ -458,6 +462,18 @@ def _actuated(veh: Table):
         return _preset(preset)
     analysis = analyse(_thrusters(veh))
     return analysis.ha, analysis
+
+
+def _own_actuation(veh: Table, given: list[str], vehicle) -> tuple[bool, ...]:
+    """ha of a built-in vehicle without thrusters; ``actuated`` may repeat it, thrusters are refused."""
+    mask = parse_mask(list(vehicle.actuated), VELOCITY_NAMES, "vehicle.actuated")
+    what = f"the {vehicle.name} is actuated by its propeller and fins ({', '.join(vehicle.actuated)})"
+    for key in given:
+        if key != "actuated":
+            raise ConfigError(veh.key(key), f"{what}: it has no thrusters; leave {key} out")
+    if given and parse_mask(veh.raw("actuated"), VELOCITY_NAMES, "vehicle.actuated") != mask:
+        raise ConfigError(veh.key("actuated"), f"{what}; got {veh.raw('actuated')!r} (leave it out)")
+    return mask
 
 
 def _thrusters(veh: Table) -> tuple[Thruster, ...]:

@@ -5,6 +5,8 @@ Either a built-in vehicle::
     [vehicle.dynamics]
     model = "bluerov2-heavy"        # see auvtrack.vehicles.names()
 
+(the REMUS 100 also takes ``current_axes = "full"`` (default: J1(eta)^T v_c, the
+current the kinematic law assumes) or ``"yaw"`` (turned by the heading only, as published)),
 or the numbers (SI units, body axes of the body origin O; matrices about O)::
 
     [vehicle.dynamics]
@@ -32,9 +34,12 @@ from ..errors import ConfigError
 from ..schema import Table
 from .model import VehicleModel
 from .registry import get, names
+from .remus100 import Remus100
 
 __all__ = ["dynamics_from_table"]
 
+#: How the REMUS 100 turns the current into body axes: by the heading only (as published) or J1^T v_c.
+CURRENT_AXES = ("full", "yaw")
 _NUMBERS = ("mass", "inertia", "r_g", "r_b", "buoyancy", "volume", "rho", "gravity", "added_mass",
             "linear_damping", "quadratic_damping", "origin")
 
@@ -59,7 +64,7 @@ def _square(tab: Table, name: str, n: int, default=None):
                           f"got {value!r}") from None
 
 
-def dynamics_from_table(table: Mapping, prefix: str = "vehicle.dynamics") -> VehicleModel:
+def dynamics_from_table(table: Mapping, prefix: str = "vehicle.dynamics") -> VehicleModel | Remus100:
     """The vehicle model a ``[vehicle.dynamics]`` table describes (see the module for its keys).
 
     Parameters
@@ -71,7 +76,7 @@ def dynamics_from_table(table: Mapping, prefix: str = "vehicle.dynamics") -> Veh
 
     Returns
     -------
-    VehicleModel
+    VehicleModel or Remus100
 
     Raises
     ------
@@ -81,8 +86,12 @@ def dynamics_from_table(table: Mapping, prefix: str = "vehicle.dynamics") -> Veh
     tab = Table(table, prefix)
     if tab.has("model"):
         name = tab.string("model", choices=names())
-        tab.finish({k: "not used with model = '...' (a built-in vehicle has its own numbers)" for k in _NUMBERS})
-        return get(name).model
+        model = get(name).model
+        if isinstance(model, Remus100):
+            model = Remus100(current_axes=tab.string("current_axes", "full", choices=CURRENT_AXES))
+        tab.finish({k: "not used with model = '...' (a built-in vehicle has its own numbers)" for k in _NUMBERS}
+                   | {"current_axes": "only for model = 'remus100'"})
+        return model
     kwargs = {
         "mass": tab.number("mass"),
         "inertia": _square(tab, "inertia", 3),
@@ -98,7 +107,7 @@ def dynamics_from_table(table: Mapping, prefix: str = "vehicle.dynamics") -> Veh
     for name in ("buoyancy", "volume"):
         if tab.has(name):
             kwargs[name] = tab.number(name)
-    tab.finish({"model": "give model or the numbers, not both"})
+    tab.finish({"model": "give model or the numbers, not both", "current_axes": "only for model = 'remus100'"})
     try:
         return VehicleModel(**kwargs, name=prefix)
     except ConfigError as err:

@@ -15,6 +15,7 @@ and ``M = -x_f Z`` (stern planes). Body axes of O (the hull centre), SI units.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -52,41 +53,40 @@ class Fin:
         """``1/2 rho A CL_delta``, N s^2/m^2 per rad: lift = -gain U^2 delta."""
         return 0.5 * self.rho * self.area * self.lift_slope
 
-    def lift(self, speed_sq: ArrayLike, delta: ArrayLike) -> NDArray | float:
-        """Lift across the flow, N: ``-1/2 rho U^2 A CL_delta delta`` (delta used as given)."""
-        return -self.gain * np.asarray(speed_sq) * np.asarray(delta)
+    def lift(self, speed_sq, delta):
+        """Lift across the flow, N: ``-1/2 rho U^2 A CL_delta delta`` (floats or arrays; delta used as given)."""
+        return -self.gain * speed_sq * delta
 
-    def drag(self, speed_sq: ArrayLike, delta: ArrayLike) -> NDArray | float:
-        """Drag along body x, N: ``-1/2 rho U^2 A CL_delta delta^2``."""
-        return -self.gain * np.asarray(speed_sq) * np.asarray(delta) ** 2
+    def drag(self, speed_sq, delta):
+        """Drag along body x, N: ``-1/2 rho U^2 A CL_delta delta^2`` (floats or arrays)."""
+        return -self.gain * speed_sq * delta * delta
 
-    def angle_for_lift(self, speed_sq: ArrayLike, force: ArrayLike) -> tuple[NDArray, NDArray]:
-        """Deflection that gives a lift force, clipped to the limit.
+    def angle_for_lift(self, speed_sq: float, force: float) -> tuple[float, bool]:
+        """Deflection that gives a lift force, clipped to the limit (floats: the allocation's hot path).
 
         Parameters
         ----------
-        speed_sq : array_like
+        speed_sq : float
             U^2 of the flow at the fin, m^2/s^2.
-        force : array_like
+        force : float
             Wanted lift, N (same sign convention as :meth:`lift`).
 
         Returns
         -------
-        delta : ndarray
+        delta : float
             Deflection, rad, with ``|delta| <= limit``. Where U = 0 the fin has no
             authority: delta is 0 for a zero force, else the limit in the force's
             direction.
-        saturated : ndarray of bool
-            True where the wanted force needs more than the limit.
+        saturated : bool
+            True when the wanted force needs more than the limit.
         """
-        u2 = np.asarray(speed_sq, dtype=float)
-        f = np.asarray(force, dtype=float)
-        denom = self.gain * u2
-        with np.errstate(divide="ignore", invalid="ignore"):
-            exact = np.where(denom > 0, -f / np.where(denom > 0, denom, 1.0), -np.sign(f) * np.inf)
-        exact = np.where((denom <= 0) & (f == 0), 0.0, exact)
-        delta = np.clip(exact, -self.limit, self.limit)
-        return delta, np.abs(exact) > self.limit
+        denom = self.gain * speed_sq
+        if denom > 0.0:
+            exact = -force / denom
+        else:
+            exact = 0.0 if force == 0.0 else -math.copysign(math.inf, force)
+        lim = self.limit
+        return min(lim, max(-lim, exact)), abs(exact) > lim
 
     def max_lift(self, speed_sq: ArrayLike) -> NDArray | float:
         """Largest |lift| at the limit deflection, N."""

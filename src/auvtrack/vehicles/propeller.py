@@ -20,10 +20,8 @@ is kept so that results compare number for number.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
-
-import numpy as np
-from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["Propeller"]
 
@@ -82,8 +80,8 @@ class Propeller:
             torque = self.rho * d**5 * self.kq0 * abs(n) * n
         return (1.0 - self.thrust_deduction) * thrust, self.torque_scale * torque
 
-    def rpm_for_force(self, force: ArrayLike, speed: ArrayLike) -> tuple[NDArray, NDArray]:
-        """Shaft speed that gives a net surge force at vehicle speed U, clipped to the limit.
+    def rpm_for_force(self, force: float, speed: float) -> tuple[float, bool]:
+        """Shaft speed that gives a net surge force at vehicle speed U, clipped to the limit (floats).
 
         For ``force >= 0`` the positive root of ``(1-t) rho D^4 (KT_0 n^2 + s V_a/D n) = force``
         (s the slope of KT), the branch on which thrust grows with n; for
@@ -91,23 +89,24 @@ class Propeller:
 
         Parameters
         ----------
-        force : array_like
+        force : float
             Wanted net surge force, N.
-        speed : array_like
+        speed : float
             Vehicle speed U, m/s.
 
         Returns
         -------
-        n_rpm : ndarray
+        n_rpm : float
             Shaft speed, rpm, within ``[-rpm_limit, rpm_limit]``.
-        saturated : ndarray of bool
-            True where the wanted force needs more than the limit.
+        saturated : bool
+            True when the wanted force needs more than the limit.
         """
-        f = np.asarray(force, dtype=float)
         d = self.diameter
         k = (1.0 - self.thrust_deduction) * self.rho * d**4
-        lin = (self.kt_max - self.kt0) / self.ja_max * self.wake * np.asarray(speed, dtype=float) / d
-        fwd = (-lin + np.sqrt(lin**2 + 4.0 * self.kt0 * np.maximum(f, 0.0) / k)) / (2.0 * self.kt0)
-        rev = -np.sqrt(np.maximum(-f, 0.0) / (k * self.kt0))
-        n_rpm = 60.0 * np.where(f >= 0.0, fwd, rev)
-        return np.clip(n_rpm, -self.rpm_limit, self.rpm_limit), np.abs(n_rpm) > self.rpm_limit
+        if force >= 0.0:
+            lin = (self.kt_max - self.kt0) / self.ja_max * self.wake * speed / d
+            n_rpm = 60.0 * (-lin + math.sqrt(lin * lin + 4.0 * self.kt0 * force / k)) / (2.0 * self.kt0)
+        else:
+            n_rpm = -60.0 * math.sqrt(-force / (k * self.kt0))
+        lim = self.rpm_limit
+        return min(lim, max(-lim, n_rpm)), abs(n_rpm) > lim

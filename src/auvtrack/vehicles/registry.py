@@ -2,7 +2,7 @@
 
 >>> from auvtrack import vehicles
 >>> vehicles.names()
-('bluerov2-heavy', 'four-thruster-auv', 'six-thruster-auv')
+('bluerov2-heavy', 'four-thruster-auv', 'remus100', 'six-thruster-auv')
 >>> v = vehicles.get("four-thruster-auv")
 >>> len(v.thrusters), v.model.origin.split(";")[0]
 (4, 'the centre of the hull (CO)')
@@ -17,6 +17,7 @@ from ..errors import ConfigError
 from ..thrusters import PRESETS, Thruster
 from . import bluerov2
 from .model import VehicleModel
+from .remus100 import Remus100
 from .spheroid import remus100_hull
 
 __all__ = ["Vehicle", "get", "names"]
@@ -29,23 +30,33 @@ class Vehicle:
     Attributes
     ----------
     name : str
-    model : VehicleModel
+    model : VehicleModel or Remus100
         Its 6-DOF model (``model.origin`` says where O is).
     thrusters : tuple of Thruster
-        Positions from the same O, body axes, with their limits.
+        Positions from the same O, body axes, with their limits; empty for a
+        vehicle steered by fins.
     description : str
         One line for listings.
+    actuated : tuple of str
+        For a vehicle without thrusters: the velocities its actuators make (u, q, r for fins and a propeller).
     """
 
     name: str
-    model: VehicleModel
+    model: VehicleModel | Remus100
     thrusters: tuple[Thruster, ...]
     description: str
+    actuated: tuple[str, ...] = ()
 
 
 def _bluerov2() -> Vehicle:
     return Vehicle("bluerov2-heavy", bluerov2.model(), bluerov2.thrusters(),
                    "BlueROV2 Heavy (von Benzon et al. 2022): eight T200 thrusters (+-30.4 N), fully actuated")
+
+
+def _remus100() -> Vehicle:
+    return Vehicle("remus100", Remus100(current_axes="full"), (),
+                   "REMUS 100 (Fossen 2021, section 8.4.2): propeller (1525 rpm), rudder and stern planes (15 deg); "
+                   "actuates u, q, r", ("u", "q", "r"))
 
 
 def _lecture(name: str, preset: str, what: str) -> Callable[[], Vehicle]:
@@ -61,6 +72,7 @@ _BUILDERS: dict[str, Callable[[], Vehicle]] = {
     "bluerov2-heavy": _bluerov2,
     "four-thruster-auv": _lecture("four-thruster-auv", "four-thruster",
                                   "Figure 6 AUV: four thrusters along x (u, q, r)"),
+    "remus100": _remus100,
     "six-thruster-auv": _lecture("six-thruster-auv", "six-thruster",
                                  "Figure 5 AUV: six thrusters (u, w, p, q, r)"),
 }

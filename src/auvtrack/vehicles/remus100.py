@@ -101,6 +101,8 @@ class Remus100:
         if fin_limit >= math.pi / 2:
             raise ConfigError("fin_limit", f"must be below 90 deg, got {math.degrees(fin_limit):g} deg")
         self.current_axes = current_axes
+        self.name = "remus100"
+        self.origin = "the centre of the hull (CO); CG 2 cm below it"
         self.length, self.diameter, self.rho = LENGTH, DIAMETER, RHO
         a, b = LENGTH / 2.0, DIAMETER / 2.0
         self.r_g, self.r_b = np.array(R_G), np.array(R_B)
@@ -116,6 +118,7 @@ class Remus100:
                                    k_prime * iy, k_prime * iy])
         self.mass_matrix = self.rigid_body_mass + self.added_mass
         self.mass_inverse = np.linalg.inv(self.mass_matrix)
+        self.mass_matrix_inv = self.mass_inverse  # the name VehicleModel uses (a computed-torque law reads either)
 
         # C(nu) is linear in nu: keep C(e_j) for the six unit vectors, C_A masked.
         basis = np.empty((6, 6, 6))
@@ -261,6 +264,14 @@ class Remus100:
 
     def _hull_tau(self, eta: NDArray, nu_r: NDArray) -> NDArray:
         return np.array(self._hull_list(eta.tolist(), nu_r.tolist()))
+
+    def forces_list(self, eta, nu_r) -> list[float]:
+        """``C nu_r + D nu_r + g - tau_hull`` = ``-hull_forces`` on floats: what stands beside tau, 6 floats.
+
+        The bias a computed-torque law cancels (``M nu_r_dot + forces = tau_act``),
+        as :meth:`VehicleModel.forces_list`; ``eta``, ``nu_r`` sequences of 6 floats.
+        """
+        return [-f for f in self._hull_list(eta, nu_r)]
 
     def _hull_list(self, eta, nu_r) -> list[float]:
         """:meth:`hull_forces` on sequences of floats, as a list: the integrator's hot path (no NumPy)."""

@@ -21,6 +21,7 @@ Body axes of O (the hull centre), SI units; rpm for the propeller.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,7 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .remus100 import Remus100
 
-__all__ = ["FinAllocation", "allocate", "fin_authority", "speed_for_moments"]
+__all__ = ["FinAllocation", "allocate", "allocate_floats", "fin_authority", "speed_for_moments"]
 
 
 @dataclass(frozen=True)
@@ -75,16 +76,42 @@ def allocate(model: Remus100, nu: ArrayLike, nu_r: ArrayLike, wanted: ArrayLike)
     """
     nu = np.asarray(nu, dtype=float)
     nu_r = np.asarray(nu_r, dtype=float)
-    x_wanted, m_wanted, n_wanted = np.asarray(wanted, dtype=float).tolist()
-    ur, vr, wr = nu_r[:3]
+    x_wanted, m_wanted, n_wanted = (float(v) for v in np.asarray(wanted, dtype=float))
+    controls, saturated = allocate_floats(model, nu[:3].tolist(), nu_r[:3].tolist(), x_wanted, m_wanted, n_wanted)
+    controls_array = np.array(controls)
+    return FinAllocation(controls_array, np.array(saturated), model.actuator_forces(nu, nu_r, controls_array))
+
+
+def allocate_floats(model: Remus100, nu1: Sequence[float], nu_r1: Sequence[float], x_wanted: float,
+                    m_wanted: float, n_wanted: float) -> tuple[list[float], tuple[bool, bool, bool]]:
+    """:func:`allocate` on floats, without the resulting force: the closed loop's hot path.
+
+    Parameters
+    ----------
+    model : Remus100
+    nu1 : sequence of 3 float
+        (u, v, w) of O over ground, body axes, m/s (the propeller's advance speed).
+    nu_r1 : sequence of 3 float
+        (u_r, v_r, w_r) relative to the water, m/s (the flow over the fins).
+    x_wanted, m_wanted, n_wanted : float
+        Surge force (N), pitch and yaw moments (N m) of the actuators.
+
+    Returns
+    -------
+    controls : list of 3 float
+        (delta_r rad, delta_s rad, n rpm), within the limits.
+    saturated : tuple of 3 bool
+        Rudder, stern planes, propeller clipped.
+    """
+    ur, vr, wr = nu_r1
+    u_rh2, u_rv2 = ur * ur + vr * vr, ur * ur + wr * wr
     rudder, planes = model.rudder, model.stern_planes
-    delta_r, sat_r = rudder.angle_for_lift(ur * ur + vr * vr, n_wanted / rudder.x)
-    delta_s, sat_s = planes.angle_for_lift(ur * ur + wr * wr, -m_wanted / planes.x)
-    fin_drag = float(rudder.drag(ur * ur + vr * vr, delta_r) + planes.drag(ur * ur + wr * wr, delta_s))
-    n_rpm, sat_n = model.propeller.rpm_for_force(x_wanted - fin_drag, math.sqrt(nu[:3] @ nu[:3]))
-    controls = np.array([float(delta_r), float(delta_s), float(n_rpm)])
-    return FinAllocation(controls, np.array([bool(sat_r), bool(sat_s), bool(sat_n)]),
-                         model.actuator_forces(nu, nu_r, controls))
+    delta_r, sat_r = rudder.angle_for_lift(u_rh2, n_wanted / rudder.x)   # N = x_r Y_r
+    delta_s, sat_s = planes.angle_for_lift(u_rv2, -m_wanted / planes.x)  # M = -x_s Z_s
+    fin_drag = rudder.drag(u_rh2, delta_r) + planes.drag(u_rv2, delta_s)
+    u, v, w = nu1
+    n_rpm, sat_n = model.propeller.rpm_for_force(x_wanted - fin_drag, math.sqrt(u * u + v * v + w * w))
+    return [delta_r, delta_s, n_rpm], (sat_r, sat_s, sat_n)
 
 
 def fin_authority(relative_speed: ArrayLike, model: Remus100 | None = None) -> tuple[NDArray, NDArray]:
