@@ -13,15 +13,20 @@ from auvtrack.errors import ConfigError
 from auvtrack.scenario import builtin_text, from_document
 
 
-def scenario(name: str, **changes):
-    """A built-in scenario with some tables changed: ``changes = {"initial": {"velocity": [...]}}``."""
+def document(name: str, **changes) -> dict:
+    """The document of a built-in scenario with some tables changed: ``changes = {"initial": {"velocity": [...]}}``."""
     doc = tomllib.loads(builtin_text(name))
     for table, values in changes.items():
         target = doc
         for part in table.split("."):
             target = target.setdefault(part, {})
         target.update(values)
-    return from_document(doc, name)
+    return doc
+
+
+def scenario(name: str, **changes):
+    """A built-in scenario with some tables changed (as :func:`document`)."""
+    return from_document(document(name, **changes), name)
 
 
 def fitted_rate(t, z):

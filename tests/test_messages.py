@@ -76,7 +76,7 @@ def test_check_prints_b_for_every_vehicle_and_no_false_warning(scenario, capsys)
         return
     assert "thrust configuration matrix B" in out
     vehicle = document["vehicle"]
-    if "actuated" in vehicle:
+    if "actuated" in vehicle or vehicle.get("dynamics", {}).get("model") == "remus100":  # or steered by fins
         assert "B: none" in out
     else:
         assert "\nB = [[" in out

@@ -256,12 +256,14 @@ def _check(args) -> int:
     verdict = f"valid scenario, with {len(warnings)} warning{'s' * (len(warnings) > 1)}" if warnings else \
         "valid scenario"
     print(f"{args.scenario}: {verdict}: {scenario.description or scenario.name}")
+    fins = ""
     if scenario.dynamics is not None and scenario.dynamics.fins:
         from .vehicles import get
 
-        print(f"vehicle: {scenario.dynamics.vehicle}: {get(scenario.dynamics.vehicle).description}; current turned "
-              f"into body axes by {'J1(eta)^T' if scenario.dynamics.model.current_axes == 'full' else 'the heading'}")
-    _print_analysis(scenario.actuation, scenario.thrusters)
+        axes = "J1(eta)^T v_c" if scenario.dynamics.model.current_axes == "full" else "the heading only"
+        fins = (f"the {scenario.dynamics.vehicle} is steered by fins: {get(scenario.dynamics.vehicle).description}; "
+                f"current turned into body axes by {axes}")
+    _print_analysis(scenario.actuation, scenario.thrusters, fins)
     _print_simulation(scenario)
     if "sweep" in scenario.document:
         from .sweeps import parse_sweep
@@ -283,9 +285,11 @@ def _print_simulation(scenario) -> None:
     print(f"simulation: t = 0 .. {sim.t_final:g} s, {how}, samples every {sim.sample:g} s")
 
 
-def _print_analysis(actuation, thrust) -> None:
+def _print_analysis(actuation, thrust, fins: str = "") -> None:
     if thrust is not None:
         print(thrust.describe())
+    elif fins:
+        print(f"thrust configuration matrix B: none ({fins})")
     else:
         print("thrust configuration matrix B: none (the vehicle names its actuated velocities; no thrusters given)")
     print(actuation.describe())

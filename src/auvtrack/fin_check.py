@@ -61,7 +61,11 @@ class FinNeed:
 
 
 def fin_needs(scenario, samples: int = 401) -> list[FinNeed]:
-    """Peak use of the stern planes, rudder and propeller on the nominal motion over ``[0, t_final]``.
+    """Use of the stern planes, rudder and propeller on the nominal motion over ``[0, t_final]``.
+
+    For each, the first sample at which the need exceeds what it gives at its
+    limit (the nominal motion no longer follows the reference after that), else
+    the sample of its peak fraction.
 
     Parameters
     ----------
@@ -101,7 +105,8 @@ def fin_needs(scenario, samples: int = 401) -> list[FinNeed]:
                              ("propeller", rpm, np.full(t.shape, float(model.limits[2])))):
         with np.errstate(divide="ignore", invalid="ignore"):
             ratio = np.where(have > 0, np.abs(need) / np.where(have > 0, have, 1.0), np.where(need == 0, 0.0, np.inf))
-        k = int(np.argmax(ratio))
+        over = np.flatnonzero(ratio > 1.0)
+        k = int(over[0]) if over.size else int(np.argmax(ratio))  # the first time it is too much, else the peak
         needs.append(FinNeed(what, float(need[k]), float(t[k]), float(have[k]), float(speed[k])))
     return needs
 
