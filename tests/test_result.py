@@ -79,3 +79,12 @@ def test_metric_lines_are_formatted_in_one_place():
                                               "max_last_90pct": 2e-3})
     assert line == "position error of E (x, y): final 1.23e-09 m, max over the last 90 %: 0.002 m"
     assert format_metric("psi_error_rad", {"final": 0.5, "max_last_90pct": 1.0}).startswith("psi error: final 0.5 rad")
+
+
+def test_time_saturated_is_the_time_the_flag_holds_never_more_than_the_run(run):
+    # exercise3 for 4 s, sampled every 0.1 s. Each flagged sample holds until the next; the last starts nothing.
+    n = run.t.size
+    assert run.time_where(np.ones(n, bool)) == pytest.approx(run.t[-1] - run.t[0])
+    assert run.time_where(np.zeros(n, bool)) == 0.0
+    first_half = run.t < run.t[-1] / 2
+    assert run.time_where(first_half) == pytest.approx(run.t[np.count_nonzero(first_half)] - run.t[0])

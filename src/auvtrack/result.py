@@ -187,8 +187,8 @@ class Result:
         """Thruster use of a dynamic run: peak of each as a fraction of its limit, and time saturated.
 
         The fraction is ``max(f / max_thrust, f / min_thrust)`` over the run
-        (1 = at a limit); ``time_saturated_s`` counts the samples flagged
-        ``saturated`` times the sample interval. Empty for a kinematic run.
+        (1 = at a limit); ``time_saturated_s`` is the time the samples flagged
+        ``saturated`` hold (:meth:`time_where`). Empty for a kinematic run.
         """
         limits = self.settings.get("dynamics", {}).get("thrust_limits") if isinstance(self.settings, dict) else None
         if not limits or "thrust_1" not in self.data:
@@ -200,10 +200,19 @@ class Result:
             peak[name] = float(np.abs(f).max())
             ratios = [f.max() / hi if hi else 0.0, f.min() / lo if lo else 0.0]
             fraction[name] = float(max(ratios)) if all(math.isfinite(v) for v in (lo, hi)) else None
-        dt = float(self.t[1] - self.t[0]) if self.t.size > 1 else 0.0
-        saturated = self.data.get("saturated", np.zeros(1))
+        saturated = self.data.get("saturated", np.zeros(self.t.size))
         return {"peak_N": peak, "peak_fraction_of_limit": fraction,
-                "time_saturated_s": float(np.count_nonzero(saturated) * dt)}
+                "time_saturated_s": self.time_where(saturated > 0)}
+
+    def time_where(self, mask: NDArray) -> float:
+        """Seconds during which ``mask`` (n,) holds, each sample's value held until the next sample.
+
+        At most the run's duration (the last sample starts no interval).
+        """
+        mask = np.asarray(mask, dtype=bool)
+        if self.t.size < 2:
+            return 0.0
+        return float(np.diff(self.t)[mask[:-1]].sum())
 
     def manoeuvre(self) -> dict:
         """A setpoint run's change of depth and heading: settling, overshoot, fin activity (:mod:`.manoeuvre`).
@@ -242,22 +251,21 @@ class Result:
         """Fin and propeller use of a run of a fin vehicle: peak of each as a fraction of its limit, time at it.
 
         ``peak_fraction_of_limit``: ``max |actual| / limit`` (1 = at the limit);
-        ``time_saturated_s``: per actuator, the samples commanded to the limit
-        times the sample interval, and under ``"any"`` the samples the
+        ``time_saturated_s``: per actuator, the time it is commanded to the
+        limit (:meth:`time_where`), and under ``"any"`` the time the
         allocation flagged ``saturated`` (or any actuator at its limit, when the
         run has no such flag). Empty without the ``delta_r`` column.
         """
         if "delta_r" not in self.data:
             return {}
         limits = self.actuator_limits()
-        dt = float(self.t[1] - self.t[0]) if self.t.size > 1 else 0.0
         names = [n for n in limits if n in self.data]
         peak = {n: float(np.abs(self.data[n]).max()) for n in names}
         fraction = {n: peak[n] / limits[n] for n in names}
         at = {n: self.at_limit(n) for n in names}
         flag = self.data["saturated"] > 0 if "saturated" in self.data else np.any(list(at.values()), axis=0)
-        seconds = {n: float(np.count_nonzero(m) * dt) for n, m in at.items()}
-        seconds["any"] = float(np.count_nonzero(flag) * dt)
+        seconds = {n: self.time_where(m) for n, m in at.items()}
+        seconds["any"] = self.time_where(flag)
         return {"limits": limits, "peak": peak, "peak_fraction_of_limit": fraction, "time_saturated_s": seconds}
 
     # ------------------------------------------------------------ export
