@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from auvtrack.errors import ConfigError
 from auvtrack.expressions import parse
 from auvtrack.references import ExpressionAttitude, ExpressionPath, Fixed, Waypoints, circle, helix, lemniscate, line
 
@@ -16,6 +17,8 @@ PATHS = {
     "lemniscate": lemniscate(4.0, 0.15, (1.0, 1.0, 2.0), 0.3),
     "line": line((1.0, 2.0, 3.0), (0.5, -0.2, 0.1)),
     "waypoints": Waypoints([[0, 0, 0], [5, 0, 1], [5, 5, 2], [0, 5, 1], [-3, 2, 0]], speed=0.5),
+    "waypoints-rounded": Waypoints([[0, 0, 0], [8, 0, 1], [8, 5, 2], [0, 5, 1], [-3, 2, 0]], speed=0.5,
+                                   turn_radius=2.0),
     "expression": ExpressionPath(parse("a*sin(t/3)", "x", {"a": 2.0}), parse("t**2/40", "y"), parse("cos(t)", "z")),
 }
 
@@ -81,6 +84,37 @@ def test_waypoints_pass_through_the_points_and_are_c2():
     p_after, v_after, a_after = wp(wp.t_end + 10)
     np.testing.assert_allclose(p_after, np.array(p_end) + 10 * np.array(v_end), atol=1e-9)
     np.testing.assert_allclose(a_after, 0.0)
+
+
+def test_rounded_corners_run_straight_on_the_lines_and_turn_on_arcs_of_the_radius():
+    """A lawnmower with turn_radius R: straight within 10 cm on the lines, curvature 1/R mid-turn, speed held."""
+    corners = [[0, 0, 10], [200, 0, 10], [200, 80, 10], [0, 80, 10], [0, 160, 10], [200, 160, 10]]
+    wp = Waypoints(corners, 1.5, turn_radius=40.0)
+    assert wp.waypoints.tolist() == corners and len(wp.points) > len(corners)
+    t = np.linspace(0.0, wp.t_end, 20001)
+    p, dp, ddp = (np.column_stack(v) for v in wp(t))
+    speed = np.linalg.norm(dp, axis=1)
+    curvature = np.linalg.norm(np.cross(dp, ddp), axis=1) / speed**3
+    assert speed.min() > 1.49 and speed.max() < 1.51
+    first_line = (p[:, 0] < 160.0) & (p[:, 1] < 40.0)
+    assert np.abs(p[first_line, 1]).max() < 0.1
+    middle = np.argmin(np.hypot(p[:, 0] - 240.0, p[:, 1] - 40.0))  # the middle of the first turn, at x = 200 + R
+    assert curvature[middle] == pytest.approx(1 / 40.0, rel=0.02)
+    assert 1 / curvature.max() > 0.75 * 40.0 and np.abs(p[:, 2] - 10.0).max() < 1e-9
+    # Without the radius the spline through the corners overshoots them and the speed varies.
+    plain = Waypoints(corners, 1.5)
+    q, dq, _ = (np.column_stack(v) for v in plain(np.linspace(0.0, plain.t_end, 20001)))
+    assert q[:, 0].max() > 205.0 and np.linalg.norm(dq, axis=1).max() > 1.8
+
+
+@pytest.mark.parametrize("radius, key", [(50.0, "reference.turn_radius"), (-1.0, "reference.turn_radius")])
+def test_a_turn_radius_too_large_or_negative_is_refused(radius, key):
+    with pytest.raises(ConfigError) as info:
+        Waypoints([[0, 0, 0], [200, 0, 0], [200, 80, 0], [0, 80, 0]], 1.5, turn_radius=radius)
+    assert info.value.key == key
+    with pytest.raises(ConfigError) as info:
+        Waypoints([[0, 0, 0], [10, 0, 0], [0, 0, 0]], 1.5, turn_radius=1.0)
+    assert info.value.key == "reference.points"
 
 
 def test_fixed_and_expression_attitudes():
