@@ -19,8 +19,7 @@ import sys
 from auvtrack.remus100_compare import T_FINAL, compare
 
 
-def rows(result) -> list[tuple[str, str]]:
-    m = result.manoeuvre()
+def rows(result, m: dict) -> list[tuple[str, str]]:
     out = []
     for key, name, unit in (("depth_m", "depth", "m"), ("heading_deg", "heading", "deg")):
         s = m[key]
@@ -40,7 +39,7 @@ def main(t_final: float = T_FINAL) -> None:
     print(f"load average {' '.join(f'{v:.1f}' for v in os.getloadavg())} on {os.cpu_count()} cores; "
           f"{t_final:g} s from cruise")
     runs = compare(t_final)
-    columns = {name: dict(rows(r)) if not isinstance(r, str) else {} for name, r in runs.items()}
+    columns = {name: dict(rows(*r)) if not isinstance(r, str) else {} for name, r in runs.items()}
     labels = list(columns["autopilot"])
     width = max(map(len, labels))
     print(f"| {'':{width}s} | autopilot (Fossen) | cascade (lecture) |")
@@ -50,8 +49,8 @@ def main(t_final: float = T_FINAL) -> None:
     for name, r in runs.items():
         if isinstance(r, str):
             print(f"{name}: {r}")
-        elif not r.ok:
-            print(f"{name}: {r.status}: {r.message}")
+        elif not r[0].ok:
+            print(f"{name}: {r[0].status}: {r[0].message}")
 
 
 if __name__ == "__main__":

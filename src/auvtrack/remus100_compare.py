@@ -170,13 +170,21 @@ def cascade_scenario(t_final: float = T_FINAL, **gains):
 
 
 def compare(t_final: float = T_FINAL) -> dict:
-    """``{"autopilot": Result, "cascade": Result or the reason it could not run}``, each with ``manoeuvre`` metrics."""
+    """``{"autopilot": (Result, metrics), "cascade": (Result, metrics) or the reason it could not run}``.
+
+    ``metrics`` is :func:`auvtrack.manoeuvre.manoeuvre_metrics` of the run for the targets 30 m and 50 deg,
+    measured on the hull centre O for both.
+    """
     from .errors import ConfigError
+    from .manoeuvre import manoeuvre_metrics
     from .simulate import simulate
 
-    out: dict = {"autopilot": simulate(autopilot_scenario(t_final))}
-    try:
-        out["cascade"] = simulate(cascade_scenario(t_final))
-    except (ConfigError, ImportError) as exc:
-        out["cascade"] = f"not available: {exc}"
+    out: dict = {}
+    for name, build in (("autopilot", autopilot_scenario), ("cascade", cascade_scenario)):
+        try:
+            result = simulate(build(t_final))
+        except (ConfigError, ImportError) as exc:
+            out[name] = f"not available: {exc}"
+            continue
+        out[name] = (result, manoeuvre_metrics(result.data, DEPTH, HEADING))
     return out
