@@ -42,7 +42,7 @@ PATH_LABELS = {"reference": "reference of E", "head": "head E", "cg": "centre of
                "start": "start of E", "end": "end of E", "path": "path of E", "hull": "hull (CG to E)", "marker": "E"}
 SETPOINT_PATH_LABELS = {"reference": "depth reference z_d along the track", "head": "hull centre O",
                         "cg": "hull centre O", "start": "start", "end": "end", "path": "path of O",
-                        "hull": "hull", "marker": "O"}
+                        "hull": "_hull", "marker": "O"}  # "_": no legend (CG and E are both O: no hull line)
 #: Samples of each fine panel (transient and convergence), saved in transient.csv.
 FINE_SAMPLES = 600
 
