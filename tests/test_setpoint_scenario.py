@@ -241,3 +241,10 @@ def test_initial_velocity_is_relative_to_the_water_unless_over_ground():
     for s in (published, water):
         x0 = s.closed_loop().initial_state(s.initial_pose)
         assert x0[6:12] == pytest.approx([0.0] * 6, abs=1e-15) and x0[12:15] == [0.0, 0.0, 0.0]
+
+
+def test_a_sampled_run_past_its_wall_time_budget_ends_failed_with_what_it_computed():
+    scenario = sampled(auvtrack.load(NAME)).with_simulation(max_wall_time=0.05)
+    r = auvtrack.simulate(scenario)
+    assert r.status == "failed" and "time budget" in r.message and 0 < r.t[-1] < 200.0
+    assert np.all(np.isfinite(r["z"]))
