@@ -46,3 +46,20 @@ def test_the_autopilot_settles_from_cruise():
     assert r.ok and 100.0 < m["depth_m"]["settling_time_s"] < 250.0 and m["heading_deg"]["settling_time_s"] < 120.0
     assert m["fins"]["delta_s"]["time_at_limit_s"] == 0.0
     assert abs(r["n_rpm"][0] - 1200.0) < 1e-9 and r["u"][0] == pytest.approx(CRUISE_SPEED)
+
+
+def test_both_philosophies_fly_the_manoeuvre():
+    """The cascade tracks the reference models' path; both settle in depth and heading within the run."""
+    from auvtrack.remus100_compare import compare
+
+    runs = compare()
+    (auto, a), (cascade, c) = runs["autopilot"], runs["cascade"]
+    assert auto.ok and cascade.ok
+    e = np.sqrt(cascade["err_x"] ** 2 + cascade["err_y"] ** 2 + cascade["err_z"] ** 2)
+    assert e[cascade.t > 20.0].max() < 0.05 and e[-1] < 1e-3
+    for m in (a, c):
+        assert m["depth_m"]["settling_time_s"] < 250.0 and m["heading_deg"]["settling_time_s"] < 120.0
+        assert m["depth_m"]["overshoot_pct"] < 1.0 and m["heading_deg"]["overshoot_pct"] < 1.0
+    # the cascade's depth follows z_d, which is within 2 % of 30 m only after ln(50) / 0.02 = 195.6 s
+    assert c["depth_m"]["settling_time_s"] == pytest.approx(math.log(50.0) / 0.02, abs=2.0)
+    assert a["fins"]["delta_s"]["peak_deg"] < c["fins"]["delta_s"]["peak_deg"]

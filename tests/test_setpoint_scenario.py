@@ -210,7 +210,7 @@ def test_run_writes_the_files_and_plot_redraws_them(tmp_path):
     assert out.returncode == 0, out.stderr
     folder = tmp_path / "o"
     for name in ("trajectory.csv", "summary.json", "transient.csv", "trajectory.png", "depth_heading.png",
-                 "report.html"):
+                 "actuators.png", "report.html"):
         assert (folder / name).stat().st_size > 0, name
     assert not (folder / "errors.png").exists()
     summary = json.loads((folder / "summary.json").read_text())
@@ -221,7 +221,7 @@ def test_run_writes_the_files_and_plot_redraws_them(tmp_path):
     assert json.loads(json.dumps(saved.manoeuvre())) == summary["manoeuvre"]  # the CSV reads back bit for bit
     again = cli("plot", folder)
     assert again.returncode == 0, again.stderr
-    assert "depth_heading.png" in again.stdout
+    assert "depth_heading.png" in again.stdout and "actuators.png" in again.stdout
 
 
 def test_the_video_draws_a_setpoint_run(run_scenario):
