@@ -11,6 +11,7 @@ import pytest
 
 import auvtrack
 from auvtrack.errors import ConfigError
+from auvtrack.references import cross_track as path_cross_track
 from auvtrack.remus100_cascade import fin_force_basis
 from auvtrack.scenario import from_document
 from auvtrack.toml_text import dumps
@@ -21,13 +22,10 @@ from test_dynamic_scenarios import document, scenario
 LIMITS = {"delta_r": math.radians(15), "delta_s": math.radians(15), "n_rpm": 1525.0}
 
 
-def cross_track(s, result) -> np.ndarray:
-    """|error of E across the reference's tangent|, m, at each sample (the error along it removed)."""
-    e = np.stack([result["err_x"], result["err_y"], result["err_z"]], axis=1)
-    _, dp, _ = s.reference.path(result.t)
-    tangent = np.stack(dp, axis=1)
-    tangent /= np.linalg.norm(tangent, axis=1)[:, None]
-    return np.linalg.norm(e - (e * tangent).sum(axis=1)[:, None] * tangent, axis=1)
+def cross_track(scenario, result) -> np.ndarray:
+    """|error of E across the reference's tangent|, m, at each sample."""
+    error = np.stack([result["err_x"], result["err_y"], result["err_z"]], axis=1)
+    return path_cross_track(scenario.reference.path, result.t, error)
 
 
 def test_the_force_basis_is_what_the_fins_make():

@@ -45,6 +45,8 @@ __all__ = [
     "circle",
     "lemniscate",
     "line",
+    "cross_track",
+    "rounded_corners",
 ]
 
 Vec3 = tuple  # three floats, or three arrays of shape (n,)
@@ -74,6 +76,29 @@ class Path(ABC):
 
     def _jerk(self, t) -> Vec3:
         raise NotImplementedError(f"{type(self).__name__} gives no third derivative")
+
+
+def cross_track(path: Path, t: np.ndarray, error: np.ndarray) -> np.ndarray:
+    """The part of a position error across the path: ``|e - (e . T) T|`` with T the unit tangent at each time.
+
+    Parameters
+    ----------
+    path : Path
+    t : ndarray, shape (n,)
+        Times, s.
+    error : ndarray, shape (n, 3)
+        Position errors (``eta_d - p_E``), inertial, m.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        m: the error with its part along the reference's direction of travel removed.
+    """
+    _, dp, _ = path(np.asarray(t, dtype=float))
+    tangent = np.stack(np.broadcast_arrays(*dp), axis=1)
+    tangent = tangent / np.linalg.norm(tangent, axis=1)[:, None]
+    e = np.asarray(error, dtype=float)
+    return np.linalg.norm(e - (e * tangent).sum(axis=1)[:, None] * tangent, axis=1)
 
 
 @register(PATHS, "spiral", "radius", "omega", Key("center", "vector"), "climb_rate")
