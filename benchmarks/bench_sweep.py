@@ -1,29 +1,43 @@
-"""Throughput of sweeps: prints numbers, asserts nothing.
+"""Throughput of sweeps against the targets of issue 12: prints numbers, asserts nothing.
 
-    python benchmarks/bench_sweep.py [RUNS]
+    python benchmarks/bench_sweep.py [RUNS] [DYNAMIC_RUNS]
 
-1. The cost of one run of ``exercise3`` (200 s, rtol = atol = 1e-6) through
-   ``simulate``: integration and whole call, right-hand-side evaluations and the
-   cost of one in Python.
-2. The compiled kernel: first-call time in this process (compilation, or
-   loading it from the on-disk cache), then the integration alone per run.
-3. A sweep of RUNS runs (default 10,000) with the current and the start varied,
-   ``engine="auto"``: in this process, then on a LocalCluster of 2 workers
-   (cluster start-up reported apart), runs per second and per core.
+1. One run of ``exercise3`` (200 s, DOP853, rtol = atol = 1e-6) through
+   ``simulate``: integration, evaluations, the cost of one in Python.
+2. The compiled kernel: its first call in this process (loading it from the
+   disk cache, or compiling it), then the integration alone, on one thread
+   (CPU time per run and per evaluation) and on every core (prange).
+3. A sweep of RUNS runs (default 10,000; target: at most 20 s on 2 cores) with
+   the current and the start varied, in this process (the kernel's threads on
+   every core), then on a LocalCluster of 2 single-threaded workers (start-up
+   apart).
+4. ``exercise3-dynamic``: one run through ``simulate``, then a sweep of
+   DYNAMIC_RUNS runs (default 1,000; target: at most 20 s), current and start
+   varied.
+5. ``auvtrack sweep`` twice on a small sweep file, as a user types it: the wall
+   time of each invocation minus its runs' (start-up: imports, loading the
+   kernel from the disk cache; target: under 2 s on the second).
+
+Every line gives the load average: the 2 cores are shared, so wall times are
+of this load; CPU times (``process_time``) are less sensitive to it.
 """
 
 from __future__ import annotations
 
+import json
 import os
+import subprocess
 import sys
+import tempfile
 import time
 import tomllib
+from pathlib import Path
 
 import numpy as np
 
 import auvtrack
 from auvtrack.scenario import builtin_text, from_document
-from auvtrack.sweeps import kernel, parse_sweep
+from auvtrack.sweeps import dynamic_kernel, kernel, parse_sweep
 from auvtrack.sweeps.engine import run_sweep
 from auvtrack.sweeps.executors import DaskExecutor
 
@@ -36,55 +50,115 @@ seed = 1
 "current.velocity" = {{ uniform = [[-0.2, -0.2, 0.0], [0.2, 0.2, 0.0]] }}
 "initial.position" = {{ normal = [[-0.5, 0.0, 0.0], [0.2, 0.2, 0.1]] }}
 """
+DYNAMIC = builtin_text("exercise3-dynamic")
+DYNAMIC_SWEEP = """
+[sweep]
+runs = {runs}
+seed = 1
+[sweep.vary]
+"current.velocity" = {{ uniform = [[-0.05, -0.05, 0.0], [0.15, 0.1, 0.0]] }}
+"initial.position" = {{ normal = [[-0.5, -2.0, -3.0], [0.02, 0.02, 0.02]] }}
+"""
 
 
-def main(runs: int = 10_000) -> None:
-    print(f"auvtrack {auvtrack.__version__}, python {sys.version.split()[0]}, {os.cpu_count()} cores, "
-          f"load average {os.getloadavg()[0]:.1f}")
-    sc = from_document(tomllib.loads(TEXT), "exercise3")
-    start = time.perf_counter()
-    res = auvtrack.simulate(sc)
-    whole = time.perf_counter() - start
-    loop = sc.closed_loop()
-    x0 = np.asarray(sc.initial_pose, dtype=float)
-    n = 20_000
-    start = time.perf_counter()
-    for i in range(n):
-        loop(0.01 * i, x0)
-    per_rhs = (time.perf_counter() - start) / n
-    print(f"simulate, exercise3 {sc.simulation.method} rtol 1e-6: integration {res.wall_time * 1e3:.0f} ms, whole call "
-          f"{whole * 1e3:.0f} ms, {res.nfev} evaluations ({res.steps} steps, max_step 1/gain = 0.1 s), "
-          f"{per_rhs * 1e6:.1f} us per Python evaluation")
+def load() -> str:
+    return f"[load {os.getloadavg()[0]:.1f}]"
 
-    _, ip, fp = kernel.pack(sc)
+
+def kernel_alone(sc, pack, runs: int) -> None:
+    """First call, then one thread (CPU time) and every core (wall time) on ``runs`` copies of one run."""
+    import numba
+
+    x0, ip, fp = pack(sc)
     start = time.perf_counter()
-    kernel.integrate_batch(x0[None], ip[None], fp[None])
+    first = kernel.integrate_batch(x0[None], ip[None], fp[None])[0]
     warm = time.perf_counter() - start
-    batch = 200
+    batch = [np.repeat(a[None], runs, 0) for a in (x0, ip, fp)]
+    nfev = first[kernel.OUTPUTS.index("nfev")]
+    cpu = time.process_time()
+    kernel.integrate_batch(*batch, threads=1)
+    one = (time.process_time() - cpu) / runs
     start = time.perf_counter()
-    kernel.integrate_batch(np.repeat(x0[None], batch, 0), np.repeat(ip[None], batch, 0), np.repeat(fp[None], batch, 0))
-    per_run = (time.perf_counter() - start) / batch
-    print(f"kernel: first call {warm:.2f} s (compilation, or loading from the disk cache); integration alone "
-          f"{per_run * 1e3:.2f} ms a run ({res.nfev / per_run / 1e6:.1f} M evaluations/s), "
-          f"{whole / per_run:.0f} x simulate")
+    kernel.integrate_batch(*batch)
+    every = (time.perf_counter() - start) / runs
+    print(f"  kernel: first call {warm:.2f} s (loaded from the disk cache, or compiled); one thread {one * 1e3:.2f} "
+          f"ms CPU a run ({one / nfev * 1e9:.0f} ns an evaluation, {int(nfev)} evaluations); "
+          f"{numba.get_num_threads()} threads {every * 1e3:.2f} ms wall a run {load()}")
 
-    spec = parse_sweep(tomllib.loads(TEXT + SWEEP.format(runs=runs)), "exercise3")
+
+def sweep_here(text: str, name: str, runs: int) -> None:
+    spec = parse_sweep(tomllib.loads(text), name)
+    cpu = time.process_time()
     outcome = run_sweep(spec)
-    rate = outcome.made / outcome.wall_time
-    print(f"sweep in-process: {outcome.made} runs in {outcome.wall_time:.1f} s, {rate:.0f} runs/s "
-          f"({1e3 / rate:.2f} ms a run, with building and validating each run's scenario), "
-          f"{(outcome.frame['status'] == 'ok').sum()} ok")
+    cpu = time.process_time() - cpu
+    frame = outcome.frame
+    remade = frame[frame["engine"] == "scipy"]
+    print(f"  sweep in this process, {outcome.made} runs: {outcome.wall_time:.1f} s, {outcome.runs_per_second:.0f} "
+          f"runs/s, {1e3 / outcome.runs_per_second:.2f} ms a run ({cpu / outcome.made * 1e3:.2f} ms CPU a run, "
+          f"building the runs included) {load()}")
+    print(f"    status {frame['status'].value_counts().to_dict()}; {len(remade)} runs re-made by simulate "
+          f"(gimbal lock or a thrust limit), {remade['wall_time_s'].sum():.1f} s of their integration")
+
+
+def sweep_on_cluster(text: str, name: str) -> float:
+    spec = parse_sweep(tomllib.loads(text), name)
     start = time.perf_counter()
     with DaskExecutor.local(2) as executor:
-        executor.client.run(lambda: kernel.integrate_batch(x0[None], ip[None], fp[None]) is not None)
+        executor.client.run(kernel.warm)
         up = time.perf_counter() - start
-        outcome2 = run_sweep(spec, executor=executor)
-    rate2 = outcome2.made / outcome2.wall_time
-    print(f"sweep on a LocalCluster of 2 workers: {outcome2.made} runs in {outcome2.wall_time:.1f} s, "
-          f"{rate2:.0f} runs/s, {rate2 / 2:.0f} runs/s per core (cluster start-up and kernel load {up:.1f} s)")
-    print(f"projection, 100 cores at {rate2 / 2:.0f} runs/s each: {50 * rate2:.0f} runs/s, 10,000 runs in "
-          f"{10_000 / (50 * rate2):.2f} s plus start-up")
+        outcome = run_sweep(spec, executor=executor)
+    rate = outcome.runs_per_second
+    print(f"  sweep on a LocalCluster of 2 single-threaded workers, {outcome.made} runs: {outcome.wall_time:.1f} s, "
+          f"{rate:.0f} runs/s, {rate / 2:.0f} runs/s per core (start-up and kernel load {up:.1f} s) {load()}")
+    return rate
+
+
+def command_start_up(runs: int = 20) -> None:
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "ex3.toml"
+        path.write_text(TEXT + SWEEP.format(runs=runs))
+        for attempt in ("first", "second"):
+            out = Path(tmp) / f"out-{attempt}"
+            start = time.perf_counter()
+            done = subprocess.run([sys.executable, "-m", "auvtrack", "sweep", str(path), "--out", str(out)],
+                                  capture_output=True, text=True)
+            wall = time.perf_counter() - start
+            if done.returncode != 0:
+                print(f"  auvtrack sweep failed: {done.stderr.strip()}")
+                return
+            summary = json.loads((out / "summary.json").read_text())
+            ready = summary.get("kernel_ready_s")
+            print(f"  auvtrack sweep, {attempt} invocation ({runs} runs): {wall:.2f} s in all, runs "
+                  f"{summary['wall_time_s']:.2f} s, so {wall - summary['wall_time_s']:.2f} s of start-up and files "
+                  f"(kernel ready in {ready:.2f} s) {load()}")
+
+
+def main(runs: int = 10_000, dynamic_runs: int = 1_000) -> None:
+    import numba
+
+    print(f"auvtrack {auvtrack.__version__}, python {sys.version.split()[0]}, numba {numba.__version__}, "
+          f"{os.cpu_count()} cores {load()}")
+    sc = from_document(tomllib.loads(TEXT), "exercise3")
+    res = auvtrack.simulate(sc)
+    print(f"exercise3, {sc.simulation.method} rtol 1e-6, 200 s: simulate {res.wall_time * 1e3:.0f} ms of integration, "
+          f"{res.nfev} evaluations in {res.steps} steps (max_step 1/gain = 0.1 s), "
+          f"{res.wall_time / res.nfev * 1e6:.1f} us an evaluation {load()}")
+    kernel_alone(sc, kernel.pack, 200)
+    sweep_here(TEXT + SWEEP.format(runs=runs), "exercise3", runs)
+    rate = sweep_on_cluster(TEXT + SWEEP.format(runs=runs), "exercise3")
+
+    dyn = auvtrack.load("exercise3-dynamic")
+    res = auvtrack.simulate(dyn)
+    print(f"exercise3-dynamic, {dyn.simulation.method} rtol 1e-6, 200 s: simulate {res.wall_time * 1e3:.0f} ms of "
+          f"integration, {res.nfev} evaluations in {res.steps} steps, {res.wall_time / res.nfev * 1e6:.1f} us an "
+          f"evaluation {load()}")
+    kernel_alone(dyn, dynamic_kernel.pack, 200)
+    sweep_here(DYNAMIC + DYNAMIC_SWEEP.format(runs=dynamic_runs), "exercise3-dynamic", dynamic_runs)
+
+    command_start_up()
+    print(f"projection, 100 cores at {rate / 2:.0f} exercise3 runs/s each: {50 * rate:.0f} runs/s, 10,000 runs in "
+          f"{10_000 / (50 * rate):.2f} s plus start-up")
 
 
 if __name__ == "__main__":
-    main(int(sys.argv[1]) if len(sys.argv) > 1 else 10_000)
+    main(*(int(a) for a in sys.argv[1:3]))

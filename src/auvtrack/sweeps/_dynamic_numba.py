@@ -213,8 +213,8 @@ def law(t, x, ip, fp, w):
 
 
 @njit(cache=True)
-def dynamic_rhs(t, x, ip, fp, out, w):
-    """``DynamicLoop.__call__``: d/dt of (eta, nu_r), shape (12,), into out.
+def dynamic_rhs(t, x, ip, fp, out, row, w):
+    """``DynamicLoop.__call__``: d/dt of (eta, nu_r), shape (12,), into out[row].
 
     Thrusts are the pseudo-inverse allocation of the law's tau; when one leaves
     its limits (the allocator would then solve a QP) or the law is singular,
@@ -241,13 +241,13 @@ def dynamic_rhs(t, x, ip, fp, out, w):
         acc = 0.0
         for j in range(6):
             acc += fp[PLANT + 36 + 6 * i + j] * (w[40 + j] - w[46 + j])
-        out[6 + i] = acc
+        out[row, 6 + i] = acc
     R, cf, sf, ct, st = _rotation(x)
     u, v, ww, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
-    out[0] = R[0] * u + R[1] * v + R[2] * ww + fp[9]
-    out[1] = R[3] * u + R[4] * v + R[5] * ww + fp[10]
-    out[2] = R[6] * u + R[7] * v + R[8] * ww + fp[11]
+    out[row, 0] = R[0] * u + R[1] * v + R[2] * ww + fp[9]
+    out[row, 1] = R[3] * u + R[4] * v + R[5] * ww + fp[10]
+    out[row, 2] = R[6] * u + R[7] * v + R[8] * ww + fp[11]
     b = sf * q + cf * r
-    out[3] = p + b * st / ct
-    out[4] = cf * q - sf * r
-    out[5] = b / ct
+    out[row, 3] = p + b * st / ct
+    out[row, 4] = cf * q - sf * r
+    out[row, 5] = b / ct

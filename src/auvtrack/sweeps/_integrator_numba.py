@@ -23,12 +23,12 @@ FLAG = W_SIZE - 1
 
 
 @njit(cache=True, inline="always")
-def _f(t, x, ip, fp, out, w):
-    """The right-hand side of the run's closed loop."""
+def _f(t, x, ip, fp, out, row, w):
+    """The right-hand side of the run's closed loop into out[row] (no array view made: no reference counting)."""
     if ip[KIND] == 1:
-        dynamic_rhs(t, x, ip, fp, out, w)
+        dynamic_rhs(t, x, ip, fp, out, row, w)
     else:
-        rhs(t, x, ip, fp, out, w)
+        rhs(t, x, ip, fp, out, row, w)
 
 
 @njit(cache=True)
@@ -64,7 +64,7 @@ def _stage(t, y, h, K, A, C, s, ip, fp, tmp, w):
         for j in range(s):
             dy += K[j, i] * A[s, j]
         tmp[i] = y[i] + dy * h
-    _f(t + C[s] * h, tmp, ip, fp, K[s], w)
+    _f(t + C[s] * h, tmp, ip, fp, K, s, w)
 
 
 @njit(cache=True)
@@ -82,19 +82,17 @@ def integrate_one(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD,
     K = np.zeros((16, nx))
     y = x0.copy()
     t = 0.0
-    f = np.empty(nx)
     w = np.zeros(W_SIZE)
-    _f(t, y, ip, fp, f, w)
+    _f(t, y, ip, fp, K, 0, w)  # f, kept in K[0] (SciPy's K[0] = f of every step)
     nfev = 1
     # select_initial_step
     scale = atol + np.abs(y) * rtol
-    d0, d1 = _rms(y / scale), _rms(f / scale)
+    d0, d1 = _rms(y / scale), _rms(K[0] / scale)
     h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     h0 = min(h0, t_final)
-    f1 = np.empty(nx)
-    _f(t + h0, y + h0 * f, ip, fp, f1, w)
+    _f(t + h0, y + h0 * K[0], ip, fp, K, 1, w)
     nfev += 1
-    d2 = _rms((f1 - f) / scale) / h0
+    d2 = _rms((K[1] - K[0]) / scale) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
         h1 = max(1e-6, h0 * 1e-3)
     else:
@@ -112,7 +110,6 @@ def integrate_one(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD,
     steps = 0
     status = 0
     y_new = np.empty(nx)
-    f_new = np.empty(nx)
     ys = np.empty(nx)
     Q = np.empty((nx, 4))
     F = np.empty((7, nx))
@@ -133,7 +130,6 @@ def integrate_one(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD,
                 t_new = t_final
             h = t_new - t
             h_abs = abs(h)
-            K[0] = f
             for s in range(1, ns):
                 _stage(t, y, h, K, A, C, s, ip, fp, tmp, w)
             for i in range(nx):
@@ -141,9 +137,8 @@ def integrate_one(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD,
                 for j in range(ns):
                     dy += K[j, i] * B[j]
                 y_new[i] = y[i] + h * dy
-            _f(t + h, y_new, ip, fp, f_new, w)
+            _f(t + h, y_new, ip, fp, K, ns, w)  # f_new
             nfev += ns
-            K[ns] = f_new
             if method == 0:
                 s2 = 0.0
                 for i in range(nx):
@@ -197,7 +192,7 @@ def integrate_one(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD,
                 dly = y_new[i] - y[i]
                 F[0, i] = dly
                 F[1, i] = h * K[0, i] - dly
-                F[2, i] = 2 * dly - h * (f_new[i] + K[0, i])
+                F[2, i] = 2 * dly - h * (K[ns, i] + K[0, i])
                 for r in range(4):
                     v = 0.0
                     for j in range(16):
@@ -214,7 +209,7 @@ def integrate_one(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD,
         t = t_new
         for i in range(nx):
             y[i] = y_new[i]
-            f[i] = f_new[i]
+            K[0, i] = K[ns, i]
         if abs(y[4]) >= pitch_limit:
             status = 1
             break

@@ -68,7 +68,7 @@ def _rotation(x):
 
 
 @njit(cache=True, inline="always")
-def rhs(t, x, ip, fp, out, w):
+def rhs(t, x, ip, fp, out, row, w):
     """``ClosedLoop.__call__`` of the kinematic plant and ``KinematicController._law`` (block case, constant current).
 
     ``w`` is scratch space, shape (48,) at least: eta_E [0:6], eta_d, deta_d [6:18], u [18:24],
@@ -113,13 +113,13 @@ def rhs(t, x, ip, fp, out, w):
         w[30 + r] = acc
     uu, vv, ww = w[30 + ip[18]], w[30 + ip[19]], w[30 + ip[20]]
     p, q, r = w[30 + ip[21]], w[30 + ip[22]], w[30 + ip[23]]
-    out[0] = r00 * uu + r01 * vv + r02 * ww
-    out[1] = r10 * uu + r11 * vv + r12 * ww
-    out[2] = r20 * uu + r21 * vv + r22 * ww
+    out[row, 0] = r00 * uu + r01 * vv + r02 * ww
+    out[row, 1] = r10 * uu + r11 * vv + r12 * ww
+    out[row, 2] = r20 * uu + r21 * vv + r22 * ww
     a = sf * q + cf * r
-    out[3] = p + a * st / ct
-    out[4] = cf * q - sf * r
-    out[5] = a / ct
+    out[row, 3] = p + a * st / ct
+    out[row, 4] = cf * q - sf * r
+    out[row, 5] = a / ct
 
 
 @njit(cache=True)

@@ -129,10 +129,10 @@ def rhs(t: float, x: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> tuple[np.nda
     """The compiled right-hand side at one state: (d/dt (eta, nu_r), shape (12,); within what it covers)."""
     from ._integrator_numba import W_SIZE
 
-    out = np.empty(12)
+    out = np.empty((1, 12))
     w = np.zeros(W_SIZE)
-    layout.dynamic_rhs(float(t), np.asarray(x, dtype=float), ip, fp, out, w)
-    return out, w[-1] == 0.0
+    layout.dynamic_rhs(float(t), np.asarray(x, dtype=float), ip, fp, out, 0, w)
+    return out[0], w[-1] == 0.0
 
 
 def warm() -> None:

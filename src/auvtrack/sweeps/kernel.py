@@ -208,9 +208,9 @@ def rhs(t: float, x: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> np.ndarray:
     """The compiled right-hand side at one state: d/dt of the CG pose, shape (6,)."""
     from . import _kernel_numba
 
-    out = np.empty(6)
-    _kernel_numba.rhs(float(t), np.asarray(x, dtype=float), ip, fp, out, np.empty(48))
-    return out
+    out = np.empty((1, 6))
+    _kernel_numba.rhs(float(t), np.asarray(x, dtype=float), ip, fp, out, 0, np.empty(48))
+    return out[0]
 
 
 def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int | None = None) -> np.ndarray:
@@ -236,6 +236,9 @@ def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int
     rk, dop = _tableaux()
     out = np.full((len(x0), len(OUTPUTS)), np.nan)
     use_threads(threads)
-    _compiled().integrate_batch(np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(ip),
-                                np.ascontiguousarray(fp), *rk, *dop, math.radians(89.9), out)
+    import numba
+
+    with numba.parallel_chunksize(2):  # runs handed to the threads two at a time: a busy core holds up no one
+        _compiled().integrate_batch(np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(ip),
+                                    np.ascontiguousarray(fp), *rk, *dop, math.radians(89.9), out)
     return out
