@@ -36,6 +36,7 @@ from pathlib import Path
 import numpy as np
 
 import auvtrack
+from auvtrack.budget import effective_max_step
 from auvtrack.scenario import builtin_text, from_document
 from auvtrack.sweeps import dynamic_kernel, kernel, parse_sweep
 from auvtrack.sweeps.engine import run_sweep
@@ -47,18 +48,13 @@ SWEEP = """
 runs = {runs}
 seed = 1
 [sweep.vary]
-"current.velocity" = {{ uniform = [[-0.2, -0.2, 0.0], [0.2, 0.2, 0.0]] }}
-"initial.position" = {{ normal = [[-0.5, 0.0, 0.0], [0.2, 0.2, 0.1]] }}
+"current.velocity" = {{ uniform = {current} }}
+"initial.position" = {{ normal = {start} }}
 """
+KINEMATIC = dict(current="[[-0.2, -0.2, 0.0], [0.2, 0.2, 0.0]]", start="[[-0.5, 0.0, 0.0], [0.2, 0.2, 0.1]]")
 DYNAMIC = builtin_text("exercise3-dynamic")
-DYNAMIC_SWEEP = """
-[sweep]
-runs = {runs}
-seed = 1
-[sweep.vary]
-"current.velocity" = {{ uniform = [[-0.05, -0.05, 0.0], [0.15, 0.1, 0.0]] }}
-"initial.position" = {{ normal = [[-0.5, -2.0, -3.0], [0.02, 0.02, 0.02]] }}
-"""
+# E starts near the reference (0.02 m), as exercise3-dynamic's own start, so that no thruster saturates
+DYNAMIC_VARY = dict(current="[[-0.05, -0.05, 0.0], [0.15, 0.1, 0.0]]", start="[[-0.5, -2.0, -3.0], [0.02, 0.02, 0.02]]")
 
 
 def load() -> str:
@@ -86,7 +82,7 @@ def kernel_alone(sc, pack, runs: int) -> None:
           f"{numba.get_num_threads()} threads {every * 1e3:.2f} ms wall a run {load()}")
 
 
-def sweep_here(text: str, name: str, runs: int) -> None:
+def sweep_here(text: str, name: str) -> None:
     spec = parse_sweep(tomllib.loads(text), name)
     cpu = time.process_time()
     outcome = run_sweep(spec)
@@ -116,7 +112,7 @@ def sweep_on_cluster(text: str, name: str) -> float:
 def command_start_up(runs: int = 20) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "ex3.toml"
-        path.write_text(TEXT + SWEEP.format(runs=runs))
+        path.write_text(TEXT + SWEEP.format(runs=runs, **KINEMATIC))
         for attempt in ("first", "second"):
             out = Path(tmp) / f"out-{attempt}"
             start = time.perf_counter()
@@ -127,10 +123,22 @@ def command_start_up(runs: int = 20) -> None:
                 print(f"  auvtrack sweep failed: {done.stderr.strip()}")
                 return
             summary = json.loads((out / "summary.json").read_text())
-            ready = summary.get("kernel_ready_s")
-            print(f"  auvtrack sweep, {attempt} invocation ({runs} runs): {wall:.2f} s in all, runs "
-                  f"{summary['wall_time_s']:.2f} s, so {wall - summary['wall_time_s']:.2f} s of start-up and files "
-                  f"(kernel ready in {ready:.2f} s) {load()}")
+            runs_s, start_s = summary["wall_time_s"], summary["start_up_s"]
+            print(f"  auvtrack sweep, {attempt} invocation ({runs} runs): {wall:.2f} s in all; "
+                  f"start-up {start_s:.2f} s "
+                  f"(imports, checks, kernel ready in {summary['kernel_ready_s']:.2f} s), runs {runs_s:.2f} s, "
+                  f"tables, figure and report {wall - start_s - runs_s:.2f} s {load()}")
+
+
+def one_scenario(text: str, name: str, pack, sweep: str) -> None:
+    """One run through simulate, the kernel alone, then the sweep in this process."""
+    sc = from_document(tomllib.loads(text), name)
+    res = auvtrack.simulate(sc)
+    print(f"{name}, {sc.simulation.method} rtol {sc.simulation.rtol:g}, {sc.simulation.t_final:g} s: simulate "
+          f"{res.wall_time * 1e3:.0f} ms of integration, {res.nfev} evaluations in {res.steps} steps "
+          f"(max_step {effective_max_step(sc):g} s), {res.wall_time / res.nfev * 1e6:.1f} us an evaluation {load()}")
+    kernel_alone(sc, pack, 200)
+    sweep_here(text + sweep, name)
 
 
 def main(runs: int = 10_000, dynamic_runs: int = 1_000) -> None:
@@ -138,23 +146,9 @@ def main(runs: int = 10_000, dynamic_runs: int = 1_000) -> None:
 
     print(f"auvtrack {auvtrack.__version__}, python {sys.version.split()[0]}, numba {numba.__version__}, "
           f"{os.cpu_count()} cores {load()}")
-    sc = from_document(tomllib.loads(TEXT), "exercise3")
-    res = auvtrack.simulate(sc)
-    print(f"exercise3, {sc.simulation.method} rtol 1e-6, 200 s: simulate {res.wall_time * 1e3:.0f} ms of integration, "
-          f"{res.nfev} evaluations in {res.steps} steps (max_step 1/gain = 0.1 s), "
-          f"{res.wall_time / res.nfev * 1e6:.1f} us an evaluation {load()}")
-    kernel_alone(sc, kernel.pack, 200)
-    sweep_here(TEXT + SWEEP.format(runs=runs), "exercise3", runs)
-    rate = sweep_on_cluster(TEXT + SWEEP.format(runs=runs), "exercise3")
-
-    dyn = auvtrack.load("exercise3-dynamic")
-    res = auvtrack.simulate(dyn)
-    print(f"exercise3-dynamic, {dyn.simulation.method} rtol 1e-6, 200 s: simulate {res.wall_time * 1e3:.0f} ms of "
-          f"integration, {res.nfev} evaluations in {res.steps} steps, {res.wall_time / res.nfev * 1e6:.1f} us an "
-          f"evaluation {load()}")
-    kernel_alone(dyn, dynamic_kernel.pack, 200)
-    sweep_here(DYNAMIC + DYNAMIC_SWEEP.format(runs=dynamic_runs), "exercise3-dynamic", dynamic_runs)
-
+    one_scenario(TEXT, "exercise3", kernel.pack, SWEEP.format(runs=runs, **KINEMATIC))
+    rate = sweep_on_cluster(TEXT + SWEEP.format(runs=runs, **KINEMATIC), "exercise3")
+    one_scenario(DYNAMIC, "exercise3-dynamic", dynamic_kernel.pack, SWEEP.format(runs=dynamic_runs, **DYNAMIC_VARY))
     command_start_up()
     print(f"projection, 100 cores at {rate / 2:.0f} exercise3 runs/s each: {50 * rate:.0f} runs/s, 10,000 runs in "
           f"{10_000 / (50 * rate):.2f} s plus start-up")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+import time
 from pathlib import Path
 
 __all__ = ["add_parser", "main"]
@@ -38,6 +39,7 @@ def add_parser(sub) -> None:
 
 def main(args) -> int:
     """Run the sweep; exit 0 when it completed, 130 when interrupted (finished rows are kept)."""
+    entered = time.perf_counter()
     from ..progress import progress_bar
     from . import load_sweep
     from .engine import run_sweep
@@ -54,12 +56,14 @@ def main(args) -> int:
                 else None
             if ready is not None:
                 print(f"compiled kernel ready in {ready:.2f} s (loaded from the disk cache, or compiled on first use)")
+            start_up = time.perf_counter() - entered
             with progress_bar(spec.total, "sweep", unit="runs") as update:
                 outcome = run_sweep(spec, out=out, executor=executor, chunk_size=args.chunk_size, progress=update,
                                      engine=args.engine, admitted=True)
         summary = sweep_summary(outcome.frame, spec, wall_time=outcome.wall_time, made=outcome.made,
                                 skipped=outcome.skipped, workers=outcome.workers, interrupted=outcome.interrupted)
         summary["kernel_ready_s"] = ready
+        summary["start_up_s"] = start_up  # from the command's start to its first run: imports, checks, kernel
         written = write_outputs(out, outcome.frame, spec, summary)
         for name in ("sweep.json", *written):
             folder.record(name)
