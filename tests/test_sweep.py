@@ -201,6 +201,7 @@ def test_sweep_command_writes_its_files_and_run_k_is_remade_in_full(tmp_path, ca
         assert (tmp_path / "s" / name).stat().st_size > 0
     summary = json.loads((tmp_path / "s" / "summary.json").read_text())
     assert summary["counts"] == {"ok": 4} and summary["runs_done"] == 4 and summary["complete"]
+    assert summary["kernel_ready_s"] > 0 and summary["start_up_s"] >= summary["kernel_ready_s"]
     q = summary["quantiles_of_ok_runs"]["position_error_m.final"]
     frame = pd.read_parquet(tmp_path / "s" / "runs.parquet")
     assert q["q00"] == frame["position_error_m.final"].min() and q["q100"] == frame["position_error_m.final"].max()
