@@ -37,7 +37,7 @@ MAX_THRUSTERS = 8
 _N, _ND, _INV, _GJ, _V, _LM, _LMG, _CPL = 64, 100, 136, 172, 250, 300, 336, 372
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def model_forces(fp, o, x, out, oo):
     """``VehicleModel.forces_list(eta, nu_r)`` with x = (eta, nu_r, ...): C nu_r + D nu_r + g into out[oo:oo+6]."""
     u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
@@ -68,7 +68,7 @@ def model_forces(fp, o, x, out, oo):
         out[oo + i] = acc + g[i]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def _invert(w, a, k, inv):
     """Inverse of the k x k matrix at w[a:] (row stride 6) into w[inv:] (stride 6), Gauss-Jordan with pivoting.
 
@@ -103,7 +103,7 @@ def _invert(w, a, k, inv):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def law(t, x, ip, fp, w):
     """``VelocityStage.__call__``: tau (body axes, N, N m) into w[26:32] for the state x (eta, nu_r).
 
@@ -212,7 +212,7 @@ def law(t, x, ip, fp, w):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def dynamic_rhs(t, x, ip, fp, out, row, w):
     """``DynamicLoop.__call__``: d/dt of (eta, nu_r), shape (12,), into out[row].
 

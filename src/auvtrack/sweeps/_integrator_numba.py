@@ -31,12 +31,17 @@ def _f(t, x, ip, fp, out, row, w):
         rhs(t, x, ip, fp, out, row, w)
 
 
-@njit(cache=True)
-def _rms(v):
-    return math.sqrt(np.sum(v * v)) / math.sqrt(v.size)
+@njit(cache=True, inline="always")
+def _rms(a, b, scale):
+    """SciPy's ``norm((a - b) / scale)``: the root mean square of the scaled difference."""
+    s = 0.0
+    for i in range(a.shape[0]):
+        v = (a[i] - b[i]) / scale[i]
+        s += v * v
+    return math.sqrt(s) / math.sqrt(a.shape[0])
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def _dense(method, x, y_old, h_dense, Q, F, y):
     """``RkDenseOutput`` (RK45) or ``Dop853DenseOutput`` at the fraction x of the step."""
     if method == 0:
@@ -67,9 +72,15 @@ def _stage(t, y, h, K, A, C, s, ip, fp, tmp, w):
     _f(t + C[s] * h, tmp, ip, fp, K, s, w)
 
 
-@njit(cache=True)
-def integrate_one(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD, pitch_limit, out):
-    """``integrate`` (SciPy's RK45 or DOP853 stepping, as solve_ivp) and the metrics of the samples."""
+@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
+def integrate_one(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD, pitch_limit, out,
+                  K, y, y_new, ys, tmp, scale, zero, Q, F, w, acc):
+    """``integrate`` (SciPy's RK45 or DOP853 stepping, as solve_ivp) and the metrics of the samples.
+
+    The work arrays (K (16, nx); y, y_new, ys, tmp, scale, zero (nx,); Q (nx, 4); F (7, nx);
+    w (W_SIZE,); acc (11,)) are the caller's: this function makes no array, so it is compiled without
+    reference counting (``_nrt=False``), and so is everything inlined into it.
+    """
     t_final, rtol, atol, max_step, dt = fp[59], fp[60], fp[61], fp[62], fp[63]
     method, max_steps = ip[24], ip[25]
     if method == 0:
@@ -79,20 +90,31 @@ def integrate_one(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD,
         ns, err_order = 12, 7
         A, B, C = dA, dB, dC
     nx = x0.shape[0]
-    K = np.zeros((16, nx))
-    y = x0.copy()
+    for i in range(nx):
+        y[i] = x0[i]
+        zero[i] = 0.0
+        scale[i] = atol + abs(y[i]) * rtol
+        for j in range(16):
+            K[j, i] = 0.0
+    for i in range(w.shape[0]):
+        w[i] = 0.0
     t = 0.0
-    w = np.zeros(W_SIZE)
     _f(t, y, ip, fp, K, 0, w)  # f, kept in K[0] (SciPy's K[0] = f of every step)
     nfev = 1
     # select_initial_step
-    scale = atol + np.abs(y) * rtol
-    d0, d1 = _rms(y / scale), _rms(K[0] / scale)
+    for i in range(nx):
+        tmp[i] = K[0, i]
+    d0, d1 = _rms(y, zero, scale), _rms(tmp, zero, scale)
     h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     h0 = min(h0, t_final)
-    _f(t + h0, y + h0 * K[0], ip, fp, K, 1, w)
+    for i in range(nx):
+        tmp[i] = y[i] + h0 * K[0, i]
+    _f(t + h0, tmp, ip, fp, K, 1, w)
     nfev += 1
-    d2 = _rms((K[1] - K[0]) / scale) / h0
+    for i in range(nx):
+        ys[i] = K[1, i]
+        tmp[i] = K[0, i]
+    d2 = _rms(ys, tmp, scale) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
         h1 = max(1e-6, h0 * 1e-3)
     else:
@@ -103,17 +125,11 @@ def integrate_one(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD,
     n_samples = int(math.floor(t_final / dt * (1.0 + 1e-12) + 1e-9)) + 1
     t_last = min((n_samples - 1) * dt, t_final)
     thr = 0.1 * t_last
-    acc = np.full(11, np.nan)
-    acc[1] = -np.inf
-    acc[3] = acc[5] = acc[7] = -np.inf
+    for i in range(11):
+        acc[i] = -np.inf if i in (1, 3, 5, 7) else np.nan
     next_sample = 0
     steps = 0
     status = 0
-    y_new = np.empty(nx)
-    ys = np.empty(nx)
-    Q = np.empty((nx, 4))
-    F = np.empty((7, nx))
-    tmp = np.empty(nx)
     while t < t_final:
         min_step = 10 * abs(np.nextafter(t, np.inf) - t)
         if h_abs > max_step:
@@ -230,5 +246,8 @@ def integrate_one(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD,
 @njit(cache=True, parallel=True)
 def integrate_batch(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD, pitch_limit, out):
     """``integrate_one`` for each run (row) of the batch, the runs shared among Numba's threads."""
+    nx = x0.shape[1]
     for r in prange(x0.shape[0]):
-        integrate_one(x0[r], ip[r], fp[r], rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD, pitch_limit, out[r])
+        integrate_one(x0[r], ip[r], fp[r], rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD, pitch_limit, out[r],
+                      np.zeros((16, nx)), np.empty(nx), np.empty(nx), np.empty(nx), np.empty(nx), np.empty(nx),
+                      np.empty(nx), np.empty((nx, 4)), np.empty((7, nx)), np.zeros(W_SIZE), np.empty(11))

@@ -122,7 +122,7 @@ def rhs(t, x, ip, fp, out, row, w):
     out[row, 5] = a / ct
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def _sample(t, y, ip, fp, thr, is_last, acc, w):
     """The errors of E at one sample (``sample_signals`` and ``Result.metrics``), into acc."""
     R, _, _, _, _ = _rotation(y)
