@@ -15,7 +15,7 @@ from ._trig_numba import sincos
 TWO_PI = 2.0 * math.pi
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # compiled apart (inlining it tripled the compile time)
 def reference(t, ip, fp, w, o):
     """``Reference.__call__`` for Spiral with LookAt (0), Tangent (1) or Fixed (2): eta_d, deta_d into w[o:o+12].
 
@@ -55,7 +55,7 @@ def reference(t, ip, fp, w, o):
         w[o + 9], w[o + 10], w[o + 11] = 0.0, (-h * a2 + d2 * dh) / (h2 + d2 * d2), dpsi
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # compiled apart (inlining it tripled the compile time)
 def _rotation(x):
     """``j1_entries`` of the pose x, row-major, and cos/sin of phi and theta."""
     sf, cf = sincos(x[3])
@@ -67,7 +67,7 @@ def _rotation(x):
     return R, cf, sf, ct, st
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # compiled apart (inlining it tripled the compile time)
 def rhs(t, x, ip, fp, out, row, w):
     """``ClosedLoop.__call__`` of the kinematic plant and ``KinematicController._law`` (block case, constant current).
 
