@@ -60,17 +60,28 @@ def step_response(t: NDArray, y: NDArray, target: float, band: float = 0.02) -> 
             "band": width}
 
 
+def time_where(t: NDArray, mask: NDArray) -> float:
+    """Seconds during which ``mask`` holds, each sample (t, mask: shape (n,)) held until the next one.
+
+    At most ``t[-1] - t[0]``: the last sample starts no interval.
+    """
+    t, mask = np.asarray(t, dtype=float), np.asarray(mask, dtype=bool)
+    return float(np.diff(t)[mask[:-1]].sum()) if t.size > 1 else 0.0
+
+
+def at_limit(command: NDArray, limit: float) -> NDArray:
+    """Mask of the samples at which an actuator is commanded to its limit (|command| within 1e-9 of it)."""
+    return np.abs(np.asarray(command, dtype=float)) >= limit * (1.0 - 1e-9)
+
+
 def fin_activity(t: NDArray, actual: NDArray, commanded: NDArray | None, limit: float) -> dict:
     """RMS angle, total travel, peak (deg) and time at the limit (s) of one fin (angles in rad)."""
     t, a = np.asarray(t, dtype=float), np.asarray(actual, dtype=float)
     dt = np.diff(t)
     rms = math.sqrt(float(np.sum(0.5 * (a[1:] ** 2 + a[:-1] ** 2) * dt)) / (t[-1] - t[0])) if t.size > 1 else 0.0
-    at_limit = 0.0
-    if commanded is not None and t.size > 1:
-        c = np.abs(np.asarray(commanded, dtype=float)) >= limit * (1.0 - 1e-9)
-        at_limit = float(np.sum(dt[c[:-1]]))
+    held = time_where(t, at_limit(commanded, limit)) if commanded is not None else 0.0
     return {"rms_deg": math.degrees(rms), "travel_deg": math.degrees(float(np.sum(np.abs(np.diff(a))))),
-            "peak_deg": math.degrees(float(np.abs(a).max())), "time_at_limit_s": at_limit}
+            "peak_deg": math.degrees(float(np.abs(a).max())), "time_at_limit_s": held}
 
 
 def manoeuvre_metrics(data: Mapping[str, NDArray], depth: float, heading: float, *, band: float = 0.02,

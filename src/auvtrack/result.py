@@ -209,10 +209,9 @@ class Result:
 
         At most the run's duration (the last sample starts no interval).
         """
-        mask = np.asarray(mask, dtype=bool)
-        if self.t.size < 2:
-            return 0.0
-        return float(np.diff(self.t)[mask[:-1]].sum())
+        from .manoeuvre import time_where
+
+        return time_where(self.t, mask)
 
     def manoeuvre(self) -> dict:
         """A setpoint run's change of depth and heading: settling, overshoot, fin activity (:mod:`.manoeuvre`).
@@ -244,8 +243,10 @@ class Result:
 
     def at_limit(self, name: str) -> NDArray:
         """Mask (n,) of the samples at which actuator ``name`` is commanded to its limit (within 1e-9 of it)."""
+        from .manoeuvre import at_limit
+
         command = self.data[f"{name}_cmd"] if f"{name}_cmd" in self.data else self.data[name]
-        return np.abs(command) >= self.actuator_limits()[name] * (1.0 - 1e-9)
+        return at_limit(command, self.actuator_limits()[name])
 
     def actuators(self) -> dict:
         """Fin and propeller use of a run of a fin vehicle: peak of each as a fraction of its limit, time at it.
