@@ -100,7 +100,7 @@ def sweep_figure(frame, spec: SweepSpec, max_parameters: int = 6):
     rows, cols = max(1, len(metrics)), 1 + len(params)
     fig = Figure(figsize=(3.2 * cols, 2.6 * rows))
     fig.subplots_adjust(left=0.6 / (3.2 * cols), right=1 - 0.15 / (3.2 * cols), bottom=0.5 / (2.6 * rows),
-                        top=1 - 0.45 / (2.6 * rows), wspace=0.35, hspace=0.45)
+                        top=1 - 0.8 / (2.6 * rows), wspace=0.35, hspace=0.5)
     ok = (frame["status"] == "ok").to_numpy() if "status" in frame.columns else np.ones(len(frame), bool)
     for i, m in enumerate(metrics):
         y = frame[m].to_numpy(dtype=float)
