@@ -175,3 +175,20 @@ def test_a_run_writes_actuators_png_and_plot_redraws_it(tmp_path):
     again = cli("plot", out)
     assert again.returncode == 0, again.stderr
     assert {n: (out / n).read_bytes() for n in before} == before
+
+
+def test_check_s_nominal_motion_is_bounded_and_says_when_it_stopped_early(tmp_path, monkeypatch):
+    # A reference far too slow for the fins makes the nominal motion (fins unlimited) stiff: it took
+    # 287 s of `check`. It now has a wall-time budget, and check says how far it got.
+    import auvtrack.fin_check as fin_check
+
+    monkeypatch.setattr(fin_check, "NOMINAL_WALL_TIME", 0.3)
+    monkeypatch.setattr("auvtrack.thrust_check.NOMINAL_WALL_TIME", 0.3)
+    slow = document("remus100-helix", reference={"omega": 0.2 / 30.0})
+    path = tmp_path / "slow.toml"
+    path.write_text(dumps(slow))
+    done = cli("check", path)
+    assert done.returncode == 0, done.stderr
+    note = [line for line in done.stdout.splitlines() if line.startswith("(the nominal motion was computed to t =")]
+    assert len(note) == 1 and "within check's 0.3 s budget" in note[0], done.stdout
+    assert any(line.startswith("warning: fins:") for line in done.stdout.splitlines())

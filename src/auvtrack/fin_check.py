@@ -23,7 +23,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .core import solve
-from .thrust_check import _start_on_reference
+from .thrust_check import NOMINAL_WALL_TIME, _start_on_reference, partial_note
 from .vehicles.remus100 import Remus100
 from .vehicles.remus100_allocation import speed_for_moments
 
@@ -60,7 +60,7 @@ class FinNeed:
         return abs(self.needed) / self.available if self.available > 0 else math.inf
 
 
-def fin_needs(scenario, samples: int = 401) -> list[FinNeed]:
+def fin_needs(scenario, samples: int = 401, notes: list[str] | None = None) -> list[FinNeed]:
     """Use of the stern planes, rudder and propeller on the nominal motion over ``[0, t_final]``.
 
     For each, the first sample at which the need exceeds what it gives at its
@@ -73,6 +73,9 @@ def fin_needs(scenario, samples: int = 401) -> list[FinNeed]:
         A dynamic scenario of a vehicle steered by fins; other scenarios give ``[]``.
     samples : int
         Points of the nominal motion examined.
+    notes : list of str, optional
+        Gets a line if the nominal motion stops early (it has
+        :data:`~auvtrack.thrust_check.NOMINAL_WALL_TIME` s); the needs are then those of the part computed.
     """
     dyn = scenario.dynamics
     if dyn is None or not dyn.fins:
@@ -89,7 +92,9 @@ def fin_needs(scenario, samples: int = 401) -> list[FinNeed]:
     velocity, plant = loop.stages[0], loop.plant
     t_final = scenario.simulation.t_final
     run = solve(loop, loop.initial_state(pose), t_final, t_final / (samples - 1), method="LSODA", rtol=1e-5,
-                atol=1e-7, max_step=1.0 / max(scenario.gain + dyn.velocity_gain))
+                atol=1e-7, max_step=1.0 / max(scenario.gain + dyn.velocity_gain), max_wall_time=NOMINAL_WALL_TIME)
+    if run.status != "ok" and notes is not None:
+        notes.append(partial_note(run))
     rows = []
     for tk, xk in zip(run.t.tolist(), run.states.tolist()):
         tau = velocity(tk, xk).tau
@@ -118,7 +123,8 @@ def fin_report(scenario) -> tuple[list[str], list[str]]:
     fins give there and the speed they would need
     (:func:`~auvtrack.vehicles.remus100_allocation.speed_for_moments`).
     """
-    needs = fin_needs(scenario)
+    notes: list[str] = []
+    needs = fin_needs(scenario, notes=notes)
     if not needs:
         return [], []
     lines = ["fins and propeller the reference needs (E on it, actuators unlimited; limits 15 deg, 1525 rpm):"]
@@ -142,4 +148,4 @@ def fin_report(scenario) -> tuple[list[str], list[str]]:
                             f"t = {n.time:.4g} s, where {n.speed:.3g} m/s through the water gives the {fin} at most "
                             f"{n.available:.3g} N m (they need about {need_speed:.3g} m/s): a faster or gentler "
                             "reference")
-    return lines, warnings
+    return lines + notes, warnings

@@ -23,7 +23,10 @@ from .dynamic_plant import DynamicPlant
 from .kinematics import j1
 from .thrusters import configuration_matrix, thrust_limits
 
-__all__ = ["ThrustNeed", "thrust_needed", "thrust_report"]
+__all__ = ["ThrustNeed", "thrust_needed", "thrust_report", "NOMINAL_WALL_TIME"]
+
+#: Wall time, s, the nominal motion of ``check`` may take (a reference the vehicle cannot follow is stiff).
+NOMINAL_WALL_TIME = 10.0
 
 
 @dataclass(frozen=True)
@@ -69,8 +72,11 @@ def _start_on_reference(scenario) -> list[float]:
     return pose
 
 
-def thrust_needed(scenario, samples: int = 401) -> list[ThrustNeed]:
+def thrust_needed(scenario, samples: int = 401, notes: list[str] | None = None) -> list[ThrustNeed]:
     """Peak thrust of each thruster on the nominal motion over ``[0, t_final]``.
+
+    The nominal run gets :data:`NOMINAL_WALL_TIME` s; if it stops early, the needs are those of the
+    part computed, and a line saying so is appended to ``notes``.
 
     Parameters
     ----------
@@ -89,7 +95,10 @@ def thrust_needed(scenario, samples: int = 401) -> list[ThrustNeed]:
     loop = DynamicLoop(law, plant, [velocity, ForceStage()])
     t_final = scenario.simulation.t_final
     nominal = solve(loop, loop.initial_state(pose), t_final, t_final / (samples - 1), method="RK45", rtol=1e-5,
-                    atol=1e-7, max_step=1.0 / max(scenario.gain + dyn.velocity_gain))
+                    atol=1e-7, max_step=1.0 / max(scenario.gain + dyn.velocity_gain),
+                    max_wall_time=NOMINAL_WALL_TIME)
+    if nominal.status != "ok" and notes is not None:
+        notes.append(partial_note(nominal))
     pinv = np.linalg.pinv(configuration_matrix(dyn.thrusters))
     forces = np.array([pinv @ np.asarray(velocity(tk, xk).tau)
                        for tk, xk in zip(nominal.t.tolist(), nominal.states.tolist())])
@@ -104,13 +113,21 @@ def thrust_needed(scenario, samples: int = 401) -> list[ThrustNeed]:
     return needs
 
 
+def partial_note(run) -> str:
+    """The line ``check`` adds when the nominal motion stopped early (a wall-time budget, a failure)."""
+    why = (f"within check's {NOMINAL_WALL_TIME:g} s budget" if run.message.startswith("time budget")
+           else run.message)
+    return f"(the nominal motion was computed to t = {run.t_end:.4g} s only, {why}; the needs above are those of that part)"
+
+
 def thrust_report(scenario) -> list[str]:
     """Lines for ``auvtrack check``: "thruster 3 needs 37 N at t = 12 s, its limit is 30 N"."""
-    lines = []
-    for n in thrust_needed(scenario):
+    lines: list[str] = []
+    notes: list[str] = []
+    for n in thrust_needed(scenario, notes=notes):
         verdict = "" if abs(n.fraction) <= 1.0 else ": over its limit, the allocation will saturate"
         lines.append(f"thruster {n.index} needs {n.needed:.3g} N at t = {n.time:.4g} s (steepest point of the "
                      f"reference), its limit is {n.limit:.3g} N ({100 * abs(n.fraction):.0f} %){verdict}")
     if lines:
         lines.insert(0, "thrust the reference needs (E on it, feedforward only, least-norm allocation, no limits):")
-    return lines
+    return lines + notes
