@@ -117,7 +117,8 @@ def partial_note(run) -> str:
     """The line ``check`` adds when the nominal motion stopped early (a wall-time budget, a failure)."""
     why = (f"within check's {NOMINAL_WALL_TIME:g} s budget" if run.message.startswith("time budget")
            else run.message)
-    return f"(the nominal motion was computed to t = {run.t_end:.4g} s only, {why}; the needs above are those of that part)"
+    return (f"(the nominal motion was computed to t = {run.t_end:.4g} s only, {why}; the needs above are those of "
+            "that part)")
 
 
 def thrust_report(scenario) -> list[str]:
