@@ -275,3 +275,23 @@ def test_the_sweep_folder_is_protected_like_a_run_folder(tmp_path, capsys):
         assert "another auvtrack command is writing into this folder" in capsys.readouterr().err
     finally:
         os.close(fd)
+
+
+def test_a_signal_during_a_chunk_stops_the_sweep_after_it_with_the_rows_kept(tmp_path):
+    # Under the command, SIGINT/SIGTERM are deferred to safe points; the sweep's is the end of each chunk.
+    import os
+    import signal
+
+    from auvtrack import interrupts
+
+    spec = spec_of()
+
+    def signal_in_second(s, idx):
+        if idx[0] == 2:
+            os.kill(os.getpid(), signal.SIGINT)  # recorded, not raised: the chunk finishes
+        return run_chunk(s, idx)
+
+    with interrupts.deferred_signals():
+        outcome = run_sweep(spec, out=tmp_path, chunk_size=2, chunk_fn=signal_in_second)
+        interrupts.consume()  # leave no signal pending for the tests after this one
+    assert outcome.interrupted and outcome.frame["run"].tolist() == [0, 1, 2, 3]

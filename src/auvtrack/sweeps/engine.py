@@ -9,6 +9,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from .. import interrupts
 from .executors import InProcess
 from .runs import run_chunk
 from .spec import SweepSpec
@@ -115,6 +116,7 @@ def run_sweep(
             finished += len(chunk_rows)
             if progress is not None:
                 progress(finished)
+            interrupts.checkpoint()  # a Ctrl-C or SIGTERM during the chunk stops the sweep here, rows kept
     except KeyboardInterrupt:
         interrupted = True
     wall = time.perf_counter() - start
