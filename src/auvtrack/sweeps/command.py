@@ -52,8 +52,8 @@ def main(args) -> int:
     out = Path(args.out) if args.out else Path("out") / f"{spec.name}-sweep"
     with sweep_folder(out, force=args.force) as folder:
         with executor_for(args.workers, args.scheduler) as executor:
-            ready = warm_up(spec) if args.engine == "auto" and executor.workers == 1 and executor.threads is None \
-                else None
+            ready = warm_up(spec, _announce) if args.engine == "auto" and executor.workers == 1 \
+                and executor.threads is None else None
             if ready is not None:
                 print(f"compiled kernel ready in {ready:.2f} s (loaded from the disk cache, or compiled on first use)")
             start_up = time.perf_counter() - entered
@@ -76,3 +76,8 @@ def main(args) -> int:
         print("interrupted: the finished runs are kept; the same command resumes", file=sys.stderr)
         return 130
     return 0
+
+
+def _announce() -> None:
+    print("making the compiled kernel ready: Numba compiles it once after an install (about 30 s on this "
+          "project's 2 cores), then loads it from the disk cache ...", flush=True)

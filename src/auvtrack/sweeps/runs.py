@@ -10,7 +10,7 @@ and any run that does not end "ok" there, by :func:`~auvtrack.simulate.simulate`
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from ..errors import ConfigError
@@ -128,8 +128,11 @@ def run_chunk(spec: SweepSpec, indices: Sequence[int], engine: str = "auto",
     return rows
 
 
-def warm_up(spec: SweepSpec) -> float | None:
-    """Seconds to make the compiled kernel of this sweep ready (loaded from disk or compiled); None without one."""
+def warm_up(spec: SweepSpec, before: Callable[[], None] | None = None) -> float | None:
+    """Seconds to make the compiled kernel of this sweep ready (loaded from disk or compiled); None without one.
+
+    ``before`` is called just before, when there is a kernel to make ready (to tell the user what the wait is).
+    """
     from ..scenario import from_document
     from . import bulk
 
@@ -139,6 +142,8 @@ def warm_up(spec: SweepSpec) -> float | None:
         return None
     if module is None:
         return None
+    if before is not None:
+        before()
     start = time.perf_counter()
     module.warm()
     return time.perf_counter() - start
