@@ -192,3 +192,17 @@ def test_check_s_nominal_motion_is_bounded_and_says_when_it_stopped_early(tmp_pa
     note = [line for line in done.stdout.splitlines() if line.startswith("(the nominal motion was computed to t =")]
     assert len(note) == 1 and "within check's 0.3 s budget" in note[0], done.stdout
     assert any(line.startswith("warning: fins:") for line in done.stdout.splitlines())
+
+
+def test_time_at_the_limits_is_said_beside_the_status():
+    from auvtrack.manoeuvre import limit_lines
+
+    summary = {"t_end": 300.0,
+               "actuators": {"peak_fraction_of_limit": {"delta_r": 1.0, "delta_s": 0.4, "n_rpm": 0.6},
+                             "time_saturated_s": {"delta_r": 300.0, "delta_s": 0.0, "n_rpm": 0.0, "any": 300.0}},
+               "thrust": {"peak_fraction_of_limit": {"thrust_1": 0.3, "thrust_2": 1.0}, "time_saturated_s": 2.5}}
+    lines = dict(limit_lines(summary))
+    assert lines["actuators"] == ("peaks rudder 100 %, stern planes 40 %, propeller 60 % of their limits; at a limit: "
+                                  "rudder 300 s (saturated 300 s of 300 s)")
+    assert lines["thrusters"] == "peak 100 % of a limit (thrust_2); saturated 2.5 s of 300 s"
+    assert limit_lines({"t_end": 10.0}) == []

@@ -431,7 +431,7 @@ def _figure_writer(make, result) -> Callable[[Path], object]:
 
 
 def _print_summary(result, out: Path, written: list[str]) -> None:
-    from .manoeuvre import manoeuvre_lines
+    from .manoeuvre import limit_lines, manoeuvre_lines
     from .signals import format_metric
 
     s = result.summary()
@@ -441,7 +441,7 @@ def _print_summary(result, out: Path, written: list[str]) -> None:
     )
     for key, m in s["metrics"].items():
         print(f"  {format_metric(key, m)}")
-    for label, text in manoeuvre_lines(s.get("manoeuvre", {})):
+    for label, text in manoeuvre_lines(s.get("manoeuvre", {})) + limit_lines(s):
         print(f"  {label}: {text}")
     print(f"wrote {out}/: {', '.join(written)}")
 

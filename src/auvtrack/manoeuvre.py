@@ -29,7 +29,8 @@ from collections.abc import Mapping
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["step_response", "fin_activity", "manoeuvre_metrics", "manoeuvre_lines"]
+__all__ = ["step_response", "fin_activity", "manoeuvre_metrics", "manoeuvre_lines", "limit_lines", "time_where",
+           "at_limit"]
 
 
 def step_response(t: NDArray, y: NDArray, target: float, band: float = 0.02) -> dict:
@@ -134,4 +135,31 @@ def manoeuvre_lines(table: Mapping) -> list[tuple[str, str]]:
     for name, f in table.get("fins", {}).items():
         lines.append((f"fin {name}", f"RMS {f['rms_deg']:.2f} deg, peak {f['peak_deg']:.2f} deg, travel "
                       f"{f['travel_deg']:.1f} deg, at the limit {f['time_at_limit_s']:.2f} s"))
+    return lines
+
+
+_ACTUATOR_NAMES = {"delta_r": "rudder", "delta_s": "stern planes", "n_rpm": "propeller"}
+
+
+def limit_lines(summary: Mapping) -> list[tuple[str, str]]:
+    """``(label, text)`` lines of a run's thrust or actuator use against the limits (``summary.json``'s tables).
+
+    For the command line and the report: a run that spent time at its limits says so where it says "ok".
+    """
+    lines = []
+    duration = float(summary.get("t_end") or 0.0)
+    thrust = summary.get("thrust") or {}
+    fractions = {k: v for k, v in (thrust.get("peak_fraction_of_limit") or {}).items() if v is not None}
+    if fractions:
+        worst = max(fractions, key=fractions.__getitem__)
+        lines.append(("thrusters", f"peak {100 * fractions[worst]:.0f} % of a limit ({worst}); saturated "
+                      f"{thrust.get('time_saturated_s', 0.0):.3g} s of {duration:g} s"))
+    act = summary.get("actuators") or {}
+    if act:
+        peaks = ", ".join(f"{_ACTUATOR_NAMES.get(k, k)} {100 * v:.0f} %"
+                          for k, v in act.get("peak_fraction_of_limit", {}).items())
+        held = act.get("time_saturated_s", {})
+        at = ", ".join(f"{_ACTUATOR_NAMES.get(k, k)} {v:.3g} s" for k, v in held.items() if k != "any" and v > 0)
+        lines.append(("actuators", f"peaks {peaks} of their limits; at a limit: {at or 'never'}"
+                      + (f" (saturated {held['any']:.3g} s of {duration:g} s)" if held.get("any") else "")))
     return lines

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .manoeuvre import manoeuvre_lines
+from .manoeuvre import limit_lines, manoeuvre_lines
 from .panels import (
     COLORS,
     PATH_COLORS,
@@ -139,7 +139,7 @@ def _summary_rows(result: Result) -> list[tuple[str, str]]:
         label = label if key.startswith("position") else f"{label} of E"
         rows.append((f"{label} ({unit})", f"final {m['final']:.3g} {unit}, max over the last 90 %: "
                                             f"{m['max_last_90pct']:.3g} {unit}"))
-    rows += [(label, text) for label, text in manoeuvre_lines(s.get("manoeuvre", {}))]
+    rows += [(label, text) for label, text in manoeuvre_lines(s.get("manoeuvre", {})) + limit_lines(s)]
     return rows
 
 
