@@ -64,6 +64,8 @@ def sweep_text(vary: str, head: str = "") -> str:
     ('"controller.gain" = {normal = [5.0, 1.0]}', "", "sweep.runs", "missing"),
     ('"controller.gain" = [1.0, 2.0]', "runs = 5", "sweep.runs", "no key in [sweep.vary] has a distribution"),
     ('"controller.gain" = [1.0]', "runs_ = 5", "sweep.runs_", "unknown key"),
+    # A misspelt runs beside a distribution: named as such, not as the "runs: missing" it leaves behind.
+    ('"controller.gain" = {normal = [5.0, 1.0]}', "rnus = 5", "sweep.rnus", "did you mean 'runs'"),
     ('"controller.gain" = []', "", 'sweep.vary."controller.gain"', "empty grid"),
 ])
 def test_bad_sweep_tables_are_one_line_errors_naming_the_key(vary, head, key, text):

@@ -328,6 +328,8 @@ def parse_sweep(document: dict, name: str = "scenario", *, check: bool = True) -
     if "sweep" not in document:
         raise ConfigError("sweep", "missing: the scenario has no [sweep] table")
     table = Table(document["sweep"], "sweep")
+    table.used.update(("vary", "runs", "seed"))
+    table.finish()  # a misspelt key first ("rnus"), not the "runs: missing" it would otherwise cause
     vary_table = table.table("vary", required=True)
     items = tuple(_vary(key, value) for key, value in vary_table.data.items())
     if not items:
