@@ -297,3 +297,13 @@ def test_a_signal_during_a_chunk_stops_the_sweep_after_it_with_the_rows_kept(tmp
         outcome = run_sweep(spec, out=tmp_path, chunk_size=2, chunk_fn=signal_in_second)
         interrupts.consume()  # leave no signal pending for the tests after this one
     assert outcome.interrupted and outcome.frame["run"].tolist() == [0, 1, 2, 3]
+
+
+def test_python_api_with_out_writes_what_the_command_writes(tmp_path):
+    import pandas as pd
+
+    out = tmp_path / "api"
+    frame = auvtrack.sweep(from_document(tomllib.loads(BASE), "ex3"), {"controller.gain": [2.0, 5.0]}, out=out)
+    for name in ("runs.parquet", "runs.csv", "summary.json", "sweep.png", "report.html"):
+        assert (out / name).stat().st_size > 0, name
+    pd.testing.assert_frame_equal(pd.read_parquet(out / "runs.parquet"), frame)

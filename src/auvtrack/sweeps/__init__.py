@@ -90,8 +90,10 @@ def sweep(
     scheduler : str, optional
         Run on the Dask cluster at this address (``tcp://HOST:8786``).
     out : path, optional
-        Keep the chunk files there, and skip runs already there (a foreign
-        non-empty folder is refused; the folder is locked while the sweep runs).
+        Write there what ``auvtrack sweep --out`` writes (runs.parquet, runs.csv,
+        summary.json, sweep.png, report.html, the chunk files), and skip runs
+        already there (a foreign non-empty folder is refused; the folder is
+        locked while the sweep runs).
     chunk_size : int, optional
         Runs per task.
     engine : {"auto", "scipy"}
@@ -129,7 +131,13 @@ def sweep(
             outcome = run_sweep(spec, out=out, executor=executor, chunk_size=chunk_size, engine=engine,
                                 admitted=folder is not None)
         if folder is not None:
-            folder.record("sweep.json")
+            from .outputs import sweep_summary, write_outputs
+
+            summary = sweep_summary(outcome.frame, spec, wall_time=outcome.wall_time, made=outcome.made,
+                                    skipped=outcome.skipped, workers=outcome.workers,
+                                    interrupted=outcome.interrupted)
+            for name in ("sweep.json", *write_outputs(folder.path, outcome.frame, spec, summary)):
+                folder.record(name)
     if outcome.interrupted:
         raise KeyboardInterrupt
     return outcome.frame
