@@ -307,3 +307,13 @@ def test_python_api_with_out_writes_what_the_command_writes(tmp_path):
     for name in ("runs.parquet", "runs.csv", "summary.json", "sweep.png", "report.html"):
         assert (out / name).stat().st_size > 0, name
     pd.testing.assert_frame_equal(pd.read_parquet(out / "runs.parquet"), frame)
+
+
+def test_rows_of_dynamic_runs_carry_their_use_of_the_limits():
+    # The R 20 m helix is too tight for the REMUS fins at 1.5 m/s: its rudder sits at the limit.
+    frame = auvtrack.sweep("remus100-helix", {"reference.radius": [20.0, 30.0], "simulation.t_final": [30.0]})
+    alone = auvtrack.simulate(auvtrack.load("remus100-helix").with_simulation(t_final=30.0)).summary()["actuators"]
+    tight, nominal = frame.iloc[0], frame.iloc[1]
+    assert tight["actuators.peak_fraction"] == pytest.approx(1.0) and tight["actuators.time_saturated_s"] > 10.0
+    assert nominal["actuators.peak_fraction"] == pytest.approx(max(alone["peak_fraction_of_limit"].values()))
+    assert nominal["actuators.time_saturated_s"] == alone["time_saturated_s"]["any"] == 0.0

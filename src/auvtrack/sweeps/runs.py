@@ -59,7 +59,23 @@ def _simulated(row: dict[str, Any], scenario) -> dict[str, Any]:
                nfev=result.nfev, steps=result.steps, wall_time_s=result.wall_time)
     row.update({f"{c}_end": float(result[c][-1]) for c in END_COLUMNS})
     row.update(flatten_metrics(summary["metrics"]))
+    row.update(limit_metrics(summary))
     return row
+
+
+def limit_metrics(summary: dict) -> dict[str, float]:
+    """A dynamic run's use of its limits, from its summary: the largest peak fraction of a thruster's or
+    actuator's limit (1 = at it), and the time saturated (s), as ``thrust.*`` or ``actuators.*`` columns."""
+    out: dict[str, float] = {}
+    for table, any_key in (("thrust", None), ("actuators", "any")):
+        use = summary.get(table) or {}
+        fractions = [v for v in (use.get("peak_fraction_of_limit") or {}).values() if v is not None]
+        if not fractions:
+            continue
+        held = use.get("time_saturated_s", 0.0)
+        out[f"{table}.peak_fraction"] = float(max(fractions))
+        out[f"{table}.time_saturated_s"] = float(held[any_key] if any_key else held)
+    return out
 
 
 def _invalid(row: dict[str, Any], exc: ConfigError) -> dict[str, Any]:
