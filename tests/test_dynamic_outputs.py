@@ -55,3 +55,15 @@ def test_the_velocity_panels_of_a_dynamic_run_draw_v_adr_not_the_achieved_veloci
     assert set(drawn) == {"u", "q", "r"}
     for name, series in drawn.items():
         np.testing.assert_array_equal(series.y, result[f"{name}_cmd"])
+
+
+def test_the_kinematic_closed_form_is_drawn_for_kinematic_runs_only():
+    import auvtrack
+    from auvtrack.panels import error_panels
+
+    def curves(name):
+        result = auvtrack.simulate(auvtrack.load(name).with_simulation(t_final=2.0))
+        return [s.label for p in error_panels(result) if p.key == "convergence" for s in p.series]
+
+    assert any(label.startswith("e0 exp(") for label in curves("exercise1"))
+    assert not any(label.startswith("e0 exp(") for label in curves("remus100-helix"))

@@ -250,7 +250,9 @@ def _convergence(result: Result) -> list[Panel]:
     t_conv = convergence_end(result)
     series = _norms(result, result.at(np.linspace(0.0, t_conv, FINE_SAMPLES)))
     gains = result.settings.get("gain") or []
-    if gains and len(set(gains)) == 1:
+    # e0 exp(-lambda t) is the kinematic law's closed form; with dynamics (a velocity loop, actuator lags)
+    # the error of E follows no such curve, and drawing it squashed the real one (a REMUS turn's 1-2 cm).
+    if gains and len(set(gains)) == 1 and "u_cmd" not in result.data:
         norm0 = max(float(s.y[0]) for s in series)
         if norm0 > LOG_FLOOR:
             tt = series[0].t
