@@ -28,6 +28,26 @@ _ACTUATORS = (("delta_r", "delta_r_cmd", "rudder", "deg", 180.0 / np.pi),
               ("n_rpm", "n_rpm_cmd", "propeller", "rpm", 1.0))
 
 
+def _stack(rows: int, height: float) -> tuple[Figure, list]:
+    """A figure of ``rows`` stacked axes sharing t, each ``height`` inches tall."""
+    fig = Figure(figsize=(9, height * max(rows, 1) + 1.0), dpi=100)
+    return fig, list(fig.subplots(max(rows, 1), 1, sharex=True, squeeze=False)[:, 0])
+
+
+def _shade(ax, t, mask) -> None:
+    """Shade the times where ``mask`` holds (saturation, an actuator at its limit)."""
+    if mask is not None and np.any(mask):
+        ax.fill_between(t, 0, 1, where=mask, color="tab:red", alpha=0.15, transform=ax.get_xaxis_transform())
+
+
+def _finish(fig: Figure, axes: list, subtitle: str, title: str) -> Figure:
+    axes[0].set_title(subtitle, fontsize=10, loc="left")
+    axes[-1].set_xlabel("t (s)")
+    fig.suptitle(title, fontsize=12)
+    fig.tight_layout()
+    return fig
+
+
 def actuators_figure(result: Result) -> Figure:
     """Rudder, stern planes and propeller: commanded (dashed) and actual (solid) against the limits; saturated shaded.
 
@@ -39,26 +59,19 @@ def actuators_figure(result: Result) -> Figure:
     t = result.t
     limits = result.actuator_limits()
     rows = [a for a in _ACTUATORS if a[0] in result.data]
-    fig = Figure(figsize=(9, 1.7 * max(len(rows), 1) + 1.0), dpi=100)
-    axes = fig.subplots(max(len(rows), 1), 1, sharex=True, squeeze=False)[:, 0]
+    fig, axes = _stack(len(rows), 1.7)
     for ax, (name, cmd, label, unit, k) in zip(axes, rows):
         if cmd in result.data:
             ax.plot(t, k * result[cmd], ls="--", color="k", lw=1.0, label="commanded")
         ax.plot(t, k * result[name], color="tab:blue", lw=1.2, label="actual")
         for value in (-limits[name], limits[name]):
             ax.axhline(k * value, color="tab:red", ls="--", lw=0.9)
-        at_limit = result.at_limit(name)
-        if at_limit.any():
-            ax.fill_between(t, 0, 1, where=at_limit, color="tab:red", alpha=0.15, transform=ax.get_xaxis_transform())
+        _shade(ax, t, result.at_limit(name))
         ax.set_ylabel(f"{label} ({unit})")
         ax.legend(loc="best", fontsize=8)
         ax.grid(alpha=0.3)
-    axes[0].set_title("fins and propeller: commanded and actual (lagged); dashed red: limits; shaded: at the limit",
-                      fontsize=10, loc="left")
-    axes[-1].set_xlabel("t (s)")
-    fig.suptitle(f"{result.scenario}: actuators", fontsize=12)
-    fig.tight_layout()
-    return fig
+    return _finish(fig, axes, "fins and propeller: commanded and actual (lagged); dashed red: limits; shaded: at the "
+                   "limit", f"{result.scenario}: actuators")
 
 
 def thrusters_figure(result: Result) -> Figure:
@@ -66,8 +79,7 @@ def thrusters_figure(result: Result) -> Figure:
     t = result.t
     names = sorted((n for n in result.data if n.startswith("thrust_")), key=lambda n: int(n.split("_")[1]))
     limits = result.settings.get("dynamics", {}).get("thrust_limits", [])
-    fig = Figure(figsize=(9, 1.5 * max(len(names), 1) + 1.0), dpi=100)
-    axes = fig.subplots(max(len(names), 1), 1, sharex=True, squeeze=False)[:, 0]
+    fig, axes = _stack(len(names), 1.5)
     saturated = result.data.get("saturated")
     for i, (ax, name) in enumerate(zip(axes, names)):
         ax.plot(t, result[name], lw=1.2, color="tab:blue")
@@ -75,25 +87,18 @@ def thrusters_figure(result: Result) -> Figure:
             for value in limits[i]:
                 if np.isfinite(value):
                     ax.axhline(value, color="tab:red", ls="--", lw=0.9)
-        if saturated is not None and saturated.any():
-            ax.fill_between(t, 0, 1, where=saturated > 0, color="tab:red", alpha=0.15,
-                            transform=ax.get_xaxis_transform())
+        _shade(ax, t, None if saturated is None else saturated > 0)
         ax.set_ylabel(f"{name[7:]} (N)")
         ax.grid(alpha=0.3)
-    axes[0].set_title("thrust of each thruster; dashed: its limits; shaded: allocation saturated", fontsize=10,
-                      loc="left")
-    axes[-1].set_xlabel("t (s)")
-    fig.suptitle(f"{result.scenario}: thrusters", fontsize=12)
-    fig.tight_layout()
-    return fig
+    return _finish(fig, axes, "thrust of each thruster; dashed: its limits; shaded: allocation saturated",
+                   f"{result.scenario}: thrusters")
 
 
 def velocity_tracking_figure(result: Result) -> Figure:
     """Actuated velocities relative to the water: commanded V_adr (dashed) against achieved (solid)."""
     t = result.t
     act = [n for n in _NAMES if np.isfinite(result[f"{n}_cmd"]).any()]
-    fig = Figure(figsize=(9, 1.6 * max(len(act), 1) + 1.0), dpi=100)
-    axes = fig.subplots(max(len(act), 1), 1, sharex=True, squeeze=False)[:, 0]
+    fig, axes = _stack(len(act), 1.6)
     for ax, n in zip(axes, act):
         unit = "m/s" if n in "uvw" else "rad/s"
         ax.plot(t, result[f"{n}_cmd"], ls="--", color="k", lw=1.0, label=f"{n} commanded (V_adr)")
@@ -101,11 +106,8 @@ def velocity_tracking_figure(result: Result) -> Figure:
         ax.set_ylabel(f"{n} ({unit})")
         ax.legend(loc="best", fontsize=8)
         ax.grid(alpha=0.3)
-    axes[0].set_title("velocity loop: commanded against achieved, relative to the water", fontsize=10, loc="left")
-    axes[-1].set_xlabel("t (s)")
-    fig.suptitle(f"{result.scenario}: velocities commanded and achieved", fontsize=12)
-    fig.tight_layout()
-    return fig
+    return _finish(fig, axes, "velocity loop: commanded against achieved, relative to the water",
+                   f"{result.scenario}: velocities commanded and achieved")
 
 
 #: File name -> figure function, for dynamic runs (each drawn when the run has its columns: :func:`figures_of`).
