@@ -45,6 +45,16 @@ def test_compiled_right_hand_side_is_the_python_one_on_random_states(name):
         x[4] = rng.uniform(-1.4, 1.4)
         t = rng.uniform(0, 200)
         np.testing.assert_allclose(kernel.rhs(t, x, ip, fp), loop(t, x), rtol=1e-10, atol=1e-10)
+    # a block of 29 states at once (the vector lanes and their remainder), then one whose roll has wound
+    # past 1e5 rad (the C library's sine, outside the vector loop)
+    xs = np.column_stack([rng.normal(0, 3, (29, 3)), rng.uniform(-3, 3, (29, 3))])
+    xs[:, 4] = rng.uniform(-1.4, 1.4, 29)
+    ts = rng.uniform(0, 200, 29)
+    np.testing.assert_allclose(kernel.rhs(ts, xs, ip, fp), [loop(t, x) for t, x in zip(ts, xs)], rtol=1e-10,
+                               atol=1e-10)
+    xs[3, 3] += 2e5
+    np.testing.assert_allclose(kernel.rhs(ts, xs, ip, fp), [loop(t, x) for t, x in zip(ts, xs)], rtol=1e-9,
+                               atol=1e-9)
 
 
 @pytest.mark.parametrize("name, method", [("exercise3", "DOP853"), ("exercise3", "RK45"), ("exercise2", "RK45"),

@@ -23,6 +23,7 @@ limits (8 + 8) at ``ALLOC``. ``ip``: k [2], controlled [6:12], unactuated
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 from ._kernel_numba import _rotation, reference
@@ -37,7 +38,7 @@ MAX_THRUSTERS = 8
 _N, _ND, _INV, _GJ, _V, _LM, _LMG, _CPL = 64, 100, 136, 172, 250, 300, 336, 372
 
 
-@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def model_forces(fp, o, x, out, oo):
     """``VehicleModel.forces_list(eta, nu_r)`` with x = (eta, nu_r, ...): C nu_r + D nu_r + g into out[oo:oo+6]."""
     u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
@@ -68,7 +69,7 @@ def model_forces(fp, o, x, out, oo):
         out[oo + i] = acc + g[i]
 
 
-@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def _invert(w, a, k, inv):
     """Inverse of the k x k matrix at w[a:] (row stride 6) into w[inv:] (stride 6), Gauss-Jordan with pivoting.
 
@@ -103,7 +104,7 @@ def _invert(w, a, k, inv):
     return True
 
 
-@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def law(t, x, ip, fp, w):
     """``VelocityStage.__call__``: tau (body axes, N, N m) into w[26:32] for the state x (eta, nu_r).
 
@@ -116,7 +117,7 @@ def law(t, x, ip, fp, w):
     p, q, r = x[9], x[10], x[11]
     vx, vy, vz = fp[9], fp[10], fp[11]
     ex, ey, ez = fp[6], fp[7], fp[8]
-    reference(t, ip, fp, w, 0)  # eta_d [0:6], deta_d [6:12], path acceleration [12:15]
+    reference(t, ip, fp, w, np.int64(0))  # eta_d [0:6], deta_d [6:12], path acceleration [12:15]
     model_forces(fp, CONTROL, x, w, 20)  # bias of the controller's model
     V = _V
     # nu_c1 = J1^T v_c [V:V+3]; nu over ground [V+3:V+9]; -omega x nu_c1 [V+9:V+12]
@@ -212,7 +213,7 @@ def law(t, x, ip, fp, w):
     return True
 
 
-@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def dynamic_rhs(t, x, ip, fp, out, row, w):
     """``DynamicLoop.__call__``: d/dt of (eta, nu_r), shape (12,), into out[row].
 

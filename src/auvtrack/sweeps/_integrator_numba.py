@@ -3,6 +3,14 @@
 One integrator for both closed loops: ``ip[KIND]`` picks the right-hand side,
 kinematic (:mod:`._kernel_numba`, 6 states) or dynamic (:mod:`._dynamic_numba`,
 12 states); the metrics of the samples are those of :func:`._kernel_numba._sample`.
+
+The runs of a block advance in lockstep, each with its own time, step size,
+acceptance and samples, exactly as each would alone: at every attempt all the
+block's live runs make the same stage, so the stage sums, the error norms and
+the dense-output coefficients are loops over runs on contiguous memory, which
+the compiler vectorises. (A run alone spends most of its time in those short
+sums' serial chains.) The runs of a block share their ``ip`` (method, kind,
+structure: :func:`~auvtrack.sweeps.kernel.integrate_batch` groups them so).
 """
 
 from __future__ import annotations
@@ -10,244 +18,356 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from ._dynamic_numba import dynamic_rhs
-from ._kernel_numba import _sample, rhs
+from ._kernel_numba import BLOCK, _sample, kinematic_block
 
 #: ip[KIND]: 0 kinematic, 1 dynamic.
 KIND = 26
 #: Scratch space per run; w[FLAG] != 0 once the right-hand side has left what the kernel covers.
 W_SIZE = 512
 FLAG = W_SIZE - 1
+# per-run scalars of a block, sf[., b]: time, |h| proposed, step h, end of the step, min_step, error norm,
+# the stage's time
+_T, _HABS, _H, _TNEW, _MIN, _ERR, _TS = range(7)
+# per-run integers, si[., b]: status (-1 running), rejected, nfev, steps, next sample, samples, accepted
+_STATUS, _REJ, _NFEV, _STEPS, _NEXT, _NSAMP, _ACC = range(7)
+# which runs a dynamic stage evaluates: those running, or those whose step was accepted (typed int64, not
+# literals: a literal argument makes Numba compile a function once per value)
+_LIVE, _ACCEPTED = np.int64(-1), np.int64(-2)
 
 
-@njit(cache=True, inline="always")
-def _f(t, x, ip, fp, out, row, w):
-    """The right-hand side of the run's closed loop into out[row] (no array view made: no reference counting)."""
-    if ip[KIND] == 1:
-        dynamic_rhs(t, x, ip, fp, out, row, w)
-    else:
-        rhs(t, x, ip, fp, out, row, w)
+@njit(cache=True, error_model="numpy", inline="always")
+def _eval(t, Z, b, ip, fp, w, K, s, xb, kb):
+    """K[s, :, b] = f(t, Z[:, b]) for the dynamic run b of the block."""
+    nx = Z.shape[0]
+    for i in range(nx):
+        xb[i] = Z[i, b]
+    dynamic_rhs(t, xb, ip, fp, kb, 0, w)
+    for i in range(nx):
+        K[s, i, b] = kb[0, i]
 
 
-@njit(cache=True, inline="always")
-def _rms(a, b, scale):
-    """SciPy's ``norm((a - b) / scale)``: the root mean square of the scaled difference."""
-    s = 0.0
-    for i in range(a.shape[0]):
-        v = (a[i] - b[i]) / scale[i]
-        s += v * v
-    return math.sqrt(s) / math.sqrt(a.shape[0])
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
+def _combine(Y, K, A, s, sf, Z):
+    """Z[:, b] = Y[:, b] + h_b sum_{j<s} A[s, j] K[j, :, b] for every run b (``rk_step``'s stage state)."""
+    nx, nb = Y.shape
+    for i in range(nx):
+        for b in range(nb):
+            Z[i, b] = 0.0
+        for j in range(s):
+            a = A[s, j]
+            for b in range(nb):
+                Z[i, b] += K[j, i, b] * a
+        for b in range(nb):
+            Z[i, b] = Y[i, b] + sf[_H, b] * Z[i, b]
 
 
-@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
-def _dense(method, x, y_old, h_dense, Q, F, y):
-    """``RkDenseOutput`` (RK45) or ``Dop853DenseOutput`` at the fraction x of the step."""
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
+def _stage(c, Z, K, s, ip, fp, P, sf, si, which, w, xb, kb):
+    """K[s, :, b] = f(t_b + c h_b, Z[:, b]) for the runs still running (which = _LIVE) or accepted (_ACCEPTED).
+
+    The kinematic loop evaluates the whole block at once (:func:`._kernel_numba.kinematic_block`; the
+    other runs' columns are scratch); the dynamic one run by run.
+    """
+    nb = Z.shape[1]
+    ts = sf[_TS]
+    for b in range(nb):
+        ts[b] = sf[_T, b] + c * sf[_H, b]
+    if ip[0, KIND] == 0:
+        top = P.shape[0]  # P's last 13 rows: the kinematic block's scratch
+        kinematic_block(ts, Z, ip[0], P, K, s, P[top - 13 * BLOCK:top - 6 * BLOCK], P[top - 6 * BLOCK:])
+        return
+    for b in range(nb):
+        if (si[_STATUS, b] == -1) if which == _LIVE else (si[_ACC, b] != 0):
+            _eval(ts[b], Z, b, ip[b], fp[b], w[b], K, s, xb, kb)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
+def _dense(method, x, Y, b, h_dense, Q, F, ys):
+    """``RkDenseOutput`` (RK45) or ``Dop853DenseOutput`` of run b at the fraction x of its step, into ys."""
     if method == 0:
-        for i in range(y.shape[0]):
+        for i in range(ys.shape[0]):
             acc = 0.0
             p = 1.0
             for j in range(Q.shape[1]):
                 p *= x
-                acc += Q[i, j] * p
-            y[i] = y_old[i] + h_dense * acc
+                acc += Q[i, j, b] * p
+            ys[i] = Y[i, b] + h_dense * acc
     else:
-        for i in range(y.shape[0]):
+        for i in range(ys.shape[0]):
             acc = 0.0
             for n in range(F.shape[0]):
-                acc += F[F.shape[0] - 1 - n, i]
+                acc += F[F.shape[0] - 1 - n, i, b]
                 acc *= x if n % 2 == 0 else 1.0 - x
-            y[i] = acc + y_old[i]
+            ys[i] = acc + Y[i, b]
 
 
-@njit(cache=True, inline="always")
-def _stage(t, y, h, K, A, C, s, ip, fp, tmp, w):
-    """Stage s of ``rk_step``: ``K[s] = f(t + C[s] h, y + h sum_j A[s, j] K[j])``."""
-    for i in range(y.shape[0]):
-        dy = 0.0
-        for j in range(s):
-            dy += K[j, i] * A[s, j]
-        tmp[i] = y[i] + dy * h
-    _f(t + C[s] * h, tmp, ip, fp, K, s, w)
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
+def _initial(x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P):
+    """Each run's start: y0, f(y0) into K[0], SciPy's ``select_initial_step`` into sf[_HABS]."""
+    nx, nb = Y.shape
+    for b in range(nb):
+        for i in range(nx):
+            Y[i, b] = x0[b, i]
+            for j in range(K.shape[0]):
+                K[j, i, b] = 0.0
+        sf[_T, b] = 0.0
+        sf[_H, b] = 0.0
+        si[_STATUS, b] = -1
+    _stage(0.0, Y, K, np.int64(0), ip, fp, P, sf, si, _LIVE, w, xb, kb)  # f(t0, y0)
+    for b in range(nb):
+        rtol, atol = fp[b, 60], fp[b, 61]
+        d0 = d1 = 0.0
+        for i in range(nx):
+            scale = atol + abs(Y[i, b]) * rtol
+            d0 += (Y[i, b] / scale) ** 2
+            d1 += (K[0, i, b] / scale) ** 2
+        d0, d1 = math.sqrt(d0 / nx), math.sqrt(d1 / nx)
+        h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+        h0 = min(h0, fp[b, 59])
+        sf[_H, b] = h0
+        sf[_ERR, b] = d1
+        for i in range(nx):
+            Z[i, b] = Y[i, b] + h0 * K[0, i, b]
+    _stage(1.0, Z, K, np.int64(1), ip, fp, P, sf, si, _LIVE, w, xb, kb)  # f(t0 + h0, y0 + h0 f0)
+    for b in range(nb):
+        t_final, rtol, atol, max_step, dt = fp[b, 59], fp[b, 60], fp[b, 61], fp[b, 62], fp[b, 63]
+        h0, d1 = sf[_H, b], sf[_ERR, b]
+        d2 = 0.0
+        for i in range(nx):
+            d2 += ((K[1, i, b] - K[0, i, b]) / (atol + abs(Y[i, b]) * rtol)) ** 2
+        d2 = math.sqrt(d2 / nx) / h0
+        if d1 <= 1e-15 and d2 <= 1e-15:
+            h1 = max(1e-6, h0 * 1e-3)
+        else:
+            h1 = (0.01 / max(d1, d2)) ** (1.0 / (err_order + 1))
+        sf[_HABS, b] = min(100 * h0, h1, t_final, max_step)
+        sf[_H, b] = 0.0
+        si[_REJ, b] = 0
+        si[_NFEV, b] = 2
+        si[_STEPS, b] = 0
+        si[_NEXT, b] = 0
+        si[_NSAMP, b] = int(math.floor(t_final / dt * (1.0 + 1e-12) + 1e-9)) + 1
 
 
-@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
-def integrate_one(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD, pitch_limit, out,
-                  K, y, y_new, ys, tmp, scale, zero, Q, F, w, acc):
-    """``integrate`` (SciPy's RK45 or DOP853 stepping, as solve_ivp) and the metrics of the samples.
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
+def integrate_block(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD, pitch_limit, out,
+                    K, Y, YN, Z, Q, F, sf, si, w, acc, xb, kb, ys, P):
+    """``integrate`` (SciPy's RK45 or DOP853 stepping, as solve_ivp) and the metrics of the samples, per run.
 
-    The work arrays (K (16, nx); y, y_new, ys, tmp, scale, zero (nx,); Q (nx, 4); F (7, nx);
-    w (W_SIZE,); acc (11,)) are the caller's: this function makes no array, so it is compiled without
-    reference counting (``_nrt=False``), and so is everything inlined into it.
+    x0 (nb, nx), ip (nb, N_IP), fp (nb, N_FP), out (nb, 15): the block's runs (one ip structure).
+    Work arrays (the caller's: this function makes no array): K (16, nx, nb) stages; Y, YN, Z
+    (nx, nb) state, new state, stage state; Q (nx, 4, nb), F (7, nx, nb) dense output; sf (8, nb),
+    si (8, nb) per-run scalars; w (nb, W_SIZE) scratch; acc (nb, 11) metrics; xb (nx,), kb (1, nx),
+    ys (nx,); P ((N_FP + 13) * BLOCK,) the parameters transposed, for the kinematic block (row k at
+    k * BLOCK), then its scratch rows.
     """
-    t_final, rtol, atol, max_step, dt = fp[59], fp[60], fp[61], fp[62], fp[63]
-    method, max_steps = ip[24], ip[25]
+    nx, nb = Y.shape
+    method = ip[0, 24]
     if method == 0:
         ns, err_order = 6, 4
         A, B, C = rkA, rkB, rkC
     else:
         ns, err_order = 12, 7
         A, B, C = dA, dB, dC
-    nx = x0.shape[0]
-    for i in range(nx):
-        y[i] = x0[i]
-        zero[i] = 0.0
-        scale[i] = atol + abs(y[i]) * rtol
-        for j in range(16):
-            K[j, i] = 0.0
-    for i in range(w.shape[0]):
-        w[i] = 0.0
-    t = 0.0
-    _f(t, y, ip, fp, K, 0, w)  # f, kept in K[0] (SciPy's K[0] = f of every step)
-    nfev = 1
-    # select_initial_step
-    for i in range(nx):
-        tmp[i] = K[0, i]
-    d0, d1 = _rms(y, zero, scale), _rms(tmp, zero, scale)
-    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
-    h0 = min(h0, t_final)
-    for i in range(nx):
-        tmp[i] = y[i] + h0 * K[0, i]
-    _f(t + h0, tmp, ip, fp, K, 1, w)
-    nfev += 1
-    for i in range(nx):
-        ys[i] = K[1, i]
-        tmp[i] = K[0, i]
-    d2 = _rms(ys, tmp, scale) / h0
-    if d1 <= 1e-15 and d2 <= 1e-15:
-        h1 = max(1e-6, h0 * 1e-3)
-    else:
-        h1 = (0.01 / max(d1, d2)) ** (1.0 / (err_order + 1))
-    h_abs = min(100 * h0, h1, t_final, max_step)
     exponent = -1.0 / (err_order + 1)
-    # samples
-    n_samples = int(math.floor(t_final / dt * (1.0 + 1e-12) + 1e-9)) + 1
-    t_last = min((n_samples - 1) * dt, t_final)
-    thr = 0.1 * t_last
-    for i in range(11):
-        acc[i] = -np.inf if i in (1, 3, 5, 7) else np.nan
-    next_sample = 0
-    steps = 0
-    status = 0
-    while t < t_final:
-        min_step = 10 * abs(np.nextafter(t, np.inf) - t)
-        if h_abs > max_step:
-            h_abs = max_step
-        elif h_abs < min_step:
-            h_abs = min_step
-        rejected = False
-        while True:
-            if h_abs < min_step:
-                status = 3
-                break
-            t_new = t + h_abs
-            if t_new - t_final > 0:
-                t_new = t_final
-            h = t_new - t
-            h_abs = abs(h)
-            for s in range(1, ns):
-                _stage(t, y, h, K, A, C, s, ip, fp, tmp, w)
-            for i in range(nx):
-                dy = 0.0
-                for j in range(ns):
-                    dy += K[j, i] * B[j]
-                y_new[i] = y[i] + h * dy
-            _f(t + h, y_new, ip, fp, K, ns, w)  # f_new
-            nfev += ns
-            if method == 0:
-                s2 = 0.0
-                for i in range(nx):
-                    e = 0.0
-                    for j in range(ns + 1):
-                        e += K[j, i] * rkE[j]
-                    e = e * h / (atol + max(abs(y[i]), abs(y_new[i])) * rtol)
-                    s2 += e * e
-                error_norm = math.sqrt(s2) / math.sqrt(nx)
-            else:
-                e5s, e3s = 0.0, 0.0
-                for i in range(nx):
-                    sc = atol + max(abs(y[i]), abs(y_new[i])) * rtol
-                    e5, e3 = 0.0, 0.0
-                    for j in range(ns + 1):
-                        e5 += K[j, i] * dE5[j]
-                        e3 += K[j, i] * dE3[j]
-                    e5s += (e5 / sc) ** 2
-                    e3s += (e3 / sc) ** 2
-                if e5s == 0 and e3s == 0:
-                    error_norm = 0.0
-                else:
-                    error_norm = abs(h) * e5s / math.sqrt((e5s + 0.01 * e3s) * nx)
-            if not math.isfinite(error_norm):
-                status = 3
-                break
-            if error_norm < 1:
-                factor = 10.0 if error_norm == 0 else min(10.0, 0.9 * error_norm ** exponent)
-                if rejected:
-                    factor = min(1.0, factor)
-                h_abs *= factor
-                break
-            h_abs *= max(0.2, 0.9 * error_norm ** exponent)
-            rejected = True
-        if status != 0:
+    for b in range(nb):
+        if ip[0, KIND] == 0:
+            for i in range(fp.shape[1]):
+                P[b + i * BLOCK] = fp[b, i]
+        for i in range(w.shape[1]):
+            w[b, i] = 0.0
+        for i in range(11):
+            acc[b, i] = -np.inf if i in (1, 3, 5, 7) else np.nan
+    _initial(x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P)
+    live = nb
+    while live > 0:
+        # the attempt's step of each live run (SciPy's _step_impl: clamp once a step, then retry smaller)
+        for b in range(nb):
+            si[_ACC, b] = 0
+            if si[_STATUS, b] != -1:
+                sf[_H, b] = 0.0
+                continue
+            t = sf[_T, b]
+            if si[_REJ, b] == 0:
+                sf[_MIN, b] = 10 * abs(np.nextafter(t, np.inf) - t)
+                if sf[_HABS, b] > fp[b, 62]:
+                    sf[_HABS, b] = fp[b, 62]
+                elif sf[_HABS, b] < sf[_MIN, b]:
+                    sf[_HABS, b] = sf[_MIN, b]
+            if sf[_HABS, b] < sf[_MIN, b]:
+                si[_STATUS, b] = 3
+                sf[_H, b] = 0.0
+                live -= 1
+                continue
+            t_new = min(t + sf[_HABS, b], fp[b, 59])
+            sf[_TNEW, b] = t_new
+            sf[_H, b] = t_new - t
+            sf[_HABS, b] = abs(t_new - t)
+        if live == 0:
             break
-        # dense output of the step [t, t_new]
-        h_dense = t_new - t
+        for s in range(1, ns):
+            _combine(Y, K, A, s, sf, Z)
+            _stage(C[s], Z, K, s, ip, fp, P, sf, si, _LIVE, w, xb, kb)
+        for i in range(nx):
+            for b in range(nb):
+                YN[i, b] = 0.0
+            for j in range(ns):
+                bj = B[j]
+                for b in range(nb):
+                    YN[i, b] += K[j, i, b] * bj
+            for b in range(nb):
+                YN[i, b] = Y[i, b] + sf[_H, b] * YN[i, b]
+        _stage(1.0, YN, K, ns, ip, fp, P, sf, si, _LIVE, w, xb, kb)  # f_new
+        for b in range(nb):
+            if si[_STATUS, b] == -1:
+                si[_NFEV, b] += ns
+        _error_norms(method, K, Y, YN, rkE, dE3, dE5, ns, fp, sf, Z)
+        for b in range(nb):
+            if si[_STATUS, b] != -1:
+                continue
+            error_norm = sf[_ERR, b]
+            if not math.isfinite(error_norm):
+                si[_STATUS, b] = 3
+                live -= 1
+            elif error_norm < 1:
+                factor = 10.0 if error_norm == 0 else min(10.0, 0.9 * error_norm ** exponent)
+                if si[_REJ, b]:
+                    factor = min(1.0, factor)
+                sf[_HABS, b] *= factor
+                si[_ACC, b] = 1
+            else:
+                sf[_HABS, b] *= max(0.2, 0.9 * error_norm ** exponent)
+                si[_REJ, b] = 1
+        # dense output of the accepted steps [t, t_new]
         if method == 0:
             for i in range(nx):
                 for c in range(4):
-                    v = 0.0
+                    for b in range(nb):
+                        Q[i, c, b] = 0.0
                     for j in range(ns + 1):
-                        v += K[j, i] * rkP[j, c]
-                    Q[i, c] = v
+                        pj = rkP[j, c]
+                        for b in range(nb):
+                            Q[i, c, b] += K[j, i, b] * pj
         else:
             for s in range(ns + 1, 16):
-                _stage(t, y, h, K, dA, dC, s, ip, fp, tmp, w)
-            nfev += 3
+                _combine(Y, K, dA, s, sf, Z)
+                _stage(dC[s], Z, K, s, ip, fp, P, sf, si, _ACCEPTED, w, xb, kb)
             for i in range(nx):
-                dly = y_new[i] - y[i]
-                F[0, i] = dly
-                F[1, i] = h * K[0, i] - dly
-                F[2, i] = 2 * dly - h * (K[ns, i] + K[0, i])
+                for b in range(nb):
+                    h = sf[_H, b]
+                    dly = YN[i, b] - Y[i, b]
+                    F[0, i, b] = dly
+                    F[1, i, b] = h * K[0, i, b] - dly
+                    F[2, i, b] = 2 * dly - h * (K[ns, i, b] + K[0, i, b])
                 for r in range(4):
-                    v = 0.0
+                    for b in range(nb):
+                        F[3 + r, i, b] = 0.0
                     for j in range(16):
-                        v += dD[r, j] * K[j, i]
-                    F[3 + r, i] = h * v
-        while next_sample < n_samples:
-            ts = min(next_sample * dt, t_final)
-            if ts > t_new:
-                break
-            _dense(method, (ts - t) / h_dense, y, h_dense, Q, F, ys)
-            _sample(ts, ys, ip, fp, thr, next_sample == n_samples - 1, acc, w)
-            next_sample += 1
-        steps += 1
-        t = t_new
+                        d = dD[r, j]
+                        for b in range(nb):
+                            F[3 + r, i, b] += d * K[j, i, b]
+                    for b in range(nb):
+                        F[3 + r, i, b] *= sf[_H, b]
+        for b in range(nb):
+            if si[_ACC, b]:
+                live -= _advance(b, method, ns, ip[b], fp[b], pitch_limit, K, Y, YN, Q, F, sf, si, w[b], acc[b], ys)
+    for b in range(nb):
+        out[b, 0] = si[_STATUS, b]
+        out[b, 1] = sf[_T, b]
+        out[b, 2] = si[_NFEV, b]
+        out[b, 3] = si[_STEPS, b]
+        for i in range(11):
+            out[b, 4 + i] = acc[b, i]
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
+def _error_norms(method, K, Y, YN, rkE, dE3, dE5, ns, fp, sf, Z):
+    """SciPy's error norm of each run's attempt into sf[:, _ERR] (Z is scratch: the scales)."""
+    nx, nb = Y.shape
+    for b in range(nb):
+        sf[_ERR, b] = 0.0
+    for i in range(nx):
+        for b in range(nb):
+            Z[i, b] = fp[b, 61] + max(abs(Y[i, b]), abs(YN[i, b])) * fp[b, 60]
+    if method == 0:
         for i in range(nx):
-            y[i] = y_new[i]
-            K[0, i] = K[ns, i]
-        if abs(y[4]) >= pitch_limit:
-            status = 1
-            break
-        if w[FLAG] != 0.0:  # the right-hand side left what the kernel covers (a thruster limit)
-            status = 4
-            break
-        if steps >= max_steps and t < t_final:
-            status = 2
-            break
-    out[0] = status
-    out[1] = t
-    out[2] = nfev
-    out[3] = steps
-    for i in range(11):
-        out[4 + i] = acc[i]
+            for b in range(nb):
+                e = 0.0
+                for j in range(ns + 1):
+                    e += K[j, i, b] * rkE[j]
+                e = e * sf[_H, b] / Z[i, b]
+                sf[_ERR, b] += e * e
+        for b in range(nb):
+            sf[_ERR, b] = math.sqrt(sf[_ERR, b]) / math.sqrt(nx)
+        return
+    for b in range(nb):
+        e5s = e3s = 0.0
+        for i in range(nx):
+            e5 = e3 = 0.0
+            for j in range(ns + 1):
+                e5 += K[j, i, b] * dE5[j]
+                e3 += K[j, i, b] * dE3[j]
+            e5s += (e5 / Z[i, b]) ** 2
+            e3s += (e3 / Z[i, b]) ** 2
+        if e5s == 0 and e3s == 0:
+            sf[_ERR, b] = 0.0
+        else:
+            sf[_ERR, b] = abs(sf[_H, b]) * e5s / math.sqrt((e5s + 0.01 * e3s) * nx)
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
+def _advance(b, method, ns, ip, fp, pitch_limit, K, Y, YN, Q, F, sf, si, w, acc, ys):
+    """Run b's accepted step: its samples, then t, y, f <- the step's end; 1 when the run ends there."""
+    nx = Y.shape[0]
+    t, t_new = sf[_T, b], sf[_TNEW, b]
+    t_final, dt = fp[59], fp[63]
+    n_samples = si[_NSAMP, b]
+    thr = 0.1 * min((n_samples - 1) * dt, t_final)
+    h_dense = t_new - t
+    while si[_NEXT, b] < n_samples:
+        k = si[_NEXT, b]
+        ts = min(k * dt, t_final)
+        if ts > t_new:
+            break
+        _dense(method, (ts - t) / h_dense, Y, b, h_dense, Q, F, ys)
+        _sample(ts, ys, ip, fp, thr, k == n_samples - 1, acc, w)
+        si[_NEXT, b] = k + 1
+    if method == 1:
+        si[_NFEV, b] += 3
+    si[_STEPS, b] += 1
+    si[_REJ, b] = 0
+    sf[_T, b] = t_new
+    for i in range(nx):
+        Y[i, b] = YN[i, b]
+        K[0, i, b] = K[ns, i, b]
+    if abs(Y[4, b]) >= pitch_limit:
+        si[_STATUS, b] = 1
+    elif w[FLAG] != 0.0:  # the right-hand side left what the kernel covers (a thruster limit)
+        si[_STATUS, b] = 4
+    elif t_new >= t_final:
+        si[_STATUS, b] = 0
+    elif si[_STEPS, b] >= ip[25]:
+        si[_STATUS, b] = 2
+    return 0 if si[_STATUS, b] == -1 else 1
+
+
+@njit(cache=True, error_model="numpy", nogil=True)
 def integrate_batch(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD, pitch_limit, out):
-    """``integrate_one`` for each run (row) of the batch, the runs shared among Numba's threads."""
-    nx = x0.shape[1]
-    for r in prange(x0.shape[0]):
-        integrate_one(x0[r], ip[r], fp[r], rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD, pitch_limit, out[r],
-                      np.zeros((16, nx)), np.empty(nx), np.empty(nx), np.empty(nx), np.empty(nx), np.empty(nx),
-                      np.empty(nx), np.empty((nx, 4)), np.empty((7, nx)), np.zeros(W_SIZE), np.empty(11))
+    """``integrate_block`` for each block of BLOCK runs (rows) of the batch, one after the other.
+
+    All runs share one ``ip`` structure (kind, method, controlled outputs). The GIL is released:
+    Python threads share a batch's parts among the cores (a ``prange`` here would cost 20 s more
+    of compilation).
+    """
+    n, nx = x0.shape
+    for lo in range(0, n, BLOCK):
+        hi = min(n, lo + BLOCK)
+        nb = hi - lo
+        integrate_block(x0[lo:hi], ip[lo:hi], fp[lo:hi], rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD,
+                        pitch_limit, out[lo:hi], np.zeros((16, nx, nb)), np.empty((nx, nb)), np.empty((nx, nb)),
+                        np.empty((nx, nb)), np.empty((nx, 4, nb)), np.empty((7, nx, nb)), np.zeros((8, nb)),
+                        np.zeros((8, nb), np.int64), np.empty((nb, W_SIZE)), np.empty((nb, 11)), np.empty(nx),
+                        np.empty((1, nx)), np.empty(nx), np.zeros((fp.shape[1] + 13) * BLOCK))

@@ -1,6 +1,13 @@
 """Numba code of :mod:`auvtrack.sweeps.kernel`: the kinematic closed loop and the metrics of a sample.
 
 Each function mirrors a Python one, named in its docstring; keep them in step.
+
+The law is written once, :func:`_law`, for one run whose parameters are the
+column b of the block's transposed parameters P (N_FP rows of BLOCK, flat);
+:func:`kinematic_block` evaluates it for every run of a block. When only E's
+position is controlled (the attitude reference, whose ``atan2`` the compiler
+cannot vectorise, is not needed) and every angle is below 1e5 rad, that loop
+is branch-free and runs on the vector lanes.
 """
 
 from __future__ import annotations
@@ -10,12 +17,53 @@ import math
 import numpy as np
 from numba import njit
 
-from ._trig_numba import sincos
+from ._trig_numba import sincos, sincos_small
 
 TWO_PI = 2.0 * math.pi
+#: fp[LAW:LAW + 54]: the law's three (6, 3) matrices, row-major: body velocities from J1^T u (position block),
+#: from J2^-1 u (angle block) and from the current in body axes (:func:`auvtrack.sweeps.kernel.pack`).
+LAW = 64
+#: Runs in a block: the row length of the transposed parameters P (N_FP * BLOCK,), a constant so that
+#: all the law's reads of P are one range for the vectoriser's alias checks.
+BLOCK = 32
 
 
-@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # compiled apart (inlining it tripled the compile time)
+@njit(cache=True, error_model="numpy", inline="always")
+def _sc(x, exact):
+    """:func:`~._trig_numba.sincos`, or its branch-free form when ``exact`` is False (|x| < 1e5 known)."""
+    return sincos(x) if exact else sincos_small(x)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _spiral(t, r, om, cx, cy, cz, c, exact):
+    """``Spiral.__call__``: position, velocity and acceleration of the path (m, m/s, m/s^2), three 3-tuples."""
+    s, co = _sc(om * t, exact)
+    return ((cx + r * s, cy - r * co, cz + c * t), (r * om * co, r * om * s, c),
+            (-r * om * om * s, r * om * om * co, 0.0))
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _attitude(kind, p, d, a, g0, g1, g2):
+    """The attitude of ``Reference.__call__`` and its rate (rad, rad/s; two 3-tuples) on the path (p, d, a).
+
+    kind: LookAt (0, at the point g), Tangent (1) or Fixed (2, the angles g).
+    """
+    if kind == 2:
+        return (g0, g1, g2), (0.0, 0.0, 0.0)
+    psi = math.atan2(d[1], d[0])
+    dpsi = (d[0] * a[1] - d[1] * a[0]) / (d[0] * d[0] + d[1] * d[1])
+    if kind == 0:
+        rx, ry, dz = p[0] - g0, p[1] - g1, p[2] - g2
+        rho = math.sqrt(rx * rx + ry * ry)
+        drho = (rx * d[0] + ry * d[1]) / rho
+        return (math.atan2(rho, dz), 0.0, psi), ((dz * drho - rho * d[2]) / (rho * rho + dz * dz), 0.0, dpsi)
+    h2 = d[0] * d[0] + d[1] * d[1]
+    h = math.sqrt(h2)
+    dh = (d[0] * a[0] + d[1] * a[1]) / h
+    return (0.0, math.atan2(-d[2], h), psi), (0.0, (-h * a[2] + d[2] * dh) / (h2 + d[2] * d[2]), dpsi)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart (inlining it tripled the compile time)
 def reference(t, ip, fp, w, o):
     """``Reference.__call__`` for Spiral with LookAt (0), Tangent (1) or Fixed (2): eta_d, deta_d into w[o:o+12].
 
@@ -23,110 +71,134 @@ def reference(t, ip, fp, w, o):
 
     The attitude is computed only when the angles are controlled (ip[5]).
     """
-    r, om, cx, cy, cz, c = fp[12], fp[13], fp[14], fp[15], fp[16], fp[17]
-    s, co = sincos(om * t)
-    p0, p1, p2 = cx + r * s, cy - r * co, cz + c * t
-    d0, d1, d2 = r * om * co, r * om * s, c
-    a0, a1, a2 = -r * om * om * s, r * om * om * co, 0.0
-    w[o], w[o + 1], w[o + 2] = p0, p1, p2
-    w[o + 6], w[o + 7], w[o + 8] = d0, d1, d2
-    w[o + 12], w[o + 13], w[o + 14] = a0, a1, a2
-    kind = ip[1]
+    p, d, a = _spiral(t, fp[12], fp[13], fp[14], fp[15], fp[16], fp[17], True)
+    for i in range(3):
+        w[o + i], w[o + 6 + i], w[o + 12 + i] = p[i], d[i], a[i]
     if not ip[5]:  # angles not controlled: the law and the metrics read only the position
         return
-    if kind == 2:
-        for i in range(3):
-            w[o + 3 + i] = fp[20 + i]
-            w[o + 9 + i] = 0.0
-        return
-    psi = math.atan2(d1, d0)
-    dpsi = (d0 * a1 - d1 * a0) / (d0 * d0 + d1 * d1)
-    if kind == 0:
-        rx, ry, dz = p0 - fp[20], p1 - fp[21], p2 - fp[22]
-        rho = math.sqrt(rx * rx + ry * ry)
-        drho = (rx * d0 + ry * d1) / rho
-        w[o + 3], w[o + 4], w[o + 5] = math.atan2(rho, dz), 0.0, psi
-        w[o + 9], w[o + 10], w[o + 11] = (dz * drho - rho * d2) / (rho * rho + dz * dz), 0.0, dpsi
-    else:
-        h2 = d0 * d0 + d1 * d1
-        h = math.sqrt(h2)
-        dh = (d0 * a0 + d1 * a1) / h
-        w[o + 3], w[o + 4], w[o + 5] = 0.0, math.atan2(-d2, h), psi
-        w[o + 9], w[o + 10], w[o + 11] = 0.0, (-h * a2 + d2 * dh) / (h2 + d2 * d2), dpsi
+    ang, rate = _attitude(ip[1], p, d, a, fp[20], fp[21], fp[22])
+    for i in range(3):
+        w[o + 3 + i], w[o + 9 + i] = ang[i], rate[i]
 
 
-@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # compiled apart (inlining it tripled the compile time)
-def _rotation(x):
-    """``j1_entries`` of the pose x, row-major, and cos/sin of phi and theta."""
-    sf, cf = sincos(x[3])
-    st, ct = sincos(x[4])
-    sp, cp = sincos(x[5])
+@njit(cache=True, error_model="numpy", inline="always")
+def _j1(phi, theta, psi, exact):
+    """``j1_entries`` of the angles, row-major, and cos/sin of phi and theta."""
+    sf, cf = _sc(phi, exact)
+    st, ct = _sc(theta, exact)
+    sp, cp = _sc(psi, exact)
     R = (cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st,
          sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf,
          -st, ct * sf, ct * cf)
     return R, cf, sf, ct, st
 
 
-@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # compiled apart (inlining it tripled the compile time)
-def rhs(t, x, ip, fp, out, row, w):
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart (inlining it tripled the compile time)
+def _rotation(x):
+    """``j1_entries`` of the pose x, row-major, and cos/sin of phi and theta."""
+    return _j1(x[3], x[4], x[5], True)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _add_times(P, o, b, z0, z1, z2, n):
+    """``n + M z`` for the (6, 3) matrix M in rows o to o + 18 of P (row-major), column b; n a 6-tuple."""
+    return (n[0] + P[b + o * BLOCK] * z0 + P[b + (o + 1) * BLOCK] * z1 + P[b + (o + 2) * BLOCK] * z2,
+            n[1] + P[b + (o + 3) * BLOCK] * z0 + P[b + (o + 4) * BLOCK] * z1 + P[b + (o + 5) * BLOCK] * z2,
+            n[2] + P[b + (o + 6) * BLOCK] * z0 + P[b + (o + 7) * BLOCK] * z1 + P[b + (o + 8) * BLOCK] * z2,
+            n[3] + P[b + (o + 9) * BLOCK] * z0 + P[b + (o + 10) * BLOCK] * z1 + P[b + (o + 11) * BLOCK] * z2,
+            n[4] + P[b + (o + 12) * BLOCK] * z0 + P[b + (o + 13) * BLOCK] * z1 + P[b + (o + 14) * BLOCK] * z2,
+            n[5] + P[b + (o + 15) * BLOCK] * z0 + P[b + (o + 16) * BLOCK] * z1 + P[b + (o + 17) * BLOCK] * z2)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, exact):
     """``ClosedLoop.__call__`` of the kinematic plant and ``KinematicController._law`` (block case, constant current).
 
-    ``w`` is scratch space, shape (48,) at least: eta_E [0:6], eta_d, deta_d [6:18], u [18:24],
-    (J^-1 u, V_u) [24:30].
+    d/dt of the CG pose (a 6-tuple) at time t (s) and pose x (m, rad), for the run whose packed
+    parameters are P[b + (:) * BLOCK]. Eq. (37) as three fixed products: nu = M_p J1^T u_p + M_a J2^-1 u_a +
+    M_c J1^T v_c, where u_p, u_a are the position and angle blocks of deta_d + lambda e (eq. 38) and
+    the (6, 3) matrices M hold [Sh^-1, -Sh^-1 Shu] with the scatter to (u, v, w, p, q, r).
     """
-    R, cf, sf, ct, st = _rotation(x)
+    R, cf, sf, ct, st = _j1(x3, x4, x5, exact)
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = R
-    cx, cy, cz = fp[9], fp[10], fp[11]
-    vc0 = r00 * cx + r10 * cy + r20 * cz
-    vc1 = r01 * cx + r11 * cy + r21 * cz
-    vc2 = r02 * cx + r12 * cy + r22 * cz
-    ex, ey, ez = fp[6], fp[7], fp[8]
-    w[0] = x[0] + r00 * ex + r01 * ey + r02 * ez
-    w[1] = x[1] + r10 * ex + r11 * ey + r12 * ez
-    w[2] = x[2] + r20 * ex + r21 * ey + r22 * ez
-    w[3], w[4], w[5] = x[3], x[4], x[5]
-    reference(t, ip, fp, w, 6)
-    k, m = ip[2], ip[3]
-    for n in range(k):
-        i = ip[6 + n]
-        e = w[6 + i] - w[i]
-        if i >= 3:
-            e = e - TWO_PI * np.rint(e / TWO_PI)  # math.remainder
-        w[18 + n] = w[12 + i] + fp[n] * e
-    n = 24
-    if ip[4]:
-        u0, u1, u2 = w[18], w[19], w[20]
-        w[24] = r00 * u0 + r10 * u1 + r20 * u2
-        w[25] = r01 * u0 + r11 * u1 + r21 * u2
-        w[26] = r02 * u0 + r12 * u1 + r22 * u2
-        n = 27
-    if ip[5]:
-        a, b, c = w[n - 6], w[n - 5], w[n - 4]
-        w[n], w[n + 1], w[n + 2] = a - st * c, cf * b + sf * ct * c, -sf * b + cf * ct * c
-    for j in range(m):
-        q = ip[12 + j]
-        w[24 + k + j] = (vc0 if q == 0 else vc1 if q == 1 else vc2) if q < 3 else 0.0
-    for r in range(6):  # k + m = 6: a fixed-size product, unrolled by the compiler
-        acc = 0.0
-        for c in range(6):
-            acc += fp[23 + 6 * r + c] * w[24 + c]
-        w[30 + r] = acc
-    uu, vv, ww = w[30 + ip[18]], w[30 + ip[19]], w[30 + ip[20]]
-    p, q, r = w[30 + ip[21]], w[30 + ip[22]], w[30 + ip[23]]
-    out[row, 0] = r00 * uu + r01 * vv + r02 * ww
-    out[row, 1] = r10 * uu + r11 * vv + r12 * ww
-    out[row, 2] = r20 * uu + r21 * vv + r22 * ww
-    a = sf * q + cf * r
-    out[row, 3] = p + a * st / ct
-    out[row, 4] = cf * q - sf * r
-    out[row, 5] = a / ct
+    p, d, a = _spiral(t, P[b + 12 * BLOCK], P[b + 13 * BLOCK], P[b + 14 * BLOCK], P[b + 15 * BLOCK],
+                      P[b + 16 * BLOCK], P[b + 17 * BLOCK], exact)
+    cx, cy, cz = P[b + 9 * BLOCK], P[b + 10 * BLOCK], P[b + 11 * BLOCK]
+    n = _add_times(P, LAW + 36, b, r00 * cx + r10 * cy + r20 * cz, r01 * cx + r11 * cy + r21 * cz,
+                   r02 * cx + r12 * cy + r22 * cz, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))  # the current, J1^T v_c
+    g = 0
+    if has_pos:
+        ex, ey, ez = P[b + 6 * BLOCK], P[b + 7 * BLOCK], P[b + 8 * BLOCK]
+        u0 = d[0] + P[b + 0 * BLOCK] * (p[0] - (x0 + r00 * ex + r01 * ey + r02 * ez))
+        u1 = d[1] + P[b + 1 * BLOCK] * (p[1] - (x1 + r10 * ex + r11 * ey + r12 * ez))
+        u2 = d[2] + P[b + 2 * BLOCK] * (p[2] - (x2 + r20 * ex + r21 * ey + r22 * ez))
+        n = _add_times(P, LAW, b, r00 * u0 + r10 * u1 + r20 * u2, r01 * u0 + r11 * u1 + r21 * u2,
+                       r02 * u0 + r12 * u1 + r22 * u2, n)  # J1^T u_p
+        g = 3
+    if has_ang:
+        ang, rate = _attitude(kind, p, d, a, P[b + 20 * BLOCK], P[b + 21 * BLOCK], P[b + 22 * BLOCK])
+        e0, e1, e2 = ang[0] - x3, ang[1] - x4, ang[2] - x5
+        e0 -= TWO_PI * np.rint(e0 / TWO_PI)  # math.remainder
+        e1 -= TWO_PI * np.rint(e1 / TWO_PI)
+        e2 -= TWO_PI * np.rint(e2 / TWO_PI)
+        ua = rate[0] + P[b + g * BLOCK] * e0
+        ub = rate[1] + P[b + (g + 1) * BLOCK] * e1
+        uc = rate[2] + P[b + (g + 2) * BLOCK] * e2
+        n = _add_times(P, LAW + 18, b, ua - st * uc, cf * ub + sf * ct * uc, -sf * ub + cf * ct * uc, n)  # J2^-1 u_a
+    aa = sf * n[4] + cf * n[5]
+    return (r00 * n[0] + r01 * n[1] + r02 * n[2], r10 * n[0] + r11 * n[1] + r12 * n[2],
+            r20 * n[0] + r21 * n[1] + r22 * n[2], n[3] + aa * st / ct, cf * n[4] - sf * n[5], aa / ct)
 
 
-@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
+def kinematic_block(ts, Z, ip, P, K, s, S, D):
+    """K[s, :, b] = the closed loop's d/dt of the pose at (ts[b], Z[:, b]) for every run b of a block.
+
+    ts (nb,) s; Z (6, nb) CG poses (m, rad); ip the block's structure (N_IP,); P (N_FP * BLOCK,) the
+    runs' packed parameters, transposed (row k, run b at k * BLOCK + b); K (16, 6, nb); nb <= BLOCK;
+    S (7 * BLOCK,), D (6 * BLOCK,) scratch.
+
+    The vectorised loop reads rows of S (pose, t) and P and writes rows of D (the derivatives): three
+    arrays, rows a constant apart, so that the compiler's alias checks stay few.
+    """
+    nb = Z.shape[1]
+    has_pos, has_ang, kind = ip[4] != 0, ip[5] != 0, ip[1]
+    small = True
+    for b in range(nb):
+        phase = P[b + 13 * BLOCK] * ts[b]  # the spiral's omega t
+        if not (abs(Z[3, b]) < 1e5 and abs(Z[4, b]) < 1e5 and abs(Z[5, b]) < 1e5 and abs(phase) < 1e5):
+            small = False
+    if not (small and has_pos and not has_ang):
+        for b in range(nb):
+            K[s, 0, b], K[s, 1, b], K[s, 2, b], K[s, 3, b], K[s, 4, b], K[s, 5, b] = _law_exact(
+                ts[b], Z[0, b], Z[1, b], Z[2, b], Z[3, b], Z[4, b], Z[5, b], P, b, has_pos, has_ang, kind)
+        return
+    for i in range(6):
+        for b in range(nb):
+            S[b + i * BLOCK] = Z[i, b]
+    for b in range(nb):
+        S[b + 6 * BLOCK] = ts[b]
+    for b in range(nb):  # branch-free: vectorised
+        f = _law(S[b + 6 * BLOCK], S[b], S[b + BLOCK], S[b + 2 * BLOCK], S[b + 3 * BLOCK], S[b + 4 * BLOCK],
+                 S[b + 5 * BLOCK], P, b, True, False, 0, False)
+        for i in range(6):
+            D[b + i * BLOCK] = f[i]
+    for i in range(6):
+        for b in range(nb):
+            K[s, i, b] = D[b + i * BLOCK]
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart: one inlined copy
+def _law_exact(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind):
+    """:func:`_law` with any controlled outputs and angles (the C library's sine beyond 1e5 rad)."""
+    return _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, True)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def _sample(t, y, ip, fp, thr, is_last, acc, w):
     """The errors of E at one sample (``sample_signals`` and ``Result.metrics``), into acc."""
     R, _, _, _, _ = _rotation(y)
-    reference(t, ip, fp, w, 6)
+    reference(t, ip, fp, w, np.int64(6))
     for i in range(3):
         w[i] = y[i] + R[3 * i] * fp[6] + R[3 * i + 1] * fp[7] + R[3 * i + 2] * fp[8]
     if ip[4]:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 _TOINT = 1.5 / 2.220446049250313e-16
@@ -26,13 +27,18 @@ _C1, _C2, _C3 = 4.16666666666666019037e-02, -1.38888888888741095749e-03, 2.48015
 _C4, _C5, _C6 = -2.75573143513906633035e-07, 2.08757232129817482790e-09, -1.13596475577881948265e-11
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def sincos(x):
     """``(sin(x), cos(x))`` of an angle x (rad), each within one unit in the last place."""
     if not abs(x) < 1e5:  # large or not finite: the C library
         return math.sin(x), math.cos(x)
+    return sincos_small(x)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def sincos_small(x):
+    """:func:`sincos` for |x| < 1e5 rad, without a branch: loops over it vectorise."""
     fn = x * _INVPIO2 + _TOINT - _TOINT  # nearest integer to x / (pi/2)
-    n = int(fn)
     r = x - fn * _PIO2_1
     w = fn * _PIO2_1T
     y0 = r - w
@@ -48,11 +54,10 @@ def sincos(x):
     hz = 0.5 * z
     wc = 1.0 - hz
     c = wc + (((1.0 - wc) - hz) + (z * rc - y0 * y1))
-    q = n & 3
-    if q == 0:
-        return s, c
-    if q == 1:
-        return c, -s
-    if q == 2:
-        return -s, -c
-    return -c, s
+    # quadrant q = fn mod 4: (s, c), (c, -s), (-s, -c), (-c, s); in floating point (no call to int()
+    # is left in a loop for the vectoriser to trip on)
+    q = fn - 4.0 * np.floor(fn * 0.25)
+    swap = q == 1.0 or q == 3.0
+    sin_sign = -1.0 if q >= 2.0 else 1.0
+    cos_sign = -1.0 if (q - 0.5) * (q - 2.5) < 0.0 else 1.0  # q in {1, 2}
+    return sin_sign * (c if swap else s), cos_sign * (s if swap else c)

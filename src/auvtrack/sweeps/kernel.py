@@ -30,7 +30,7 @@ import math
 
 import numpy as np
 
-__all__ = ["available", "supports", "pack", "set_gain", "integrate_batch", "rhs", "use_threads", "OUTPUTS",
+__all__ = ["available", "supports", "pack", "set_gain", "integrate_batch", "rhs", "cores", "OUTPUTS",
            "METHOD_CODES", "SLOTS"]
 
 METHOD_CODES = {"RK45": 0, "DOP853": 1}
@@ -39,7 +39,7 @@ ATTITUDE_CODES = {"LookAt": 0, "Tangent": 1, "Fixed": 2}
 #: Columns of the kernel's output per run.
 OUTPUTS = ("status", "t_end", "nfev", "steps", "pos_final", "pos_max", "phi_final", "phi_max", "theta_final",
            "theta_max", "psi_final", "psi_max", "xe_end", "ye_end", "ze_end")
-N_FP = 64
+N_FP = 128
 N_IP = 40
 
 
@@ -92,7 +92,8 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
     ip: path, attitude, k, m, has_pos, has_ang, controlled[6], unactuated[6], scatter[6], method,
     max_steps, kind (0: this kinematic loop).
-    fp: gains[6], r_E[3], current[3], path[8], attitude[3], combine[(k+m)^2], sim[6].
+    fp: gains[6], r_E[3], current[3], path[8], attitude[3], sim [59:64], the law's matrices [64:118]
+    (:data:`~._kernel_numba.LAW`).
     """
     a = scenario.actuation
     ctrl, act, unact = a.controlled, a.actuated, a.unactuated
@@ -116,12 +117,25 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         fp[20:23] = att.point
     elif ip[1] == 2:
         fp[20:23] = att.angles
+    from ._kernel_numba import LAW
+
+    # eq. (37): V_a = Sh^-1 (J[he, he]^-1 u) - Sh^-1 Shu V_u, then (V_a, V_u) scattered to (u, v, w, p, q, r)
     combine = np.eye(k + m)
     sh_inv = np.linalg.inv(a.sh)
     combine[:k, :k] = sh_inv
     if m:
         combine[:k, k:] = -sh_inv @ a.shu
-    fp[23:23 + (k + m) ** 2] = combine.ravel()
+    g = combine[[order.index(j) for j in range(6)]]
+    law = np.zeros((3, 6, 3))  # from J1^T u, from J2^-1 u, from the current in body axes
+    g0 = 3 * ip[4]
+    if ip[4]:
+        law[0] = g[:, 0:3]
+    if ip[5]:
+        law[1] = g[:, g0:g0 + 3]
+    for j, q in enumerate(unact):
+        if q < 3:  # an unactuated linear velocity drifts with the current; an angular one is zero
+            law[2][:, q] = g[:, k + j]
+    fp[LAW:LAW + 54] = law.ravel()
     pack_simulation(scenario, ip, fp)
     return np.array(scenario.initial_pose, dtype=float), ip, fp
 
@@ -139,6 +153,8 @@ def pack_simulation(scenario, ip: np.ndarray, fp: np.ndarray) -> None:
     ip[25] = sim.max_steps
 
 
+#: Blocks of runs in a part of a batch handed to one thread.
+PART_BLOCKS = 2
 #: Where :mod:`.bulk` writes a varied key's components: ``("x0" or "fp", first index)``.
 SLOTS = {"current.velocity": ("fp", 9), "initial.position": ("x0", 0), "initial.attitude": ("x0", 3)}
 
@@ -196,21 +212,34 @@ def warm() -> None:
     integrate_batch(x0[None], ip[None], fp[None])
 
 
-def use_threads(threads: int | None) -> None:
-    """Let ``threads`` Numba threads (all when None) share the runs of the next batches."""
-    import numba
+def cores() -> int:
+    """The cores this process may run on."""
+    import os
 
-    most = int(numba.config.NUMBA_NUM_THREADS)  # type: ignore[attr-defined]
-    numba.set_num_threads(most if threads is None else max(1, min(threads, most)))
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
 
 
-def rhs(t: float, x: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> np.ndarray:
-    """The compiled right-hand side at one state: d/dt of the CG pose, shape (6,)."""
+def rhs(t, x: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> np.ndarray:
+    """The compiled right-hand side: d/dt of the CG pose, shape (6,), or (n, 6) for n states at once.
+
+    ``t`` (s) and ``x`` (m, rad) one time and pose (6,), or n <= ``BLOCK`` of each ((n,), (n, 6)),
+    evaluated together as a block of the integrator does (on the vector lanes when only E's position is
+    controlled); ``fp`` one run's parameters (N_FP,) for all.
+    """
     from . import _kernel_numba
 
-    out = np.empty((1, 6))
-    _kernel_numba.rhs(float(t), np.asarray(x, dtype=float), ip, fp, out, 0, np.empty(48))
-    return out[0]
+    x = np.asarray(x, dtype=float)
+    states = x.reshape(-1, 6)
+    n, block = len(states), _kernel_numba.BLOCK
+    if n > block:
+        raise ValueError(f"at most {block} states at once, got {n}")
+    times = np.broadcast_to(np.asarray(t, dtype=float), (n,)).copy()
+    transposed = np.zeros((len(fp), block))
+    transposed[:, :n] = np.asarray(fp, dtype=float)[:, None]
+    out = np.empty((1, 6, n))
+    _kernel_numba.kinematic_block(times, np.ascontiguousarray(states.T), ip, transposed.ravel(), out, 0,
+                                  np.zeros(7 * block), np.zeros(6 * block))
+    return out[0].T.reshape(x.shape)
 
 
 def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int | None = None) -> np.ndarray:
@@ -223,7 +252,7 @@ def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int
     ip, fp : ndarray, shape (n, N_IP), (n, N_FP)
         :func:`pack` (or :func:`~auvtrack.sweeps.dynamic_kernel.pack`) of each run.
     threads : int, optional
-        Numba threads sharing the runs (default: all, one per core).
+        Threads sharing the runs (default: one per core). The compiled code releases the GIL.
 
     Returns
     -------
@@ -233,12 +262,31 @@ def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int
         nfev, steps, final and max-over-the-last-90 % errors of E (position norm, m; each angle, rad; NaN when not
         controlled), E's final position (m).
     """
-    rk, dop = _tableaux()
-    out = np.full((len(x0), len(OUTPUTS)), np.nan)
-    use_threads(threads)
-    import numba
+    from concurrent.futures import ThreadPoolExecutor
 
-    with numba.parallel_chunksize(2):  # runs handed to the threads two at a time: a busy core holds up no one
-        _compiled().integrate_batch(np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(ip),
-                                    np.ascontiguousarray(fp), *rk, *dop, math.radians(89.9), out)
+    rk, dop = _tableaux()
+    x0, ip, fp = np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(ip), np.ascontiguousarray(fp)
+    out = np.full((len(x0), len(OUTPUTS)), np.nan)
+    compiled = _compiled()
+    # the compiled blocks advance runs of one structure (ip) together: group the runs by theirs, and
+    # hand the groups' parts of PART_BLOCKS blocks to the threads as they come free
+    _, group = np.unique(ip, axis=0, return_inverse=True)
+    group = group.ravel()
+    order = np.argsort(group, kind="stable")
+    bounds = np.flatnonzero(np.diff(group[order])) + 1
+    size = PART_BLOCKS * compiled.BLOCK
+    parts = [rows[i:i + size] for rows in np.split(order, bounds) for i in range(0, len(rows), size)]
+
+    def integrate(rows: np.ndarray) -> None:
+        part = np.empty((len(rows), len(OUTPUTS)))
+        compiled.integrate_batch(x0[rows], ip[rows], fp[rows], *rk, *dop, math.radians(89.9), part)
+        out[rows] = part
+
+    workers = max(1, min(threads or cores(), len(parts)))
+    if workers == 1:
+        for rows in parts:
+            integrate(rows)
+    else:
+        with ThreadPoolExecutor(workers) as pool:
+            list(pool.map(integrate, parts))
     return out
