@@ -86,16 +86,26 @@ seed = 2
         assert (a["status"], a["nfev"], a["steps"]) == (b["status"], b["nfev"], b["steps"])
         for c in ("xe_end", "ye_end", "ze_end", "position_error_m.final", "position_error_m.max_last_90pct"):
             assert a[c] == pytest.approx(b[c], rel=1e-9, abs=1e-9), c
-    # a run that reaches gimbal lock in the kernel is re-made by simulate, with its exact message
+    # runs that reach gimbal lock stop in the kernel where simulate stops them, with its message and the
+    # metrics of the samples up to there (the threshold of the last 90 % is the shorter run's)
     lock = spec_of_lock()
-    row = run_chunk(lock, [0], engine="auto")[0]
-    assert row["status"] == "failed" and row["engine"] == "scipy" and "gimbal lock" in row["message"]
+    fast = run_chunk(lock, range(lock.total), engine="auto")
+    slow = run_chunk(lock, range(lock.total), engine="scipy")
+    for a, b in zip(fast, slow):
+        assert a["engine"] == "compiled" and a["status"] == b["status"] == "failed"
+        assert a["message"] == b["message"] and "gimbal lock" in a["message"]
+        assert (a["nfev"], a["steps"], a["t_end"]) == (b["nfev"], b["steps"], b["t_end"])
+        for c in ("xe_end", "ye_end", "ze_end", "position_error_m.final", "position_error_m.max_last_90pct",
+                  "theta_error_rad.final", "theta_error_rad.max_last_90pct", "psi_error_rad.max_last_90pct"):
+            assert a[c] == pytest.approx(b[c], rel=1e-9, abs=1e-9), c
 
 
 def spec_of_lock():
     text = builtin_text("exercise1").replace('attitude = "look-at"\nlook_at = [0.0, 0.0, 0.0]',
                                              'attitude = "fixed"\nfixed = [0.0, 1.5707, 0.0]')
-    text = text.replace("t_final = 200.0", "t_final = 20.0") + '\n[sweep]\n[sweep.vary]\n"controller.gain" = [1.0]\n'
+    # locks at 6.9 s (gain 1) and sooner: within the first 10 % of a 100 s run, whose samples the kernel keeps apart
+    text = (text.replace("t_final = 200.0", "t_final = 100.0")
+            + '\n[sweep]\n[sweep.vary]\n"controller.gain" = [1.0, 3.0]\n')
     return parse_sweep(tomllib.loads(text), "lock")
 
 

@@ -50,6 +50,12 @@ class Integration:
     steps: int
 
 
+def gimbal_lock_message(theta: float, t_end: float) -> str:
+    """What a run stopped at gimbal lock says: the pitch limit reached, ``theta`` (rad), at ``t_end`` (s)."""
+    return (f"gimbal lock: theta reached {math.degrees(theta):.4g} deg at t = {t_end:.6g} s "
+            "(J2 is singular at theta = +-90 deg)")
+
+
 def _past_limit(t, piece, sign, limit):
     return sign * piece(t)[4] - limit
 
@@ -119,10 +125,7 @@ def integrate(
                 sign = math.copysign(1.0, solver.y[4])
                 t_end = brentq(_past_limit, t_prev, solver.t, args=(piece, sign, pitch_limit), xtol=1e-12)
                 status = "failed"
-                message = (
-                    f"gimbal lock: theta reached {math.degrees(sign * pitch_limit):.4g} deg at "
-                    f"t = {t_end:.6g} s (J2 is singular at theta = +-90 deg)"
-                )
+                message = gimbal_lock_message(sign * pitch_limit, t_end)
                 break
             if len(pieces) >= max_steps and solver.status == "running":
                 status = "failed"

@@ -154,15 +154,16 @@ def _initial(x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P):
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def integrate_block(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD, pitch_limit, out,
-                    K, Y, YN, Z, Q, F, sf, si, w, acc, xb, kb, ys, P):
+                    K, Y, YN, Z, Q, F, sf, si, w, acc, xb, kb, ys, P, hist):
     """``integrate`` (SciPy's RK45 or DOP853 stepping, as solve_ivp) and the metrics of the samples, per run.
 
-    x0 (nb, nx), ip (nb, N_IP), fp (nb, N_FP), out (nb, 15): the block's runs (one ip structure).
+    x0 (nb, nx), ip (nb, N_IP), fp (nb, N_FP), out (nb, 18): the block's runs (one ip structure).
     Work arrays (the caller's: this function makes no array): K (16, nx, nb) stages; Y, YN, Z
     (nx, nb) state, new state, stage state; Q (nx, 4, nb), F (7, nx, nb) dense output; sf (8, nb),
-    si (8, nb) per-run scalars; w (nb, W_SIZE) scratch; acc (nb, 11) metrics; xb (nx,), kb (1, nx),
-    ys (nx,); P ((N_FP + 13) * BLOCK,) the parameters transposed, for the kinematic block (row k at
-    k * BLOCK), then its scratch rows.
+    si (8, nb) per-run scalars; w (nb, W_SIZE) scratch; acc (nb, 14) metrics (``_sample``, then the
+    time of a gimbal lock and the limit reached); hist (nb, n, 4) the errors of the first 10 % of the
+    samples; xb (nx,), kb (1, nx), ys (nx,); P ((N_FP + 13) * BLOCK,) the parameters transposed, for
+    the kinematic block (row k at k * BLOCK), then its scratch rows.
     """
     nx, nb = Y.shape
     method = ip[0, 24]
@@ -179,7 +180,7 @@ def integrate_block(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, d
                 P[b + i * BLOCK] = fp[b, i]
         for i in range(w.shape[1]):
             w[b, i] = 0.0
-        for i in range(11):
+        for i in range(acc.shape[1]):
             acc[b, i] = -np.inf if i in (1, 3, 5, 7) else np.nan
     _initial(x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P)
     live = nb
@@ -273,13 +274,14 @@ def integrate_block(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, d
                         F[3 + r, i, b] *= sf[_H, b]
         for b in range(nb):
             if si[_ACC, b]:
-                live -= _advance(b, method, ns, ip[b], fp[b], pitch_limit, K, Y, YN, Q, F, sf, si, w[b], acc[b], ys)
+                live -= _advance(b, method, ns, ip[b], fp[b], pitch_limit, K, Y, YN, Q, F, sf, si, w[b], acc[b], ys,
+                                 hist[b])
     for b in range(nb):
         out[b, 0] = si[_STATUS, b]
         out[b, 1] = sf[_T, b]
         out[b, 2] = si[_NFEV, b]
         out[b, 3] = si[_STEPS, b]
-        for i in range(11):
+        for i in range(acc.shape[1]):
             out[b, 4 + i] = acc[b, i]
 
 
@@ -319,21 +321,42 @@ def _error_norms(method, K, Y, YN, rkE, dE3, dE5, ns, fp, sf, Z):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
-def _advance(b, method, ns, ip, fp, pitch_limit, K, Y, YN, Q, F, sf, si, w, acc, ys):
-    """Run b's accepted step: its samples, then t, y, f <- the step's end; 1 when the run ends there."""
+def _advance(b, method, ns, ip, fp, pitch_limit, K, Y, YN, Q, F, sf, si, w, acc, ys, hist):
+    """Run b's accepted step: its samples, then t, y, f <- the step's end; 1 when the run ends there.
+
+    At gimbal lock (|theta| >= pitch_limit at the step's end) the run stops where theta reaches the
+    limit on the dense output, as ``integrate`` does (acc[12]); its metrics are those of the samples
+    up to there, with that shorter run's threshold of the last 90 %.
+    """
     nx = Y.shape[0]
     t, t_new = sf[_T, b], sf[_TNEW, b]
     t_final, dt = fp[59], fp[63]
     n_samples = si[_NSAMP, b]
     thr = 0.1 * min((n_samples - 1) * dt, t_final)
     h_dense = t_new - t
+    t_stop = t_new
+    locked = abs(YN[4, b]) >= pitch_limit
+    if locked:  # bisection on theta(t) = +-limit (brentq's root to 1e-12 in integrate)
+        limit = math.copysign(pitch_limit, YN[4, b])
+        lo, hi = t, t_new
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            if mid <= lo or mid >= hi:
+                break
+            _dense(method, (mid - t) / h_dense, Y, b, h_dense, Q, F, ys)
+            if (ys[4] - limit) * limit >= 0:
+                hi = mid
+            else:
+                lo = mid
+        t_stop = hi
+        acc[12], acc[13] = hi, limit
     while si[_NEXT, b] < n_samples:
         k = si[_NEXT, b]
         ts = min(k * dt, t_final)
-        if ts > t_new:
+        if ts > t_stop:
             break
         _dense(method, (ts - t) / h_dense, Y, b, h_dense, Q, F, ys)
-        _sample(ts, ys, ip, fp, thr, k == n_samples - 1, acc, w)
+        _sample(ts, ys, ip, fp, thr, acc, w, hist, k)
         si[_NEXT, b] = k + 1
     if method == 1:
         si[_NFEV, b] += 3
@@ -343,8 +366,9 @@ def _advance(b, method, ns, ip, fp, pitch_limit, K, Y, YN, Q, F, sf, si, w, acc,
     for i in range(nx):
         Y[i, b] = YN[i, b]
         K[0, i, b] = K[ns, i, b]
-    if abs(Y[4, b]) >= pitch_limit:
+    if locked:
         si[_STATUS, b] = 1
+        _shorter_tail(acc, hist, dt, si[_NEXT, b])
     elif w[FLAG] != 0.0:  # the right-hand side left what the kernel covers (a thruster limit)
         si[_STATUS, b] = 4
     elif t_new >= t_final:
@@ -352,6 +376,19 @@ def _advance(b, method, ns, ip, fp, pitch_limit, K, Y, YN, Q, F, sf, si, w, acc,
     elif si[_STEPS, b] >= ip[25]:
         si[_STATUS, b] = 2
     return 0 if si[_STATUS, b] == -1 else 1
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _shorter_tail(acc, hist, dt, n):
+    """The maxima over the last 90 % of a run stopped after n samples: with the samples before the full
+    run's threshold (kept in hist) that are past the shorter run's, 0.1 (n - 1) dt."""
+    thr = 0.1 * (n - 1) * dt
+    for k in range(min(n, hist.shape[0])):
+        if k * dt >= thr:
+            for j in range(4):
+                v = hist[k, j]
+                if v == v and not v <= acc[1 + 2 * j]:  # NaN: not controlled
+                    acc[1 + 2 * j] = v
 
 
 @njit(cache=True, error_model="numpy", nogil=True)
@@ -366,8 +403,12 @@ def integrate_batch(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, d
     for lo in range(0, n, BLOCK):
         hi = min(n, lo + BLOCK)
         nb = hi - lo
+        first = 0  # samples before the threshold of the last 90 %, at most
+        for r in range(lo, hi):
+            first = max(first, int(0.1 * fp[r, 59] / fp[r, 63]) + 2)
         integrate_block(x0[lo:hi], ip[lo:hi], fp[lo:hi], rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD,
                         pitch_limit, out[lo:hi], np.zeros((16, nx, nb)), np.empty((nx, nb)), np.empty((nx, nb)),
                         np.empty((nx, nb)), np.empty((nx, 4, nb)), np.empty((7, nx, nb)), np.zeros((8, nb)),
-                        np.zeros((8, nb), np.int64), np.empty((nb, W_SIZE)), np.empty((nb, 11)), np.empty(nx),
-                        np.empty((1, nx)), np.empty(nx), np.zeros((fp.shape[1] + 13) * BLOCK))
+                        np.zeros((8, nb), np.int64), np.empty((nb, W_SIZE)), np.empty((nb, 14)), np.empty(nx),
+                        np.empty((1, nx)), np.empty(nx), np.zeros((fp.shape[1] + 13) * BLOCK),
+                        np.full((nb, first, 4), np.nan))

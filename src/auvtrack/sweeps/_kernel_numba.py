@@ -195,12 +195,19 @@ def _law_exact(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
-def _sample(t, y, ip, fp, thr, is_last, acc, w):
-    """The errors of E at one sample (``sample_signals`` and ``Result.metrics``), into acc."""
+def _sample(t, y, ip, fp, thr, acc, w, hist, k):
+    """The errors of E at sample k, time t (``sample_signals`` and ``Result.metrics``), into acc.
+
+    acc: final and running maximum over t >= thr of the position error (m) [0:2] and of each angle's
+    (rad) [2:8], E's position [8:11], the sample's time [11]. The errors of the samples before thr go
+    to hist[k] (position, phi, theta, psi), while it has room: a run that stops early (gimbal lock) has
+    a shorter run's threshold.
+    """
     R, _, _, _, _ = _rotation(y)
     reference(t, ip, fp, w, np.int64(6))
     for i in range(3):
         w[i] = y[i] + R[3 * i] * fp[6] + R[3 * i + 1] * fp[7] + R[3 * i + 2] * fp[8]
+    before = t < thr and k < hist.shape[0]
     if ip[4]:
         s = 0.0
         for i in range(3):
@@ -210,6 +217,8 @@ def _sample(t, y, ip, fp, thr, is_last, acc, w):
         acc[0] = v
         if t >= thr and not v <= acc[1]:
             acc[1] = v
+        if before:
+            hist[k, 0] = v
     if ip[5]:
         for i in range(3):
             e = w[9 + i] - y[3 + i]
@@ -217,7 +226,6 @@ def _sample(t, y, ip, fp, thr, is_last, acc, w):
             acc[2 + 2 * i] = e
             if t >= thr and not e <= acc[3 + 2 * i]:
                 acc[3 + 2 * i] = e
-    if is_last:
-        acc[8], acc[9], acc[10] = w[0], w[1], w[2]
-
-
+            if before:
+                hist[k, 1 + i] = e
+    acc[8], acc[9], acc[10], acc[11] = w[0], w[1], w[2], t

@@ -38,7 +38,7 @@ PATH_CODES = {"Spiral": 0}
 ATTITUDE_CODES = {"LookAt": 0, "Tangent": 1, "Fixed": 2}
 #: Columns of the kernel's output per run.
 OUTPUTS = ("status", "t_end", "nfev", "steps", "pos_final", "pos_max", "phi_final", "phi_max", "theta_final",
-           "theta_max", "psi_final", "psi_max", "xe_end", "ye_end", "ze_end")
+           "theta_max", "psi_final", "psi_max", "xe_end", "ye_end", "ze_end", "t_sample", "t_lock", "theta_lock")
 N_FP = 128
 N_IP = 40
 
@@ -260,7 +260,8 @@ def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int
         Per run: status (0 ok, 1 gimbal lock, 2 step limit, 3 step too small or
         not finite, 4 left what the kernel covers: a thrust limit), t_end (s),
         nfev, steps, final and max-over-the-last-90 % errors of E (position norm, m; each angle, rad; NaN when not
-        controlled), E's final position (m).
+        controlled), E's position at the last sample (m), the last sample's time (s), and at gimbal lock
+        the time theta reached the limit (s) and that limit, signed (rad; NaN otherwise).
     """
     from concurrent.futures import ThreadPoolExecutor
 

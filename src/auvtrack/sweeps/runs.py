@@ -14,6 +14,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from ..errors import ConfigError
+from ..integrate import gimbal_lock_message
 from .spec import SweepSpec
 
 __all__ = ["run_one", "run_chunk", "flatten_metrics", "STATUSES", "END_COLUMNS", "ENGINES"]
@@ -190,7 +191,11 @@ def _per_run(spec: SweepSpec, rows: list[dict[str, Any]], engine: str, threads: 
 
 def _kernel_rows(module, spec: SweepSpec, rows: list[dict[str, Any]], he: list, x0, ip, fp,
                  threads: int | None) -> None:
-    """Integrate packed runs in ``module``'s kernel and fill their rows; a run not "ok" there is re-made by simulate."""
+    """Integrate packed runs in ``module``'s kernel and fill their rows.
+
+    A run that ends "ok" or at gimbal lock there has the row ``simulate`` gives it (same steps, same
+    samples); any other is re-made by simulate, for SciPy's exact message.
+    """
     if not rows:
         return
     start = time.perf_counter()
@@ -198,8 +203,13 @@ def _kernel_rows(module, spec: SweepSpec, rows: list[dict[str, Any]], he: list, 
     each = (time.perf_counter() - start) / len(rows)
     for row, mask, values in zip(rows, he, out):
         v = dict(zip(module.OUTPUTS, values.tolist()))
-        if v["status"] != 0:  # gimbal lock, step limit, saturation, ...: SciPy's run gives the exact time and message
+        if v["status"] == 0:
+            row.update(status="ok", message="completed")
+        elif v["status"] == 1:  # stopped at gimbal lock, as integrate stops it: the samples up to there
+            row.update(status="failed", message=gimbal_lock_message(v["theta_lock"], v["t_lock"]))
+            v["t_end"] = v["t_sample"]
+        else:  # step limit, step too small, a thrust limit: SciPy's run gives the exact time and message
             _simulated(row, spec.scenario(row["run"]))
             continue
-        row.update(status="ok", message="completed", engine="compiled", wall_time_s=each)
+        row.update(engine="compiled", wall_time_s=each)
         row.update(module.row_metrics(v, mask))
