@@ -100,5 +100,6 @@ seed = 3
         assert (a["nfev"], a["steps"]) == (b["nfev"], b["steps"])
         for c in ("xe_end", "ye_end", "ze_end"):
             assert a[c] == pytest.approx(b[c], abs=1e-6), c
-        for c in ("position_error_m.final", "position_error_m.max_last_90pct"):
+        for c in ("position_error_m.final", "position_error_m.max_last_90pct", "thrust.peak_fraction",
+                  "thrust.time_saturated_s"):
             assert a[c] == pytest.approx(b[c], rel=1e-6, abs=1e-9), c

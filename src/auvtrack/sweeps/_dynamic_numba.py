@@ -23,6 +23,8 @@ limits (8 + 8) at ``ALLOC``. ``ip``: k [2], controlled [6:12], unactuated
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -252,3 +254,21 @@ def dynamic_rhs(t, x, ip, fp, out, row, w):
     out[row, 3] = p + b * st / ct
     out[row, 4] = cf * q - sf * r
     out[row, 5] = b / ct
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
+def thrust_fraction(t, x, ip, fp, w, out):
+    """The largest thrust at (t, x) as a fraction of its limit, ``max(f / max_thrust, f / min_thrust)``
+    over the thrusters with finite limits (``Result.thrust``), or NaN when none has; out (1, 12) scratch.
+
+    Through :func:`dynamic_rhs`: a thrust outside its limits sets w[-1], as in the integration.
+    """
+    dynamic_rhs(t, x, ip, fp, out, 0, w)
+    peak = np.nan
+    for j in range(ip[27]):
+        lo, hi, f = fp[ALLOC + 96 + j], fp[ALLOC + 104 + j], w[32 + j]
+        if math.isfinite(lo) and math.isfinite(hi):
+            v = max(f / hi if hi != 0 else 0.0, f / lo if lo != 0 else 0.0)
+            if not v <= peak:
+                peak = v
+    return peak

@@ -20,7 +20,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ._dynamic_numba import dynamic_rhs
+from ._dynamic_numba import dynamic_rhs, thrust_fraction
 from ._kernel_numba import BLOCK, _sample, kinematic_block
 
 #: ip[KIND]: 0 kinematic, 1 dynamic.
@@ -157,13 +157,13 @@ def integrate_block(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, d
                     K, Y, YN, Z, Q, F, sf, si, w, acc, xb, kb, ys, P, hist):
     """``integrate`` (SciPy's RK45 or DOP853 stepping, as solve_ivp) and the metrics of the samples, per run.
 
-    x0 (nb, nx), ip (nb, N_IP), fp (nb, N_FP), out (nb, 18): the block's runs (one ip structure).
+    x0 (nb, nx), ip (nb, N_IP), fp (nb, N_FP), out (nb, 19): the block's runs (one ip structure).
     Work arrays (the caller's: this function makes no array): K (16, nx, nb) stages; Y, YN, Z
     (nx, nb) state, new state, stage state; Q (nx, 4, nb), F (7, nx, nb) dense output; sf (8, nb),
-    si (8, nb) per-run scalars; w (nb, W_SIZE) scratch; acc (nb, 14) metrics (``_sample``, then the
-    time of a gimbal lock and the limit reached); hist (nb, n, 4) the errors of the first 10 % of the
-    samples; xb (nx,), kb (1, nx), ys (nx,); P ((N_FP + 13) * BLOCK,) the parameters transposed, for
-    the kinematic block (row k at k * BLOCK), then its scratch rows.
+    si (8, nb) per-run scalars; w (nb, W_SIZE) scratch; acc (nb, 15) metrics (``_sample``, then the
+    time of a gimbal lock and the limit reached, the thrusts' peak fraction); xb (nx,), kb (1, nx),
+    ys (nx,); P ((N_FP + 13) * BLOCK,) the parameters transposed, for the kinematic block (row k at
+    k * BLOCK), then its scratch rows; hist (nb, n, 4) the errors of the first 10 % of the samples.
     """
     nx, nb = Y.shape
     method = ip[0, 24]
@@ -181,7 +181,7 @@ def integrate_block(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, d
         for i in range(w.shape[1]):
             w[b, i] = 0.0
         for i in range(acc.shape[1]):
-            acc[b, i] = -np.inf if i in (1, 3, 5, 7) else np.nan
+            acc[b, i] = -np.inf if i in (1, 3, 5, 7, 14) else np.nan
     _initial(x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P)
     live = nb
     while live > 0:
@@ -275,7 +275,7 @@ def integrate_block(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, d
         for b in range(nb):
             if si[_ACC, b]:
                 live -= _advance(b, method, ns, ip[b], fp[b], pitch_limit, K, Y, YN, Q, F, sf, si, w[b], acc[b], ys,
-                                 hist[b])
+                                 hist[b], kb)
     for b in range(nb):
         out[b, 0] = si[_STATUS, b]
         out[b, 1] = sf[_T, b]
@@ -321,12 +321,13 @@ def _error_norms(method, K, Y, YN, rkE, dE3, dE5, ns, fp, sf, Z):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
-def _advance(b, method, ns, ip, fp, pitch_limit, K, Y, YN, Q, F, sf, si, w, acc, ys, hist):
+def _advance(b, method, ns, ip, fp, pitch_limit, K, Y, YN, Q, F, sf, si, w, acc, ys, hist, kb):
     """Run b's accepted step: its samples, then t, y, f <- the step's end; 1 when the run ends there.
 
     At gimbal lock (|theta| >= pitch_limit at the step's end) the run stops where theta reaches the
     limit on the dense output, as ``integrate`` does (acc[12]); its metrics are those of the samples
-    up to there, with that shorter run's threshold of the last 90 %.
+    up to there, with that shorter run's threshold of the last 90 %. A dynamic run's samples also give
+    its thrusts' peak fraction of their limits (acc[14]).
     """
     nx = Y.shape[0]
     t, t_new = sf[_T, b], sf[_TNEW, b]
@@ -357,6 +358,10 @@ def _advance(b, method, ns, ip, fp, pitch_limit, K, Y, YN, Q, F, sf, si, w, acc,
             break
         _dense(method, (ts - t) / h_dense, Y, b, h_dense, Q, F, ys)
         _sample(ts, ys, ip, fp, thr, acc, w, hist, k)
+        if ip[KIND] == 1:  # the thrust the run's row reports: its peak fraction of the limits
+            f = thrust_fraction(ts, ys, ip, fp, w, kb)
+            if not f <= acc[14]:
+                acc[14] = f
         si[_NEXT, b] = k + 1
     if method == 1:
         si[_NFEV, b] += 3
@@ -409,6 +414,6 @@ def integrate_batch(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, d
         integrate_block(x0[lo:hi], ip[lo:hi], fp[lo:hi], rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD,
                         pitch_limit, out[lo:hi], np.zeros((16, nx, nb)), np.empty((nx, nb)), np.empty((nx, nb)),
                         np.empty((nx, nb)), np.empty((nx, 4, nb)), np.empty((7, nx, nb)), np.zeros((8, nb)),
-                        np.zeros((8, nb), np.int64), np.empty((nb, W_SIZE)), np.empty((nb, 14)), np.empty(nx),
+                        np.zeros((8, nb), np.int64), np.empty((nb, W_SIZE)), np.empty((nb, 15)), np.empty(nx),
                         np.empty((1, nx)), np.empty(nx), np.zeros((fp.shape[1] + 13) * BLOCK),
                         np.full((nb, first, 4), np.nan))

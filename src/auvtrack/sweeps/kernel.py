@@ -38,7 +38,8 @@ PATH_CODES = {"Spiral": 0}
 ATTITUDE_CODES = {"LookAt": 0, "Tangent": 1, "Fixed": 2}
 #: Columns of the kernel's output per run.
 OUTPUTS = ("status", "t_end", "nfev", "steps", "pos_final", "pos_max", "phi_final", "phi_max", "theta_final",
-           "theta_max", "psi_final", "psi_max", "xe_end", "ye_end", "ze_end", "t_sample", "t_lock", "theta_lock")
+           "theta_max", "psi_final", "psi_max", "xe_end", "ye_end", "ze_end", "t_sample", "t_lock", "theta_lock",
+           "thrust_peak_fraction")
 N_FP = 128
 N_IP = 40
 
@@ -176,6 +177,8 @@ def row_metrics(v: dict[str, float], he) -> dict[str, float]:
         if he[3 + i]:
             row.update({f"{name}_error_rad.final": v[f"{name}_final"],
                         f"{name}_error_rad.max_last_90pct": v[f"{name}_max"]})
+    if math.isfinite(v["thrust_peak_fraction"]):  # a dynamic run the kernel made never saturated
+        row.update({"thrust.peak_fraction": v["thrust_peak_fraction"], "thrust.time_saturated_s": 0.0})
     return row
 
 
@@ -261,7 +264,8 @@ def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int
         not finite, 4 left what the kernel covers: a thrust limit), t_end (s),
         nfev, steps, final and max-over-the-last-90 % errors of E (position norm, m; each angle, rad; NaN when not
         controlled), E's position at the last sample (m), the last sample's time (s), and at gimbal lock
-        the time theta reached the limit (s) and that limit, signed (rad; NaN otherwise).
+        the time theta reached the limit (s) and that limit, signed (rad; NaN otherwise), and for a dynamic
+        run the largest thrust at the samples as a fraction of its limit (-inf for a kinematic run).
     """
     from concurrent.futures import ThreadPoolExecutor
 
