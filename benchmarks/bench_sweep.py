@@ -6,7 +6,7 @@
    ``simulate``: integration, evaluations, the cost of one in Python.
 2. The compiled kernel: its first call in this process (loading it from the
    disk cache, or compiling it), then the integration alone, on one thread
-   (CPU time per run and per evaluation) and on every core (prange).
+   (CPU time per run and per evaluation) and on every core (a thread each).
 3. A sweep of RUNS runs (default 10,000; target: at most 20 s on 2 cores) with
    the current and the start varied, in this process (the kernel's threads on
    every core), then on a LocalCluster of 2 single-threaded workers (start-up
@@ -63,8 +63,6 @@ def load() -> str:
 
 def kernel_alone(sc, pack, runs: int) -> None:
     """First call, then one thread (CPU time) and every core (wall time) on ``runs`` copies of one run."""
-    import numba
-
     x0, ip, fp = pack(sc)
     start = time.perf_counter()
     first = kernel.integrate_batch(x0[None], ip[None], fp[None])[0]
@@ -79,7 +77,7 @@ def kernel_alone(sc, pack, runs: int) -> None:
     every = (time.perf_counter() - start) / runs
     print(f"  kernel: first call {warm:.2f} s (loaded from the disk cache, or compiled); one thread {one * 1e3:.2f} "
           f"ms CPU a run ({one / nfev * 1e9:.0f} ns an evaluation, {int(nfev)} evaluations); "
-          f"{numba.get_num_threads()} threads {every * 1e3:.2f} ms wall a run {load()}")
+          f"{kernel.cores()} threads {every * 1e3:.2f} ms wall a run {load()}")
 
 
 def sweep_here(text: str, name: str) -> None:

@@ -17,8 +17,8 @@ whole runs to :func:`~auvtrack.simulate.simulate` to 1e-6 (E's final position).
 Coverage (:func:`supports`): kinematic model; he taking the position and angle
 blocks whole or not at all; the spiral path; look-at, tangent and fixed
 attitudes; a constant current; methods RK45 and DOP853. Anything else, and any
-run that does not end "ok" here (its message is SciPy's), is made by
-:func:`~auvtrack.simulate.simulate`.
+run that ends here other than "ok" or at gimbal lock (a step limit, a failed
+step: its message is SciPy's), is made by :func:`~auvtrack.simulate.simulate`.
 
 Compiled on first use and cached on disk (``cache=True``, in ``__pycache__`` or
 ``NUMBA_CACHE_DIR``).
