@@ -151,3 +151,20 @@ seed = 1
         for key, value in a.items():
             if key != "wall_time_s":
                 assert value == b[key], key
+
+
+def test_an_edited_sibling_makes_the_kernels_that_hold_its_code_newer(tmp_path):
+    import os
+
+    from auvtrack.sweeps._cache import USES, freshen
+
+    for name in {n for target, used in USES for n in (target, *used)}:
+        (tmp_path / name).write_text("")
+        os.utime(tmp_path / name, (1000.0, 1000.0))
+    os.utime(tmp_path / "_trig_numba.py", (2000.0, 2000.0))  # the sine and cosine edited
+    freshen(tmp_path)
+    for target in ("_kernel_numba.py", "_dynamic_numba.py", "_integrator_numba.py"):
+        assert (tmp_path / target).stat().st_mtime > 2000.0, target
+    before = {n: (tmp_path / n).stat().st_mtime for n in ("_kernel_numba.py", "_integrator_numba.py")}
+    freshen(tmp_path)  # nothing newer: nothing touched
+    assert {n: (tmp_path / n).stat().st_mtime for n in before} == before

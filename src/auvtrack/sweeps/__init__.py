@@ -17,6 +17,10 @@ import contextlib
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from ._cache import freshen
+
+freshen()  # before any kernel is loaded from the disk cache
+
 if TYPE_CHECKING:
     from .spec import SweepSpec
 
