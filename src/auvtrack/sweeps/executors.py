@@ -50,7 +50,7 @@ class DaskExecutor:
         A cluster this executor started and closes (``LocalCluster``).
     """
 
-    #: Numba threads in a task: one, as each worker is a single-threaded process.
+    #: Kernel threads in a task: one, as each worker is a single-threaded process.
     threads: int | None = 1
 
     def __init__(self, client, cluster=None):

@@ -273,11 +273,12 @@ def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int
     x0, ip, fp = np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(ip), np.ascontiguousarray(fp)
     out = np.full((len(x0), len(OUTPUTS)), np.nan)
     compiled = _compiled()
-    # the compiled blocks advance runs of one structure (ip) together: group the runs by theirs, and
-    # hand the groups' parts of PART_BLOCKS blocks to the threads as they come free
+    # the compiled blocks advance runs of one structure (ip) together: group the runs by theirs, within a
+    # group put runs of like length (t_final / max_step steps at least) side by side, as a block lasts as
+    # long as its longest run, and hand the parts of PART_BLOCKS blocks to the threads as they come free
     _, group = np.unique(ip, axis=0, return_inverse=True)
     group = group.ravel()
-    order = np.argsort(group, kind="stable")
+    order = np.lexsort((fp[:, 59] / fp[:, 62], group))
     bounds = np.flatnonzero(np.diff(group[order])) + 1
     size = PART_BLOCKS * compiled.BLOCK
     parts = [rows[i:i + size] for rows in np.split(order, bounds) for i in range(0, len(rows), size)]
