@@ -79,5 +79,5 @@ def main(args) -> int:
 
 
 def _announce() -> None:
-    print("making the compiled kernel ready: Numba compiles it once after an install (about 30 s on this "
+    print("making the compiled kernel ready: Numba compiles it once after an install (about a minute on this "
           "project's 2 cores), then loads it from the disk cache ...", flush=True)
