@@ -19,7 +19,7 @@ import timeit
 import numpy as np
 
 import auvtrack
-from auvtrack.core import solve
+from auvtrack.simulation.core import solve
 
 
 def per_call(fn, n: int = 2000) -> float:

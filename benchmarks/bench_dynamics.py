@@ -17,7 +17,7 @@ import time
 
 import numpy as np
 
-from auvtrack.allocation import Allocator
+from auvtrack.dynamics.allocation import Allocator
 from auvtrack.vehicles.model import VehicleModel
 
 

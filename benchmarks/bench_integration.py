@@ -20,8 +20,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import auvtrack
-from auvtrack.integrate import integrate
-from auvtrack.loop import ClosedLoop
+from auvtrack.simulation.integrate import integrate
+from auvtrack.simulation.loop import ClosedLoop
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 from matlab_transliteration import S0, kinematic_auv  # noqa: E402

@@ -7,12 +7,12 @@ PythonVehicleSimulator's default REMUS 100 run (30 m, 50 deg, 1525 rpm, a
 ``remus100-autopilot``, run through :func:`auvtrack.simulate` (the code
 ``auvtrack run`` uses: the plant, the controller stage, the integrator, the
 summary step), against Fossen's own discretisation of the same model,
-forward Euler at 50 Hz (:func:`auvtrack.remus100_runs.euler_run`):
+forward Euler at 50 Hz (:func:`auvtrack.vehicles.remus.runs.euler_run`):
 
 - the scenario as shipped: continuous-time autopilot, LSODA at rtol 1e-6;
 - the same with RK45 (held back by the 0.1-s fin lag: stability, not accuracy);
 - the scenario sampled at 50 Hz with a zero-order hold, as published
-  (``controller.rate = 50``: one RK4 step per sample, :mod:`auvtrack.held`);
+  (``controller.rate = 50``: one RK4 step per sample, :mod:`auvtrack.simulation.held`);
 - Fossen's forward Euler at 50 Hz.
 
 "integration" is the integrator's wall time (``Result.wall_time``, what
@@ -33,7 +33,7 @@ import time
 import numpy as np
 
 import auvtrack
-from auvtrack.remus100_runs import euler_run, published_setup
+from auvtrack.vehicles.remus.runs import euler_run, published_setup
 
 
 def measure(fn, repeats):

@@ -6,7 +6,7 @@ Cruising at the surface at 2.0 m/s through the water, heading 0, in a 0.5 m/s
 current towards 170 deg: dive to 30 m and turn to 50 deg. Fossen's depth and
 heading autopilots against the lecture's cascade (kinematic law on E 1 m ahead,
 computed torque, fin and propeller allocation) tracking the path of the same
-reference models (:mod:`auvtrack.remus100_compare`). Both measured on the hull
+reference models (:mod:`auvtrack.vehicles.remus.compare`). Both measured on the hull
 centre: time to settle within 2 % of each step, overshoot, final error, fin
 activity (RMS angle, total travel, peak, time at the limit), and the run's cost.
 """
@@ -16,7 +16,7 @@ from __future__ import annotations
 import os
 import sys
 
-from auvtrack.remus100_compare import T_FINAL, compare
+from auvtrack.vehicles.remus.compare import T_FINAL, compare
 
 
 def rows(result, m: dict) -> list[tuple[str, str]]:

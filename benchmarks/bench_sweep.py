@@ -36,8 +36,8 @@ from pathlib import Path
 import numpy as np
 
 import auvtrack
-from auvtrack.budget import effective_max_step
-from auvtrack.scenario import builtin_text, from_document
+from auvtrack.scenario.reader import builtin_text, from_document
+from auvtrack.simulation.budget import effective_max_step
 from auvtrack.sweeps import dynamic_kernel, kernel, parse_sweep
 from auvtrack.sweeps.engine import run_sweep
 from auvtrack.sweeps.executors import DaskExecutor

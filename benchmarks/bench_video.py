@@ -15,9 +15,9 @@ import time
 from pathlib import Path
 
 import auvtrack
-from auvtrack.animation import animation_for
-from auvtrack.plotting import save_all
-from auvtrack.report import write_report
+from auvtrack.views.animation import animation_for
+from auvtrack.views.plotting import save_all
+from auvtrack.views.report import write_report
 
 
 def main(name: str = "exercise3") -> None:

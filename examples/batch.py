@@ -13,7 +13,7 @@ from dataclasses import replace
 import numpy as np
 
 import auvtrack
-from auvtrack.batch import metrics_of, simulate_many
+from auvtrack.simulation.batch import metrics_of, simulate_many
 
 if __name__ == "__main__":
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 1000

@@ -9,7 +9,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from auvtrack.cli import main
+from auvtrack.cli.main import main
 
 
 @dataclass
@@ -22,7 +22,7 @@ class Completed:
 
 
 def cli(*args: str, cwd: str | Path | None = None) -> Completed:
-    """``auvtrack ARGS`` through :func:`auvtrack.cli.main` in this process, output captured."""
+    """``auvtrack ARGS`` through :func:`auvtrack.cli.main.main` in this process, output captured."""
     out, err = io.StringIO(), io.StringIO()
     with contextlib.ExitStack() as stack:
         if cwd is not None:

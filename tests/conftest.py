@@ -53,7 +53,7 @@ def no_internal_error(request, monkeypatch):
     In-process calls are recorded here; commands run as subprocesses inherit
     AUVTRACK_RAISE_INTERNAL_ERRORS and print the traceback that tests look for.
     """
-    import auvtrack.cli as cli
+    import auvtrack.cli.main as cli
 
     if request.node.get_closest_marker("internal_error_expected") is None:
         monkeypatch.setenv("AUVTRACK_RAISE_INTERNAL_ERRORS", "1")

@@ -8,7 +8,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from auvtrack.kinematics import j1
+from auvtrack.kinematics.rotations import j1
 
 
 def pose_rate(eta, nu) -> list[float]:

@@ -9,9 +9,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from auvtrack.actuation import Actuation, parse_mask
 from auvtrack.errors import ConfigError, NotRealizableError
-from auvtrack.kinematics import point_velocity_matrix
+from auvtrack.kinematics.actuation import Actuation, parse_mask
+from auvtrack.kinematics.rotations import point_velocity_matrix
 
 masks = st.lists(st.booleans(), min_size=6, max_size=6)
 

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize
 
-from auvtrack.allocation import Allocator
+from auvtrack.dynamics.allocation import Allocator
 from auvtrack.errors import ConfigError
-from auvtrack.thrusters import Thruster, configuration_matrix
+from auvtrack.kinematics.thrusters import Thruster, configuration_matrix
 
 
 def random_case(rng, n: int):

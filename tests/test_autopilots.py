@@ -6,9 +6,9 @@ import math
 import numpy as np
 import pytest
 
-from auvtrack.autopilots import DepthHeadingAutopilot, DepthHeadingGains, ssa
+from auvtrack.autopilots.depth_heading import DepthHeadingAutopilot, DepthHeadingGains, ssa
 from auvtrack.errors import ConfigError
-from auvtrack.remus100_runs import adaptive_run, euler_run, published_setup
+from auvtrack.vehicles.remus.runs import adaptive_run, euler_run, published_setup
 
 H = 0.02
 

@@ -9,8 +9,8 @@ from dataclasses import replace
 import numpy as np
 
 import auvtrack
-from auvtrack.batch import metrics_of, simulate_many
-from auvtrack.scenario import builtin_text, from_document
+from auvtrack.scenario.reader import builtin_text, from_document
+from auvtrack.simulation.batch import metrics_of, simulate_many
 
 
 def _scenarios():

@@ -10,7 +10,7 @@ import pytest
 from PIL import Image
 
 import auvtrack
-from auvtrack.result import COLUMNS, read_csv
+from auvtrack.results.result import COLUMNS, read_csv
 from clitools import cli, cli_process
 
 REQUIRED = ("t x y z phi theta psi xe ye ze xe_ref ye_ref ze_ref phi_ref theta_ref psi_ref "
@@ -109,7 +109,7 @@ def _write(path: Path, text: str) -> Path:
 
 
 def test_not_realizable_file_is_refused(tmp_path):
-    doc = auvtrack.scenario.builtin_text("exercise3").replace("control_point = [0.5, 0.0, 0.0]",
+    doc = auvtrack.scenario.reader.builtin_text("exercise3").replace("control_point = [0.5, 0.0, 0.0]",
                                                                "control_point = [0.0, 0.0, 0.0]")
     f = _write(tmp_path / "cg.toml", doc)
     out = cli("run", str(f), "--out", str(tmp_path / "o"))
@@ -120,7 +120,7 @@ def test_not_realizable_file_is_refused(tmp_path):
 
 def test_gimbal_lock_keeps_what_was_computed_and_exits_3(tmp_path):
     # A near-vertical descent looking straight ahead asks for theta -> -89.94 deg.
-    doc = (auvtrack.scenario.builtin_text("exercise2").replace("radius = 2.0", "radius = 0.01")
+    doc = (auvtrack.scenario.reader.builtin_text("exercise2").replace("radius = 2.0", "radius = 0.01")
            .replace("climb_rate = 0.025", "climb_rate = 1.0").replace("position = [-0.5, 0.0, 0.0]",
                                                                         "position = [-0.5, -0.01, -3.0]"))
     f = _write(tmp_path / "dive.toml", doc)
@@ -172,7 +172,8 @@ def test_commands_that_compute_nothing_import_nothing_heavy(args):
     import subprocess
     import sys
 
-    code = ("import sys\nfrom auvtrack.cli import main\ntry:\n    main(sys.argv[1:])\nexcept SystemExit:\n    pass\n"
+    code = ("import sys\nfrom auvtrack.cli.main import main\n"
+            "try:\n    main(sys.argv[1:])\nexcept SystemExit:\n    pass\n"
             "print('loaded:', sorted(m for m in ('numpy', 'scipy', 'sympy', 'matplotlib') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr

@@ -10,8 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from auvtrack import Actuation, ClosedLoop, ConstantCurrent, KinematicController
-from auvtrack.kinematics import j1, jacobian, point_velocity_matrix
-from auvtrack.references import LookAt, Reference, Spiral, Tangent
+from auvtrack.kinematics.rotations import j1, jacobian, point_velocity_matrix
+from auvtrack.references.paths import LookAt, Reference, Spiral, Tangent
 
 SPIRAL = Reference(Spiral(), LookAt())
 pose = st.tuples(*[st.floats(-3, 3)] * 3, st.floats(-1, 1), st.floats(-1.2, 1.2), st.floats(-3, 3))

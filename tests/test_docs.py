@@ -33,7 +33,7 @@ def test_readme_names_every_builtin_scenario():
 
 
 def test_docs_scenarios_lists_every_path_and_attitude():
-    from auvtrack.scenario import ATTITUDES, PATHS
+    from auvtrack.scenario.reader import ATTITUDES, PATHS
 
     text = (ROOT / "docs" / "scenarios.md").read_text()
     for name in PATHS + ATTITUDES:

@@ -44,8 +44,8 @@ def test_the_velocity_panels_of_a_dynamic_run_draw_v_adr_not_the_achieved_veloci
     import tomllib
 
     import auvtrack
-    from auvtrack.panels import velocity_panels
-    from auvtrack.scenario import builtin_text, from_document
+    from auvtrack.scenario.reader import builtin_text, from_document
+    from auvtrack.views.panels import velocity_panels
 
     document = tomllib.loads(builtin_text("exercise3-dynamic"))
     document["initial"]["velocity"] = [0.0] * 6  # from rest: the velocities lag V_adr at first
@@ -59,7 +59,7 @@ def test_the_velocity_panels_of_a_dynamic_run_draw_v_adr_not_the_achieved_veloci
 
 def test_the_kinematic_closed_form_is_drawn_for_kinematic_runs_only():
     import auvtrack
-    from auvtrack.panels import error_panels
+    from auvtrack.views.panels import error_panels
 
     def curves(name):
         result = auvtrack.simulate(auvtrack.load(name).with_simulation(t_final=2.0))

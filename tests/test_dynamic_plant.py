@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from auvtrack.currents import ConstantCurrent
-from auvtrack.dynamic_plant import DynamicPlant
-from auvtrack.kinematics import j1
-from auvtrack.thrusters import Thruster
+from auvtrack.dynamics.plant import DynamicPlant
+from auvtrack.kinematics.rotations import j1
+from auvtrack.kinematics.thrusters import Thruster
+from auvtrack.ocean.currents import ConstantCurrent
 from auvtrack.vehicles.model import VehicleModel
 
 

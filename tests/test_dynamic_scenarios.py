@@ -10,7 +10,7 @@ import pytest
 
 import auvtrack
 from auvtrack.errors import ConfigError
-from auvtrack.scenario import builtin_text, from_document
+from auvtrack.scenario.reader import builtin_text, from_document
 
 
 def document(name: str, **changes) -> dict:
@@ -122,8 +122,8 @@ def _weak_thrusters(limit: float) -> list[dict]:
 
 def test_check_predicts_the_thrust_the_run_needs_and_when_it_saturates(capsys):
     """check's peak thrust per thruster equals the run's (E starts on the reference); over a limit it saturates."""
-    from auvtrack.cli import main
-    from auvtrack.thrust_check import thrust_needed
+    from auvtrack.checks.thrust import thrust_needed
+    from auvtrack.cli.main import main
 
     s = scenario("exercise3-dynamic", simulation={"t_final": 40.0})
     r = auvtrack.simulate(s)

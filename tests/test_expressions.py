@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from auvtrack.errors import ConfigError
-from auvtrack.expressions import CompiledVector, parse
+from auvtrack.references.expressions import CompiledVector, parse
 
 HOSTILE = [
     ("__import__('os').system('id')", "unknown function"),

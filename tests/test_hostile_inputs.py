@@ -22,8 +22,8 @@ from pathlib import Path
 
 import pytest
 
-from auvtrack.cli import main
-from auvtrack.outputs import MARKER, OWN_FILES, RunFolder
+from auvtrack.cli.main import main
+from auvtrack.results.folder import MARKER, OWN_FILES, RunFolder
 
 OK_CODES = {0, 2, 3, 130, 143}
 HANG = 30.0  #: s: a guard against hangs, not a speed requirement
@@ -94,8 +94,8 @@ class _Sketch:
 @pytest.fixture
 def sketches(monkeypatch):
     """Pictures and report replaced by tiny files: the corpus tests the boundary, test_pictures the drawing."""
-    import auvtrack.plotting as plotting
-    import auvtrack.report as report
+    import auvtrack.views.plotting as plotting
+    import auvtrack.views.report as report
 
     monkeypatch.setattr(plotting, "FIGURES", {name: (lambda result: _Sketch()) for name in plotting.FIGURES})
     monkeypatch.setattr(report, "write_report", lambda result, path: Path(path).write_text("<html></html>"))
@@ -132,8 +132,8 @@ def run(sandbox: Path, capsys, args: list[str], out: str | None = None, expect=N
 
 @pytest.fixture(scope="module", autouse=True)
 def _report_times():
-    import auvtrack.plotting  # noqa: F401  (imports are paid once, not by the first input)
-    import auvtrack.simulate  # noqa: F401
+    import auvtrack.simulation.simulate  # noqa: F401
+    import auvtrack.views.plotting  # noqa: F401  (imports are paid once, not by the first input)
 
     yield
     if TIMES:
@@ -477,13 +477,13 @@ def test_broken_saved_runs_end_in_one_line_naming_the_file(sandbox, capsys, save
 
 # ------------------------------------------------------------------ 5. signals
 MOMENTS = {  # where to raise the signal: (module, attribute) wrapped so that it signals first
-    "loading": ("auvtrack.scenario", "from_document"),
-    "integrating": ("auvtrack.simulate", "_Guarded.__call__"),
-    "sampling": ("auvtrack.loop", "ClosedLoop.outputs"),
-    "writing the csv": ("auvtrack.result", "Result.to_csv"),
-    "drawing": ("auvtrack.plotting", "errors_figure"),  # (in FIGURES)
-    "the report": ("auvtrack.report", "write_report"),
-    "the video": ("auvtrack.animation", "Animation.frame"),
+    "loading": ("auvtrack.scenario.reader", "from_document"),
+    "integrating": ("auvtrack.simulation.simulate", "_Guarded.__call__"),
+    "sampling": ("auvtrack.simulation.loop", "ClosedLoop.outputs"),
+    "writing the csv": ("auvtrack.results.result", "Result.to_csv"),
+    "drawing": ("auvtrack.views.plotting", "errors_figure"),  # (in FIGURES)
+    "the report": ("auvtrack.views.report", "write_report"),
+    "the video": ("auvtrack.views.animation", "Animation.frame"),
 }
 
 
@@ -495,7 +495,7 @@ def _signal_at(monkeypatch, moment: str, signum: int) -> None:
     owner, name = (getattr(module, attr.split(".")[0]), attr.split(".")[1]) if "." in attr else (module, attr)
     original = getattr(owner, name)
     if moment == "drawing":
-        import auvtrack.plotting as plotting
+        import auvtrack.views.plotting as plotting
 
         original = plotting.FIGURES["errors.png"]
     fired = []
@@ -508,11 +508,11 @@ def _signal_at(monkeypatch, moment: str, signum: int) -> None:
 
     monkeypatch.setattr(owner, name, wrapped)
     if moment == "drawing":
-        import auvtrack.plotting as plotting
+        import auvtrack.views.plotting as plotting
 
         monkeypatch.setitem(plotting.FIGURES, "errors.png", wrapped)
     if moment == "the report":
-        import auvtrack.report as report
+        import auvtrack.views.report as report
 
         monkeypatch.setattr(report, "write_report", wrapped)
 
@@ -578,7 +578,7 @@ def test_a_signal_to_the_real_command_is_never_a_traceback(tmp_path, startup, de
 
 @pytest.mark.internal_error_expected
 def test_the_last_resort_handler_writes_the_traceback_to_a_log(sandbox, capsys, monkeypatch):
-    import auvtrack.cli as cli
+    import auvtrack.cli.main as cli
 
     def broken():
         raise ZeroDivisionError("a bug")
@@ -600,7 +600,7 @@ def test_the_last_resort_handler_writes_the_traceback_to_a_log(sandbox, capsys, 
                                              "simulation.t_final")),
 ])
 def test_a_sweep_of_more_runs_than_the_cap_is_refused_before_anything_is_written(sandbox, capsys, sweep):
-    from auvtrack.scenario import builtin_text
+    from auvtrack.scenario.reader import builtin_text
     from auvtrack.sweeps.spec import MAX_RUNS
 
     (sandbox / "big.toml").write_text(builtin_text("exercise3") + "\n[sweep]\n" + sweep + "\n")
@@ -611,7 +611,7 @@ def test_a_sweep_of_more_runs_than_the_cap_is_refused_before_anything_is_written
 
 @pytest.mark.parametrize("where", [["--workers", "10000"], ["--scheduler", "nonsense"], ["--scheduler", "tcp://:x"]])
 def test_impossible_places_to_run_a_sweep_are_one_line_refusals(sandbox, capsys, where):
-    from auvtrack.scenario import builtin_text
+    from auvtrack.scenario.reader import builtin_text
 
     sweep = '[sweep]\n[sweep.vary]\n"controller.gain" = [1.0, 2.0]\n'
     (sandbox / "s.toml").write_text(builtin_text("exercise3") + "\n" + sweep)

@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from auvtrack.kinematics import j1, j2, j2_inv, jacobian, jacobian_inv, point_velocity_matrix, skew
+from auvtrack.kinematics.rotations import j1, j2, j2_inv, jacobian, jacobian_inv, point_velocity_matrix, skew
 
 angle = st.floats(-math.pi, math.pi, allow_nan=False)
 pitch = st.floats(-1.55, 1.55, allow_nan=False)  # away from +-90 deg

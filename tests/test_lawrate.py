@@ -8,12 +8,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from auvtrack import Actuation, ConstantCurrent, KinematicController
-from auvtrack.currents import ExpressionCurrent
 from auvtrack.errors import ConfigError
-from auvtrack.expressions import parse
-from auvtrack.kinematics import j1, jacobian
-from auvtrack.loop import ClosedLoop
-from auvtrack.references import LookAt, Reference, Spiral, Tangent
+from auvtrack.kinematics.rotations import j1, jacobian
+from auvtrack.ocean.currents import ExpressionCurrent
+from auvtrack.references.expressions import parse
+from auvtrack.references.paths import LookAt, Reference, Spiral, Tangent
+from auvtrack.simulation.loop import ClosedLoop
 
 MASKS = [("u q r", "x y z", (0.5, 0.0, 0.0)), ("u v w p q r", "x y z phi theta psi", (0.5, 0.1, -0.2)),
          ("u v w r", "x y z psi", (0.5, 0.0, 0.0))]

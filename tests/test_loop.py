@@ -10,12 +10,12 @@ from hypothesis import strategies as st
 
 import auvtrack
 from auvtrack import Actuation, ClosedLoop, ConstantCurrent, KinematicController
-from auvtrack.core import solve
-from auvtrack.kinematics import j1, j1_entries
-from auvtrack.parts import Plant, Stage
-from auvtrack.plant import KinematicPlant
-from auvtrack.references import LookAt, Reference, Spiral
+from auvtrack.kinematics.plant import KinematicPlant
+from auvtrack.kinematics.rotations import j1, j1_entries
+from auvtrack.references.paths import LookAt, Reference, Spiral
 from auvtrack.signals import Signal, signals_for
+from auvtrack.simulation.blocks import Plant, Stage
+from auvtrack.simulation.core import solve
 
 SPIRAL = Reference(Spiral(), LookAt())
 CURRENT = ConstantCurrent((0.1, 0.05, 0.0))

@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from auvtrack.cli import main
-from auvtrack.scenario import builtin_names, builtin_text
+from auvtrack.cli.main import main
+from auvtrack.scenario.reader import builtin_names, builtin_text
 from test_scenario_files import doc
 
 EXAMPLES = sorted((Path(__file__).resolve().parents[1] / "examples" / "scenarios").glob("*.toml"))

@@ -18,10 +18,10 @@ from matplotlib.figure import Figure
 from PIL import Image, ImageSequence
 
 import auvtrack
-from auvtrack.animation import Animation, animation_for
-from auvtrack.kinematics import j1
-from auvtrack.plotting import FIGURES, errors_figure, trajectory_figure, velocities_figure, view_box
-from auvtrack.report import report_html
+from auvtrack.kinematics.rotations import j1
+from auvtrack.views.animation import Animation, animation_for
+from auvtrack.views.plotting import FIGURES, errors_figure, trajectory_figure, velocities_figure, view_box
+from auvtrack.views.report import report_html
 from clitools import cli
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "scenarios"
@@ -182,8 +182,8 @@ def test_video_frame_keeps_every_label_inside(short_run, size):
 def test_gif_palette_keeps_the_blues_and_the_heading_apart(short_run):
     from PIL import Image
 
-    from auvtrack.animation import TRIAD_COLORS
-    from auvtrack.panels import PATH_COLORS
+    from auvtrack.views.animation import TRIAD_COLORS
+    from auvtrack.views.panels import PATH_COLORS
 
     anim = Animation(short_run, duration=0.5, fps=10, size=(320, 240))
     colours = [PATH_COLORS["head"], TRIAD_COLORS[0], anim.current_lines[0].get_color()]
@@ -237,8 +237,8 @@ def test_plot_and_report_remade_from_a_saved_run(saved):
 
 
 def test_saved_fine_samples_read_back_exactly(saved, short_run):
-    from auvtrack.panels import picture_times
-    from auvtrack.result import Result, read_csv
+    from auvtrack.results.result import Result, read_csv
+    from auvtrack.views.panels import picture_times
 
     loaded = Result.load(saved)
     fine = read_csv(saved / "transient.csv")
@@ -318,7 +318,7 @@ def test_report_in_a_real_browser_offline(saved, tmp_path):
 
 def _check_velocity_plot_shows_the_steady_motion(browser, element, saved, shot):
     """The rendered u panel: its default range is the steady motion, and the curve fills it on screen."""
-    from auvtrack.result import read_csv
+    from auvtrack.results.result import read_csv
 
     data = read_csv(saved / "trajectory.csv")
     steady = data["u"][data["t"] >= 0.8]  # after 8 time constants of the gain 10 1/s
@@ -344,7 +344,7 @@ def _check_velocity_plot_shows_the_steady_motion(browser, element, saved, shot):
 
 
 def test_progress_bar_only_on_a_terminal(monkeypatch):
-    from auvtrack import progress
+    from auvtrack.cli import progress
 
     class Terminal(io.StringIO):
         def isatty(self):

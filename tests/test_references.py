@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from auvtrack.references import LectureProgramSpiral, LookAt, Reference, Spiral, Tangent
+from auvtrack.references.paths import LectureProgramSpiral, LookAt, Reference, Spiral, Tangent
 
 LECTURE = Spiral(radius=2.0, omega=0.1, center=(0.0, 0.0, -3.0), climb_rate=0.025)
 times = st.floats(0.0, 500.0, allow_nan=False)
@@ -59,7 +59,7 @@ def test_lecture_look_at_roll_rate_has_the_errata_closed_form():
 
 
 def test_look_at_turns_the_top_of_the_vehicle_to_the_point():
-    from auvtrack.kinematics import j1
+    from auvtrack.kinematics.rotations import j1
 
     ref = Reference(LECTURE, LookAt((0.0, 0.0, 0.0)))
     for t in (0.0, 40.0, 150.0):
@@ -70,7 +70,7 @@ def test_look_at_turns_the_top_of_the_vehicle_to_the_point():
 
 
 def test_tangent_points_body_x_along_the_velocity():
-    from auvtrack.kinematics import j1
+    from auvtrack.kinematics.rotations import j1
 
     ref = Reference(LECTURE, Tangent())
     for t in (0.0, 40.0, 150.0):
@@ -108,8 +108,8 @@ ATTITUDES = [LookAt((0.0, 0.0, 0.0)), LookAt((0.3, -0.4, 1.0)), Tangent()]
 @pytest.mark.parametrize("attitude", ATTITUDES + ["fixed", "expression"], ids=str)
 @pytest.mark.parametrize("t", [0.0, 7.3, 31.4, 77.0, 119.0, 180.0])
 def test_second_derivatives_of_the_pose_match_central_differences_of_the_rates(attitude, t):
-    from auvtrack.expressions import parse
-    from auvtrack.references import ExpressionAttitude, Fixed
+    from auvtrack.references.expressions import parse
+    from auvtrack.references.paths import ExpressionAttitude, Fixed
 
     if attitude == "fixed":
         attitude = Fixed((0.1, -0.2, 0.3))

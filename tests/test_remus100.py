@@ -9,7 +9,7 @@ from scipy.integrate import solve_ivp
 
 from auvtrack.errors import ConfigError
 from auvtrack.vehicles import remus100
-from auvtrack.vehicles.remus100 import Remus100
+from auvtrack.vehicles.remus.model import Remus100
 
 # --------------------------------------------------------------------------------------------
 # An independent, loop-based transcription of Fossen 2021 section 8.4.2 as coded in
@@ -212,7 +212,7 @@ def _mechanical_energy(model, eta, nu):
 
 
 def _eta_dot(eta, nu):
-    from auvtrack.kinematics import jacobian
+    from auvtrack.kinematics.rotations import jacobian
     return jacobian(eta[3:]) @ nu
 
 
@@ -296,7 +296,7 @@ def test_full_current_axes_relative_motion_is_independent_of_a_constant_current(
     vc = np.array([0.4, -0.3, 0.1])
     eta0 = np.array([0, 0, 5, 0.2, -0.3, 0.7])
     nu_r0 = np.array([1.5, 0.1, 0.05, 0.1, -0.05, 0.2])
-    from auvtrack.kinematics import j1
+    from auvtrack.kinematics.rotations import j1
 
     def f(t, x, current):
         return np.concatenate([_eta_dot(x[:6], x[6:]), model.acceleration(x[:6], x[6:], [0.1, -0.05, 0.0], current)])
@@ -339,7 +339,7 @@ def test_constructor_refuses_bad_settings(key, value):
 def test_current_rate_is_the_time_derivative_of_the_body_axis_current(axes):
     # Along a motion eta(t) (eta_dot = J(eta) nu) in a current v_c(t), the model's nu_c1_dot is d/dt of its
     # nu_c1; for the heading-only rotation of the published model that holds when p = q = 0 (then r = psi_dot).
-    from auvtrack.kinematics import jacobian
+    from auvtrack.kinematics.rotations import jacobian
     model, rng = remus100(current_axes=axes), np.random.default_rng(13)
     for _ in range(20):
         eta, nu, _, _ = random_state(rng)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from auvtrack.vehicles import remus100
-from auvtrack.vehicles.remus100_allocation import allocate, fin_authority, speed_for_moments
+from auvtrack.vehicles.remus.allocation import allocate, fin_authority, speed_for_moments
 
 MODEL = remus100()
 FIN_LIMIT = math.radians(15)

@@ -11,11 +11,11 @@ import pytest
 
 import auvtrack
 from auvtrack.errors import ConfigError
-from auvtrack.references import cross_track as path_cross_track
-from auvtrack.remus100_cascade import fin_force_basis
-from auvtrack.scenario import from_document
-from auvtrack.toml_text import dumps
-from auvtrack.vehicles.remus100 import Remus100
+from auvtrack.references.paths import cross_track as path_cross_track
+from auvtrack.scenario.reader import from_document
+from auvtrack.scenario.toml_text import dumps
+from auvtrack.vehicles.remus.cascade import fin_force_basis
+from auvtrack.vehicles.remus.model import Remus100
 from clitools import cli
 from test_dynamic_scenarios import document, scenario
 
@@ -180,10 +180,10 @@ def test_a_run_writes_actuators_png_and_plot_redraws_it(tmp_path):
 def test_check_s_nominal_motion_is_bounded_and_says_when_it_stopped_early(tmp_path, monkeypatch):
     # A reference far too slow for the fins makes the nominal motion (fins unlimited) stiff: it took
     # 287 s of `check`. It now has a wall-time budget, and check says how far it got.
-    import auvtrack.fin_check as fin_check
+    import auvtrack.vehicles.remus.fin_check as fin_check
 
     monkeypatch.setattr(fin_check, "NOMINAL_WALL_TIME", 0.3)
-    monkeypatch.setattr("auvtrack.thrust_check.NOMINAL_WALL_TIME", 0.3)
+    monkeypatch.setattr("auvtrack.checks.thrust.NOMINAL_WALL_TIME", 0.3)
     slow = document("remus100-helix", reference={"omega": 0.2 / 30.0})
     path = tmp_path / "slow.toml"
     path.write_text(dumps(slow))
@@ -195,7 +195,7 @@ def test_check_s_nominal_motion_is_bounded_and_says_when_it_stopped_early(tmp_pa
 
 
 def test_time_at_the_limits_is_said_beside_the_status():
-    from auvtrack.manoeuvre import limit_lines
+    from auvtrack.autopilots.manoeuvre import limit_lines
 
     summary = {"t_end": 300.0,
                "actuators": {"peak_fraction_of_limit": {"delta_r": 1.0, "delta_s": 0.4, "n_rpm": 0.6},

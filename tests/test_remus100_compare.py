@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from auvtrack.remus100_compare import CRUISE_SPEED, CURRENT, ReferenceModelPath, autopilot_scenario
-from auvtrack.simulate import simulate
+from auvtrack.simulation.simulate import simulate
+from auvtrack.vehicles.remus.compare import CRUISE_SPEED, CURRENT, ReferenceModelPath, autopilot_scenario
 
 
 @pytest.fixture(scope="module")
@@ -50,7 +50,7 @@ def test_the_autopilot_settles_from_cruise():
 
 def test_both_philosophies_fly_the_manoeuvre():
     """The cascade tracks the reference models' path; both settle in depth and heading within the run."""
-    from auvtrack.remus100_compare import compare
+    from auvtrack.vehicles.remus.compare import compare
 
     runs = compare()
     (auto, a), (cascade, c) = runs["autopilot"], runs["cascade"]

@@ -7,11 +7,11 @@ import math
 import numpy as np
 import pytest
 
-from auvtrack.currents import ConstantCurrent
-from auvtrack.kinematics import j1, j2
-from auvtrack.remus100_plant import Remus100Plant
+from auvtrack.kinematics.rotations import j1, j2
+from auvtrack.ocean.currents import ConstantCurrent
 from auvtrack.signals import ACTUATOR_NAMES
-from auvtrack.vehicles.remus100 import Remus100
+from auvtrack.vehicles.remus.model import Remus100
+from auvtrack.vehicles.remus.plant import Remus100Plant
 from test_remus100 import random_state, reference_acceleration
 
 

@@ -7,7 +7,7 @@ import pickle
 import numpy as np
 import pytest
 
-from auvtrack.result import Result
+from auvtrack.results.result import Result
 from auvtrack.signals import KNOWN, Signal, describe, format_metric, ordered
 
 

@@ -4,7 +4,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from auvtrack.kinematics import j1
+from auvtrack.kinematics.rotations import j1
 from auvtrack.vehicles.rigid_body import coriolis_from_mass, restoring_forces, rigid_body_mass
 
 vec = st.lists(st.floats(-2, 2), min_size=3, max_size=3).map(np.array)

@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 import auvtrack
-from auvtrack.cli import main
-from auvtrack.scenario import builtin_text, from_document
+from auvtrack.cli.main import main
+from auvtrack.scenario.reader import builtin_text, from_document
 from clitools import cli
 
 BASE = """

@@ -9,8 +9,8 @@ import pytest
 
 import auvtrack
 from auvtrack import Actuation, ClosedLoop, KinematicController
-from auvtrack.integrate import integrate
-from auvtrack.references import Attitude, Reference, Spiral
+from auvtrack.references.paths import Attitude, Reference, Spiral
+from auvtrack.simulation.integrate import integrate
 
 
 def test_builtin_names():

@@ -1,7 +1,7 @@
 """controller.type = "depth-heading": the REMUS 100 under Fossen's autopilots, as a scenario and a command.
 
 The scenario's runs are checked against Fossen's own discretisation
-(:func:`auvtrack.remus100_runs.euler_run`, forward Euler at 50 Hz, written
+(:func:`auvtrack.vehicles.remus.runs.euler_run`, forward Euler at 50 Hz, written
 independently of the scenario's loop and integrators). Euler's error is of
 first order in the step h, so the runs at h and h/2 estimate it: ``E(h) - exact
 ~ 2 (E(h) - E(h/2))``, and Richardson's extrapolation ``2 E(h/2) - E(h)`` is
@@ -19,13 +19,13 @@ import numpy as np
 import pytest
 
 import auvtrack
-from auvtrack.autopilots import DepthHeadingAutopilot
+from auvtrack.autopilots.depth_heading import DepthHeadingAutopilot
+from auvtrack.autopilots.manoeuvre import step_response
 from auvtrack.errors import ConfigError
-from auvtrack.held import solve_held
-from auvtrack.manoeuvre import step_response
-from auvtrack.remus100_runs import euler_run, published_setup
-from auvtrack.scenario import builtin_text, from_document
-from auvtrack.setpoint_scenario import SetpointScenario
+from auvtrack.scenario.reader import builtin_text, from_document
+from auvtrack.scenario.setpoint import SetpointScenario
+from auvtrack.simulation.held import solve_held
+from auvtrack.vehicles.remus.runs import euler_run, published_setup
 from clitools import cli
 
 NAME = "remus100-autopilot"
@@ -184,7 +184,7 @@ def test_bad_keys_are_one_line_naming_the_key(tmp_path, changes, key, words):
         from_document(document(**changes), NAME)
     assert err.value.key == key and words in err.value.message
     path = tmp_path / "bad.toml"
-    from auvtrack.toml_text import dumps
+    from auvtrack.scenario.toml_text import dumps
 
     path.write_text(dumps(document(**changes)))
     out = cli("check", path)
@@ -225,7 +225,7 @@ def test_run_writes_the_files_and_plot_redraws_them(tmp_path):
 
 
 def test_the_video_draws_a_setpoint_run(run_scenario):
-    from auvtrack.animation import Animation
+    from auvtrack.views.animation import Animation
 
     anim = Animation(run_scenario(NAME, t_final=20.0), duration=0.5, fps=4, size=(320, 240))
     frame = anim.frame(len(anim) - 1)

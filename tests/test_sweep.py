@@ -14,9 +14,9 @@ import pandas as pd
 import pytest
 
 import auvtrack
-from auvtrack.cli import main
+from auvtrack.cli.main import main
 from auvtrack.errors import ConfigError
-from auvtrack.scenario import builtin_text, from_document
+from auvtrack.scenario.reader import builtin_text, from_document
 from auvtrack.sweeps import parse_sweep
 from auvtrack.sweeps.engine import run_sweep
 from auvtrack.sweeps.runs import run_chunk
@@ -284,7 +284,7 @@ def test_a_signal_during_a_chunk_stops_the_sweep_after_it_with_the_rows_kept(tmp
     import os
     import signal
 
-    from auvtrack import interrupts
+    from auvtrack.simulation import interrupts
 
     spec = spec_of()
 

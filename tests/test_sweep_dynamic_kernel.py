@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import auvtrack
-from auvtrack.scenario import builtin_text, from_document
+from auvtrack.scenario.reader import builtin_text, from_document
 from auvtrack.sweeps import dynamic_kernel, kernel
 from auvtrack.sweeps._dynamic_numba import ALLOC
 from auvtrack.sweeps.runs import run_chunk

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import auvtrack
-from auvtrack.scenario import builtin_text, from_document
+from auvtrack.scenario.reader import builtin_text, from_document
 from auvtrack.sweeps import kernel
 from auvtrack.sweeps.runs import run_chunk
 from auvtrack.sweeps.spec import parse_sweep

@@ -8,7 +8,14 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from auvtrack.errors import ConfigError
-from auvtrack.thrusters import PRESETS, Thruster, analyse, configuration_matrix, thrust_limits, time_constants
+from auvtrack.kinematics.thrusters import (
+    PRESETS,
+    Thruster,
+    analyse,
+    configuration_matrix,
+    thrust_limits,
+    time_constants,
+)
 
 
 def test_figure_6_four_thrusters_actuate_u_q_r():

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from auvtrack.scenario import builtin_names, builtin_text
-from auvtrack.toml_text import dumps
+from auvtrack.scenario.reader import builtin_names, builtin_text
+from auvtrack.scenario.toml_text import dumps
 
 EXAMPLES = sorted((Path(__file__).resolve().parents[1] / "examples" / "scenarios").glob("*.toml"))
 TEXTS = [builtin_text(n) for n in builtin_names()] + [p.read_text() for p in EXAMPLES]

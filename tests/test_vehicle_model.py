@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
 from auvtrack.errors import ConfigError
-from auvtrack.kinematics import j1, jacobian
+from auvtrack.kinematics.rotations import j1, jacobian
 from auvtrack.vehicles.model import VehicleModel
 from dynamics_helpers import closed_rhs, energy_balance, free_frequency
 

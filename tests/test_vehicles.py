@@ -10,7 +10,7 @@ from scipy.integrate import quad
 
 from auvtrack import vehicles
 from auvtrack.errors import ConfigError
-from auvtrack.thrusters import analyse, configuration_matrix
+from auvtrack.kinematics.thrusters import analyse, configuration_matrix
 from auvtrack.vehicles import bluerov2
 from auvtrack.vehicles.config import dynamics_from_table
 from auvtrack.vehicles.hull import spheroid_k_factors

@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 from auvtrack import Actuation, KinematicController
-from auvtrack.currents import ExpressionCurrent
-from auvtrack.expressions import parse
-from auvtrack.kinematics import jacobian
-from auvtrack.references import Reference, Spiral, Tangent
-from auvtrack.velocity_control import ComputedTorque, force_basis
+from auvtrack.dynamics.computed_torque import ComputedTorque, force_basis
+from auvtrack.kinematics.rotations import jacobian
+from auvtrack.ocean.currents import ExpressionCurrent
+from auvtrack.references.expressions import parse
+from auvtrack.references.paths import Reference, Spiral, Tangent
 
 MASKS = [
     ("u v w p q r", "x y z phi theta psi"),
@@ -72,7 +72,7 @@ def test_computed_torque_gives_the_requested_actuated_accelerations(masks):
 
 
 def test_force_basis_spans_the_thrusters_range():
-    from auvtrack.thrusters import PRESETS, configuration_matrix
+    from auvtrack.kinematics.thrusters import PRESETS, configuration_matrix
 
     b = configuration_matrix(PRESETS["four-thruster"])
     g = force_basis(b)
@@ -84,7 +84,7 @@ def test_force_basis_spans_the_thrusters_range():
 
 def test_too_few_thruster_forces_is_refused():
     from auvtrack.errors import NotRealizableError
-    from auvtrack.thrusters import PRESETS, configuration_matrix
+    from auvtrack.kinematics.thrusters import PRESETS, configuration_matrix
 
     a = Actuation.from_names("u v w p q r", "x y z phi theta psi", R_E)
     with pytest.raises(NotRealizableError, match="span 5 independent forces but 6"):
@@ -94,7 +94,7 @@ def test_too_few_thruster_forces_is_refused():
 @pytest.mark.parametrize("masks", MASKS, ids=lambda m: f"{m[0]}/{m[1]}")
 def test_float_kernel_equals_the_numpy_statement(masks):
     """velocity_kernel.DynamicLawKernel gives the tau, V_adr and error of kinematic_law_rate + ComputedTorque."""
-    from auvtrack.velocity_kernel import DynamicLawKernel
+    from auvtrack.dynamics.law_floats import DynamicLawKernel
 
     rng = np.random.default_rng(2)
     k = len(Actuation.from_names(*masks, R_E).actuated)
@@ -129,7 +129,7 @@ def test_closed_loop_velocity_error_decays_at_kv_and_e_converges():
     """Exact model, no limits: V_adr - nu_r[ha] = z(0) exp(-K_v t) (fit within 1 %) and E's error -> 0."""
     from scipy.integrate import solve_ivp
 
-    from auvtrack.velocity_kernel import DynamicLawKernel
+    from auvtrack.dynamics.law_floats import DynamicLawKernel
 
     a = Actuation.from_names("u q r", "x y z", (0.5, 0.0, 0.0))
     mass, bias = _model()

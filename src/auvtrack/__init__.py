@@ -13,8 +13,6 @@ Typical use::
 """
 
 import importlib
-import sys
-import types
 
 __version__ = "0.1.0"
 
@@ -22,16 +20,18 @@ __version__ = "0.1.0"
 #: ``import auvtrack`` and commands that compute nothing (``auvtrack --version``, ``list``) do not pay
 #: for NumPy, SciPy and SymPy.
 _EXPORTS = {
-    "Actuation": "actuation", "OUTPUT_NAMES": "actuation", "VELOCITY_NAMES": "actuation",
-    "Command": "control", "KinematicController": "control",
-    "ConstantCurrent": "currents",
+    "Actuation": "kinematics.actuation", "OUTPUT_NAMES": "kinematics.actuation",
+    "VELOCITY_NAMES": "kinematics.actuation",
+    "Command": "kinematics.law", "KinematicController": "kinematics.law",
+    "ConstantCurrent": "ocean.currents",
     "AuvtrackError": "errors", "ConfigError": "errors", "NotRealizableError": "errors",
-    "ClosedLoop": "loop",
-    "LookAt": "references", "Reference": "references", "Spiral": "references", "Tangent": "references",
-    "Result": "result",
-    "Scenario": "scenario", "SimulationSettings": "scenario", "load": "scenario",
-    "builtin_names": "bundled",
-    "simulate": "simulate",
+    "ClosedLoop": "simulation.loop",
+    "LookAt": "references.paths", "Reference": "references.paths", "Spiral": "references.paths",
+    "Tangent": "references.paths",
+    "Result": "results.result",
+    "Scenario": "scenario.reader", "SimulationSettings": "scenario.reader", "load": "scenario.reader",
+    "builtin_names": "scenario.bundled",
+    "simulate": "simulation.simulate",
     "sweep": "sweeps",
 }
 
@@ -52,20 +52,3 @@ def __getattr__(name: str):
 
 def __dir__() -> list[str]:
     return sorted(set(globals()) | set(_EXPORTS))
-
-
-class _Package(types.ModuleType):
-    """Keeps ``auvtrack.simulate`` the function when the submodule of that name is imported.
-
-    Importing ``auvtrack.simulate`` (the module) sets the package attribute of the same
-    name to the module; the eager package rebound it to the function at once. Here the
-    rebinding happens on that very assignment.
-    """
-
-    def __setattr__(self, name: str, value) -> None:
-        if name == "simulate" and isinstance(value, types.ModuleType):
-            value = value.simulate
-        super().__setattr__(name, value)
-
-
-sys.modules[__name__].__class__ = _Package

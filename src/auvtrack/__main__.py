@@ -7,11 +7,11 @@ never in a traceback printed from inside an import.
 
 import sys
 
-from . import interrupts
+from auvtrack.simulation import interrupts
 
 interrupts.install_early()
 
-from .cli import main as _main  # noqa: E402
+from auvtrack.cli.main import main as _main  # noqa: E402
 
 
 def main() -> int:

@@ -2,7 +2,7 @@
 
 A :class:`Signal` describes one named time series of a run (a column of
 ``trajectory.csv``). Parts of the closed loop (the plant, the controllers)
-declare the signals they produce; a :class:`~auvtrack.result.Result` carries
+declare the signals they produce; a :class:`~auvtrack.results.result.Result` carries
 the tuple of its own signals, so that a dynamic plant or a thruster stage adds
 columns without editing a global list.
 

@@ -17,19 +17,19 @@ import contextlib
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ._cache import freshen
+from auvtrack.sweeps._cache import freshen
 
 freshen()  # before any kernel is loaded from the disk cache
 
 if TYPE_CHECKING:
-    from .spec import SweepSpec
+    from auvtrack.sweeps.spec import SweepSpec
 
 __all__ = ["sweep", "load_sweep", "SweepSpec", "Vary", "parse_sweep"]
 
 
 def __getattr__(name: str):
     if name in ("SweepSpec", "Vary", "parse_sweep"):  # imported on first use (the CLI imports this package)
-        from . import spec
+        from auvtrack.sweeps import spec
 
         return getattr(spec, name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
@@ -43,16 +43,16 @@ def load_sweep(name_or_path: str) -> SweepSpec:
     ConfigError
         The file, the scenario or the ``[sweep]`` table is invalid.
     """
-    from ..scenario import read_document
-    from .spec import parse_sweep
+    from auvtrack.scenario.reader import read_document
+    from auvtrack.sweeps.spec import parse_sweep
 
     document, name = read_document(name_or_path)
     return parse_sweep(document, name)
 
 
 def _document(scenario) -> tuple[dict, str]:
-    from ..errors import ConfigError
-    from ..scenario import Scenario, read_document
+    from auvtrack.errors import ConfigError
+    from auvtrack.scenario.reader import Scenario, read_document
 
     if isinstance(scenario, Scenario):
         if not scenario.document:
@@ -102,7 +102,7 @@ def sweep(
         Runs per task.
     engine : {"auto", "scipy"}
         ``auto``: the compiled batch integrator for the runs it covers
-        (:mod:`auvtrack.sweeps.kernel`), :func:`~auvtrack.simulate` for the
+        (:mod:`auvtrack.sweeps.kernel`), :func:`~auvtrack.simulation.simulate` for the
         others; ``scipy``: :func:`~auvtrack.simulate` for every run.
 
     Returns
@@ -119,10 +119,10 @@ def sweep(
     ConfigError
         An invalid scenario or sweep, before anything runs.
     """
-    from .engine import run_sweep
-    from .executors import executor_for
-    from .spec import parse_sweep
-    from .store import sweep_folder
+    from auvtrack.sweeps.engine import run_sweep
+    from auvtrack.sweeps.executors import executor_for
+    from auvtrack.sweeps.spec import parse_sweep
+    from auvtrack.sweeps.store import sweep_folder
 
     document, name = _document(scenario)
     table: dict[str, Any] = {"vary": vary, "seed": seed}
@@ -135,7 +135,7 @@ def sweep(
             outcome = run_sweep(spec, out=out, executor=executor, chunk_size=chunk_size, engine=engine,
                                 admitted=folder is not None)
         if folder is not None:
-            from .outputs import sweep_summary, write_outputs
+            from auvtrack.sweeps.outputs import sweep_summary, write_outputs
 
             summary = sweep_summary(outcome.frame, spec, wall_time=outcome.wall_time, made=outcome.made,
                                     skipped=outcome.skipped, workers=outcome.workers,

@@ -1,11 +1,11 @@
 """Numba code of :mod:`auvtrack.sweeps.dynamic_kernel`: the dynamic closed loop of one run.
 
-The equations of :class:`~auvtrack.dynamic_loop.DynamicLoop` with a
-:class:`~auvtrack.dynamic_plant.DynamicPlant`, the computed-torque law
-(:class:`~auvtrack.dynamic_control.VelocityStage`, i.e.
-:func:`~auvtrack.velocity_control.kinematic_law_rate` and
-:class:`~auvtrack.velocity_control.ComputedTorque`) and the pseudo-inverse step
-of the allocation (:class:`~auvtrack.dynamic_control.AllocationStage`), for
+The equations of :class:`~auvtrack.simulation.dynamic_loop.DynamicLoop` with a
+:class:`~auvtrack.dynamics.plant.DynamicPlant`, the computed-torque law
+(:class:`~auvtrack.dynamics.stages.VelocityStage`, i.e.
+:func:`~auvtrack.dynamics.computed_torque.kinematic_law_rate` and
+:class:`~auvtrack.dynamics.computed_torque.ComputedTorque`) and the pseudo-inverse step
+of the allocation (:class:`~auvtrack.dynamics.stages.AllocationStage`), for
 E's position controlled (x, y, z) on a spiral in a constant current. The model
 terms are those of :mod:`auvtrack.vehicles._kernel` with the matrices read from
 ``fp`` instead of inlined. Tests hold it to the Python right-hand side to
@@ -28,8 +28,8 @@ import math
 import numpy as np
 from numba import njit
 
-from ._kernel_numba import _rotation, reference
-from ._trig_numba import sincos
+from auvtrack.sweeps._kernel_numba import _rotation, reference
+from auvtrack.sweeps._trig_numba import sincos
 
 PLANT, CONTROL, BASIS, ALLOC = 64, 212, 360, 396
 N_FP = 508
@@ -111,8 +111,8 @@ def law(t, x, ip, fp, w):
     """``VelocityStage.__call__``: tau (body axes, N, N m) into w[26:32] for the state x (eta, nu_r).
 
     Eq. (37-38), their rate (D2) and the computed torque (D3) for E's position
-    controlled, as :func:`~auvtrack.velocity_control.kinematic_law_rate` and
-    :class:`~auvtrack.velocity_control.ComputedTorque`. Returns False when A or
+    controlled, as :func:`~auvtrack.dynamics.computed_torque.kinematic_law_rate` and
+    :class:`~auvtrack.dynamics.computed_torque.ComputedTorque`. Returns False when A or
     L M^-1 G is singular.
     """
     R, cf, sf, ct, st = _rotation(x)

@@ -20,8 +20,8 @@ import math
 import numpy as np
 from numba import njit
 
-from ._dynamic_numba import dynamic_rhs, thrust_fraction
-from ._kernel_numba import BLOCK, _sample, kinematic_block
+from auvtrack.sweeps._dynamic_numba import dynamic_rhs, thrust_fraction
+from auvtrack.sweeps._kernel_numba import BLOCK, _sample, kinematic_block
 
 #: ip[KIND]: 0 kinematic, 1 dynamic.
 KIND = 26

@@ -17,7 +17,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ._trig_numba import sincos, sincos_small
+from auvtrack.sweeps._trig_numba import sincos, sincos_small
 
 TWO_PI = 2.0 * math.pi
 #: fp[LAW:LAW + 54]: the law's three (6, 3) matrices, row-major: body velocities from J1^T u (position block),

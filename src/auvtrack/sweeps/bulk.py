@@ -21,10 +21,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..checks import MAX_MAGNITUDE, MIN_MAGNITUDE
-from ..errors import ConfigError
-from ..scenario import from_document
-from .spec import SweepSpec
+from auvtrack.errors import ConfigError
+from auvtrack.rules import MAX_MAGNITUDE, MIN_MAGNITUDE
+from auvtrack.scenario.reader import from_document
+from auvtrack.sweeps.spec import SweepSpec
 
 __all__ = ["BULK_KEYS", "Plan", "plan", "packed_runs", "kernels", "kernel_for"]
 
@@ -58,13 +58,13 @@ class Plan:
 
 def kernels() -> tuple:
     """The compiled kernels, in the order they are tried: modules with ``supports``, ``pack``, ..."""
-    from . import dynamic_kernel, kernel
+    from auvtrack.sweeps import dynamic_kernel, kernel
 
     return (kernel, dynamic_kernel)
 
 
 def kernel_for(scenario) -> Any:
-    """The kernel module that makes this scenario, or None (then :func:`~auvtrack.simulate.simulate` does)."""
+    """The kernel module that makes this scenario, or None (then :func:`~auvtrack.simulate` does)."""
     for module in kernels():
         if module.available() and module.supports(scenario) is None:
             return module

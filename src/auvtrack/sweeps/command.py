@@ -40,13 +40,13 @@ def add_parser(sub) -> None:
 def main(args) -> int:
     """Run the sweep; exit 0 when it completed, 130 when interrupted (finished rows are kept)."""
     entered = time.perf_counter()
-    from ..progress import progress_bar
-    from . import load_sweep
-    from .engine import run_sweep
-    from .executors import executor_for
-    from .outputs import sweep_summary, write_outputs
-    from .runs import warm_up
-    from .store import sweep_folder
+    from auvtrack.cli.progress import progress_bar
+    from auvtrack.sweeps import load_sweep
+    from auvtrack.sweeps.engine import run_sweep
+    from auvtrack.sweeps.executors import executor_for
+    from auvtrack.sweeps.outputs import sweep_summary, write_outputs
+    from auvtrack.sweeps.runs import warm_up
+    from auvtrack.sweeps.store import sweep_folder
 
     spec = load_sweep(args.scenario)
     out = Path(args.out) if args.out else Path("out") / f"{spec.name}-sweep"

@@ -1,27 +1,27 @@
 """Compiled batch integration of the dynamic closed loop (Numba), for sweeps of dynamic scenarios.
 
-The closed loop of :class:`~auvtrack.dynamic_loop.DynamicLoop`: Fossen's model
-(:class:`~auvtrack.dynamic_plant.DynamicPlant`), the computed-torque velocity
+The closed loop of :class:`~auvtrack.simulation.dynamic_loop.DynamicLoop`: Fossen's model
+(:class:`~auvtrack.dynamics.plant.DynamicPlant`), the computed-torque velocity
 law on the controller's model and the pseudo-inverse thrust allocation, in
 :mod:`._dynamic_numba`, integrated by the same RK45 / DOP853 stepping as the
 kinematic kernel (:mod:`.kernel`, whose outputs and metrics it shares). Tests
 hold its right-hand side to ``DynamicLoop.__call__`` to 1e-10 on random states
-and whole runs to :func:`~auvtrack.simulate.simulate` to 1e-6 (E's final position).
+and whole runs to :func:`~auvtrack.simulation.simulate.simulate` to 1e-6 (E's final position).
 
 Coverage (:func:`supports`): a continuous controller (no ``controller.rate``),
 thrusters without lag (at most 8), E's position controlled (x, y, z: the angles'
 reference would need its second derivative), the spiral path, a constant
 current, RK45 or DOP853. A run whose allocation leaves the thrust limits (the
 allocator would solve a QP there) stops with status 4 and is re-made by
-:func:`~auvtrack.simulate.simulate`, as is every run not "ok" here.
+:func:`~auvtrack.simulation.simulate.simulate`, as is every run not "ok" here.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from . import _dynamic_numba as layout
-from .kernel import (
+from auvtrack.sweeps import _dynamic_numba as layout
+from auvtrack.sweeps.kernel import (
     ATTITUDE_CODES,
     N_IP,
     OUTPUTS,
@@ -43,9 +43,9 @@ KIND_DYNAMIC = 1
 
 def supports(scenario) -> str | None:
     """Why the compiled dynamic path cannot make this scenario, or None when it can."""
-    from ..dynamic_control import AllocationStage, VelocityStage
-    from ..dynamic_loop import DynamicLoop
-    from ..dynamic_plant import DynamicPlant
+    from auvtrack.dynamics.plant import DynamicPlant
+    from auvtrack.dynamics.stages import AllocationStage, VelocityStage
+    from auvtrack.simulation.dynamic_loop import DynamicLoop
 
     if scenario.dynamics is None:
         return "no dynamics"
@@ -127,7 +127,7 @@ def set_gain(scenario, fp: np.ndarray, gain: np.ndarray) -> None:
 
 def rhs(t: float, x: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> tuple[np.ndarray, bool]:
     """The compiled right-hand side at one state: (d/dt (eta, nu_r), shape (12,); within what it covers)."""
-    from ._integrator_numba import W_SIZE
+    from auvtrack.sweeps._integrator_numba import W_SIZE
 
     out = np.empty((1, 12))
     w = np.zeros(W_SIZE)
@@ -137,7 +137,7 @@ def rhs(t: float, x: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> tuple[np.nda
 
 def warm() -> None:
     """Load the compiled kernel (from the disk cache, or compile it): one short run of exercise3-dynamic."""
-    from ..scenario import load
+    from auvtrack.scenario.reader import load
 
     x0, ip, fp = pack(load("exercise3-dynamic").with_simulation(t_final=0.2))
     integrate_batch(x0[None], ip[None], fp[None])

@@ -9,11 +9,11 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from .. import interrupts
-from .executors import InProcess
-from .runs import run_chunk
-from .spec import SweepSpec
-from .store import ChunkStore, fingerprint
+from auvtrack.simulation import interrupts
+from auvtrack.sweeps.executors import InProcess
+from auvtrack.sweeps.runs import run_chunk
+from auvtrack.sweeps.spec import SweepSpec
+from auvtrack.sweeps.store import ChunkStore, fingerprint
 
 __all__ = ["SweepRun", "run_sweep", "chunks_of", "default_chunk_size"]
 

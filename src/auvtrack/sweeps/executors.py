@@ -12,7 +12,7 @@ import os
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
-from ..errors import ConfigError
+from auvtrack.errors import ConfigError
 
 __all__ = ["InProcess", "DaskExecutor", "executor_for", "MAX_WORKERS_PER_CORE"]
 

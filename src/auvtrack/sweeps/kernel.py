@@ -1,24 +1,24 @@
 """Compiled batch integration of the kinematic closed loop (Numba), for sweeps.
 
-The same equations as :class:`~auvtrack.loop.ClosedLoop` of a
-:class:`~auvtrack.plant.KinematicPlant` driven by
-:class:`~auvtrack.control.KinematicController` (the block case of eq. 37-38),
+The same equations as :class:`~auvtrack.simulation.loop.ClosedLoop` of a
+:class:`~auvtrack.kinematics.plant.KinematicPlant` driven by
+:class:`~auvtrack.kinematics.law.KinematicController` (the block case of eq. 37-38),
 and the same integrators as SciPy's ``RK45`` and ``DOP853``: the same
 tableaux (read from SciPy), initial step selection, error norm, step-size
 control, dense output and step limits, so that a compiled run takes the steps
 SciPy takes. A batch of runs is integrated in one call, each run with its own
 adaptive step; no Python runs per right-hand-side evaluation. The metrics of a
-run (errors of E at the sample times, as :meth:`~auvtrack.result.Result.metrics`)
+run (errors of E at the sample times, as :meth:`~auvtrack.results.result.Result.metrics`)
 are computed on the fly from the dense output.
 
 Tests hold the right-hand side to the Python one to 1e-10 on random states and
-whole runs to :func:`~auvtrack.simulate.simulate` to 1e-6 (E's final position).
+whole runs to :func:`~auvtrack.simulation.simulate.simulate` to 1e-6 (E's final position).
 
 Coverage (:func:`supports`): kinematic model; he taking the position and angle
 blocks whole or not at all; the spiral path; look-at, tangent and fixed
 attitudes; a constant current; methods RK45 and DOP853. Anything else, and any
 run that ends here other than "ok" or at gimbal lock (a step limit, a failed
-step: its message is SciPy's), is made by :func:`~auvtrack.simulate.simulate`.
+step: its message is SciPy's), is made by :func:`~auvtrack.simulation.simulate.simulate`.
 
 Compiled on first use and cached on disk (``cache=True``, in ``__pycache__`` or
 ``NUMBA_CACHE_DIR``).
@@ -53,8 +53,8 @@ def available() -> bool:
 
 def supports(scenario) -> str | None:
     """Why the compiled path cannot make this scenario, or None when it can."""
-    from ..plant import KinematicPlant
-    from ..references import LectureProgramSpiral
+    from auvtrack.kinematics.plant import KinematicPlant
+    from auvtrack.references.paths import LectureProgramSpiral
 
     if scenario.dynamics is not None:
         return "dynamics"
@@ -73,7 +73,7 @@ def supports(scenario) -> str | None:
 
 def shared_support(scenario) -> str | None:
     """What both kernels need: the spiral path, a covered attitude, a constant current, RK45 or DOP853."""
-    from ..currents import ConstantCurrent
+    from auvtrack.ocean.currents import ConstantCurrent
 
     if type(scenario.reference.path).__name__ not in PATH_CODES:
         return f"path {type(scenario.reference.path).__name__}"
@@ -118,7 +118,7 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         fp[20:23] = att.point
     elif ip[1] == 2:
         fp[20:23] = att.angles
-    from ._kernel_numba import LAW
+    from auvtrack.sweeps._kernel_numba import LAW
 
     # eq. (37): V_a = Sh^-1 (J[he, he]^-1 u) - Sh^-1 Shu V_u, then (V_a, V_u) scattered to (u, v, w, p, q, r)
     combine = np.eye(k + m)
@@ -146,7 +146,7 @@ def pack_simulation(scenario, ip: np.ndarray, fp: np.ndarray) -> None:
 
     fp: t_final (s), rtol, atol, max_step (s, ``effective_max_step``), sample interval (s).
     """
-    from ..budget import effective_max_step
+    from auvtrack.simulation.budget import effective_max_step
 
     sim = scenario.simulation
     fp[59:64] = (sim.t_final, sim.rtol, sim.atol, effective_max_step(scenario), sim.sample)
@@ -202,14 +202,14 @@ def _tableaux():
 
 def _compiled():
     """The Numba integrator (compiled, or loaded from the disk cache, on first use)."""
-    from . import _integrator_numba
+    from auvtrack.sweeps import _integrator_numba
 
     return _integrator_numba
 
 
 def warm() -> None:
     """Load the compiled kernel (from the disk cache, or compile it): one short run of exercise3."""
-    from ..scenario import load
+    from auvtrack.scenario.reader import load
 
     x0, ip, fp = pack(load("exercise3").with_simulation(t_final=0.2))
     integrate_batch(x0[None], ip[None], fp[None])
@@ -229,7 +229,7 @@ def rhs(t, x: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> np.ndarray:
     evaluated together as a block of the integrator does (on the vector lanes when only E's position is
     controlled); ``fp`` one run's parameters (N_FP,) for all.
     """
-    from . import _kernel_numba
+    from auvtrack.sweeps import _kernel_numba
 
     x = np.asarray(x, dtype=float)
     states = x.reshape(-1, 6)

@@ -12,8 +12,8 @@ from typing import Any
 
 import numpy as np
 
-from .spec import SweepSpec
-from .store import atomic_write
+from auvtrack.sweeps.spec import SweepSpec
+from auvtrack.sweeps.store import atomic_write
 
 __all__ = ["metric_columns", "parameter_columns", "sweep_summary", "sweep_figure", "write_outputs"]
 
@@ -165,7 +165,7 @@ def _report_html(frame, spec: SweepSpec, summary: dict, png: bytes) -> str:
     btable = (f"<h2>runs not ok ({len(bad)}, first 50)</h2><table><tr><th>run</th><th>status</th><th>message</th>"
               f"</tr>{brows}</table><p>Re-make one in full: <code>auvtrack run FILE.toml --sweep-run K</code></p>"
               if len(bad) else "")
-    from ..report import PAGE_STYLE
+    from auvtrack.views.report import PAGE_STYLE
 
     image = base64.b64encode(png).decode("ascii")
     title = html.escape(f"auvtrack sweep: {spec.name}")

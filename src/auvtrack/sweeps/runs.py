@@ -4,7 +4,7 @@ A chunk is the unit of work sent to a worker (in this process or on Dask): it
 needs only the :class:`~auvtrack.sweeps.spec.SweepSpec` (a plain document and
 numbers, picklable) and run indices, and returns plain rows. Runs the compiled
 kernel covers are integrated there together (``engine="auto"``); the others,
-and any run that does not end "ok" there, by :func:`~auvtrack.simulate.simulate`.
+and any run that does not end "ok" there, by :func:`~auvtrack.simulation.simulate.simulate`.
 """
 
 from __future__ import annotations
@@ -13,9 +13,9 @@ import time
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from ..errors import ConfigError
-from ..integrate import gimbal_lock_message
-from .spec import SweepSpec
+from auvtrack.errors import ConfigError
+from auvtrack.simulation.integrate import gimbal_lock_message
+from auvtrack.sweeps.spec import SweepSpec
 
 __all__ = ["run_one", "run_chunk", "flatten_metrics", "STATUSES", "END_COLUMNS", "ENGINES"]
 
@@ -50,7 +50,7 @@ def _row(spec: SweepSpec, k: int, values: dict[str, Any] | None = None) -> dict[
 
 
 def _simulated(row: dict[str, Any], scenario) -> dict[str, Any]:
-    from ..simulate import simulate
+    from auvtrack.simulation.simulate import simulate
 
     result = simulate(scenario)
     if result.status == "interrupted":
@@ -85,7 +85,7 @@ def _invalid(row: dict[str, Any], exc: ConfigError) -> dict[str, Any]:
 
 
 def run_one(spec: SweepSpec, k: int) -> dict[str, Any]:
-    """Run ``k`` of the sweep, made through :func:`~auvtrack.simulate.simulate`.
+    """Run ``k`` of the sweep, made through :func:`~auvtrack.simulation.simulate.simulate`.
 
     Returns
     -------
@@ -128,7 +128,7 @@ def run_chunk(spec: SweepSpec, indices: Sequence[int], engine: str = "auto",
     varied, the runs are packed in bulk (:mod:`.bulk`: one scenario built);
     otherwise each run's scenario is built through the loader.
     """
-    from . import bulk
+    from auvtrack.sweeps import bulk
 
     indices = [int(k) for k in indices]
     values = [spec.values(k) for k in indices]
@@ -150,8 +150,8 @@ def warm_up(spec: SweepSpec, before: Callable[[], None] | None = None) -> float 
 
     ``before`` is called just before, when there is a kernel to make ready (to tell the user what the wait is).
     """
-    from ..scenario import from_document
-    from . import bulk
+    from auvtrack.scenario.reader import from_document
+    from auvtrack.sweeps import bulk
 
     try:
         module = bulk.kernel_for(from_document(spec.base, spec.name))
@@ -170,7 +170,7 @@ def _per_run(spec: SweepSpec, rows: list[dict[str, Any]], engine: str, threads: 
     """Each run's scenario through the loader; the runs a kernel covers made there, together."""
     import numpy as np
 
-    from .bulk import kernel_for
+    from auvtrack.sweeps.bulk import kernel_for
 
     batches: dict[Any, list] = {}
     for row in rows:

@@ -23,9 +23,9 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ConfigError
-from ..scenario import Scenario, from_document
-from ..schema import Table
+from auvtrack.errors import ConfigError
+from auvtrack.scenario.reader import Scenario, from_document
+from auvtrack.scenario.schema import Table
 
 __all__ = ["Vary", "SweepSpec", "parse_sweep", "set_key", "get_key", "MAX_RUNS"]
 

@@ -16,7 +16,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from ..errors import ConfigError
+from auvtrack.errors import ConfigError
 
 __all__ = ["ChunkStore", "fingerprint", "OWN_FILES", "sweep_folder"]
 
@@ -25,14 +25,14 @@ OWN_FILES = ("sweep.json", "chunks", "runs.parquet", "runs.csv", "sweep.png", "s
 
 
 def sweep_folder(folder: str | Path, force: bool = False):
-    """The sweep's output folder with the protection of a run's (:class:`~auvtrack.outputs.RunFolder`).
+    """The sweep's output folder with the protection of a run's (:class:`~auvtrack.results.folder.RunFolder`).
 
     A new, empty or sweep folder of auvtrack is used; a foreign non-empty one
     is refused unless ``force``; the folder is locked while the sweep writes
     (a second sweep into it is refused). A folder holding ``sweep.json`` (a
     sweep, whose fingerprint :class:`ChunkStore` then checks) is accepted.
     """
-    from ..outputs import RunFolder
+    from auvtrack.results.folder import RunFolder
 
     files = tuple(f for f in OWN_FILES if f != "chunks")
     return RunFolder(folder, force=force or (Path(folder) / "sweep.json").is_file(), own=files,

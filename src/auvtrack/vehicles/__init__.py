@@ -14,9 +14,9 @@ to the water (dynamics.md).
 - :func:`dynamics_from_table` (:mod:`.config`): a scenario's ``[vehicle.dynamics]``.
 """
 
-from .config import dynamics_from_table
-from .model import VehicleModel
-from .registry import Vehicle, get, names
-from .remus100 import remus100  # noqa: F401  (the function; the module stays importable by its full name)
+from auvtrack.vehicles.config import dynamics_from_table
+from auvtrack.vehicles.model import VehicleModel
+from auvtrack.vehicles.registry import Vehicle, get, names
+from auvtrack.vehicles.remus.model import remus100  # noqa: F401  (the function; the module stays importable by its full name)
 
 __all__ = ["VehicleModel", "Vehicle", "get", "names", "dynamics_from_table"]

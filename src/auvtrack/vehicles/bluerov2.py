@@ -26,8 +26,8 @@ from __future__ import annotations
 
 import math
 
-from ..thrusters import Thruster
-from .model import VehicleModel
+from auvtrack.kinematics.thrusters import Thruster
+from auvtrack.vehicles.model import VehicleModel
 
 __all__ = ["model", "thrusters", "T200_MAX_THRUST", "t200_thrust"]
 

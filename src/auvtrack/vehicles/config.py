@@ -30,11 +30,11 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from ..errors import ConfigError
-from ..schema import Table
-from .model import VehicleModel
-from .registry import get, names
-from .remus100 import Remus100
+from auvtrack.errors import ConfigError
+from auvtrack.scenario.schema import Table
+from auvtrack.vehicles.model import VehicleModel
+from auvtrack.vehicles.registry import get, names
+from auvtrack.vehicles.remus.model import Remus100
 
 __all__ = ["dynamics_from_table"]
 

@@ -39,11 +39,11 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..checks import finite_floats
-from ..errors import ConfigError
-from ..kinematics import j1_entries
-from ._kernel import compile_kernels
-from .rigid_body import coriolis_from_mass, restoring_forces, rigid_body_mass
+from auvtrack.errors import ConfigError
+from auvtrack.kinematics.rotations import j1_entries
+from auvtrack.rules import finite_floats
+from auvtrack.vehicles._kernel import compile_kernels
+from auvtrack.vehicles.rigid_body import coriolis_from_mass, restoring_forces, rigid_body_mass
 
 __all__ = ["VehicleModel"]
 

@@ -13,12 +13,12 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from ..errors import ConfigError
-from ..thrusters import PRESETS, Thruster
-from . import bluerov2
-from .model import VehicleModel
-from .remus100 import Remus100
-from .spheroid import remus100_hull
+from auvtrack.errors import ConfigError
+from auvtrack.kinematics.thrusters import PRESETS, Thruster
+from auvtrack.vehicles import bluerov2
+from auvtrack.vehicles.model import VehicleModel
+from auvtrack.vehicles.remus.model import Remus100
+from auvtrack.vehicles.spheroid import remus100_hull
 
 __all__ = ["Vehicle", "get", "names"]
 

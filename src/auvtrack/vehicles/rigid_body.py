@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..kinematics import skew
+from auvtrack.kinematics.rotations import skew
 
 __all__ = ["rigid_body_mass", "coriolis_from_mass", "restoring_forces", "restoring_entries"]
 

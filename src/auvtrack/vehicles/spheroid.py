@@ -32,8 +32,8 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from .hull import hoerner_cross_flow_coefficient, spheroid_k_factors
-from .model import VehicleModel
+from auvtrack.vehicles.hull import hoerner_cross_flow_coefficient, spheroid_k_factors
+from auvtrack.vehicles.model import VehicleModel
 
 __all__ = ["spheroid_added_mass", "remus100_hull", "LENGTH", "DIAMETER", "RHO", "GRAVITY"]
 

@@ -1,0 +1,258 @@
+"""Fossen's depth and heading autopilots for the REMUS 100 (PythonVehicleSimulator's ``depthHeadingAutopilot``).
+
+The control users compare against (Fossen 2021, sections 15.3 and 16.3):
+
+- depth, by successive loop closure: a first-order low-pass reference model
+  ``z_d`` (natural frequency 0.02 rad/s), a PI outer loop giving the wanted pitch
+  ``theta_d = Kp_z ((z - z_d) + 1/T_z int (z - z_d))``, and a PID pitch loop on
+  the stern planes with heave-velocity feedback::
+
+      delta_s = Kp_theta ssa(theta - theta_d) + Kd_theta q + Ki_theta int ssa(theta - theta_d) + K_w w
+
+  (a nose-up pitch error gives a positive stern-plane angle, which pitches the
+  nose down: Z_s < 0 at the tail);
+- heading, by integral sliding mode on a Nomoto model ``T r_dot + r = K delta_r``
+  (Fossen 2021, eq. 16.479), with a third-order reference model
+  ``(psi_d, r_d, a_d)`` whose rate is limited to 5 deg/s::
+
+      e = ssa(psi - psi_d),  sigma = (r - r_d) + 2 lambda e + lambda^2 int e
+      delta_r = (T r_r_dot + r_r - K_d sigma - K_sigma sat(sigma / phi_b)) / K
+      r_r = r_d - 2 lambda e - lambda^2 int e,  r_r_dot = a_d - 2 lambda (r - r_d) - lambda^2 e
+
+- the propeller at a constant speed.
+
+:class:`DepthHeadingAutopilot` is the published discrete-time controller,
+sampled at 50 Hz with its states advanced by forward Euler (the depth filter
+exactly) in the published order; :meth:`DepthHeadingAutopilot.continuous` gives
+the same law in continuous time, its seven states integrated with the plant by
+an adaptive integrator.
+
+Angles in rad, depth in m (NED z, positive down), propeller in rpm.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from auvtrack.errors import ConfigError
+
+__all__ = ["DepthHeadingGains", "DepthHeadingAutopilot", "ssa"]
+
+#: Order of the controller's states.
+STATE_NAMES = ("z_d", "z_int", "theta_int", "psi_int", "psi_d", "r_d", "a_d")
+
+
+def ssa(angle: float) -> float:
+    """Smallest signed angle, in [-pi, pi)."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@dataclass(frozen=True)
+class DepthHeadingGains:
+    """Gains and reference models of the published REMUS 100 autopilots.
+
+    Parameters
+    ----------
+    wn_depth : float
+        Natural frequency of the depth low-pass reference model, rad/s.
+    kp_z, t_z : float
+        PI depth loop: proportional gain (rad/m) and integral time (s).
+    kp_theta, kd_theta, ki_theta : float
+        PID pitch loop on the stern planes (rad/rad, rad s/rad, rad/(rad s)).
+    k_w : float
+        Heave-velocity feedback, rad s/m.
+    wn_heading, zeta_heading : float
+        Third-order heading reference model: natural frequency (rad/s) and damping ratio.
+    r_max : float
+        Largest reference yaw rate, rad/s.
+    lam, phi_b : float
+        Sliding-surface bandwidth (rad/s) and boundary-layer thickness (rad/s).
+    k_d, k_sigma : float
+        Sliding-mode damping and switching gains.
+    k_nomoto, t_nomoto : float
+        Nomoto gain (r_max / delta_max, 1/s) and time constant (s) of the yaw model.
+    """
+
+    wn_depth: float = 0.02
+    kp_z: float = 0.1
+    t_z: float = 100.0
+    kp_theta: float = 5.0
+    kd_theta: float = 2.0
+    ki_theta: float = 0.3
+    k_w: float = 5.0
+    wn_heading: float = 0.1
+    zeta_heading: float = 1.0
+    r_max: float = math.radians(5.0)
+    lam: float = 0.1
+    phi_b: float = 0.1
+    k_d: float = 0.5
+    k_sigma: float = 0.05
+    k_nomoto: float = 5.0 / 20.0
+    t_nomoto: float = 1.0
+
+    def __post_init__(self):
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if not (math.isfinite(value) and value > 0):
+                raise ConfigError(f"gains.{f.name}", f"must be a positive number, got {value!r}")
+
+
+class DepthHeadingAutopilot:
+    """Depth (PI + PID) and heading (integral sliding mode) autopilots of the REMUS 100.
+
+    Parameters
+    ----------
+    depth : float
+        Wanted depth, m (positive down, 0 to 100 as published).
+    heading : float
+        Wanted heading, rad.
+    rpm : float
+        Propeller speed, rpm (0 to 1525).
+    sample_time : float, optional
+        Sampling period of the discrete controller, s (0.02: 50 Hz as published).
+    gains : DepthHeadingGains, optional
+        Published values by default.
+
+    Notes
+    -----
+    Calling the object, ``autopilot(t, eta, nu)``, runs the sampled controller:
+    at the first call at or after each sampling instant ``k h`` it takes a
+    sample (one published step) and it holds the output in between. Call it at
+    non-decreasing times; :meth:`reset` starts again from rest.
+    """
+
+    n_states = len(STATE_NAMES)
+
+    def __init__(self, depth: float, heading: float, rpm: float, *, sample_time: float = 0.02,
+                 gains: DepthHeadingGains | None = None):
+        if not (math.isfinite(depth) and 0.0 <= depth <= 100.0):
+            raise ConfigError("depth", f"must be between 0 and 100 m, got {depth!r}")
+        if not math.isfinite(heading):
+            raise ConfigError("heading", f"must be a finite angle, got {heading!r}")
+        if not (math.isfinite(rpm) and 0.0 <= rpm <= 1525.0):
+            raise ConfigError("rpm", f"must be between 0 and 1525 rpm, got {rpm!r}")
+        if not (math.isfinite(sample_time) and sample_time > 0.0):
+            raise ConfigError("sample_time", f"must be a positive number of seconds, got {sample_time!r}")
+        self.depth, self.heading, self.rpm = float(depth), float(heading), float(rpm)
+        self.sample_time = float(sample_time)
+        self.gains = gains or DepthHeadingGains()
+        self.reset()
+
+    # ------------------------------------------------------------------ the law
+    def _law(self, eta, nu, s) -> tuple[float, float, float, float, float]:
+        """Outputs and the errors the states integrate, from the present states s."""
+        g = self.gains
+        z, theta, psi = eta[2], eta[4], eta[5]
+        w, q, r = nu[2], nu[4], nu[5]
+        z_d, z_int, theta_int, psi_int, psi_d, r_d, a_d = s
+        theta_d = g.kp_z * ((z - z_d) + z_int / g.t_z)
+        e_theta = ssa(theta - theta_d)
+        delta_s = -g.kp_theta * e_theta - g.kd_theta * q - g.ki_theta * theta_int - g.k_w * w
+        e_psi, e_r = ssa(psi - psi_d), r - r_d
+        r_r_dot = a_d - 2.0 * g.lam * e_r - g.lam**2 * e_psi
+        r_r = r_d - 2.0 * g.lam * e_psi - g.lam**2 * psi_int
+        sigma = e_r + 2.0 * g.lam * e_psi + g.lam**2 * psi_int
+        switch = min(1.0, max(-1.0, sigma / g.phi_b))
+        delta_r = (g.t_nomoto * r_r_dot + r_r - g.k_d * sigma - g.k_sigma * switch) / g.k_nomoto
+        return delta_r, -delta_s, z - z_d, e_theta, e_psi
+
+    def references(self, eta: ArrayLike, state: ArrayLike) -> tuple:
+        """What the loops track at the states ``state``: ``(z_d, theta_d, psi_d)``.
+
+        ``z_d`` (m, NED) and ``psi_d`` (rad) are the reference models' outputs;
+        ``theta_d`` (rad) is the pitch the PI depth loop asks of the pitch loop
+        at the pose ``eta``. ``eta`` (6, ...) and ``state`` (7, ...) may hold
+        many samples along their last axis; the results then are arrays (...).
+        """
+        g, e, s = self.gains, np.asarray(eta, dtype=float), np.asarray(state, dtype=float)
+        return s[0], g.kp_z * ((e[2] - s[0]) + s[1] / g.t_z), s[4]
+
+    def _jerk(self, s) -> float:
+        g = self.gains
+        wn, zeta = g.wn_heading, g.zeta_heading
+        return wn**3 * (self.heading - s[4]) - (2 * zeta + 1) * wn**2 * s[5] - (2 * zeta + 1) * wn * s[6]
+
+    # ------------------------------------------------------------------ discrete
+    def reset(self) -> None:
+        """Back to rest: every state zero, no sample taken yet."""
+        self.state = np.zeros(self.n_states)
+        self.sample_state = np.zeros(self.n_states)
+        self._last_sample = -1
+        self._held = np.array([0.0, 0.0, self.rpm])
+
+    def step(self, eta: ArrayLike, nu: ArrayLike) -> NDArray:
+        """One published sample: the controls from the measured state, then the states advanced by h.
+
+        Parameters
+        ----------
+        eta : array_like, shape (6,)
+            Pose of O, NED (m, rad).
+        nu : array_like, shape (6,)
+            Velocity of O, body axes (m/s, rad/s).
+
+        Returns
+        -------
+        ndarray, shape (3,)
+            Commanded rudder angle (rad), stern-plane angle (rad), propeller speed (rpm), unclipped.
+        """
+        g, h, s = self.gains, self.sample_time, self.state
+        # the depth filter is advanced first (exactly), the other states after the outputs
+        s[0] = math.exp(-h * g.wn_depth) * s[0] + (1.0 - math.exp(-h * g.wn_depth)) * self.depth
+        delta_r, delta_s, e_z, e_theta, e_psi = self._law(eta, nu, s)
+        self.sample_state = s.copy()  # the states this sample's outputs came from
+        jerk = self._jerk(s)
+        s[1] += h * e_z
+        s[2] += h * e_theta
+        s[3] += h * e_psi
+        s[4] += h * s[5]
+        s[5] = min(g.r_max, max(-g.r_max, s[5] + h * s[6]))
+        s[6] += h * jerk
+        self._held = np.array([delta_r, delta_s, self.rpm])
+        return self._held.copy()
+
+    def __call__(self, t: float, eta: ArrayLike, nu: ArrayLike) -> NDArray:
+        """Sampled controller: a new sample at each ``k h``, the last output held in between (shape (3,))."""
+        k = math.floor(t / self.sample_time + 1e-9)
+        if k > self._last_sample:
+            self._last_sample = k
+            return self.step(eta, nu)
+        return self._held.copy()
+
+    # ------------------------------------------------------------------ continuous
+    def initial_state(self) -> NDArray:
+        """States of the continuous-time controller at rest, shape (7,): see ``STATE_NAMES``."""
+        return np.zeros(self.n_states)
+
+    def continuous(self, eta: ArrayLike, nu: ArrayLike, state: ArrayLike) -> tuple[NDArray, NDArray]:
+        """The same law in continuous time: controls and the rates of its states.
+
+        The published discrete controller is the forward-Euler (depth filter:
+        exact) discretisation of this one. The reference yaw rate ``r_d`` stops
+        at ``+-r_max`` (its rate is zero while at the limit and pushed outwards).
+
+        Parameters
+        ----------
+        eta, nu : array_like, shape (6,)
+            Pose (NED) and velocity (body axes) of O.
+        state : array_like, shape (7,)
+            ``(z_d, z_int, theta_int, psi_int, psi_d, r_d, a_d)``.
+
+        Returns
+        -------
+        controls : ndarray, shape (3,)
+            Commanded rudder (rad), stern planes (rad), propeller (rpm).
+        rates : ndarray, shape (7,)
+            Time derivatives of the states.
+        """
+        g = self.gains
+        s = np.asarray(state, dtype=float)
+        delta_r, delta_s, e_z, e_theta, e_psi = self._law(eta, nu, s)
+        r_d, a_d = s[5], s[6]
+        at_limit = (r_d >= g.r_max and a_d > 0.0) or (r_d <= -g.r_max and a_d < 0.0)
+        rates = np.array([g.wn_depth * (self.depth - s[0]), e_z, e_theta, e_psi, r_d,
+                          0.0 if at_limit else a_d, self._jerk(s)])
+        return np.array([delta_r, delta_s, self.rpm]), rates

@@ -1,0 +1,232 @@
+"""The closed loop of a setpoint scenario: the REMUS 100 plant under the depth and heading autopilots.
+
+No kinematic law and no control point E: :class:`DepthHeadingStage` (a
+:class:`~auvtrack.simulation.blocks.Stage`) turns the plant's state into the plant's
+input, the commanded ``(delta_r, delta_s, n)``. Two ways (docs/scenarios.md):
+
+- **continuous** (``controller.rate`` absent): the autopilot's seven states
+  (:data:`auvtrack.autopilots.depth_heading.STATE_NAMES`) follow the plant's 15 in the state
+  vector, and one adaptive integrator advances all 22;
+- **sampled** (``controller.rate`` in Hz): the published controller, evaluated
+  once per period on the sampled state, its output held in between
+  (:func:`auvtrack.simulation.held.solve_held` integrates the plant over each interval).
+
+What "the reference" is for a setpoint controller: the outputs of its reference
+models, ``z_d(t)`` and ``psi_d(t)``, on the outputs it controls (depth z and
+heading psi), and the pitch ``theta_d`` its depth loop asks of the pitch loop.
+The other outputs (x, y, phi) are not controlled: their reference is the
+vehicle's own value, so their error is zero. The point it controls is O, the
+hull centre (``xe = x``): the columns of the kinematic runs keep their meaning,
+and pictures, summary and saved-run reader read a setpoint run unchanged.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from auvtrack.autopilots.depth_heading import STATE_NAMES, DepthHeadingAutopilot
+from auvtrack.signals import Signal, ordered, signals_for
+
+__all__ = ["DepthHeadingStage", "SetpointLoop", "REFERENCE_COLUMNS"]
+
+#: Columns the stage writes: the point it controls (O), the reference of each output and the errors.
+REFERENCE_COLUMNS = ("xe", "ye", "ze", "xe_ref", "ye_ref", "ze_ref", "phi_ref", "theta_ref", "psi_ref",
+                     "err_x", "err_y", "err_z", "err_phi", "err_theta", "err_psi")
+
+
+def _reference_signals() -> tuple[Signal, ...]:
+    what = {"ze_ref": "depth reference z_d(t) of the autopilot's reference model",
+            "theta_ref": "pitch theta_d the PI depth loop asks of the PID pitch loop",
+            "psi_ref": "heading reference psi_d(t) of the autopilot's third-order reference model"}
+    out = []
+    for s in signals_for(REFERENCE_COLUMNS):
+        if s.name in ("xe", "ye", "ze"):
+            s = Signal(s.name, s.unit, s.frame, f"{s.name[0]} of O, the hull centre (the point the autopilot "
+                       "controls)", s.label)
+        elif s.name in what:
+            s = Signal(s.name, s.unit, s.frame, what[s.name], s.label)
+        elif s.name.endswith("_ref"):
+            s = Signal(s.name, s.unit, s.frame, "not controlled: the vehicle's own value", s.label)
+        out.append(s)
+    return tuple(out)
+
+
+class DepthHeadingStage:
+    """The depth and heading autopilots as the stage that gives the plant its input.
+
+    Parameters
+    ----------
+    autopilot : DepthHeadingAutopilot
+    plant_states : int
+        Number of the plant's states; ``x[:6]`` is its pose and ``x[6:12]``
+        its velocity over ground (body axes), as in the published model, which
+        the autopilot reads (w, q, r).
+    sampled : bool
+        True: the published controller at ``1 / autopilot.sample_time`` Hz,
+        held between samples (:meth:`sample`); False: continuous time, its
+        states in ``x[plant_states:]``.
+
+    Attributes
+    ----------
+    state_names : tuple of str
+        The stage's own states (the seven of the continuous controller; none when sampled).
+    history : list of (float, ndarray, ndarray)
+        Sampled: ``(t_k, states used, command)`` of every sample taken.
+    """
+
+    def __init__(self, autopilot: DepthHeadingAutopilot, plant_states: int = 15, sampled: bool = False):
+        self.autopilot = autopilot
+        self.n = int(plant_states)
+        self.sampled = bool(sampled)
+        self.state_names: tuple[str, ...] = () if sampled else tuple(f"ap_{s}" for s in STATE_NAMES)
+        self.signals = _reference_signals()
+        self.history: list[tuple[float, NDArray, NDArray]] = []
+
+    @property
+    def rate(self) -> float:
+        """Sampling rate, Hz."""
+        return 1.0 / self.autopilot.sample_time
+
+    def initial_state(self) -> list[float]:
+        """The stage's states at rest (7 zeros; none when sampled)."""
+        return [] if self.sampled else self.autopilot.initial_state().tolist()
+
+    def reset(self) -> None:
+        """Back to rest, no sample taken (a new run)."""
+        self.autopilot.reset()
+        self.history = []
+
+    # ------------------------------------------------------------ evaluation
+    def __call__(self, t: float, x: Sequence[float], upstream: Any = None) -> list[float]:
+        """The plant's input at ``t``: commanded rudder (rad), stern planes (rad), propeller (rpm)."""
+        if self.sampled:
+            return self.held(t)
+        return self.continuous(x)[0]
+
+    def continuous(self, x: Sequence[float]) -> tuple[list[float], list[float]]:
+        """Commands (3) and the rates of the stage's seven states, for the loop state ``x``."""
+        n = self.n
+        command, rates = self.autopilot.continuous(x[:6], x[6:12], x[n:n + 7])
+        return command.tolist(), rates.tolist()
+
+    def sample(self, t: float, x: Sequence[float]) -> list[float]:
+        """Take the sample at ``t`` (one published step) on the plant state ``x``; the command to hold."""
+        command = self.autopilot.step(x[:6], x[6:12])
+        self.history.append((float(t), self.autopilot.sample_state.copy(), command))
+        return command.tolist()
+
+    def held(self, t: float) -> list[float]:
+        """The command held at ``t``: that of the last sample at or before it."""
+        return self.history[self._index(np.array([t]))[0]][2].tolist()
+
+    def _index(self, t: NDArray) -> NDArray:
+        times = np.array([h[0] for h in self.history])
+        return np.maximum(np.searchsorted(times, np.asarray(t) * (1 + 1e-12) + 1e-9, side="right") - 1, 0)
+
+    # ------------------------------------------------------------ samples
+    def inputs(self, t: NDArray, states: NDArray) -> NDArray:
+        """The plant's input at samples: ``t`` (n,), loop states (n, nx) -> (n, 3)."""
+        if self.sampled:
+            idx = self._index(t)
+            return np.array([self.history[i][2] for i in idx], dtype=float).reshape(len(t), 3)
+        return np.array([self.continuous(x)[0] for x in states.tolist()], dtype=float).reshape(len(t), 3)
+
+    def controller_states(self, t: NDArray, states: NDArray) -> NDArray:
+        """The autopilot's seven states behind the output at each sample, shape (n, 7)."""
+        if self.sampled:
+            idx = self._index(t)
+            return np.array([self.history[i][1] for i in idx], dtype=float).reshape(len(t), 7)
+        return states[:, self.n:self.n + 7]
+
+    def outputs(self, t: NDArray, states: NDArray, values: list) -> dict[str, NDArray]:
+        """O, the references (z_d, theta_d, psi_d; the vehicle's own x, y, phi) and the errors, (n,) each."""
+        t = np.asarray(t, dtype=float)
+        states = np.asarray(states, dtype=float).reshape(len(t), -1)
+        pose = states[:, :6]
+        s = self.controller_states(t, states)
+        ref = pose.copy()
+        ref[:, 2], ref[:, 4], ref[:, 5] = self.autopilot.references(pose.T, s.T)
+        err = ref - pose
+        err[:, 3:] = np.remainder(err[:, 3:] + math.pi, 2 * math.pi) - math.pi
+        ref[:, 3:] = pose[:, 3:] + err[:, 3:]  # angles on the branch nearest the vehicle's own
+        data = {"xe": pose[:, 0], "ye": pose[:, 1], "ze": pose[:, 2]}
+        for i, name in enumerate(REFERENCE_COLUMNS[3:9]):
+            data[name] = ref[:, i]
+        for i, name in enumerate(REFERENCE_COLUMNS[9:]):
+            data[name] = err[:, i]
+        return data
+
+
+class SetpointLoop:
+    """``f(t, x)`` of a plant driven by a :class:`DepthHeadingStage`; its signals at samples.
+
+    Parameters
+    ----------
+    plant : Plant
+        The vehicle (the REMUS 100 plant: 15 states, the commands as input).
+    stage : DepthHeadingStage
+
+    The loop state is the plant's followed by the stage's own (none when sampled).
+    """
+
+    def __init__(self, plant, stage: DepthHeadingStage):
+        self.plant, self.stage = plant, stage
+        self.stages = (stage,)
+        self.n = len(plant.state_names)
+        self._rhs = plant.rhs
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        return tuple(self.plant.state_names) + self.stage.state_names
+
+    @property
+    def sampled(self) -> bool:
+        """True when the controller is sampled (integrate with :func:`auvtrack.simulation.held.solve_held`)."""
+        return self.stage.sampled
+
+    @property
+    def rate(self) -> float:
+        """Sampling rate of the controller, Hz."""
+        return self.stage.rate
+
+    @property
+    def signals(self) -> tuple[Signal, ...]:
+        """Every signal of :meth:`outputs`, time first, in column order."""
+        given = {"t": Signal("t", "s", "", "time", "t")}
+        for part in (self.plant, self.stage):
+            given.update({s.name: s for s in part.signals})
+        return tuple(given[n] for n in ordered(given))
+
+    def __call__(self, t: float, x: NDArray) -> list[float]:
+        """Right-hand side of the continuous loop: dx/dt, same length as ``x``."""
+        xs = x.tolist()
+        command, rates = self.stage.continuous(xs)
+        return self._rhs(t, xs[:self.n], command) + rates
+
+    def control(self, t: float, xs: list[float]) -> list[float]:
+        """Sampled: take the sample at ``t`` on the plant state ``xs``; the input to hold until the next."""
+        return self.stage.sample(t, xs)
+
+    def initial_state(self, pose: Sequence[float]) -> list[float]:
+        """The loop state at t = 0 for the pose ``pose`` (6,) of O."""
+        self.stage.reset()
+        return list(self.plant.initial_state(pose)) + self.stage.initial_state()
+
+    def outputs(self, t: NDArray, states: NDArray) -> dict[str, NDArray]:
+        """Every signal at samples ``t`` (n,) of loop states (n, nx): arrays of shape (n,), in column order."""
+        t = np.asarray(t, dtype=float)
+        states = np.asarray(states, dtype=float).reshape(len(t), -1)
+        inputs = self.stage.inputs(t, states)
+        data: dict[str, NDArray] = {"t": t}
+        data.update(self.plant.outputs(t, states[:, :self.n], inputs))
+        data.update(self.stage.outputs(t, states, []))
+        return {name: data[name] for name in ordered(data)}
+
+    def head_position(self, x: ArrayLike) -> NDArray:
+        """Position of the controlled point O, inertial, for states of shape (..., nx): shape (..., 3)."""
+        return np.asarray(x, dtype=float)[..., :3]

@@ -1,0 +1,150 @@
+"""The vehicle with mass: Fossen's 6-DOF model as a :class:`~auvtrack.simulation.blocks.Plant`.
+
+State ``x``: the pose of the body origin O, ``eta = (x, y, z, phi, theta, psi)``
+(inertial NED, m and rad), then its velocity relative to the water
+``nu_r = (u, v, w, p, q, r)`` (body axes, m/s and rad/s), then, for each
+thruster with a time constant T > 0, its thrust f (N)::
+
+    eta_dot  = J(eta) (nu_r + nu_c),   nu_c = (J1^T v_c, 0, 0, 0)          (eq. 10, with the current)
+    nu_r_dot = M^-1 (tau - C(nu_r) nu_r - D(nu_r) nu_r - g(eta))           (D0)
+    f_dot    = (f_cmd - f) / T                                              (first-order thrusters)
+    tau      = B f
+
+Integrating ``nu_r`` rather than ``nu = nu_r + nu_c`` is the same model
+(Fossen's relative-velocity form; ``nu_c_dot`` is then implicit), and makes the
+columns ``u ... r`` of a run the vehicle's velocities relative to the water
+directly. The input ``u`` is the thrust command f_cmd (n,), N; for a vehicle
+without thrusters it is tau itself (6,), N and N m.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import NDArray
+
+from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES
+from auvtrack.kinematics.rotations import j1_entries
+from auvtrack.kinematics.thrusters import configuration_matrix, time_constants
+from auvtrack.signals import Signal, signals_for
+
+__all__ = ["DynamicPlant", "FORCE_NAMES"]
+
+#: Names of the generalised force entries (SNAME): surge, sway, heave force, roll, pitch, yaw moment.
+FORCE_NAMES = ("tau_X", "tau_Y", "tau_Z", "tau_K", "tau_M", "tau_N")
+
+
+def force_signals() -> tuple[Signal, ...]:
+    """Signals ``tau_X ... tau_N``: the generalised force applied, body axes."""
+    return tuple(Signal(n, "N" if i < 3 else "N m", "body", f"generalised force applied, {n[4:]} (tau = B f)", n)
+                 for i, n in enumerate(FORCE_NAMES))
+
+
+class DynamicPlant:
+    """Fossen's model of one vehicle, driven by thrust commands (or tau), in a sea current.
+
+    Parameters
+    ----------
+    model : auvtrack.vehicles.model.VehicleModel
+        M, C, D, g of the vehicle (the plant's truth), about its body origin O.
+    current : Current
+        Sea current over ground, inertial NED, m/s.
+    thrusters : sequence of Thruster, optional
+        Thrusters (positions from O); None: the input is tau itself.
+    initial_velocity : sequence of 6 float
+        nu_r at t = 0, body axes, m/s and rad/s.
+    """
+
+    def __init__(self, model, current, thrusters: Sequence | None = None,
+                 initial_velocity: Sequence[float] = (0.0,) * 6):
+        self.model = model
+        self.current = current
+        self.thrusters = tuple(thrusters) if thrusters else ()
+        self.initial_velocity = tuple(float(v) for v in initial_velocity)
+        n = len(self.thrusters)
+        self.configuration = configuration_matrix(self.thrusters) if n else np.eye(6)
+        lags = time_constants(self.thrusters) if n else np.zeros(0)
+        self._lagged = tuple(i for i in range(n) if lags[i] > 0)
+        self._inv_lag = tuple(1.0 / lags[i] for i in self._lagged)
+        # tau = B f as sparse rows: ((j, B_ij), ...) per row i, zeros left out.
+        self._b = tuple(tuple((j, float(v)) for j, v in enumerate(row) if v != 0.0) for row in self.configuration)
+        self.thrust_names = tuple(f"thrust_{i + 1}" for i in range(n))
+        self.state_names = OUTPUT_NAMES + VELOCITY_NAMES + tuple(self.thrust_names[i] for i in self._lagged)
+        self.input_names = tuple(f"{name}_cmd" for name in self.thrust_names) if n else FORCE_NAMES
+        thrust = tuple(Signal(name, "N", "body", f"force of thruster {i + 1} along its direction", name)
+                       for i, name in enumerate(self.thrust_names))
+        self.signals: tuple[Signal, ...] = (signals_for(OUTPUT_NAMES + VELOCITY_NAMES + ("u_c", "v_c", "w_c"))
+                                            + force_signals() + thrust)
+        self._accel = model.relative_acceleration_list
+        self._steady = getattr(current, "velocity", None)
+
+    # ------------------------------------------------------------ protocol
+    def initial_state(self, pose: Sequence[float]) -> list[float]:
+        """``(pose, initial_velocity, zero thrust of lagged thrusters)``."""
+        return [float(v) for v in pose] + list(self.initial_velocity) + [0.0] * len(self._lagged)
+
+    def measure(self, x: Sequence[float]) -> tuple[Sequence[float], Sequence[float]]:
+        """``(eta, nu_r)``: the first twelve states."""
+        return x[:6], x[6:12]
+
+    def thrust(self, x: Sequence[float], u: Sequence[float]) -> list[float]:
+        """Force of each thruster (N): its state when lagged, else its command."""
+        f = list(u)
+        for k, i in enumerate(self._lagged):
+            f[i] = x[12 + k]
+        return f
+
+    def tau(self, x: Sequence[float], u: Sequence[float]) -> list[float]:
+        """Generalised force applied, body axes, N and N m: ``B f`` (or ``u`` without thrusters)."""
+        if not self.thrusters:
+            return list(u)
+        f = self.thrust(x, u) if self._lagged else u
+        out = []
+        for row in self._b:
+            acc = 0.0
+            for j, b in row:
+                acc += b * f[j]
+            out.append(acc)
+        return out
+
+    def rhs(self, t: float, x: Sequence[float], u: Sequence[float]) -> list[float]:
+        """dx/dt for the input ``u``: thrust commands (n,) or tau (6,)."""
+        eta, nu_r = x[:6], x[6:12]
+        tau = self.tau(x, u)
+        acc = self._accel(eta, nu_r, tau)
+        phi, th, psi = eta[3], eta[4], eta[5]
+        cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th)
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi))
+        cx, cy, cz = self._steady or self.current(t)
+        uu, v, w, p, q, r = nu_r
+        # Velocity over ground in inertial axes: J1 nu_r1 + v_c.
+        a = sf * q + cf * r
+        out = [
+            r00 * uu + r01 * v + r02 * w + cx,
+            r10 * uu + r11 * v + r12 * w + cy,
+            r20 * uu + r21 * v + r22 * w + cz,
+            p + a * st / ct,
+            cf * q - sf * r,
+            a / ct,
+        ]
+        out += acc
+        for k, (i, inv) in enumerate(zip(self._lagged, self._inv_lag)):
+            out.append((u[i] - x[12 + k]) * inv)
+        return out
+
+    def outputs(self, t: NDArray, states: NDArray, inputs: NDArray) -> dict[str, NDArray]:
+        """Pose, nu_r (states), current in body axes, tau applied and thrusts, shape (n,) each."""
+        data = {name: states[:, i] for i, name in enumerate(OUTPUT_NAMES + VELOCITY_NAMES)}
+        vc = np.array([self._steady or self.current(tk) for tk in t.tolist()], dtype=float).reshape(-1, 3)
+        from auvtrack.kinematics.rotations import j1
+
+        vcb = np.einsum("nji,nj->ni", j1(states[:, 3:6]), vc)
+        data.update({name: vcb[:, i] for i, name in enumerate(("u_c", "v_c", "w_c"))})
+        taus = np.array([self.tau(xk, uk) for xk, uk in zip(states.tolist(), inputs.tolist())]).reshape(-1, 6)
+        data.update({name: taus[:, i] for i, name in enumerate(FORCE_NAMES)})
+        if self.thrusters:
+            f = np.array([self.thrust(xk, uk) for xk, uk in zip(states.tolist(), inputs.tolist())])
+            data.update({name: f[:, i] for i, name in enumerate(self.thrust_names)})
+        return data

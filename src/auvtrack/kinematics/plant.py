@@ -1,0 +1,114 @@
+"""The kinematic model of the AUV (eq. 8-10): a :class:`~auvtrack.simulation.blocks.Plant` with six states.
+
+State ``x`` of shape (6,): the CG pose (x, y, z, phi, theta, psi), inertial
+NED axes, m and rad. The position of E is not a state: it is
+``p_E = p_CG + J1 r_E`` at every instant (the lecture's program integrates it
+as three extra states, which carries the same information).
+
+Input ``u`` of shape (k,): V_adt, the actuated CG velocities over ground, body
+axes (eq. 37), in the order u, v, w, p, q, r of the actuated ones. The vehicle
+follows them exactly and holds its unactuated velocities at zero relative to
+the water, so that ``dx/dt = blkdiag(J1, J2) nu_ground`` with ``nu_ground``
+the input on the actuated entries, the sea current on the unactuated linear
+ones and zero on the unactuated angular ones.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import NDArray
+
+from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES, Actuation
+from auvtrack.kinematics.rotations import j1_entries
+from auvtrack.ocean.currents import ConstantCurrent
+from auvtrack.signals import Signal, signals_for
+from auvtrack.simulation.blocks import Current
+
+__all__ = ["KinematicPlant", "STATE_NAMES"]
+
+STATE_NAMES = OUTPUT_NAMES
+_ZERO6 = (0.0,) * 6
+
+
+class KinematicPlant:
+    """``d eta / dt = J(eta) nu_ground`` with the actuated velocities as input (eq. 8-10).
+
+    Parameters
+    ----------
+    actuation : Actuation
+        Which velocities are inputs (ha).
+    current : Current
+        The sea current the vehicle drifts with, inertial, m/s.
+    """
+
+    state_names: tuple[str, ...] = STATE_NAMES
+
+    def __init__(self, actuation: Actuation, current: Current):
+        self.actuation = actuation
+        self.current = current
+        self._act = actuation.actuated
+        self._unact = actuation.unactuated
+        self.input_names = tuple(f"{VELOCITY_NAMES[j]}_adt" for j in self._act)
+        velocities = VELOCITY_NAMES + ("u_c", "v_c", "w_c")
+        self.signals: tuple[Signal, ...] = signals_for(STATE_NAMES + velocities)
+        self._steady = current.velocity if isinstance(current, ConstantCurrent) else None
+
+    def initial_state(self, pose: Sequence[float]) -> list[float]:
+        """The state is the pose itself: shape (6,)."""
+        return [float(v) for v in pose]
+
+    def measure(self, x: Sequence[float]) -> tuple[Sequence[float], Sequence[float]]:
+        """``(x, zeros)``: no velocity states, the unactuated ones are zero relative to the water."""
+        return x, _ZERO6
+
+    def _nu_ground(self, t: float, u: Sequence[float], R) -> tuple[list[float], tuple[float, float, float]]:
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R
+        cx, cy, cz = self._steady or self.current(t)
+        vcb = (r00 * cx + r10 * cy + r20 * cz, r01 * cx + r11 * cy + r21 * cz, r02 * cx + r12 * cy + r22 * cz)
+        nu = [0.0] * 6
+        for j in self._unact:
+            if j < 3:
+                nu[j] = vcb[j]
+        for j, value in zip(self._act, u):
+            nu[j] = value
+        return nu, vcb
+
+    def rhs(self, t: float, x: Sequence[float], u: Sequence[float]) -> list[float]:
+        """d/dt of the CG pose, shape (6,), for V_adt ``u`` (k,)."""
+        phi, th, psi = x[3], x[4], x[5]
+        cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th)
+        R = j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi))
+        (uu, v, w, p, q, r), _ = self._nu_ground(t, u, R)
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R
+        a = sf * q + cf * r
+        return [
+            r00 * uu + r01 * v + r02 * w,
+            r10 * uu + r11 * v + r12 * w,
+            r20 * uu + r21 * v + r22 * w,
+            p + a * st / ct,
+            cf * q - sf * r,
+            a / ct,
+        ]
+
+    def outputs(self, t: NDArray, states: NDArray, inputs: NDArray) -> dict[str, NDArray]:
+        """Pose, velocities relative to the water and the current in body axes, shape (n,) each.
+
+        ``u ... r`` are V_adr = V_adt - v_c^B on the actuated entries (eq. 38)
+        and zero on the others.
+        """
+        data = {name: states[:, i] for i, name in enumerate(STATE_NAMES)}
+        nu_r = np.zeros((len(t), 6))
+        vcb = np.zeros((len(t), 3))
+        for k, (tk, xk, uk) in enumerate(zip(t.tolist(), states.tolist(), inputs.tolist())):
+            cf, sf, ct, st = math.cos(xk[3]), math.sin(xk[3]), math.cos(xk[4]), math.sin(xk[4])
+            R = j1_entries(cf, sf, ct, st, math.cos(xk[5]), math.sin(xk[5]))
+            nu, vc = self._nu_ground(tk, uk, R)
+            vcb[k] = vc
+            for j in self._act:
+                nu_r[k, j] = nu[j] - (vc[j] if j < 3 else 0.0)
+        data.update({name: nu_r[:, i] for i, name in enumerate(VELOCITY_NAMES)})
+        data.update({name: vcb[:, i] for i, name in enumerate(("u_c", "v_c", "w_c"))})
+        return data

@@ -1,0 +1,386 @@
+"""The result of a run: named signals over time that describe themselves, a summary, CSV, JSON, pandas.
+
+A :class:`Result` carries its own tuple of :class:`~auvtrack.signals.Signal`
+(name, unit, frame), so a plant or a stage that adds signals adds columns
+without a global list. It pickles (the integrator's dense output, which is not
+data, is dropped on the way: :meth:`Result.at` then interpolates the
+samples), so a batch of runs can come back from worker processes.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from auvtrack.signals import KINEMATIC_COLUMNS, Signal, signals_for
+
+__all__ = ["Result", "COLUMNS", "read_csv", "write_csv", "Interpolated", "FINE_FILE"]
+
+#: File of a saved run holding extra samples at the times the pictures need (columns of trajectory.csv).
+FINE_FILE = "transient.csv"
+#: The REMUS 100's published actuator limits: rudder and stern planes (rad), propeller (rpm).
+PUBLISHED_ACTUATOR_LIMITS = {"delta_r": math.radians(15.0), "delta_s": math.radians(15.0), "n_rpm": 1525.0}
+
+#: Column names of a kinematic run's ``trajectory.csv``, in order (meanings, units and frames:
+#: :data:`auvtrack.signals.KNOWN`). A run's own columns are ``[s.name for s in result.signals]``.
+COLUMNS = KINEMATIC_COLUMNS
+
+
+@dataclass
+class Result:
+    """Named signals of one run, sampled at t = 0, DT, 2 DT, ...
+
+    Attributes
+    ----------
+    scenario : str
+        Scenario name.
+    data : dict of str to ndarray, shape (n,)
+        One array per signal. For the kinematic plant: CG pose (inertial), E
+        position (inertial), the reference of E (angles on the branch nearest
+        the vehicle's), CG velocities relative to the water (body axes; V_adr
+        on the actuated entries), the current in body axes, and the errors
+        ``eta_d - eta_E`` (angles wrapped to [-pi, pi]).
+    controlled : tuple of str
+        Names of the controlled outputs of E.
+    status : str
+        ``"ok"``, ``"failed"`` or ``"interrupted"``.
+    message : str
+    nfev, steps : int
+        Right-hand-side evaluations and accepted steps of the integrator.
+    wall_time : float
+        Seconds spent integrating.
+    settings : dict
+        The scenario document and effective simulation settings.
+    signals : tuple of Signal
+        What each column of ``data`` is (unit, frame), in column order;
+        derived from the names in ``data`` when not given.
+    dense : callable, optional
+        ``dense(times) -> dict`` from the integrator's dense output (a run
+        made in this process); not pickled.
+    """
+
+    scenario: str
+    data: dict[str, NDArray]
+    controlled: tuple[str, ...]
+    status: str = "ok"
+    message: str = "completed"
+    nfev: int = 0
+    steps: int = 0
+    wall_time: float = 0.0
+    settings: dict = field(default_factory=dict)
+    signals: tuple[Signal, ...] = ()
+    dense: Callable[[NDArray], dict[str, NDArray]] | None = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self):
+        if not self.signals:
+            self.signals = signals_for(list(self.data))
+        missing = [s.name for s in self.signals if s.name not in self.data]
+        if missing:
+            raise ValueError(f"signals without data: {', '.join(missing)}")
+
+    def __getstate__(self) -> dict:
+        state = dict(self.__dict__)
+        state["dense"] = None  # a closure over the integrator's solution: not data, not picklable
+        return state
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Result):
+            return NotImplemented
+        # wall_time is a measurement of the machine, not of the run: two equal runs differ in it.
+        fields = ("scenario", "controlled", "status", "message", "nfev", "steps", "signals", "settings")
+        same = all(getattr(self, f) == getattr(other, f) for f in fields)
+        return same and self.data.keys() == other.data.keys() and all(
+            np.array_equal(v, other.data[k], equal_nan=True) for k, v in self.data.items())
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """Column names, in order."""
+        return tuple(s.name for s in self.signals)
+
+    def signal(self, name: str) -> Signal:
+        """The description (unit, frame) of one column."""
+        for s in self.signals:
+            if s.name == name:
+                return s
+        raise KeyError(name)
+
+    def __getitem__(self, name: str) -> NDArray:
+        return self.data[name]
+
+    @property
+    def t(self) -> NDArray:
+        return self.data["t"]
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+    def at(self, times: NDArray) -> dict[str, NDArray]:
+        """Every column at arbitrary times within the run, shape (m,) each.
+
+        Exact, from the integrator's dense output, for a run made in this
+        process; for a run read back with :meth:`load`, interpolated linearly
+        between its samples and those of ``transient.csv`` (exact at the
+        times saved there, see :meth:`save_fine`).
+        """
+        times = np.clip(np.asarray(times, dtype=float), self.t[0], self.t[-1])
+        if self.dense is not None:
+            return self.dense(times)
+        return {name: np.interp(times, self.t, values) for name, values in self.data.items()}
+
+    def columns(self, names: Iterable[str]) -> NDArray:
+        """Stack some columns: shape (n, len(names))."""
+        return np.column_stack([self.data[n] for n in names])
+
+    # ----------------------------------------------------------- metrics
+    def metrics(self) -> dict:
+        """Error metrics of E: final value and maximum over the last 90 % of the run.
+
+        Position: Euclidean norm over the controlled position components, m.
+        Angles: absolute error of each controlled angle, rad. Empty for a
+        setpoint run, which has no E (its numbers: :meth:`manoeuvre`).
+        """
+        t = self.t
+        if t.size == 0 or self.setpoints():
+            return {}
+        tail = t >= 0.1 * t[-1]
+        out: dict = {}
+        pos = [n for n in self.controlled if n in ("x", "y", "z")]
+        if pos:
+            norm = np.linalg.norm(self.columns([f"err_{n}" for n in pos]), axis=1)
+            out["position_error_m"] = {
+                "components": pos,
+                "final": float(norm[-1]),
+                "max_last_90pct": float(norm[tail].max()),
+            }
+        for n in self.controlled:
+            if n in ("phi", "theta", "psi"):
+                e = np.abs(self.data[f"err_{n}"])
+                out[f"{n}_error_rad"] = {"final": float(e[-1]), "max_last_90pct": float(e[tail].max())}
+        return out
+
+    def summary(self) -> dict:
+        """Everything ``summary.json`` holds."""
+        return {
+            "scenario": self.scenario,
+            "status": self.status,
+            "message": self.message,
+            "t_end": float(self.t[-1]) if self.t.size else 0.0,
+            "samples": int(self.t.size),
+            "controlled": list(self.controlled),
+            "integration": {"nfev": self.nfev, "steps": self.steps, "wall_time_s": self.wall_time},
+            "metrics": self.metrics(),
+            **({"thrust": self.thrust()} if self.thrust() else {}),
+            **({"manoeuvre": self.manoeuvre()} if self.manoeuvre() else {}),
+            **({"actuators": self.actuators()} if self.actuators() else {}),
+            "settings": self.settings,
+        }
+
+    def thrust(self) -> dict:
+        """Thruster use of a dynamic run: peak of each as a fraction of its limit, and time saturated.
+
+        The fraction is ``max(f / max_thrust, f / min_thrust)`` over the run
+        (1 = at a limit); ``time_saturated_s`` is the time the samples flagged
+        ``saturated`` hold (:meth:`time_where`). Empty for a kinematic run.
+        """
+        limits = self.settings.get("dynamics", {}).get("thrust_limits") if isinstance(self.settings, dict) else None
+        if not limits or "thrust_1" not in self.data:
+            return {}
+        peak, fraction = {}, {}
+        for i, (lo, hi) in enumerate(limits):
+            f = self.data[f"thrust_{i + 1}"]
+            name = f"thrust_{i + 1}"
+            peak[name] = float(np.abs(f).max())
+            ratios = [f.max() / hi if hi else 0.0, f.min() / lo if lo else 0.0]
+            fraction[name] = float(max(ratios)) if all(math.isfinite(v) for v in (lo, hi)) else None
+        saturated = self.data.get("saturated", np.zeros(self.t.size))
+        return {"peak_N": peak, "peak_fraction_of_limit": fraction,
+                "time_saturated_s": self.time_where(saturated > 0)}
+
+    def time_where(self, mask: NDArray) -> float:
+        """Seconds during which ``mask`` (n,) holds, each sample's value held until the next sample.
+
+        At most the run's duration (the last sample starts no interval).
+        """
+        from auvtrack.autopilots.manoeuvre import time_where
+
+        return time_where(self.t, mask)
+
+    def manoeuvre(self) -> dict:
+        """A setpoint run's change of depth and heading: settling, overshoot, fin activity (:mod:`.manoeuvre`).
+
+        Empty unless the run's controller has setpoints (``settings.controller``).
+        """
+        ctl = self.setpoints()
+        if not ctl or self.t.size < 2:
+            return {}
+        from auvtrack.autopilots.manoeuvre import manoeuvre_metrics
+
+        return manoeuvre_metrics(self.data, float(ctl["depth_m"]), math.radians(float(ctl["heading_deg"])))
+
+    def setpoints(self) -> dict:
+        """``settings.controller`` of a setpoint run (depth_m, heading_deg, ...); empty otherwise."""
+        ctl = self.settings.get("controller") if isinstance(self.settings, dict) else None
+        return ctl if isinstance(ctl, dict) and "depth_m" in ctl else {}
+    def actuator_limits(self) -> dict[str, float]:
+        """``{"delta_r": rad, "delta_s": rad, "n_rpm": rpm}`` of a fin vehicle: the summary's, else the published.
+
+        The published REMUS 100 limits (15 deg, 15 deg, 1525 rpm) stand in for a
+        run whose settings do not give them.
+        """
+        given = self.settings.get("dynamics", {}).get("actuator_limits") if isinstance(self.settings, dict) else None
+        limits = dict(PUBLISHED_ACTUATOR_LIMITS)
+        if isinstance(given, dict):
+            limits.update({k: float(v) for k, v in given.items() if k in limits})
+        return limits
+
+    def at_limit(self, name: str) -> NDArray:
+        """Mask (n,) of the samples at which actuator ``name`` is commanded to its limit (within 1e-9 of it)."""
+        from auvtrack.autopilots.manoeuvre import at_limit
+
+        command = self.data[f"{name}_cmd"] if f"{name}_cmd" in self.data else self.data[name]
+        return at_limit(command, self.actuator_limits()[name])
+
+    def actuators(self) -> dict:
+        """Fin and propeller use of a run of a fin vehicle: peak of each as a fraction of its limit, time at it.
+
+        ``peak_fraction_of_limit``: ``max |actual| / limit`` (1 = at the limit);
+        ``time_saturated_s``: per actuator, the time it is commanded to the
+        limit (:meth:`time_where`), and under ``"any"`` the time the
+        allocation flagged ``saturated`` (or any actuator at its limit, when the
+        run has no such flag). Empty without the ``delta_r`` column.
+        """
+        if "delta_r" not in self.data:
+            return {}
+        limits = self.actuator_limits()
+        names = [n for n in limits if n in self.data]
+        peak = {n: float(np.abs(self.data[n]).max()) for n in names}
+        fraction = {n: peak[n] / limits[n] for n in names}
+        at = {n: self.at_limit(n) for n in names}
+        flag = self.data["saturated"] > 0 if "saturated" in self.data else np.any(list(at.values()), axis=0)
+        seconds = {n: self.time_where(m) for n, m in at.items()}
+        seconds["any"] = self.time_where(flag)
+        return {"limits": limits, "peak": peak, "peak_fraction_of_limit": fraction, "time_saturated_s": seconds}
+
+    # ------------------------------------------------------------ export
+    def to_csv(self, path: str | Path) -> None:
+        """Write ``trajectory.csv``: header then one row per sample.
+
+        Floats are written with ``repr`` (shortest round-trip), so they read
+        back bit for bit.
+        """
+        write_csv(path, self.data, self.names)
+
+    def save_fine(self, path: str | Path, times: NDArray) -> None:
+        """Write every column at ``times`` (s, shape (m,)) to ``path``, in the format of ``trajectory.csv``.
+
+        :meth:`load` reads this file back as ``transient.csv``, so that
+        pictures re-made from the files draw the same fine samples as the
+        run's own.
+        """
+        write_csv(path, self.at(times), self.names)
+
+    @classmethod
+    def from_csv(cls, path: str | Path, scenario: str | None = None, controlled: Iterable[str] = ()) -> Result:
+        """Read a ``trajectory.csv`` written by :meth:`to_csv`: the data bit for bit, no summary.
+
+        Parameters
+        ----------
+        path : path
+        scenario : str, optional
+            Its name (default: the name of the folder holding the file).
+        controlled : iterable of str
+            The controlled outputs of E, for :meth:`metrics`.
+        """
+        path = Path(path)
+        return cls(scenario=scenario or path.parent.name, data=read_csv(path), controlled=tuple(controlled),
+                   message="read from a file")
+
+    def to_pandas(self):
+        """The signals as a :class:`pandas.DataFrame`, one column per signal, one row per sample.
+
+        ``df.attrs`` holds ``units`` and ``frames`` (dicts by column) and the
+        scenario name, as python-control's ``to_pandas`` gives a response's
+        signals.
+        """
+        import pandas as pd
+
+        df = pd.DataFrame({name: self.data[name] for name in self.names})
+        df.attrs["scenario"] = self.scenario
+        df.attrs["units"] = {s.name: s.unit for s in self.signals}
+        df.attrs["frames"] = {s.name: s.frame for s in self.signals}
+        return df
+
+    def to_json(self, path: str | Path) -> None:
+        """Write ``summary.json``."""
+        Path(path).write_text(json.dumps(_jsonable(self.summary()), indent=2) + "\n", encoding="utf-8")
+
+    @classmethod
+    def load(cls, folder: str | Path) -> Result:
+        """Read back and check a run saved in ``folder`` (see :func:`auvtrack.results.saved.load_saved_run`)."""
+        from auvtrack.results.saved import load_saved_run
+
+        return load_saved_run(folder)
+
+
+class Interpolated:
+    """Columns at any time, interpolated linearly between samples (exact at the samples).
+
+    Parameters
+    ----------
+    samples : dict of str to ndarray, shape (n,)
+        Columns including ``"t"``, in any order of time (sorted here; for a
+        repeated time the first sample is kept).
+    """
+
+    def __init__(self, samples: dict[str, NDArray]):
+        t, first = np.unique(samples["t"], return_index=True)
+        self.samples = {k: np.asarray(v, dtype=float)[first] for k, v in samples.items()}
+        self.samples["t"] = t
+
+    def __call__(self, times: NDArray) -> dict[str, NDArray]:
+        t = self.samples["t"]
+        return {k: (times.copy() if k == "t" else np.interp(times, t, v)) for k, v in self.samples.items()}
+
+
+def write_csv(path: str | Path, data: dict[str, NDArray], names: Iterable[str]) -> None:
+    """Write the columns ``names`` of ``data`` as CSV: header, then one row per sample.
+
+    Floats are written with ``repr`` (shortest round-trip), so they read back
+    bit for bit.
+    """
+    names = tuple(names)
+    rows = np.column_stack([data[c] for c in names]).tolist()
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh, lineterminator="\n")
+        w.writerow(names)
+        w.writerows([repr(v) for v in row] for row in rows)
+
+
+def read_csv(path: str | Path) -> dict[str, NDArray]:
+    """Read a ``trajectory.csv`` into a dict of float arrays."""
+    with open(path, newline="", encoding="utf-8") as fh:
+        reader = csv.reader(fh)
+        header = next(reader)
+        values = np.array([[float(v) for v in row] for row in reader], dtype=float).reshape(-1, len(header))
+    return {name: values[:, i].copy() for i, name in enumerate(header)}
+
+
+def _jsonable(obj):
+    if isinstance(obj, dict):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, (np.floating, float)):
+        v = float(obj)
+        return v if math.isfinite(v) else None
+    if isinstance(obj, np.integer):
+        return int(obj)
+    return obj

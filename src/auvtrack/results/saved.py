@@ -1,0 +1,179 @@
+"""Reading back a saved run (``trajectory.csv`` and ``summary.json``) for ``plot``, ``animate`` and ``report``.
+
+Everything the pictures and the report use is checked first, so that a file
+that is empty, truncated, edited by hand or not auvtrack's at all ends in one
+line naming the file and what is wrong, never deep inside the drawing code.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+
+from auvtrack.errors import ConfigError
+from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES
+from auvtrack.results.result import COLUMNS, FINE_FILE, Interpolated, Result
+from auvtrack.scenario.inputs import read_text
+from auvtrack.simulation.budget import MAX_ROWS
+
+__all__ = ["load_saved_run"]
+
+MAX_CSV_BYTES = 40 * len(COLUMNS) * (MAX_ROWS + 1)  #: generous: a float takes at most 24 characters
+MAX_SUMMARY_BYTES = 5_000_000
+
+
+def _bad(path: Path, what: str) -> ConfigError:
+    return ConfigError("", f"{path}: {what}")
+
+
+def _read(path: Path, limit: int) -> str:
+    if not path.exists() and not path.is_symlink():
+        raise _bad(path.parent, f"not a saved run ({path.name} missing)")
+    try:
+        return read_text(path, limit, what="the file")
+    except ConfigError as exc:
+        raise _bad(path, exc.message) from None
+
+
+def _number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _numbers(v, n: int | None = None, positive: bool = False) -> bool:
+    return (isinstance(v, list) and (n is None or len(v) == n) and all(_number(x) for x in v)
+            and (not positive or all(x > 0 for x in v)))
+
+
+def _names(v, valid) -> bool:
+    return isinstance(v, list) and all(isinstance(x, str) and x in valid for x in v)
+
+
+#: summary.json: key -> (test, what it must be); every key is optional but must be right when present.
+_SUMMARY = {
+    "scenario": (lambda v: isinstance(v, str), "a string"),
+    "status": (lambda v: v in ("ok", "failed", "interrupted"), "'ok', 'failed' or 'interrupted'"),
+    "message": (lambda v: isinstance(v, str), "a string"),
+    "controlled": (lambda v: _names(v, OUTPUT_NAMES), f"a list of names among {', '.join(OUTPUT_NAMES)}"),
+    "integration": (lambda v: isinstance(v, dict) and all(_number(v.get(k, 0)) and v.get(k, 0) >= 0
+                                                          for k in ("nfev", "steps", "wall_time_s")),
+                    "a table of numbers >= 0 (nfev, steps, wall_time_s)"),
+    "settings": (lambda v: isinstance(v, dict), "a table"),
+}
+_SETTINGS = {
+    "description": (lambda v: isinstance(v, str), "a string"),
+    "actuated": (lambda v: _names(v, VELOCITY_NAMES), f"a list of names among {', '.join(VELOCITY_NAMES)}"),
+    "controlled": (lambda v: _names(v, OUTPUT_NAMES), f"a list of names among {', '.join(OUTPUT_NAMES)}"),
+    "control_point": (lambda v: _numbers(v, 3), "a list of 3 numbers"),
+    "gain": (lambda v: _numbers(v, positive=True) and len(v) > 0, "a list of numbers > 0"),
+    "current_inertial": (lambda v: isinstance(v, list) and len(v) == 3
+                         and all(_number(x) or isinstance(x, str) for x in v), "a list of 3 numbers or expressions"),
+    "initial_pose": (lambda v: _numbers(v, 6), "a list of 6 numbers"),
+    "document": (lambda v: isinstance(v, dict), "a table"),
+    "simulation": (lambda v: isinstance(v, dict) and all(_number(x) or isinstance(x, str) or x is None
+                                                         for x in v.values()), "a table of numbers and strings"),
+}
+
+
+def _check_summary(path: Path, summary) -> None:
+    if not isinstance(summary, dict):
+        raise _bad(path, f"expected a JSON object, got {type(summary).__name__}")
+    for table, rules, prefix in ((summary, _SUMMARY, ""), (summary.get("settings", {}), _SETTINGS, "settings.")):
+        for key, (ok, what) in rules.items():
+            if key in table and not ok(table[key]):
+                raise _bad(path, f"{prefix}{key}: expected {what}, got {json.dumps(table[key])[:60]}")
+
+
+#: Columns a dynamic run writes after the kinematic ones (NaN allowed there: commands of unactuated DOFs); the
+#: REMUS 100's: velocities over ground and its actuators, actual and commanded.
+_DYNAMIC_COLUMN = re.compile(r"(u|v|w|p|q|r)_cmd|tau_[XYZKMN]|thrust_[1-9][0-9]{0,2}|saturated|[uvw]_g"
+                             r"|(delta_r|delta_s|n_rpm)(_cmd)?")
+
+
+def _check_csv(path: Path, text: str) -> dict[str, np.ndarray]:
+    reader = csv.reader(io.StringIO(text))
+    header = next(reader, None)
+    if header is None:
+        raise _bad(path, "empty file (no header, no rows)")
+    extra = header[len(COLUMNS):]
+    if tuple(header[:len(COLUMNS)]) != COLUMNS or not all(_DYNAMIC_COLUMN.fullmatch(c) for c in extra) \
+            or len(set(extra)) != len(extra):
+        absent = [c for c in COLUMNS if c not in header]
+        what = f"columns {', '.join(absent[:4])}{' ...' if len(absent) > 4 else ''} missing" if absent else \
+            "columns not those auvtrack writes"
+        raise _bad(path, f"not a saved run of auvtrack ({what})")
+    rows = []
+    for line, row in enumerate(reader, start=2):
+        if len(row) != len(header):
+            raise _bad(path, f"line {line}: {len(row)} values, expected {len(header)}")
+        try:
+            values = [float(v) for v in row]
+        except ValueError:
+            raise _bad(path, f"line {line}: a value is not a number") from None
+        if not all(math.isfinite(v) for v in values[:len(COLUMNS)]) or any(math.isinf(v) for v in values):
+            raise _bad(path, f"line {line}: a value is not finite")
+        rows.append(values)
+    if not rows:
+        raise _bad(path, "no rows")
+    table = np.array(rows, dtype=float)
+    t = table[:, 0]
+    if t[0] < 0 or np.any(np.diff(t) <= 0):
+        raise _bad(path, "times t must start at 0 or later and increase from row to row")
+    return {name: table[:, i].copy() for i, name in enumerate(header)}
+
+
+def load_saved_run(folder: str | Path) -> Result:
+    """Read and check the run saved in ``folder``.
+
+    Parameters
+    ----------
+    folder : path
+        A folder written by ``auvtrack run``.
+
+    Returns
+    -------
+    Result
+        Its :meth:`Result.at` interpolates between the rows and the fine samples of
+        ``transient.csv`` when the run wrote one (so ``plot`` redraws the run's pictures).
+
+    Raises
+    ------
+    ConfigError
+        The first problem found, naming the file.
+    """
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise _bad(folder, "not a saved run (no such folder)" if not folder.exists() else "not a folder")
+    missing = [n for n in ("trajectory.csv", "summary.json") if not (folder / n).exists()]
+    if missing:
+        raise _bad(folder, f"not a saved run ({', '.join(missing)} missing)")
+    summary_path = folder / "summary.json"
+    try:
+        summary = json.loads(_read(summary_path, MAX_SUMMARY_BYTES))
+    except (ValueError, RecursionError) as exc:
+        raise _bad(summary_path, f"cannot read the saved run: not JSON ({' '.join(str(exc).split())[:80]})") from None
+    _check_summary(summary_path, summary)
+    data = _check_csv(folder / "trajectory.csv", _read(folder / "trajectory.csv", MAX_CSV_BYTES))
+    dense = None
+    if (folder / FINE_FILE).is_file():  # the fine samples the run's pictures drew (transient panels)
+        fine = _check_csv(folder / FINE_FILE, _read(folder / FINE_FILE, MAX_CSV_BYTES))
+        if set(fine) == set(data):
+            dense = Interpolated({k: np.concatenate([data[k], fine[k]]) for k in data})
+    integ = summary.get("integration", {})
+    return Result(
+        scenario=summary.get("scenario", folder.name),
+        data=data,
+        controlled=tuple(summary.get("controlled", ())),
+        status=summary.get("status", "ok"),
+        message=summary.get("message", ""),
+        nfev=int(integ.get("nfev", 0)),
+        steps=int(integ.get("steps", 0)),
+        wall_time=float(integ.get("wall_time_s", 0.0)),
+        settings=summary.get("settings", {}),
+        dense=dense,
+    )

@@ -1,0 +1,147 @@
+"""The closed loop of a dynamic scenario, continuous or sampled with a zero-order hold.
+
+:class:`DynamicLoop` is the :class:`~auvtrack.simulation.loop.ClosedLoop` of plant, law
+and stages whose right-hand side skips the law's Command: the velocity stage
+evaluates eq. (37-38) and their rate itself, in one float kernel.
+
+With ``controller.rate`` (Hz) the controller is sampled, as on a real vehicle:
+at ``t_k = k / rate`` the chain (kinematic law, velocity law, allocation) is
+evaluated once on the state ``x(t_k)``, and its output is held until
+``t_(k+1)``. :func:`solve_sampled` integrates the plant over each interval with
+the held input (a fresh solver per interval, so no step straddles a jump of
+the input), and :class:`SampledLoop` reports the held values in its outputs.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.integrate import OdeSolution
+
+from auvtrack.simulation.core import Trajectory, sample_times
+from auvtrack.simulation.integrate import integrate
+from auvtrack.simulation.loop import ClosedLoop
+
+__all__ = ["DynamicLoop", "SampledLoop", "solve_sampled"]
+
+
+class DynamicLoop(ClosedLoop):
+    """``f(t, x)`` of a dynamic plant driven through the velocity and allocation stages."""
+
+    def __call__(self, t: float, x: NDArray) -> list[float]:
+        """Right-hand side: dx/dt, same shape as ``x``."""
+        xs = x.tolist()
+        return self._rhs(t, xs, self._chain(t, xs, None))
+
+    def control(self, t: float, xs: list[float]):
+        """The plant's input the stages give at ``t`` for the state ``xs``."""
+        return self._chain(t, xs, None)
+
+
+class SampledLoop(DynamicLoop):
+    """A :class:`DynamicLoop` whose controller runs at ``rate`` Hz with a zero-order hold.
+
+    Parameters
+    ----------
+    law, plant, stages
+        As for :class:`~auvtrack.simulation.loop.ClosedLoop`.
+    rate : float
+        Controller rate, Hz.
+    """
+
+    def __init__(self, law, plant, stages, rate: float):
+        super().__init__(law, plant, stages)
+        self.rate = float(rate)
+        self.dense: Callable[[NDArray], NDArray] | None = None
+
+    def held_times(self, t: NDArray) -> NDArray:
+        """The sample instant ``floor(t rate) / rate`` whose output is held at each ``t``."""
+        return np.floor(np.asarray(t, dtype=float) * self.rate * (1 + 1e-12) + 1e-9) / self.rate
+
+    def outputs(self, t: NDArray, states: NDArray) -> dict[str, NDArray]:
+        """As :meth:`ClosedLoop.outputs`, with the stages' values held from the last sample instant."""
+        data = super().outputs(t, states)
+        if self.dense is None:
+            return data
+        t = np.asarray(t, dtype=float)
+        tk = np.minimum(self.held_times(t), t)
+        held = np.asarray(self.dense(tk)).T.reshape(len(t), -1)
+        values = [[None] * len(t)]
+        for stage in self.stages:
+            values.append([stage(a, x, v) for a, x, v in zip(tk.tolist(), held.tolist(), values[-1])])
+        inputs = np.array([np.asarray(v, dtype=float) for v in values[-1]]).reshape(len(t), -1)
+        data.update(self.plant.outputs(t, np.asarray(states, dtype=float).reshape(len(t), -1), inputs))
+        for stage, vals in zip(self.stages, values[1:]):
+            data.update(stage.outputs(t, states, vals))
+        return data
+
+
+def solve_sampled(loop: SampledLoop, x0, t_final: float, sample: float, *, max_steps: int = 500_000,
+                  max_wall_time: float = math.inf, **kwargs) -> Trajectory:
+    """Integrate a sampled loop interval by interval, the input held on each (zero-order hold).
+
+    Parameters
+    ----------
+    loop : SampledLoop
+    x0 : array_like, shape (nx,)
+    t_final, sample : float
+        End time and output interval, s.
+    max_steps : int, optional
+        Integrator steps allowed over the whole run (all intervals together).
+    max_wall_time : float, optional
+        Wall time allowed over the whole run, s; then the run ends "failed".
+    **kwargs
+        ``method, rtol, atol, max_step, progress`` of
+        :func:`auvtrack.simulation.integrate.integrate`, used on each interval.
+
+    Returns
+    -------
+    Trajectory
+        As :func:`auvtrack.simulation.core.solve`; the loop's :attr:`SampledLoop.dense` is set.
+    """
+    x = np.asarray(x0, dtype=float)
+    period = 1.0 / loop.rate
+    n = max(1, math.ceil(t_final / period - 1e-9))
+    ts, pieces = [0.0], []
+    nfev = steps = 0
+    status, message, t_end = "ok", "completed", 0.0
+    start = time.perf_counter()
+    rhs = loop.plant.rhs
+    for k in range(n):
+        a, b = k * period, min((k + 1) * period, t_final)
+        left = start + max_wall_time - time.perf_counter()
+        if left <= 0 or steps >= max_steps:
+            status = "failed"
+            message = (_budget_message(max_wall_time, a, steps) if left <= 0 else
+                       f"step limit reached: {max_steps} steps by t = {a:.6g} s (lower controller.rate or "
+                       "shorten the run)")
+            break
+        u = loop.control(a, x.tolist())
+        run = integrate(lambda t, y, u=u: rhs(t, y.tolist(), u), (a, b), x, max_steps=max_steps - steps,
+                        max_wall_time=left, **kwargs)
+        nfev += run.nfev + 1
+        steps += run.steps
+        if run.solution is not None:
+            ts.extend(run.solution.ts[1:].tolist())
+            pieces.extend(run.solution.interpolants)
+            t_end = run.t_end
+            x = run.solution(t_end)
+        if run.status != "ok":
+            status, message = run.status, run.message
+            if message.startswith("time budget reached"):  # it was given what was left: state the whole budget
+                message = _budget_message(max_wall_time, run.t_end, steps)
+            break
+    wall = time.perf_counter() - start
+    solution = OdeSolution(ts, pieces)
+    loop.dense = solution
+    t = sample_times(t_end, sample)
+    return Trajectory(t, solution(t).T, solution, t_end, status, message, nfev, steps, wall)
+
+
+def _budget_message(max_wall_time: float, t: float, steps: int) -> str:
+    return (f"time budget reached: {max_wall_time:g} s of integration by t = {t:.6g} s ({steps} steps over the "
+            "controller's samples; raise simulation.max_wall_time, or lower controller.rate)")

@@ -1,0 +1,128 @@
+"""A plant under a sampled controller with a zero-order hold: one classical Runge-Kutta step per sample.
+
+The controller runs at ``rate`` Hz: at ``t_k = k / rate`` it samples the state
+and its output is held until ``t_(k+1)``. The input jumps at every ``t_k``, so
+no integration step may straddle one; between two jumps the plant is smooth.
+With a hold much shorter than the plant's fastest time constant (the REMUS
+100 at 50 Hz: h = 0.02 s against its 0.1-s fin lag, h / T = 0.2), one step
+of the classical fourth-order Runge-Kutta method per hold interval is accurate
+to far below what matters (its error per step is of order (h / T)^5 / 120 of the
+fin's motion; against an adaptive RK45 at rtol 1e-6 per interval the 200-s REMUS
+run differs by 1e-8 m) and costs four right-hand sides per sample.
+:func:`auvtrack.simulation.dynamic_loop.solve_sampled` starts a fresh adaptive solver
+per interval instead, which is right for a slow controller rate but pays the
+solver's start-up cost 10,000 times in a 200-s run at 50 Hz (about 9 s
+against 2.3 s here).
+
+The dense output interpolates linearly between the samples ``t_k`` (the
+pictures' fine samples; the rows of ``trajectory.csv`` fall on them when the
+output interval is a whole number of holds).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import NDArray
+
+from auvtrack.errors import SimulationFailed
+from auvtrack.simulation.core import Trajectory, sample_times
+
+__all__ = ["solve_held", "Nodes"]
+
+
+class Nodes:
+    """States at the sample instants, interpolated linearly between them.
+
+    Parameters
+    ----------
+    t : ndarray, shape (m,)
+        Increasing times, s.
+    x : ndarray, shape (m, nx)
+    """
+
+    def __init__(self, t: NDArray, x: NDArray):
+        self.t, self.x = np.asarray(t, dtype=float), np.asarray(x, dtype=float)
+
+    def __call__(self, times: NDArray) -> NDArray:
+        """States at ``times`` (k,), shape (nx, k)."""
+        times = np.atleast_1d(np.asarray(times, dtype=float))
+        return np.array([np.interp(times, self.t, col) for col in self.x.T]).reshape(self.x.shape[1], times.size)
+
+
+def solve_held(loop, x0, t_final: float, sample: float, *, max_wall_time: float = math.inf,
+               pitch_limit: float = math.radians(89.9), progress: Callable[[float], None] | None = None,
+               **_ignored) -> Trajectory:
+    """Integrate a sampled loop: at each sample ``loop.control(t_k, x_k)``, then one RK4 step of the plant.
+
+    Parameters
+    ----------
+    loop
+        Has ``rate`` (Hz), ``n`` (the plant's states), ``plant.rhs(t, x, u)``
+        and ``control(t, x) -> u`` (which takes the sample).
+    x0 : array_like, shape (nx,)
+    t_final, sample : float
+        End time and output interval, s.
+    max_wall_time : float
+        Wall-clock budget, s (the run ends as failed when it is spent).
+    pitch_limit : float
+        |theta| (rad) at which the run stops (gimbal lock of J2).
+    progress : callable, optional
+        Called with the simulated time after each sample.
+    **_ignored
+        The adaptive integrators' settings (method, rtol, atol, max_step,
+        max_steps): they do not apply to a fixed step.
+
+    Returns
+    -------
+    Trajectory
+        ``nfev`` counts the plant's right-hand sides, ``steps`` the samples.
+    """
+    period = 1.0 / loop.rate
+    n = max(1, math.ceil(t_final / period - 1e-9))
+    rhs = loop.plant.rhs
+    x = [float(v) for v in np.asarray(x0, dtype=float)]
+    ts, xs = [0.0], [x]
+    status, message = "ok", "completed"
+    start = time.perf_counter()
+    deadline = start + max_wall_time
+    k = 0
+    try:
+        for k in range(n):
+            a, b = k * period, min((k + 1) * period, t_final)
+            h = b - a
+            u = loop.control(a, x)
+            k1 = rhs(a, x, u)
+            k2 = rhs(a + h / 2, [xi + h / 2 * d for xi, d in zip(x, k1)], u)
+            k3 = rhs(a + h / 2, [xi + h / 2 * d for xi, d in zip(x, k2)], u)
+            k4 = rhs(b, [xi + h * d for xi, d in zip(x, k3)], u)
+            x = [xi + h / 6 * (d1 + 2 * d2 + 2 * d3 + d4) for xi, d1, d2, d3, d4 in zip(x, k1, k2, k3, k4)]
+            if not math.isfinite(sum(x)):
+                raise SimulationFailed(f"the state is not finite at t = {b:.6g} s")
+            ts.append(b)
+            xs.append(x)
+            if abs(x[4]) >= pitch_limit:
+                status, message = "failed", (f"gimbal lock: theta reached {math.degrees(x[4]):.4g} deg at "
+                                             f"t = {b:.6g} s (J2 is singular at theta = +-90 deg)")
+                break
+            if time.perf_counter() > deadline and k + 1 < n:
+                status, message = "failed", (f"time budget reached: {max_wall_time:g} s of integration by "
+                                             f"t = {b:.6g} s (raise simulation.max_wall_time)")
+                break
+            if progress is not None:
+                progress(b)
+    except SimulationFailed as exc:
+        status, message = "failed", str(exc)
+    except (ArithmeticError, ValueError) as exc:
+        status, message = "failed", f"evaluation failed after t = {ts[-1]:.6g} s: {exc}"
+    except KeyboardInterrupt as exc:
+        who = f"by {exc.args[0]}" if exc.args and str(exc.args[0]).startswith("SIG") else "by the user"
+        status, message = "interrupted", f"interrupted {who} at t = {ts[-1]:.6g} s"
+    wall = time.perf_counter() - start
+    dense = Nodes(np.array(ts), np.array(xs))
+    t_end = ts[-1]
+    t = sample_times(t_end, sample)
+    return Trajectory(t, dense(t).T, dense, t_end, status, message, 4 * (len(ts) - 1), len(ts) - 1, wall)

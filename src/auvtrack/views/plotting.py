@@ -1,0 +1,217 @@
+"""Static figures of a run (Matplotlib): paths in 3D, errors, velocities.
+
+Every function takes a :class:`~auvtrack.results.result.Result` and returns a
+:class:`matplotlib.figure.Figure`, so that a notebook can show it; ``save_all``
+writes the PNG files of ``auvtrack run``. Figures are made without pyplot, so
+nothing here touches a global backend or needs closing. The time-series
+panels come from :mod:`auvtrack.views.panels`, which the report draws too.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from auvtrack.results.result import Result
+from auvtrack.views.panels import PATH_COLORS, Panel, error_panels, is_setpoint, path_labels, velocity_panels, waypoints
+
+__all__ = ["trajectory_figure", "errors_figure", "velocities_figure", "depth_heading_figure", "save_all", "view_box",
+           "FIGURES", "SETPOINT_FIGURES", "figures_for"]
+
+
+
+def view_box(*clouds: np.ndarray, pad: float = 0.05, min_fraction: float = 0.4) -> tuple[np.ndarray, np.ndarray]:
+    """Centre and half-widths of a box around every point of ``clouds`` ((n, 3) each), m.
+
+    The box fits the motion (a flat path gets a flat box) but no side is
+    shorter than ``min_fraction`` of the longest, so that a straight line
+    still has room around it. Drawn with :func:`set_ned_axes`, which gives
+    every axis the same scale.
+
+    Returns
+    -------
+    centre : ndarray, shape (3,)
+    half : ndarray, shape (3,)
+        Half-width of each side, > 0.
+    """
+    pts = np.vstack([np.asarray(c).reshape(-1, 3) for c in clouds])
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    half = (hi - lo) / 2 * (1 + pad)
+    half = np.maximum(half, max(float(half.max()), 1e-3) * min_fraction)
+    return (lo + hi) / 2, half
+
+
+def set_ned_axes(ax, centre: np.ndarray, half: np.ndarray, zoom: float = 1.0) -> None:
+    """Limits ``centre +- half`` at one scale on all three axes; NED: larger z is drawn lower."""
+    half = np.broadcast_to(np.asarray(half, dtype=float), (3,))
+    ax.set_xlim(centre[0] - half[0], centre[0] + half[0])
+    ax.set_ylim(centre[1] - half[1], centre[1] + half[1])
+    ax.set_zlim(centre[2] + half[2], centre[2] - half[2])
+    ax.set_box_aspect(tuple(half / half.max()), zoom=zoom)
+    ax.set_xlabel("x north (m)")
+    ax.set_ylabel("y east (m)")
+    ax.set_zlabel("z down (m)", labelpad=10)
+    ax.tick_params(axis="z", pad=4)
+
+
+def trajectory_figure(result: Result) -> Figure:
+    """3D paths of the reference (dashed), of E and of the CG, start, end and waypoints marked.
+
+    Equal scale on all axes, the box fitted to the motion; NED made visible:
+    z (down) is drawn downwards.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        800 x 750 pixels at its dpi of 100.
+    """
+    ref = result.columns(["xe_ref", "ye_ref", "ze_ref"])
+    head = result.columns(["xe", "ye", "ze"])
+    cg = result.columns(["x", "y", "z"])
+    labels = path_labels(result)
+    fig = Figure(figsize=(8, 7.5), dpi=100)
+    ax = fig.add_subplot(projection="3d")
+    if labels["cg"] != labels["head"]:
+        ax.plot(*cg.T, color=PATH_COLORS["cg"], lw=1.4, label=labels["cg"])
+    ax.plot(*head.T, color=PATH_COLORS["head"], lw=2.2, alpha=0.85, label=labels["head"])
+    ax.plot(*ref.T, "--", color=PATH_COLORS["reference"], lw=1.3, dashes=(4, 3), label=labels["reference"])
+    ax.scatter(*head[0], color="tab:green", s=45, marker="o", label=labels["start"], depthshade=False)
+    ax.scatter(*head[-1], color="black", s=55, marker="X", label=labels["end"], depthshade=False)
+    marks = waypoints(result)
+    if len(marks):
+        ax.scatter(*marks.T, s=60, marker="D", facecolors="none", edgecolors="black", linewidths=1.3,
+                   label="waypoints", depthshade=False)
+    centre, half = view_box(ref, head, cg, marks)
+    set_ned_axes(ax, centre, half, zoom=0.95)
+    status = "" if result.ok else f" [{result.status}]"
+    ax.set_title(f"{result.scenario}{status}: paths, inertial frame (NED, z down)")
+    ax.legend(loc="upper left", fontsize=9)
+    fig.subplots_adjust(left=0.0, right=0.9, bottom=0.02, top=0.95)
+    return fig
+
+
+def draw_panel(ax, panel: Panel, legend: str = "upper right") -> None:
+    """Draw one :class:`~auvtrack.views.panels.Panel` on Matplotlib axes: curves, range, peaks, levels."""
+    for s in panel.series:
+        ax.plot(s.t, s.y, color=s.color, lw=s.width, ls="--" if s.dash else "-", label=s.label)
+    if panel.log:
+        ax.set_yscale("log")
+    for k, level in enumerate(panel.levels):
+        ax.axhline(level.y, color="0.3", lw=1.0, ls=":")
+        ax.annotate(level.label, xy=(0.98, level.y), xycoords=("axes fraction", "data"), ha="right",
+                    va="bottom" if k % 2 == 0 else "top", xytext=(0, 4 if k % 2 == 0 else -4),
+                    textcoords="offset points", fontsize=7.5, color="0.15",
+                    bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.8))
+    if panel.ylim is not None:
+        ax.set_ylim(*panel.ylim)
+        _mark_peaks(ax, panel)
+    elif not panel.log:
+        ax.axhline(0, color="0.6", lw=0.7)
+    ax.set_ylabel(panel.ylabel)
+    ax.set_xlabel("t (s)")
+    ax.set_title(panel.title, fontsize=10, loc="left")
+    ax.grid(alpha=0.3, which="both" if panel.log else "major")
+    ncol = 1 if panel.log else min(len(panel.series), 5)
+    ax.legend(loc=legend, fontsize=8, ncol=ncol, framealpha=0.85)
+
+
+def _mark_peaks(ax, panel: Panel) -> None:
+    """A triangle on the axis edge where each peak left the range, and one box listing the peaks."""
+    if panel.ylim is None or not panel.peaks:
+        return
+    lo, hi = panel.ylim
+    for peak in panel.peaks:
+        up = peak.y > hi
+        ax.plot([peak.t], [hi if up else lo], "^" if up else "v", color=peak.color, ms=10, clip_on=False,
+                markeredgecolor="black", zorder=5)
+    lines = [f"{'▲' if p.y > hi else '▼'} {p.label} reaches {p.y:.3g} {p.unit} at t = {p.t:.2g} s"
+             for p in panel.peaks]
+    top = sum(p.y > hi for p in panel.peaks) >= len(panel.peaks) / 2
+    ax.text(0.08, 0.95 if top else 0.05, "off scale (the law has no limits):\n"
+            + "\n".join(lines), transform=ax.transAxes, fontsize=8, va="top" if top else "bottom", ha="left",
+            bbox=dict(boxstyle="round,pad=0.3", fc="white", ec="0.4", alpha=0.92), zorder=6)
+
+
+def _panel_figure(panels: list[Panel], title: str, subtitle: str = "") -> Figure:
+    """Full-width panels stacked, pairs of half panels side by side."""
+    rows: list[list[Panel]] = []
+    for p in panels:
+        if p.half and rows and len(rows[-1]) == 1 and rows[-1][0].half:
+            rows[-1].append(p)
+        else:
+            rows.append([p])
+    n = max(len(rows), 1)
+    fig = Figure(figsize=(9, 2.8 * n + 0.7), dpi=100)
+    grid = fig.add_gridspec(n, 2)
+    for i, row in enumerate(rows):
+        if len(row) == 1:
+            draw_panel(fig.add_subplot(grid[i, :]), row[0], legend="upper right" if row[0].peaks else "best")
+        else:
+            for j, p in enumerate(row):
+                draw_panel(fig.add_subplot(grid[i, j]), p, legend="upper right" if j == 0 else "best")
+    fig.suptitle(title + (f"\n{subtitle}" if subtitle else ""), fontsize=12 if not subtitle else 11)
+    fig.tight_layout()
+    return fig
+
+
+def errors_figure(result: Result) -> Figure:
+    """Tracking error of E against time: components and norm, and the norm on a log scale.
+
+    The linear panels show the transient (8 time constants, from the fine
+    samples); the log panels the convergence, where exponential decay is a
+    straight line of slope -lambda (drawn dashed when all gains are equal),
+    and the whole run, with the level the error settles at explained (the
+    integrator's tolerance, or a steady error).
+    """
+    return _panel_figure(error_panels(result), f"{result.scenario}: tracking error of E")
+
+
+def velocities_figure(result: Result) -> Figure:
+    """Commanded velocities (V_adr on the actuated entries) and the outputs nobody controls.
+
+    Y ranges are set by the steady motion; a start-up peak left off the scale
+    is marked on the axis edge with its value. Free angles are in degrees,
+    continuous (not wrapped to +-180 deg).
+    """
+    if "u_cmd" in result.data:
+        note = "V_adr is what the kinematic law asks of the velocity loop; velocity_tracking.png shows what it achieved"
+    else:
+        note = "the kinematic law has no velocity or thrust limits: its start-up commands are unbounded"
+    return _panel_figure(velocity_panels(result), f"{result.scenario}: commands and free states", note)
+
+
+def depth_heading_figure(result: Result) -> Figure:
+    """A setpoint run: depth, heading and pitch against their reference models, the setpoints marked."""
+    from auvtrack.views.setpoint_panels import setpoint_panels
+
+    return _panel_figure(setpoint_panels(result), f"{result.scenario}: depth and heading autopilots")
+
+
+FIGURES = {
+    "trajectory.png": trajectory_figure,
+    "errors.png": errors_figure,
+    "velocities.png": velocities_figure,
+}
+#: The PNGs of a setpoint run (no tracking error of E, no V_adr: its references are its reference models).
+SETPOINT_FIGURES = {"trajectory.png": trajectory_figure, "depth_heading.png": depth_heading_figure}
+
+
+def figures_for(result: Result) -> dict:
+    """``{file name: function Result -> Figure}`` of the PNGs of ``result`` (a dynamic run has more)."""
+    from auvtrack.views.dynamic_plots import figures_of
+
+    base = SETPOINT_FIGURES if is_setpoint(result) else FIGURES
+    return {**base, **figures_of(result)}
+
+
+def save_all(result: Result, folder: str | Path) -> list[Path]:
+    """Write the PNG figures of a run into ``folder``; return their paths."""
+    folder = Path(folder)
+    written = []
+    for name, make in figures_for(result).items():
+        path = folder / name
+        make(result).savefig(path)
+        written.append(path)
+    return written
