@@ -20,7 +20,7 @@ import timeit
 import numpy as np
 
 import auvtrack
-from auvtrack.references.paths import cross_track as path_cross_track
+from auvtrack.references import cross_track as path_cross_track
 
 #: When each scenario's first turn ends, s.
 FIRST_TURN = {"remus100-helix": 2 * math.pi / 0.05, "remus100-survey": (160 + 40 * math.pi) / 1.5}

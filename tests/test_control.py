@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from auvtrack import Actuation, ClosedLoop, ConstantCurrent, KinematicController
 from auvtrack.kinematics.rotations import j1, jacobian, point_velocity_matrix
-from auvtrack.references.paths import LookAt, Reference, Spiral, Tangent
+from auvtrack.references import LookAt, Reference, Spiral, Tangent
 
 SPIRAL = Reference(Spiral(), LookAt())
 pose = st.tuples(*[st.floats(-3, 3)] * 3, st.floats(-1, 1), st.floats(-1.2, 1.2), st.floats(-3, 3))

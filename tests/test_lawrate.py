@@ -11,8 +11,8 @@ from auvtrack import Actuation, ConstantCurrent, KinematicController
 from auvtrack.errors import ConfigError
 from auvtrack.kinematics.rotations import j1, jacobian
 from auvtrack.ocean.currents import ExpressionCurrent
+from auvtrack.references import LookAt, Reference, Spiral, Tangent
 from auvtrack.references.expressions import parse
-from auvtrack.references.paths import LookAt, Reference, Spiral, Tangent
 from auvtrack.simulation.loop import ClosedLoop
 
 MASKS = [("u q r", "x y z", (0.5, 0.0, 0.0)), ("u v w p q r", "x y z phi theta psi", (0.5, 0.1, -0.2)),

@@ -12,7 +12,7 @@ import auvtrack
 from auvtrack import Actuation, ClosedLoop, ConstantCurrent, KinematicController
 from auvtrack.kinematics.plant import KinematicPlant
 from auvtrack.kinematics.rotations import j1, j1_entries
-from auvtrack.references.paths import LookAt, Reference, Spiral
+from auvtrack.references import LookAt, Reference, Spiral
 from auvtrack.signals import Signal, signals_for
 from auvtrack.simulation.blocks import Plant, Stage
 from auvtrack.simulation.core import solve

@@ -8,8 +8,7 @@ import numpy as np
 import pytest
 
 from auvtrack.errors import ConfigError
-from auvtrack.references.expressions import parse
-from auvtrack.references.paths import (
+from auvtrack.references import (
     ExpressionAttitude,
     ExpressionPath,
     Fixed,
@@ -19,6 +18,7 @@ from auvtrack.references.paths import (
     lemniscate,
     line,
 )
+from auvtrack.references.expressions import parse
 
 PATHS = {
     "helix": helix(1.5, 0.8, 0.3, (1.0, -2.0, 5.0), 0.4),
@@ -156,7 +156,7 @@ def test_third_derivative_vectorised_equals_scalar(name):
 
 
 def test_spiral_jerk_hand_values():
-    from auvtrack.references.paths import Spiral
+    from auvtrack.references import Spiral
 
     r, w = 2.0, 0.1
     jx, jy, jz = Spiral(radius=r, omega=w, center=(0.0, 0.0, -3.0), climb_rate=0.025).jet(7.0, 3)[3]

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from auvtrack.references.paths import LectureProgramSpiral, LookAt, Reference, Spiral, Tangent
+from auvtrack.references import LectureProgramSpiral, LookAt, Reference, Spiral, Tangent
 
 LECTURE = Spiral(radius=2.0, omega=0.1, center=(0.0, 0.0, -3.0), climb_rate=0.025)
 times = st.floats(0.0, 500.0, allow_nan=False)
@@ -108,8 +108,8 @@ ATTITUDES = [LookAt((0.0, 0.0, 0.0)), LookAt((0.3, -0.4, 1.0)), Tangent()]
 @pytest.mark.parametrize("attitude", ATTITUDES + ["fixed", "expression"], ids=str)
 @pytest.mark.parametrize("t", [0.0, 7.3, 31.4, 77.0, 119.0, 180.0])
 def test_second_derivatives_of_the_pose_match_central_differences_of_the_rates(attitude, t):
+    from auvtrack.references import ExpressionAttitude, Fixed
     from auvtrack.references.expressions import parse
-    from auvtrack.references.paths import ExpressionAttitude, Fixed
 
     if attitude == "fixed":
         attitude = Fixed((0.1, -0.2, 0.3))

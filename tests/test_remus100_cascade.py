@@ -11,7 +11,7 @@ import pytest
 
 import auvtrack
 from auvtrack.errors import ConfigError
-from auvtrack.references.paths import cross_track as path_cross_track
+from auvtrack.references import cross_track as path_cross_track
 from auvtrack.scenario.reader import from_document
 from auvtrack.scenario.toml_text import dumps
 from auvtrack.vehicles.remus.cascade import fin_force_basis

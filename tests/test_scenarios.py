@@ -9,7 +9,7 @@ import pytest
 
 import auvtrack
 from auvtrack import Actuation, ClosedLoop, KinematicController
-from auvtrack.references.paths import Attitude, Reference, Spiral
+from auvtrack.references import Attitude, Reference, Spiral
 from auvtrack.simulation.integrate import integrate
 
 

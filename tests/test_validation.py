@@ -11,7 +11,7 @@ import pytest
 import auvtrack
 from auvtrack import Actuation, ConfigError, NotRealizableError, SimulationSettings
 from auvtrack.ocean.currents import ConstantCurrent
-from auvtrack.references.paths import Fixed, LookAt, Spiral, Waypoints, circle, helix, lemniscate, line
+from auvtrack.references import Fixed, LookAt, Spiral, Waypoints, circle, helix, lemniscate, line
 from auvtrack.scenario.reader import builtin_text, from_document
 
 nan, inf = math.nan, math.inf
@@ -85,8 +85,8 @@ def test_an_unrealizable_actuation_is_refused_by_the_scenario():
 
 
 def test_a_reference_not_finite_on_the_run_is_refused_when_built():
+    from auvtrack.references import ExpressionPath, Reference
     from auvtrack.references.expressions import parse
-    from auvtrack.references.paths import ExpressionPath, Reference
 
     bad = Reference(ExpressionPath(parse("1/(t - 60)", "reference.x"), parse("0", "reference.y"),
                                    parse("0", "reference.z")), Fixed())

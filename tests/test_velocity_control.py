@@ -12,8 +12,8 @@ from auvtrack import Actuation, KinematicController
 from auvtrack.dynamics.computed_torque import ComputedTorque, force_basis
 from auvtrack.kinematics.rotations import jacobian
 from auvtrack.ocean.currents import ExpressionCurrent
+from auvtrack.references import Reference, Spiral, Tangent
 from auvtrack.references.expressions import parse
-from auvtrack.references.paths import Reference, Spiral, Tangent
 
 MASKS = [
     ("u v w p q r", "x y z phi theta psi"),

@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from auvtrack.errors import ConfigError
-from auvtrack.references.paths import Tangent
+from auvtrack.references import Tangent
 
 __all__ = ["vertical_tangent", "follow_warnings", "GIMBAL_LIMIT_DEG"]
 

@@ -310,7 +310,7 @@ def _list() -> int:
 def _run(args) -> int:
     from auvtrack.cli.progress import progress_bar
     from auvtrack.results.folder import RunFolder
-    from auvtrack.results.result import FINE_FILE
+    from auvtrack.results.tables import FINE_FILE
     from auvtrack.scenario.reader import Scenario, load
     from auvtrack.scenario.setpoint import SetpointScenario
     from auvtrack.simulation.budget import check_work
@@ -401,12 +401,12 @@ def _animate(result, path: Path) -> Path:
 
 def _remake(args) -> int:
     from auvtrack.results.folder import RunFolder
-    from auvtrack.results.saved import load_saved_run
+    from auvtrack.results.result import Result
     from auvtrack.views.plotting import figures_for
     from auvtrack.views.report import write_report
 
     folder_path = Path(args.folder)
-    result = load_saved_run(folder_path)
+    result = Result.load(folder_path)
     targets: list[tuple[str, Callable[[Path], object]]]
     if args.command == "plot":
         targets = [(name, _figure_writer(make, result)) for name, make in figures_for(result).items()]

@@ -32,7 +32,7 @@ from auvtrack.errors import ConfigError, SimulationFailed
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, Actuation
 from auvtrack.kinematics.rotations import j1, j1_entries, jacobian
 from auvtrack.ocean.currents import ConstantCurrent
-from auvtrack.references.paths import Reference
+from auvtrack.references import Reference
 from auvtrack.signals import signals_for
 from auvtrack.simulation.blocks import Current
 
@@ -267,7 +267,7 @@ class KinematicController:
         ``dV_adr/dt = rate.drift + rate.coupling @ nu_r_dot[hu]``: the feedforward
         of a velocity controller stage (:func:`~auvtrack.dynamics.computed_torque.kinematic_law_rate`,
         D2), fed with this law's gains, its reference's jet
-        (:meth:`~auvtrack.references.paths.Reference.jet`) and its current's rate.
+        (:meth:`~auvtrack.references.Reference.jet`) and its current's rate.
 
         Parameters
         ----------

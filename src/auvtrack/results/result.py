@@ -9,7 +9,6 @@ samples), so a batch of runs can come back from worker processes.
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 from collections.abc import Callable, Iterable
@@ -19,18 +18,15 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from auvtrack.signals import KINEMATIC_COLUMNS, Signal, signals_for
+from auvtrack.results.saved import read_saved
+from auvtrack.results.tables import COLUMNS, FINE_FILE, Interpolated, jsonable, read_csv, write_csv
+from auvtrack.signals import Signal, signals_for
 
 __all__ = ["Result", "COLUMNS", "read_csv", "write_csv", "Interpolated", "FINE_FILE"]
 
-#: File of a saved run holding extra samples at the times the pictures need (columns of trajectory.csv).
-FINE_FILE = "transient.csv"
 #: The REMUS 100's published actuator limits: rudder and stern planes (rad), propeller (rpm).
 PUBLISHED_ACTUATOR_LIMITS = {"delta_r": math.radians(15.0), "delta_s": math.radians(15.0), "n_rpm": 1525.0}
 
-#: Column names of a kinematic run's ``trajectory.csv``, in order (meanings, units and frames:
-#: :data:`auvtrack.signals.KNOWN`). A run's own columns are ``[s.name for s in result.signals]``.
-COLUMNS = KINEMATIC_COLUMNS
 
 
 @dataclass
@@ -233,6 +229,7 @@ class Result:
         """``{"delta_r": rad, "delta_s": rad, "n_rpm": rpm}`` of a fin vehicle: the summary's, else the published.
 
         The published REMUS 100 limits (15 deg, 15 deg, 1525 rpm) stand in for a
+
         run whose settings do not give them.
         """
         given = self.settings.get("dynamics", {}).get("actuator_limits") if isinstance(self.settings, dict) else None
@@ -320,67 +317,9 @@ class Result:
 
     def to_json(self, path: str | Path) -> None:
         """Write ``summary.json``."""
-        Path(path).write_text(json.dumps(_jsonable(self.summary()), indent=2) + "\n", encoding="utf-8")
+        Path(path).write_text(json.dumps(jsonable(self.summary()), indent=2) + "\n", encoding="utf-8")
 
     @classmethod
     def load(cls, folder: str | Path) -> Result:
-        """Read back and check a run saved in ``folder`` (see :func:`auvtrack.results.saved.load_saved_run`)."""
-        from auvtrack.results.saved import load_saved_run
-
-        return load_saved_run(folder)
-
-
-class Interpolated:
-    """Columns at any time, interpolated linearly between samples (exact at the samples).
-
-    Parameters
-    ----------
-    samples : dict of str to ndarray, shape (n,)
-        Columns including ``"t"``, in any order of time (sorted here; for a
-        repeated time the first sample is kept).
-    """
-
-    def __init__(self, samples: dict[str, NDArray]):
-        t, first = np.unique(samples["t"], return_index=True)
-        self.samples = {k: np.asarray(v, dtype=float)[first] for k, v in samples.items()}
-        self.samples["t"] = t
-
-    def __call__(self, times: NDArray) -> dict[str, NDArray]:
-        t = self.samples["t"]
-        return {k: (times.copy() if k == "t" else np.interp(times, t, v)) for k, v in self.samples.items()}
-
-
-def write_csv(path: str | Path, data: dict[str, NDArray], names: Iterable[str]) -> None:
-    """Write the columns ``names`` of ``data`` as CSV: header, then one row per sample.
-
-    Floats are written with ``repr`` (shortest round-trip), so they read back
-    bit for bit.
-    """
-    names = tuple(names)
-    rows = np.column_stack([data[c] for c in names]).tolist()
-    with open(path, "w", newline="", encoding="utf-8") as fh:
-        w = csv.writer(fh, lineterminator="\n")
-        w.writerow(names)
-        w.writerows([repr(v) for v in row] for row in rows)
-
-
-def read_csv(path: str | Path) -> dict[str, NDArray]:
-    """Read a ``trajectory.csv`` into a dict of float arrays."""
-    with open(path, newline="", encoding="utf-8") as fh:
-        reader = csv.reader(fh)
-        header = next(reader)
-        values = np.array([[float(v) for v in row] for row in reader], dtype=float).reshape(-1, len(header))
-    return {name: values[:, i].copy() for i, name in enumerate(header)}
-
-
-def _jsonable(obj):
-    if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, (np.floating, float)):
-        v = float(obj)
-        return v if math.isfinite(v) else None
-    if isinstance(obj, np.integer):
-        return int(obj)
-    return obj
+        """Read back and check a run saved in ``folder`` (see :func:`auvtrack.results.saved.read_saved`)."""
+        return cls(**read_saved(folder))

@@ -13,16 +13,17 @@ import json
 import math
 import re
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from auvtrack.errors import ConfigError
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES
-from auvtrack.results.result import COLUMNS, FINE_FILE, Interpolated, Result
+from auvtrack.results.tables import COLUMNS, FINE_FILE, Interpolated
 from auvtrack.scenario.inputs import read_text
 from auvtrack.simulation.budget import MAX_ROWS
 
-__all__ = ["load_saved_run"]
+__all__ = ["read_saved"]
 
 MAX_CSV_BYTES = 40 * len(COLUMNS) * (MAX_ROWS + 1)  #: generous: a float takes at most 24 characters
 MAX_SUMMARY_BYTES = 5_000_000
@@ -127,7 +128,7 @@ def _check_csv(path: Path, text: str) -> dict[str, np.ndarray]:
     return {name: table[:, i].copy() for i, name in enumerate(header)}
 
 
-def load_saved_run(folder: str | Path) -> Result:
+def read_saved(folder: str | Path) -> dict[str, Any]:
     """Read and check the run saved in ``folder``.
 
     Parameters
@@ -137,9 +138,10 @@ def load_saved_run(folder: str | Path) -> Result:
 
     Returns
     -------
-    Result
-        Its :meth:`Result.at` interpolates between the rows and the fine samples of
-        ``transient.csv`` when the run wrote one (so ``plot`` redraws the run's pictures).
+    dict
+        The arguments of :class:`~auvtrack.results.result.Result`: ``Result.load(folder)`` is
+        ``Result(**read_saved(folder))``. Its ``at`` interpolates between the rows and the fine
+        samples of ``transient.csv`` when the run wrote one (so ``plot`` redraws the run's pictures).
 
     Raises
     ------
@@ -165,7 +167,7 @@ def load_saved_run(folder: str | Path) -> Result:
         if set(fine) == set(data):
             dense = Interpolated({k: np.concatenate([data[k], fine[k]]) for k in data})
     integ = summary.get("integration", {})
-    return Result(
+    return dict(
         scenario=summary.get("scenario", folder.name),
         data=data,
         controlled=tuple(summary.get("controlled", ())),

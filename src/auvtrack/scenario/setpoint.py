@@ -24,8 +24,9 @@ from typing import Any
 from auvtrack.errors import ConfigError
 from auvtrack.rules import vector
 from auvtrack.scenario.autopilot import DepthHeadingSpec, read_depth_heading
-from auvtrack.scenario.reader import TOP_KEYS, SimulationSettings, _current, read_simulation
 from auvtrack.scenario.schema import Table
+from auvtrack.scenario.sections import read_current
+from auvtrack.scenario.settings import TOP_KEYS, SimulationSettings, read_simulation
 from auvtrack.simulation.blocks import Current
 
 __all__ = ["SetpointScenario", "from_document", "VEHICLES", "SIMULATION_DEFAULTS"]
@@ -212,7 +213,7 @@ def from_document(document: dict, name: str = "scenario") -> SetpointScenario:
                 for k in ("control_point", "controlled", "actuated", "thrusters", "thruster")})
     controller = read_depth_heading(top.table("controller", required=True))
     cur = top.table("current")
-    current = _current(cur, {})
+    current = read_current(cur, {})
     cur.finish()
     ini = top.table("initial")
     pose = ini.vector("position", 3, [0.0, 0.0, 0.0]) + ini.vector("attitude", 3, [0.0, 0.0, 0.0])

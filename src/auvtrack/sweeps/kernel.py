@@ -54,7 +54,7 @@ def available() -> bool:
 def supports(scenario) -> str | None:
     """Why the compiled path cannot make this scenario, or None when it can."""
     from auvtrack.kinematics.plant import KinematicPlant
-    from auvtrack.references.paths import LectureProgramSpiral
+    from auvtrack.references import LectureProgramSpiral
 
     if scenario.dynamics is not None:
         return "dynamics"

@@ -32,7 +32,7 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from auvtrack.references.paths import Fixed, Path, Reference
+from auvtrack.references import Fixed, Path, Reference
 
 __all__ = ["ReferenceModelPath", "autopilot_scenario", "cascade_document", "cascade_scenario", "compare",
            "DEPTH", "HEADING", "CRUISE_RPM", "CRUISE_SPEED", "CURRENT", "T_FINAL"]

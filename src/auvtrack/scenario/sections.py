@@ -1,0 +1,175 @@
+"""The tables of a scenario document that every kind of scenario shares: vehicle, reference, current.
+
+Each reader takes a :class:`~auvtrack.scenario.schema.Table` and gives the object it describes,
+with the full dotted key in every refusal.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Any
+
+from auvtrack.errors import ConfigError
+from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES, Actuation, parse_mask
+from auvtrack.kinematics.thrusters import PRESETS, ThrustAnalysis, Thruster, analyse
+from auvtrack.ocean.currents import ConstantCurrent, ExpressionCurrent
+from auvtrack.references import LectureProgramSpiral, Reference
+from auvtrack.references.catalog import ATTITUDES as ATTITUDE_KINDS
+from auvtrack.references.catalog import PATHS as PATH_KINDS
+from auvtrack.references.catalog import REQUIRED, Kind
+from auvtrack.references.expressions import CONSTANTS, FUNCTIONS, parse
+from auvtrack.scenario.schema import Table
+
+__all__ = ["vehicle_analysis", "read_vehicle", "read_thrusters", "read_parameters", "read_reference", "read_current",
+           "PATHS", "ATTITUDES", "PATH_KEYS", "ATTITUDE_KEYS"]
+
+#: Names of the paths and attitudes a file can give (registered in references.py: see catalog.py).
+PATHS = tuple(PATH_KINDS)
+ATTITUDES = tuple(ATTITUDE_KINDS)
+#: Keys of [reference] that each path and attitude reads (for "not used with ..." messages).
+PATH_KEYS = {name: tuple(k.name for k in kind.keys) for name, kind in PATH_KINDS.items()}
+ATTITUDE_KEYS = {name: tuple(k.name for k in kind.keys) for name, kind in ATTITUDE_KINDS.items()}
+
+
+def _actuated(veh: Table):
+    """ha from ``actuated`` names, a ``thrusters`` preset, ``[[vehicle.thruster]]`` tables or a built-in vehicle."""
+    given = [k for k in ("actuated", "thrusters", "thruster") if veh.has(k)]
+    dyn = veh.raw("dynamics") if veh.has("dynamics") else None
+    builtin = dyn.get("model") if isinstance(dyn, dict) else None
+    if isinstance(builtin, str):
+        from auvtrack.vehicles import get, names
+
+        vehicle = get(builtin) if builtin in names() else None
+        if vehicle is not None and vehicle.actuated:  # steered by fins: its actuation is its own
+            return _own_actuation(veh, given, vehicle), None
+    if not given and isinstance(builtin, str):
+        analysis = analyse(get(builtin).thrusters)  # the built-in vehicle's own thrusters
+        return analysis.ha, analysis
+    if not given:
+        veh.refuse_misspelt("actuated", "thrusters", "thruster")
+    if len(given) != 1:
+        what = "none of" if not given else "more than one of"
+        raise ConfigError("vehicle", f"{what} actuated, thrusters, thruster: give exactly one")
+    if given[0] == "actuated":
+        return parse_mask(veh.raw("actuated"), VELOCITY_NAMES, "vehicle.actuated"), None
+    if given[0] == "thrusters":
+        preset = veh.string("thrusters", choices=PRESETS)
+        return _preset(preset)
+    analysis = analyse(read_thrusters(veh))
+    return analysis.ha, analysis
+
+
+def _own_actuation(veh: Table, given: list[str], vehicle) -> tuple[bool, ...]:
+    """ha of a built-in vehicle without thrusters; ``actuated`` may repeat it, thrusters are refused."""
+    mask = parse_mask(list(vehicle.actuated), VELOCITY_NAMES, "vehicle.actuated")
+    what = f"the {vehicle.name} is actuated by its propeller and fins ({', '.join(vehicle.actuated)})"
+    for key in given:
+        if key != "actuated":
+            raise ConfigError(veh.key(key), f"{what}: it has no thrusters; leave {key} out")
+    if given and parse_mask(veh.raw("actuated"), VELOCITY_NAMES, "vehicle.actuated") != mask:
+        raise ConfigError(veh.key("actuated"), f"{what}; got {veh.raw('actuated')!r} (leave it out)")
+    return mask
+
+
+def read_thrusters(veh: Table) -> tuple[Thruster, ...]:
+    """The thrusters ``[vehicle]`` gives: a preset or ``[[vehicle.thruster]]`` tables; empty otherwise."""
+    if veh.has("thrusters"):
+        return PRESETS[veh.string("thrusters", choices=PRESETS)]
+    if not veh.has("thruster"):
+        return ()
+    items = veh.raw("thruster")
+    if not isinstance(items, list) or not items:
+        raise ConfigError("vehicle.thruster", "expected one or more [[vehicle.thruster]] tables")
+    thrusters = []
+    for i, item in enumerate(items):
+        tab = Table(item, f"vehicle.thruster[{i}]")
+        position = tab.vector("position", 3)
+        direction = tab.vector("direction", 3)
+        if not any(direction):
+            raise ConfigError(f"vehicle.thruster[{i}].direction", "must not be the zero vector")
+        max_thrust = tab.number("max_thrust", None, positive=True) if tab.has("max_thrust") else None
+        min_thrust = tab.number("min_thrust") if tab.has("min_thrust") else None
+        lag = tab.number("time_constant", 0.0, minimum=0.0)
+        tab.finish()
+        try:
+            thrusters.append(Thruster(position, direction, max_thrust, min_thrust, lag))
+        except ConfigError as err:
+            raise ConfigError(f"vehicle.thruster[{i}].{err.key}", err.message) from None
+    return tuple(thrusters)
+
+
+def _preset(preset: str):
+    analysis = replace(analyse(PRESETS[preset]), preset=preset)
+    return analysis.ha, analysis
+
+
+def vehicle_analysis(document: dict) -> tuple[Actuation, ThrustAnalysis | None]:
+    """Masks, control point and thrust analysis of a document's [vehicle], not checked for realizability."""
+    return read_vehicle(Table(document, "").table("vehicle", required=True))
+
+
+def read_vehicle(veh: Table) -> tuple[Actuation, ThrustAnalysis | None]:
+    r_e = veh.vector("control_point", 3, [0.0, 0.0, 0.0])
+    he = parse_mask(veh.raw("controlled"), OUTPUT_NAMES, "vehicle.controlled")
+    ha, thrust = _actuated(veh)
+    return Actuation(ha, he, r_e, validate=False), thrust
+
+
+def read_parameters(ref: Table) -> dict[str, float]:
+    table = ref.table("parameters")
+    out = {}
+    for key in list(table.data):
+        if not key.isidentifier() or key == "t" or key in FUNCTIONS or key in CONSTANTS:
+            raise ConfigError(table.key(key), "a parameter name must be an identifier other than t, "
+                              "the function names and pi, e")
+        out[key] = table.number(key)
+    return out
+
+
+def _build(kind: Kind, table: Table, parameters: dict):
+    """Read the keys a registered path or attitude takes, then build it (it checks its own values)."""
+    args: dict[str, Any] = {}
+    for key in kind.keys:
+        default = kind.default(key)
+        fallback = () if default is REQUIRED else (default,)
+        value: Any
+        if key.kind == "vector":
+            value = table.vector(key.name, 3, *fallback)
+        elif key.kind == "number":
+            value = table.number(key.name, *fallback)
+        elif key.kind == "expression":
+            value = parse(table.raw(key.name, *fallback), table.key(key.name), parameters)
+        else:
+            value = table.raw(key.name, *fallback)
+        args[key.arg] = value
+    if kind.wants_keys:
+        args["keys"] = tuple(table.key(k.name) for k in kind.keys)
+    return kind.build(**args)
+
+
+def read_reference(ref: Table, as_printed: bool, parameters: dict, angles_controlled: bool) -> Reference:
+    kind = ref.string("path", choices=PATHS)
+    path = _build(PATH_KINDS[kind], ref, parameters)
+    default = "tangent" if angles_controlled else "fixed"
+    mode = ref.string("attitude", default, choices=ATTITUDES)
+    attitude = _build(ATTITUDE_KINDS[mode], ref, parameters)
+    others = {k: f"not used with path = {kind!r}" for keys in PATH_KEYS.values() for k in keys}
+    others.update({k: f"not used with attitude = {mode!r}" for keys in ATTITUDE_KEYS.values() for k in keys})
+    ref.finish(others)
+    if as_printed:
+        if kind != "spiral" or mode != "look-at":
+            raise ConfigError(
+                "controller.as_printed", "the lecture program's ref_traj is path = 'spiral' with attitude = 'look-at'"
+            )
+        return LectureProgramSpiral(path, attitude)
+    return Reference(path, attitude)
+
+
+def read_current(cur: Table, parameters: dict):
+    raw = cur.raw("velocity", [0.0, 0.0, 0.0])
+    if not isinstance(raw, list) or len(raw) != 3:
+        raise ConfigError("current.velocity", f"expected a list of 3 numbers or expressions in t, got {raw!r}")
+    if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in raw):
+        return ConstantCurrent(cur.vector("velocity", 3, [0.0, 0.0, 0.0]))
+    exprs = [parse(v, f"current.velocity[{i}]", parameters) for i, v in enumerate(raw)]
+    return ExpressionCurrent(exprs, raw)
