@@ -583,7 +583,7 @@ def test_the_last_resort_handler_writes_the_traceback_to_a_log(sandbox, capsys, 
     def broken():
         raise ZeroDivisionError("a bug")
 
-    monkeypatch.setattr(cli, "_list", broken)
+    monkeypatch.setattr(cli.check_command, "list_scenarios", broken)
     code = main(["list"])
     err = capsys.readouterr().err
     assert code == 1 and len(err.strip().splitlines()) == 1

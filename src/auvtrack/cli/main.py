@@ -15,20 +15,15 @@ import os
 import sys
 import tempfile
 import traceback
-from collections.abc import Callable
-from pathlib import Path
 
 from auvtrack import __version__
-from auvtrack.errors import ConfigError, NotRealizableError
-from auvtrack.results.folder import OutputRefused
+from auvtrack.cli import check as check_command
+from auvtrack.cli import run as run_command
+from auvtrack.cli.messages import EXIT_BAD_INPUT, EXIT_INTERNAL, error_line, one_line
+from auvtrack.errors import ConfigError
 from auvtrack.simulation import interrupts
 
-EXIT_INTERNAL = 1
-EXIT_BAD_INPUT = 2
-EXIT_FAILED = 3
-EXIT_INTERRUPTED = 130
 DEFAULT_SCENARIO = "exercise3"
-MAX_MESSAGE = 400  #: characters of an error line
 
 
 class _Parser(argparse.ArgumentParser):
@@ -141,15 +136,15 @@ def _main(argv: list[str] | None) -> int:
     interrupts.checkpoint()
     try:
         if args.command == "list":
-            return _list()
+            return check_command.list_scenarios()
         if args.command == "show":
-            return _show(args.scenario)
+            return check_command.show(args.scenario)
         if args.command == "run":
-            return _run(args)
+            return run_command.run(args)
         if args.command in ("plot", "animate", "report"):
-            return _remake(args)
+            return run_command.remake(args)
         if args.command == "check":
-            return _check(args)
+            return check_command.check(args)
         if args.command == "sweep":
             from auvtrack.sweeps.command import main as sweep_main
 
@@ -161,7 +156,7 @@ def _main(argv: list[str] | None) -> int:
         return EXIT_BAD_INPUT
     except OSError as exc:  # e.g. a disk full while writing
         where = f"{exc.filename}: " if exc.filename else ""
-        print(_one_line(f"error: {where}{exc.strerror or exc}"), file=sys.stderr)
+        print(one_line(f"error: {where}{exc.strerror or exc}"), file=sys.stderr)
         return EXIT_BAD_INPUT
     except MemoryError:
         print("error: out of memory", file=sys.stderr)
@@ -186,16 +181,11 @@ def internal_error(exc: BaseException) -> int:
         where = f"the traceback is in {log}"
     except OSError:
         where = "no log could be written"
-    print(_one_line(f"error: internal error: {type(exc).__name__}: {exc}", f" ({where}; please report it)"),
+    print(one_line(f"error: internal error: {type(exc).__name__}: {exc}", f" ({where}; please report it)"),
           file=sys.stderr)
     return EXIT_INTERNAL
 
 
-def _one_line(text: str, tail: str = "") -> str:
-    text = " ".join(text.split())
-    if len(text) > MAX_MESSAGE:
-        text = text[: MAX_MESSAGE - 3] + "..."
-    return text + tail
 
 
 def _unrecognized(parser: argparse.ArgumentParser, command: str | None, extra: list[str]) -> None:
@@ -209,242 +199,6 @@ def _unrecognized(parser: argparse.ArgumentParser, command: str | None, extra: l
     close = difflib.get_close_matches(word.split("=")[0], options, n=1, cutoff=0.6)
     hint = f" (did you mean {close[0]}?)" if close else ""
     target.exit(EXIT_BAD_INPUT, f"error: unrecognized argument {word}{hint}; see '{target.prog} --help'\n")
-
-
-def _show(name: str) -> int:
-    from auvtrack.scenario.bundled import builtin_names, builtin_text
-
-    if name not in builtin_names() and (name.endswith(".toml") or Path(name).exists()):
-        raise ConfigError("", f"'show' prints a built-in scenario ({', '.join(builtin_names())}); "
-                          f"to see a file, use: cat {name}")
-    sys.stdout.write(builtin_text(name))
-    return 0
-
-
-def error_line(source: str | None, exc: ConfigError) -> str:
-    """``error: FILE: key: what is wrong`` on one line (FILE when the scenario is a file)."""
-    text = str(exc)
-    if source and not isinstance(exc, OutputRefused) and (source.endswith(".toml") or Path(source).exists()):
-        return _one_line(f"error: {source}: {text}")
-    return _one_line(f"error: {text}")
-
-
-def _check(args) -> int:
-    from auvtrack.checks.follow import follow_warnings
-    from auvtrack.scenario.reader import Scenario, load, parse_toml, source_text, vehicle_analysis
-    from auvtrack.simulation.budget import check_work
-
-    try:
-        scenario = load(args.scenario)
-    except NotRealizableError as exc:
-        actuation, thrust = vehicle_analysis(parse_toml(source_text(args.scenario)[0]))
-        _print_analysis(actuation, thrust)
-        print(error_line(args.scenario, exc), file=sys.stderr)
-        return EXIT_BAD_INPUT
-    check_work(scenario)  # what run would refuse, check refuses
-    if not isinstance(scenario, Scenario):  # a setpoint controller: no E, no reference, no thrusters to analyse
-        print(f"{args.scenario}: valid scenario: {scenario.description or scenario.name}")
-        print("\n".join(scenario.describe_lines()))
-        _print_simulation(scenario)
-        return 0
-    warnings = follow_warnings(scenario)
-    fin_lines: list[str] = []
-    if scenario.dynamics is not None and scenario.dynamics.fins:
-        from auvtrack.vehicles.remus.fin_check import fin_report
-
-        fin_lines, fin_warnings = fin_report(scenario)
-        warnings += fin_warnings
-    verdict = f"valid scenario, with {len(warnings)} warning{'s' * (len(warnings) > 1)}" if warnings else \
-        "valid scenario"
-    print(f"{args.scenario}: {verdict}: {scenario.description or scenario.name}")
-    fins = ""
-    if scenario.dynamics is not None and scenario.dynamics.fins:
-        from auvtrack.vehicles import get
-
-        axes = "J1(eta)^T v_c" if scenario.dynamics.model.current_axes == "full" else "the heading only"
-        fins = (f"the {scenario.dynamics.vehicle} is steered by fins: {get(scenario.dynamics.vehicle).description}; "
-                f"current turned into body axes by {axes}")
-    _print_analysis(scenario.actuation, scenario.thrusters, fins)
-    _print_simulation(scenario)
-    if "sweep" in scenario.document:
-        from auvtrack.sweeps import parse_sweep
-
-        print(parse_sweep(scenario.document, scenario.name).describe())
-    if scenario.dynamics is not None:
-        from auvtrack.checks.thrust import thrust_report
-
-        print("\n".join(thrust_report(scenario) + fin_lines))
-    for line in warnings:
-        print(f"warning: {line}")
-    return 0
-
-
-def _print_simulation(scenario) -> None:
-    sim = scenario.simulation
-    how = (f"{sim.method} rtol {sim.rtol:g} atol {sim.atol:g}" if not scenario.sample_rate
-           else f"one RK4 step per controller sample ({scenario.sample_rate:g} Hz)")
-    print(f"simulation: t = 0 .. {sim.t_final:g} s, {how}, samples every {sim.sample:g} s")
-
-
-def _print_analysis(actuation, thrust, fins: str = "") -> None:
-    if thrust is not None:
-        print(thrust.describe())
-    elif fins:
-        print(f"thrust configuration matrix B: none ({fins})")
-    else:
-        print("thrust configuration matrix B: none (the vehicle names its actuated velocities; no thrusters given)")
-    print(actuation.describe())
-    print(f"verdict: {actuation.verdict()}")
-
-
-def _list() -> int:
-    from auvtrack.scenario.bundled import builtin_description, builtin_names
-
-    names = builtin_names()
-    width = max(map(len, names))
-    for name in names:
-        print(f"{name:<{width}}  {builtin_description(name)}")
-    return 0
-
-
-def _run(args) -> int:
-    from auvtrack.cli.progress import progress_bar
-    from auvtrack.results.folder import RunFolder
-    from auvtrack.results.tables import FINE_FILE
-    from auvtrack.scenario.reader import Scenario, load
-    from auvtrack.scenario.setpoint import SetpointScenario
-    from auvtrack.simulation.budget import check_work
-    from auvtrack.simulation.simulate import simulate
-    from auvtrack.views.panels import picture_times
-
-    scenario: Scenario | SetpointScenario
-    if args.sweep_run is not None:
-        from auvtrack.sweeps import load_sweep
-
-        scenario, default_out = load_sweep(args.scenario).scenario(args.sweep_run), f"-run{args.sweep_run}"
-    else:
-        scenario, default_out = load(args.scenario), ""
-    scenario = scenario.with_simulation(
-        t_final=args.t_final, rtol=args.rtol, atol=args.atol, sample=args.sample, method=args.method,
-        max_wall_time=args.max_wall_time,
-    )
-    check_work(scenario)
-    out = Path(args.out) if args.out else Path("out") / (scenario.name + default_out)
-    interrupts.checkpoint()
-    with RunFolder(out, force=args.force) as folder:
-        with progress_bar(scenario.simulation.t_final, "simulating", unit="s") as update:
-            result = simulate(scenario, progress=_checked(update))
-        # The data first, so that nothing after it (pictures, Ctrl-C) can lose the integration.
-        with folder.file("trajectory.csv") as tmp:
-            result.to_csv(tmp)
-        with folder.file("summary.json") as tmp:
-            result.to_json(tmp)
-        with folder.file(FINE_FILE) as tmp:  # what the pictures draw beyond the samples, for `plot` later
-            result.save_fine(tmp, picture_times(result))
-        late = _write_views(result, folder, None if args.no_video else args.video)
-    _print_summary(result, out, folder.written)
-    signum = interrupts.received()
-    if late is not None:
-        print(f"{late}; trajectory.csv and summary.json are complete", file=sys.stderr)
-    if result.status == "interrupted" or late is not None:
-        return interrupts.exit_status(signum or 2)
-    return 0 if result.ok else EXIT_FAILED
-
-
-def _checked(update):
-    """A progress callback that is also a safe point for Ctrl-C and SIGTERM."""
-    def progress(position: float) -> None:
-        interrupts.checkpoint()
-        update(position)
-
-    return progress
-
-
-def _write_views(result, folder, video: str | None) -> str | None:
-    """Pictures, report and video of a run, each written whole or not at all.
-
-    Returns None, or the reason the rest was given up (Ctrl-C or SIGTERM).
-    """
-    from auvtrack.views.plotting import figures_for
-    from auvtrack.views.report import write_report
-
-    def figure(make: Callable) -> Callable[[Path], object]:
-        return lambda p: make(result).savefig(p)
-
-    targets: list[tuple[str, Callable[[Path], object]]] = [(name, figure(make))
-                                                           for name, make in figures_for(result).items()]
-    targets.append(("report.html", lambda p: write_report(result, p)))
-    if result.t.size == 0:  # not even the first row could be computed: nothing to draw
-        targets = []
-    if video and result.t.size > 1 and result.status != "interrupted":
-        targets.append((f"animation.{video}", lambda p: _animate(result, p)))
-    try:
-        for name, make in targets:
-            interrupts.checkpoint()
-            with folder.file(name) as tmp:
-                make(tmp)
-        interrupts.checkpoint()
-    except KeyboardInterrupt as exc:
-        interrupts.consume()
-        return f"interrupted ({exc.args[0] if exc.args else 'SIGINT'}) while writing {name}"
-    return None
-
-
-def _animate(result, path: Path) -> Path:
-    from auvtrack.cli.progress import progress_bar
-    from auvtrack.views.animation import animation_for
-
-    animation = animation_for(result, path.suffix.lstrip("."))
-    with progress_bar(len(animation), f"rendering {path.name}", unit="frames") as update:
-        return animation.write(path, progress=_checked(update))
-
-
-def _remake(args) -> int:
-    from auvtrack.results.folder import RunFolder
-    from auvtrack.results.result import Result
-    from auvtrack.views.plotting import figures_for
-    from auvtrack.views.report import write_report
-
-    folder_path = Path(args.folder)
-    result = Result.load(folder_path)
-    targets: list[tuple[str, Callable[[Path], object]]]
-    if args.command == "plot":
-        targets = [(name, _figure_writer(make, result)) for name, make in figures_for(result).items()]
-    elif args.command == "report":
-        targets = [("report.html", lambda p: write_report(result, p))]
-    else:
-        if result.t.size < 2:
-            raise ConfigError("", f"{folder_path}/trajectory.csv: one row only, nothing to animate")
-        targets = [(f"animation.{args.video}", lambda p: _animate(result, p))]
-    with RunFolder(folder_path, create=False) as folder:
-        for name, make in targets:
-            interrupts.checkpoint()
-            with folder.file(name) as tmp:
-                make(tmp)
-        interrupts.checkpoint()
-    print(f"wrote {folder_path}/: {', '.join(name for name, _ in targets)}")
-    return 0
-
-
-def _figure_writer(make, result) -> Callable[[Path], object]:
-    """``path -> None`` that draws one figure of ``result`` and saves it."""
-    return lambda path: make(result).savefig(path)
-
-
-def _print_summary(result, out: Path, written: list[str]) -> None:
-    from auvtrack.autopilots.manoeuvre import limit_lines, manoeuvre_lines
-    from auvtrack.signals import format_metric
-
-    s = result.summary()
-    print(
-        f"{result.scenario}: {result.status} ({result.message}); t = 0 .. {s['t_end']:g} s, "
-        f"{result.nfev} evaluations in {result.wall_time * 1e3:.1f} ms"
-    )
-    for key, m in s["metrics"].items():
-        print(f"  {format_metric(key, m)}")
-    for label, text in manoeuvre_lines(s.get("manoeuvre", {})) + limit_lines(s):
-        print(f"  {label}: {text}")
-    print(f"wrote {out}/: {', '.join(written)}")
 
 
 if __name__ == "__main__":  # pragma: no cover

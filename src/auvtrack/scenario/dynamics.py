@@ -98,11 +98,11 @@ class Dynamics:
         ``pose`` (6,) with nu_r = :attr:`initial_velocity` (and the actuators at :attr:`initial_actuators`,
         zero if None: :meth:`loop` sets the controller's first command)."""
         if self.fins:
-            from auvtrack.vehicles.remus.plant import Remus100Plant
+            from auvtrack.vehicles import fin_kit
 
             nu_c1, _ = self.model.current_velocity(pose, self.initial_velocity, current(0.0))
             nu = [v + c for v, c in zip(self.initial_velocity, nu_c1.tolist() + [0.0] * 3)]
-            return Remus100Plant(self.model, current, nu, self.initial_actuators or (0.0, 0.0, 0.0))
+            return fin_kit(self.model).plant(self.model, current, nu, self.initial_actuators or (0.0, 0.0, 0.0))
         from auvtrack.dynamics.plant import DynamicPlant
 
         return DynamicPlant(self.model, current, self.thrusters or None, self.initial_velocity)
@@ -127,11 +127,10 @@ class Dynamics:
         from auvtrack.kinematics.thrusters import configuration_matrix
 
         if self.fins:
-            from auvtrack.vehicles.remus.cascade import FinAllocationStage, FinVelocityStage
+            from auvtrack.vehicles import fin_kit
 
             plant = plant or self.plant(law.current)
-            return [FinVelocityStage(law, self.model, self.velocity_gain, plant),
-                    FinAllocationStage(self.model, plant, self.lead)]
+            return fin_kit(self.model).stages(law, self.model, self.velocity_gain, plant, self.lead)
         if self.thrusters:
             config = configuration_matrix(self.thrusters)
             return [VelocityStage(law, self.controller_model(), self.velocity_gain, config),
@@ -184,8 +183,7 @@ def read_dynamics(veh: Table, ctl: Table, ini: Table, thrusters: tuple) -> Dynam
         if ini.has("velocity"):
             raise ConfigError(ini.key("velocity"), "only for a dynamic scenario (add a [vehicle.dynamics] table)")
         return None
-    from auvtrack.vehicles import dynamics_from_table, get
-    from auvtrack.vehicles.remus.model import Remus100
+    from auvtrack.vehicles import dynamics_from_table, fin_kit, get
 
     raw = veh.raw("dynamics")
     if not isinstance(raw, dict):
@@ -201,7 +199,7 @@ def read_dynamics(veh: Table, ctl: Table, ini: Table, thrusters: tuple) -> Dynam
             where = ctl.key("velocity_gain") + (f"[{i}]" if isinstance(gain, list) else "")
             raise ConfigError(where, f"each gain must be a finite number > 0, got {g!r}")
     rate = ctl.number("rate", positive=True) if ctl.has("rate") else None
-    fins = isinstance(model, Remus100)
+    fins = fin_kit(model) is not None
     if fins and ctl.has("model"):
         raise ConfigError(ctl.key("model"), f"not available for model = {name!r} (its controller uses the "
                           "published model)")
@@ -212,11 +210,11 @@ def read_dynamics(veh: Table, ctl: Table, ini: Table, thrusters: tuple) -> Dynam
     actuators = lead = None
     for table, key in ((ini, "actuators"), (ctl, "actuator_lead")):
         if table.has(key) and not fins:
-            raise ConfigError(table.key(key), "only for a vehicle steered by fins (model = 'remus100')")
-    if isinstance(model, Remus100):
+            raise ConfigError(table.key(key), "only for a vehicle steered by fins (such as model = 'remus100')")
+    if fins:
         actuators = ini.vector("actuators", 3) if ini.has("actuators") else None
         if actuators is not None:
-            for i, (value, limit) in enumerate(zip(actuators, model.limits.tolist())):
+            for i, (value, limit) in enumerate(zip(actuators, actuator_limits(model).values())):
                 if abs(value) > limit:
                     raise ConfigError(f"{ini.key('actuators')}[{i}]", f"beyond the limit {limit:g} "
                                       f"(rudder and stern planes in rad, propeller in rpm), got {value:g}")

@@ -113,23 +113,24 @@ class SetpointScenario:
 
     def model(self):
         """Fossen's REMUS 100 with this scenario's current convention."""
-        from auvtrack.vehicles.remus.model import Remus100
+        from auvtrack.vehicles import fin_kit, get
 
+        kit = fin_kit(get(self.vehicle).model)
         try:
-            return Remus100(current_axes=self.current_axes)
+            return kit.model(current_axes=self.current_axes)
         except ConfigError as exc:
             raise ConfigError(f"vehicle.dynamics.{exc.key}", exc.message) from None
 
     def plant(self):
         """The 15-state REMUS 100 plant in this scenario's current, started at the initial velocity and actuators."""
-        from auvtrack.vehicles.remus.plant import Remus100Plant
+        from auvtrack.vehicles import fin_kit
 
         model = self.model()
         nu = list(self.initial_velocity)
         if not self.velocity_over_ground:  # nu = nu_r + nu_c, the current in body axes at the initial pose
             nu_c1, _ = model.current_velocity(self.initial_pose, nu, self.current(0.0))
             nu = [v + c for v, c in zip(nu, nu_c1.tolist() + [0.0] * 3)]
-        return Remus100Plant(model, self.current, nu, self.initial_actuators)
+        return fin_kit(model).plant(model, self.current, nu, self.initial_actuators)
 
     def closed_loop(self):
         """The plant under a fresh autopilot: continuous, or sampled at ``controller.rate``."""

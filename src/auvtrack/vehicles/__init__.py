@@ -10,13 +10,14 @@ to the water (dynamics.md).
   vehicles ``bluerov2-heavy`` (:mod:`.bluerov2`), ``four-thruster-auv`` and
   ``six-thruster-auv`` (the lecture's Figures 6 and 5 on the REMUS 100 hull,
   :mod:`.spheroid`), each a model and its thrusters.
-- :func:`remus100` (:mod:`.remus100`): Fossen's REMUS 100 with its fins and propeller.
+- :func:`remus100` (:mod:`.remus`): Fossen's REMUS 100 with its fins and propeller; :func:`fin_kit` gives
+  generic code what it needs of a vehicle steered by fins without naming it.
 - :func:`dynamics_from_table` (:mod:`.config`): a scenario's ``[vehicle.dynamics]``.
 """
 
 from auvtrack.vehicles.config import dynamics_from_table
 from auvtrack.vehicles.model import VehicleModel
-from auvtrack.vehicles.registry import Vehicle, get, names
-from auvtrack.vehicles.remus.model import remus100  # noqa: F401  (the function; the module stays importable by its full name)
+from auvtrack.vehicles.registry import Vehicle, fin_kit, get, names
+from auvtrack.vehicles.remus.model import remus100
 
-__all__ = ["VehicleModel", "Vehicle", "get", "names", "dynamics_from_table"]
+__all__ = ["VehicleModel", "Vehicle", "get", "names", "dynamics_from_table", "fin_kit", "remus100"]

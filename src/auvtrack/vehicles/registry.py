@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 from auvtrack.errors import ConfigError
 from auvtrack.kinematics.thrusters import PRESETS, Thruster
@@ -20,7 +21,7 @@ from auvtrack.vehicles.model import VehicleModel
 from auvtrack.vehicles.remus.model import Remus100
 from auvtrack.vehicles.spheroid import remus100_hull
 
-__all__ = ["Vehicle", "get", "names"]
+__all__ = ["Vehicle", "get", "names", "fin_kit"]
 
 
 @dataclass(frozen=True)
@@ -94,3 +95,14 @@ def get(name: str) -> Vehicle:
     if name not in _BUILDERS:
         raise ConfigError("model", f"unknown vehicle {name!r}; built-in: {', '.join(names())}")
     return _BUILDERS[name]()
+
+
+def fin_kit(vehicle_model: Any):
+    """The kit of a vehicle steered by fins (its model, plant, stages and checks), or None for any other model.
+
+    Generic code (scenario readers, ``check``) reaches a fin vehicle's own modules only through this,
+    so it never names a particular vehicle. Today's only kit is :mod:`auvtrack.vehicles.remus`.
+    """
+    from auvtrack.vehicles import remus
+
+    return remus if remus.owns(vehicle_model) else None

@@ -1,0 +1,33 @@
+"""What the command says when it stops: exit statuses and the one line of an error."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from auvtrack.errors import ConfigError
+from auvtrack.results.folder import OutputRefused
+
+__all__ = ["EXIT_INTERNAL", "EXIT_BAD_INPUT", "EXIT_FAILED", "EXIT_INTERRUPTED", "MAX_MESSAGE", "one_line",
+           "error_line"]
+
+EXIT_INTERNAL = 1
+EXIT_BAD_INPUT = 2
+EXIT_FAILED = 3
+EXIT_INTERRUPTED = 130
+MAX_MESSAGE = 400  #: characters of an error line
+
+
+def one_line(text: str, tail: str = "") -> str:
+    """``text`` on one line, cut to :data:`MAX_MESSAGE` characters, then ``tail``."""
+    text = " ".join(text.split())
+    if len(text) > MAX_MESSAGE:
+        text = text[: MAX_MESSAGE - 3] + "..."
+    return text + tail
+
+
+def error_line(source: str | None, exc: ConfigError) -> str:
+    """``error: FILE: key: what is wrong`` on one line (FILE when the scenario is a file)."""
+    text = str(exc)
+    if source and not isinstance(exc, OutputRefused) and (source.endswith(".toml") or Path(source).exists()):
+        return one_line(f"error: {source}: {text}")
+    return one_line(f"error: {text}")

@@ -1,0 +1,153 @@
+"""``auvtrack run`` and the commands that redraw a saved run (``plot``, ``animate``, ``report``)."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+from auvtrack.cli.messages import EXIT_FAILED
+from auvtrack.errors import ConfigError
+from auvtrack.simulation import interrupts
+
+__all__ = ["run", "remake"]
+
+
+def run(args) -> int:
+    from auvtrack.cli.progress import progress_bar
+    from auvtrack.results.folder import RunFolder
+    from auvtrack.results.tables import FINE_FILE
+    from auvtrack.scenario.reader import Scenario, load
+    from auvtrack.scenario.setpoint import SetpointScenario
+    from auvtrack.simulation.budget import check_work
+    from auvtrack.simulation.simulate import simulate
+    from auvtrack.views.panels import picture_times
+
+    scenario: Scenario | SetpointScenario
+    if args.sweep_run is not None:
+        from auvtrack.sweeps import load_sweep
+
+        scenario, default_out = load_sweep(args.scenario).scenario(args.sweep_run), f"-run{args.sweep_run}"
+    else:
+        scenario, default_out = load(args.scenario), ""
+    scenario = scenario.with_simulation(
+        t_final=args.t_final, rtol=args.rtol, atol=args.atol, sample=args.sample, method=args.method,
+        max_wall_time=args.max_wall_time,
+    )
+    check_work(scenario)
+    out = Path(args.out) if args.out else Path("out") / (scenario.name + default_out)
+    interrupts.checkpoint()
+    with RunFolder(out, force=args.force) as folder:
+        with progress_bar(scenario.simulation.t_final, "simulating", unit="s") as update:
+            result = simulate(scenario, progress=_checked(update))
+        # The data first, so that nothing after it (pictures, Ctrl-C) can lose the integration.
+        with folder.file("trajectory.csv") as tmp:
+            result.to_csv(tmp)
+        with folder.file("summary.json") as tmp:
+            result.to_json(tmp)
+        with folder.file(FINE_FILE) as tmp:  # what the pictures draw beyond the samples, for `plot` later
+            result.save_fine(tmp, picture_times(result))
+        late = _write_views(result, folder, None if args.no_video else args.video)
+    _print_summary(result, out, folder.written)
+    signum = interrupts.received()
+    if late is not None:
+        print(f"{late}; trajectory.csv and summary.json are complete", file=sys.stderr)
+    if result.status == "interrupted" or late is not None:
+        return interrupts.exit_status(signum or 2)
+    return 0 if result.ok else EXIT_FAILED
+
+
+def _checked(update):
+    """A progress callback that is also a safe point for Ctrl-C and SIGTERM."""
+    def progress(position: float) -> None:
+        interrupts.checkpoint()
+        update(position)
+
+    return progress
+
+
+def _write_views(result, folder, video: str | None) -> str | None:
+    """Pictures, report and video of a run, each written whole or not at all.
+
+    Returns None, or the reason the rest was given up (Ctrl-C or SIGTERM).
+    """
+    from auvtrack.views.plotting import figures_for
+    from auvtrack.views.report import write_report
+
+    def figure(make: Callable) -> Callable[[Path], object]:
+        return lambda p: make(result).savefig(p)
+
+    targets: list[tuple[str, Callable[[Path], object]]] = [(name, figure(make))
+                                                           for name, make in figures_for(result).items()]
+    targets.append(("report.html", lambda p: write_report(result, p)))
+    if result.t.size == 0:  # not even the first row could be computed: nothing to draw
+        targets = []
+    if video and result.t.size > 1 and result.status != "interrupted":
+        targets.append((f"animation.{video}", lambda p: _animate(result, p)))
+    try:
+        for name, make in targets:
+            interrupts.checkpoint()
+            with folder.file(name) as tmp:
+                make(tmp)
+        interrupts.checkpoint()
+    except KeyboardInterrupt as exc:
+        interrupts.consume()
+        return f"interrupted ({exc.args[0] if exc.args else 'SIGINT'}) while writing {name}"
+    return None
+
+
+def _animate(result, path: Path) -> Path:
+    from auvtrack.cli.progress import progress_bar
+    from auvtrack.views.animation import animation_for
+
+    animation = animation_for(result, path.suffix.lstrip("."))
+    with progress_bar(len(animation), f"rendering {path.name}", unit="frames") as update:
+        return animation.write(path, progress=_checked(update))
+
+
+def remake(args) -> int:
+    from auvtrack.results.folder import RunFolder
+    from auvtrack.results.result import Result
+    from auvtrack.views.plotting import figures_for
+    from auvtrack.views.report import write_report
+
+    folder_path = Path(args.folder)
+    result = Result.load(folder_path)
+    targets: list[tuple[str, Callable[[Path], object]]]
+    if args.command == "plot":
+        targets = [(name, _figure_writer(make, result)) for name, make in figures_for(result).items()]
+    elif args.command == "report":
+        targets = [("report.html", lambda p: write_report(result, p))]
+    else:
+        if result.t.size < 2:
+            raise ConfigError("", f"{folder_path}/trajectory.csv: one row only, nothing to animate")
+        targets = [(f"animation.{args.video}", lambda p: _animate(result, p))]
+    with RunFolder(folder_path, create=False) as folder:
+        for name, make in targets:
+            interrupts.checkpoint()
+            with folder.file(name) as tmp:
+                make(tmp)
+        interrupts.checkpoint()
+    print(f"wrote {folder_path}/: {', '.join(name for name, _ in targets)}")
+    return 0
+
+
+def _figure_writer(make, result) -> Callable[[Path], object]:
+    """``path -> None`` that draws one figure of ``result`` and saves it."""
+    return lambda path: make(result).savefig(path)
+
+
+def _print_summary(result, out: Path, written: list[str]) -> None:
+    from auvtrack.autopilots.manoeuvre import limit_lines, manoeuvre_lines
+    from auvtrack.signals import format_metric
+
+    s = result.summary()
+    print(
+        f"{result.scenario}: {result.status} ({result.message}); t = 0 .. {s['t_end']:g} s, "
+        f"{result.nfev} evaluations in {result.wall_time * 1e3:.1f} ms"
+    )
+    for key, m in s["metrics"].items():
+        print(f"  {format_metric(key, m)}")
+    for label, text in manoeuvre_lines(s.get("manoeuvre", {})) + limit_lines(s):
+        print(f"  {label}: {text}")
+    print(f"wrote {out}/: {', '.join(written)}")
