@@ -159,12 +159,18 @@ def test_an_edited_sibling_makes_the_kernels_that_hold_its_code_newer(tmp_path):
     from auvtrack.sweeps._cache import USES, freshen
 
     for name in {n for target, used in USES for n in (target, *used)}:
+        (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
         (tmp_path / name).write_text("")
         os.utime(tmp_path / name, (1000.0, 1000.0))
-    os.utime(tmp_path / "_trig_numba.py", (2000.0, 2000.0))  # the sine and cosine edited
-    freshen(tmp_path)
-    for target in ("_kernel_numba.py", "_dynamic_numba.py", "_integrator_numba.py"):
-        assert (tmp_path / target).stat().st_mtime > 2000.0, target
-    before = {n: (tmp_path / n).stat().st_mtime for n in ("_kernel_numba.py", "_integrator_numba.py")}
+    kernels = ("sweeps/_kernel_numba.py", "sweeps/_dynamic_numba.py", "sweeps/_integrator_numba.py")
+    for edited in ("sweeps/_trig_numba.py", "kinematics/products.py"):  # the sine and cosine; a library statement
+        os.utime(tmp_path / edited, (2000.0, 2000.0))
+        freshen(tmp_path)
+        for target in kernels:
+            assert (tmp_path / target).stat().st_mtime > 2000.0, (edited, target)
+        for name in kernels:
+            os.utime(tmp_path / name, (1000.0, 1000.0))
+        os.utime(tmp_path / edited, (1000.0, 1000.0))
+    before = {n: (tmp_path / n).stat().st_mtime for n in kernels}
     freshen(tmp_path)  # nothing newer: nothing touched
     assert {n: (tmp_path / n).stat().st_mtime for n in before} == before

@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES
+from auvtrack.kinematics.products import euler_rates, rotate
 from auvtrack.kinematics.rotations import j1_entries
 from auvtrack.kinematics.thrusters import configuration_matrix, time_constants
 from auvtrack.signals import Signal, signals_for
@@ -116,19 +117,11 @@ class DynamicPlant:
         acc = self._accel(eta, nu_r, tau)
         phi, th, psi = eta[3], eta[4], eta[5]
         cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th)
-        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi))
+        R = j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi))
         cx, cy, cz = self._steady or self.current(t)
         uu, v, w, p, q, r = nu_r
-        # Velocity over ground in inertial axes: J1 nu_r1 + v_c.
-        a = sf * q + cf * r
-        out = [
-            r00 * uu + r01 * v + r02 * w + cx,
-            r10 * uu + r11 * v + r12 * w + cy,
-            r20 * uu + r21 * v + r22 * w + cz,
-            p + a * st / ct,
-            cf * q - sf * r,
-            a / ct,
-        ]
+        vx, vy, vz = rotate(R, uu, v, w)  # velocity over ground in inertial axes: J1 nu_r1 + v_c (eq. 10)
+        out = [vx + cx, vy + cy, vz + cz, *euler_rates(cf, sf, ct, st, p, q, r)]
         out += acc
         for k, (i, inv) in enumerate(zip(self._lagged, self._inv_lag)):
             out.append((u[i] - x[12 + k]) * inv)

@@ -30,6 +30,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from auvtrack.errors import ConfigError, SimulationFailed
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, Actuation
+from auvtrack.kinematics.products import body_rates, body_rates_as_printed, point, rotate_back
 from auvtrack.kinematics.rotations import j1, j1_entries, jacobian
 from auvtrack.ocean.currents import ConstantCurrent
 from auvtrack.references import Reference
@@ -99,16 +100,6 @@ def _matvec(matrix: NDArray):
     return matvec
 
 
-def _j2_inv_times(a, b, c, cf, sf, ct, st):
-    """``J2^-1 (a, b, c)``: Euler-angle rates to body rates (closed form)."""
-    return (a - st * c, cf * b + sf * ct * c, -sf * b + cf * ct * c)
-
-
-def _j2_transpose_times(a, b, c, cf, sf, ct, st):
-    """``J2^T (a, b, c)``: the lecture program's stand-in for J2^-1 (errata, bug 1)."""
-    return (a, sf * st / ct * a + cf * b + sf / ct * c, cf * st / ct * a - sf * b + cf / ct * c)
-
-
 def _gains(gain: float | Sequence[float], k: int) -> tuple[float, ...]:
     values = np.atleast_1d(np.asarray(gain, dtype=float)).ravel()
     if values.size == 1:
@@ -176,7 +167,7 @@ class KinematicController:
         if m:
             combine[: len(self._ctrl), len(self._ctrl) :] = -sh_inv @ a.shu
         self._combine = _matvec(combine)
-        self._j2_inv_times = _j2_transpose_times if as_printed else _j2_inv_times
+        self._body_rates = body_rates_as_printed if as_printed else body_rates
         # (index in eta, gain, is an angle) per controlled output.
         self._outputs = tuple(zip(self._ctrl, self.gain, self._angle))
         # nu[j] = (V_a + V_u)[scatter[j]]: from actuated-then-unactuated order to u..r order.
@@ -199,18 +190,10 @@ class KinematicController:
         px, py, pz, phi, th, psi = pose
         cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th)
         R = j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi))
-        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R
         cx, cy, cz = self._steady_current or self.current(t)
-        vcb = (r00 * cx + r10 * cy + r20 * cz, r01 * cx + r11 * cy + r21 * cz, r02 * cx + r12 * cy + r22 * cz)
+        vcb = rotate_back(R, cx, cy, cz)
         ex, ey, ez = self._r
-        eta_e = (
-            px + r00 * ex + r01 * ey + r02 * ez,
-            py + r10 * ex + r11 * ey + r12 * ez,
-            pz + r20 * ex + r21 * ey + r22 * ez,
-            phi,
-            th,
-            psi,
-        )
+        eta_e = point(R, px, py, pz, ex, ey, ez) + (phi, th, psi)
         eta_d, deta_d = self.reference(t)
         err = []
         u = []
@@ -228,11 +211,10 @@ class KinematicController:
             w: list[float] = []
             k = 0
             if self._has_pos:
-                ux, uy, uz = u[0], u[1], u[2]
-                w += (r00 * ux + r10 * uy + r20 * uz, r01 * ux + r11 * uy + r21 * uz, r02 * ux + r12 * uy + r22 * uz)
+                w += rotate_back(R, u[0], u[1], u[2])
                 k = 3
             if self._has_ang:
-                w += self._j2_inv_times(u[k], u[k + 1], u[k + 2], cf, sf, ct, st)
+                w += self._body_rates(cf, sf, ct, st, u[k], u[k + 1], u[k + 2])
             if vu:
                 w += vu
             va = self._combine(w)

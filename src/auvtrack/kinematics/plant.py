@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES, Actuation
+from auvtrack.kinematics.products import euler_rates, rotate, rotate_back
 from auvtrack.kinematics.rotations import j1_entries
 from auvtrack.ocean.currents import ConstantCurrent
 from auvtrack.signals import Signal, signals_for
@@ -65,9 +66,8 @@ class KinematicPlant:
         return x, _ZERO6
 
     def _nu_ground(self, t: float, u: Sequence[float], R) -> tuple[list[float], tuple[float, float, float]]:
-        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R
         cx, cy, cz = self._steady or self.current(t)
-        vcb = (r00 * cx + r10 * cy + r20 * cz, r01 * cx + r11 * cy + r21 * cz, r02 * cx + r12 * cy + r22 * cz)
+        vcb = rotate_back(R, cx, cy, cz)
         nu = [0.0] * 6
         for j in self._unact:
             if j < 3:
@@ -82,16 +82,7 @@ class KinematicPlant:
         cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th)
         R = j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi))
         (uu, v, w, p, q, r), _ = self._nu_ground(t, u, R)
-        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R
-        a = sf * q + cf * r
-        return [
-            r00 * uu + r01 * v + r02 * w,
-            r10 * uu + r11 * v + r12 * w,
-            r20 * uu + r21 * v + r22 * w,
-            p + a * st / ct,
-            cf * q - sf * r,
-            a / ct,
-        ]
+        return [*rotate(R, uu, v, w), *euler_rates(cf, sf, ct, st, p, q, r)]  # eq. (10)
 
     def outputs(self, t: NDArray, states: NDArray, inputs: NDArray) -> dict[str, NDArray]:
         """Pose, velocities relative to the water and the current in body axes, shape (n,) each.

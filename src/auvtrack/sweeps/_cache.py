@@ -11,16 +11,23 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-#: Each kernel file and the files whose code its compiled functions contain, in dependency order.
+#: The library's statements the kernels compile (:mod:`auvtrack.sweeps._jit`), relative to the package.
+STATEMENTS = ("kinematics/products.py", "kinematics/rotations.py")
+#: Each kernel file and the files whose code its compiled functions contain, in dependency order
+#: (paths relative to the package folder).
 USES = (
-    ("_kernel_numba.py", ("_trig_numba.py",)),
-    ("_dynamic_numba.py", ("_kernel_numba.py", "_trig_numba.py")),
-    ("_integrator_numba.py", ("_kernel_numba.py", "_dynamic_numba.py", "_trig_numba.py")),
+    ("sweeps/_kernel_numba.py", ("sweeps/_trig_numba.py", *STATEMENTS)),
+    ("sweeps/_dynamic_numba.py", ("sweeps/_kernel_numba.py", "sweeps/_trig_numba.py", *STATEMENTS)),
+    ("sweeps/_integrator_numba.py", ("sweeps/_kernel_numba.py", "sweeps/_dynamic_numba.py", "sweeps/_trig_numba.py",
+                                     *STATEMENTS)),
 )
 
 
-def freshen(folder: Path = Path(__file__).parent) -> None:
-    """Touch each kernel file older than one it uses (a read-only install is left as it is)."""
+def freshen(folder: Path = Path(__file__).parents[1]) -> None:
+    """Touch each kernel file older than one it uses (a read-only install is left as it is).
+
+    ``folder`` is the package's folder (``auvtrack/``).
+    """
     for target, sources in USES:
         path = folder / target
         try:

@@ -28,8 +28,12 @@ import math
 import numpy as np
 from numba import njit
 
-from auvtrack.sweeps._kernel_numba import _rotation, reference
+from auvtrack.kinematics import products
+from auvtrack.sweeps._jit import statement
+from auvtrack.sweeps._kernel_numba import _rotation, euler_rates, reference, rotate, rotate_back
 from auvtrack.sweeps._trig_numba import sincos
+
+body_current_rate = statement(products.body_current_rate)
 
 PLANT, CONTROL, BASIS, ALLOC = 64, 212, 360, 396
 N_FP = 508
@@ -123,16 +127,15 @@ def law(t, x, ip, fp, w):
     model_forces(fp, CONTROL, x, w, 20)  # bias of the controller's model
     V = _V
     # nu_c1 = J1^T v_c [V:V+3]; nu over ground [V+3:V+9]; -omega x nu_c1 [V+9:V+12]
-    for j in range(3):
-        w[V + j] = R[j] * vx + R[3 + j] * vy + R[6 + j] * vz
+    c0, c1, c2 = rotate_back(R, vx, vy, vz)
+    w[V], w[V + 1], w[V + 2] = c0, c1, c2
     for j in range(6):
         w[V + 3 + j] = x[6 + j] + (w[V + j] if j < 3 else 0.0)
-    c0, c1, c2 = w[V], w[V + 1], w[V + 2]
-    w[V + 9], w[V + 10], w[V + 11] = r * c1 - q * c2, p * c2 - r * c0, q * c0 - p * c1
+    w[V + 9], w[V + 10], w[V + 11] = body_current_rate(p, q, r, c0, c1, c2, 0.0, 0.0, 0.0)  # constant current
     k, m = ip[2], ip[3]
     for n in range(k):
         i = ip[6 + n]
-        r0, r1, r2 = R[3 * i], R[3 * i + 1], R[3 * i + 2]
+        r0, r1, r2 = R[i]
         # row i of P = J S: (R, -R S(r_E)); of P_dot: (R S(omega), -R S(omega) S(r_E))
         o0, o1, o2 = r1 * r - r2 * q, r2 * p - r0 * r, r0 * q - r1 * p
         row = (r0, r1, r2, -(r1 * ez - r2 * ey), -(r2 * ex - r0 * ez), -(r0 * ey - r1 * ex))
@@ -247,13 +250,9 @@ def dynamic_rhs(t, x, ip, fp, out, row, w):
         out[row, 6 + i] = acc
     R, cf, sf, ct, st = _rotation(x)
     u, v, ww, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
-    out[row, 0] = R[0] * u + R[1] * v + R[2] * ww + fp[9]
-    out[row, 1] = R[3] * u + R[4] * v + R[5] * ww + fp[10]
-    out[row, 2] = R[6] * u + R[7] * v + R[8] * ww + fp[11]
-    b = sf * q + cf * r
-    out[row, 3] = p + b * st / ct
-    out[row, 4] = cf * q - sf * r
-    out[row, 5] = b / ct
+    v0, v1, v2 = rotate(R, u, v, ww)  # eq. (10), over ground: J1 nu_r1 + v_c
+    out[row, 0], out[row, 1], out[row, 2] = v0 + fp[9], v1 + fp[10], v2 + fp[11]
+    out[row, 3], out[row, 4], out[row, 5] = euler_rates(cf, sf, ct, st, p, q, r)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array

@@ -17,7 +17,16 @@ import math
 import numpy as np
 from numba import njit
 
+from auvtrack.kinematics import products, rotations
+from auvtrack.sweeps._jit import statement
 from auvtrack.sweeps._trig_numba import sincos, sincos_small
+
+j1_entries = statement(rotations.j1_entries)
+rotate = statement(products.rotate)
+rotate_back = statement(products.rotate_back)
+euler_rates = statement(products.euler_rates)
+body_rates = statement(products.body_rates)
+point = statement(products.point)
 
 TWO_PI = 2.0 * math.pi
 #: fp[LAW:LAW + 54]: the law's three (6, 3) matrices, row-major: body velocities from J1^T u (position block),
@@ -83,19 +92,16 @@ def reference(t, ip, fp, w, o):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _j1(phi, theta, psi, exact):
-    """``j1_entries`` of the angles, row-major, and cos/sin of phi and theta."""
+    """``j1_entries`` of the angles (three rows of three) and cos/sin of phi and theta."""
     sf, cf = _sc(phi, exact)
     st, ct = _sc(theta, exact)
     sp, cp = _sc(psi, exact)
-    R = (cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st,
-         sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf,
-         -st, ct * sf, ct * cf)
-    return R, cf, sf, ct, st
+    return j1_entries(cf, sf, ct, st, cp, sp), cf, sf, ct, st
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart (inlining it tripled the compile time)
 def _rotation(x):
-    """``j1_entries`` of the pose x, row-major, and cos/sin of phi and theta."""
+    """``j1_entries`` of the pose x (three rows of three) and cos/sin of phi and theta."""
     return _j1(x[3], x[4], x[5], True)
 
 
@@ -120,20 +126,20 @@ def _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, exact):
     the (6, 3) matrices M hold [Sh^-1, -Sh^-1 Shu] with the scatter to (u, v, w, p, q, r).
     """
     R, cf, sf, ct, st = _j1(x3, x4, x5, exact)
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = R
     p, d, a = _spiral(t, P[b + 12 * BLOCK], P[b + 13 * BLOCK], P[b + 14 * BLOCK], P[b + 15 * BLOCK],
                       P[b + 16 * BLOCK], P[b + 17 * BLOCK], exact)
     cx, cy, cz = P[b + 9 * BLOCK], P[b + 10 * BLOCK], P[b + 11 * BLOCK]
-    n = _add_times(P, LAW + 36, b, r00 * cx + r10 * cy + r20 * cz, r01 * cx + r11 * cy + r21 * cz,
-                   r02 * cx + r12 * cy + r22 * cz, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))  # the current, J1^T v_c
+    c0, c1, c2 = rotate_back(R, cx, cy, cz)  # the current in body axes, J1^T v_c
+    n = _add_times(P, LAW + 36, b, c0, c1, c2, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
     g = 0
     if has_pos:
         ex, ey, ez = P[b + 6 * BLOCK], P[b + 7 * BLOCK], P[b + 8 * BLOCK]
-        u0 = d[0] + P[b + 0 * BLOCK] * (p[0] - (x0 + r00 * ex + r01 * ey + r02 * ez))
-        u1 = d[1] + P[b + 1 * BLOCK] * (p[1] - (x1 + r10 * ex + r11 * ey + r12 * ez))
-        u2 = d[2] + P[b + 2 * BLOCK] * (p[2] - (x2 + r20 * ex + r21 * ey + r22 * ez))
-        n = _add_times(P, LAW, b, r00 * u0 + r10 * u1 + r20 * u2, r01 * u0 + r11 * u1 + r21 * u2,
-                       r02 * u0 + r12 * u1 + r22 * u2, n)  # J1^T u_p
+        e0, e1, e2 = point(R, x0, x1, x2, ex, ey, ez)  # E (eq. 5)
+        u0 = d[0] + P[b + 0 * BLOCK] * (p[0] - e0)
+        u1 = d[1] + P[b + 1 * BLOCK] * (p[1] - e1)
+        u2 = d[2] + P[b + 2 * BLOCK] * (p[2] - e2)
+        w0, w1, w2 = rotate_back(R, u0, u1, u2)  # J1^T u_p
+        n = _add_times(P, LAW, b, w0, w1, w2, n)
         g = 3
     if has_ang:
         ang, rate = _attitude(kind, p, d, a, P[b + 20 * BLOCK], P[b + 21 * BLOCK], P[b + 22 * BLOCK])
@@ -144,10 +150,11 @@ def _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, exact):
         ua = rate[0] + P[b + g * BLOCK] * e0
         ub = rate[1] + P[b + (g + 1) * BLOCK] * e1
         uc = rate[2] + P[b + (g + 2) * BLOCK] * e2
-        n = _add_times(P, LAW + 18, b, ua - st * uc, cf * ub + sf * ct * uc, -sf * ub + cf * ct * uc, n)  # J2^-1 u_a
-    aa = sf * n[4] + cf * n[5]
-    return (r00 * n[0] + r01 * n[1] + r02 * n[2], r10 * n[0] + r11 * n[1] + r12 * n[2],
-            r20 * n[0] + r21 * n[1] + r22 * n[2], n[3] + aa * st / ct, cf * n[4] - sf * n[5], aa / ct)
+        w0, w1, w2 = body_rates(cf, sf, ct, st, ua, ub, uc)  # J2^-1 u_a
+        n = _add_times(P, LAW + 18, b, w0, w1, w2, n)
+    v0, v1, v2 = rotate(R, n[0], n[1], n[2])  # eq. (10)
+    a0, a1, a2 = euler_rates(cf, sf, ct, st, n[3], n[4], n[5])
+    return (v0, v1, v2, a0, a1, a2)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
@@ -205,8 +212,7 @@ def _sample(t, y, ip, fp, thr, acc, w, hist, k):
     """
     R, _, _, _, _ = _rotation(y)
     reference(t, ip, fp, w, np.int64(6))
-    for i in range(3):
-        w[i] = y[i] + R[3 * i] * fp[6] + R[3 * i + 1] * fp[7] + R[3 * i + 2] * fp[8]
+    w[0], w[1], w[2] = point(R, y[0], y[1], y[2], fp[6], fp[7], fp[8])  # E (eq. 5)
     before = t < thr and k < hist.shape[0]
     if ip[4]:
         s = 0.0

@@ -40,6 +40,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from auvtrack.errors import ConfigError
+from auvtrack.kinematics.products import body_current_rate, rotate_back
 from auvtrack.kinematics.rotations import j1_entries
 from auvtrack.rules import finite_floats
 from auvtrack.vehicles._kernel import compile_kernels
@@ -237,25 +238,14 @@ class VehicleModel:
         cf, sf = math.cos(eta[3]), math.sin(eta[3])
         ct, st = math.cos(eta[4]), math.sin(eta[4])
         cp, sp = math.cos(eta[5]), math.sin(eta[5])
-        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = j1_entries(cf, sf, ct, st, cp, sp)
+        R = j1_entries(cf, sf, ct, st, cp, sp)
         p, q, r = nu[3], nu[4], nu[5]
-        if current_inertial is not None:
-            x, y, z = current_inertial
-            c0 = r00 * x + r10 * y + r20 * z  # nu_c1 = J1^T v_c
-            c1 = r01 * x + r11 * y + r21 * z
-            c2 = r02 * x + r12 * y + r22 * z
-            nu_r = [nu[0] - c0, nu[1] - c1, nu[2] - c2, p, q, r]
-            dc = [r * c1 - q * c2, p * c2 - r * c0, q * c0 - p * c1]  # -omega x nu_c1
-        else:
-            nu_r = list(nu)
-            dc = [0.0, 0.0, 0.0]
-        if current_rate_inertial is not None:
-            x, y, z = current_rate_inertial
-            dc[0] += r00 * x + r10 * y + r20 * z
-            dc[1] += r01 * x + r11 * y + r21 * z
-            dc[2] += r02 * x + r12 * y + r22 * z
+        c0, c1, c2 = (0.0, 0.0, 0.0) if current_inertial is None else rotate_back(R, *current_inertial)  # nu_c1
+        a0, a1, a2 = (0.0, 0.0, 0.0) if current_rate_inertial is None else rotate_back(R, *current_rate_inertial)
+        nu_r = [nu[0] - c0, nu[1] - c1, nu[2] - c2, p, q, r]
+        d0, d1, d2 = body_current_rate(p, q, r, c0, c1, c2, a0, a1, a2)
         acc = self.relative_acceleration_list(eta, nu_r, tau)
-        return [acc[0] + dc[0], acc[1] + dc[1], acc[2] + dc[2], acc[3], acc[4], acc[5]]
+        return [acc[0] + d0, acc[1] + d1, acc[2] + d2, acc[3], acc[4], acc[5]]
 
     # ------------------------------------------------------------ array API
     def forces(self, eta: ArrayLike, nu_r: ArrayLike) -> NDArray:

@@ -36,6 +36,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from auvtrack.errors import ConfigError
+from auvtrack.kinematics.products import body_current_rate, rotate_back
 from auvtrack.kinematics.rotations import j1_entries
 from auvtrack.rules import finite_floats
 from auvtrack.vehicles.hull import CrossFlowDrag, hull_lift_drag, spheroid_k_factors
@@ -196,11 +197,9 @@ class Remus100:
             uc, vc = cp * vx + sp * vy, -sp * vx + cp * vy
             return (uc, vc, vz), (r * vc + cp * ax + sp * ay, -r * uc - sp * ax + cp * ay, az)
         phi, theta = float(eta[3]), float(eta[4])
-        rows = j1_entries(math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), cp, sp)
-        uc, vc, wc = (rows[0][i] * vx + rows[1][i] * vy + rows[2][i] * vz for i in range(3))
-        au, av, aw = (rows[0][i] * ax + rows[1][i] * ay + rows[2][i] * az for i in range(3))
-        # d/dt (J1^T v_c) = J1^T v_c_dot - omega x (J1^T v_c) = J1^T v_c_dot + nu_c1 x omega
-        return (uc, vc, wc), (au + vc * r - wc * q, av + wc * p - uc * r, aw + uc * q - vc * p)
+        R = j1_entries(math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), cp, sp)
+        nu_c1 = rotate_back(R, vx, vy, vz)
+        return nu_c1, body_current_rate(p, q, r, *nu_c1, *rotate_back(R, ax, ay, az))
 
     # ------------------------------------------------------------------ forces
     def clip_controls(self, controls: ArrayLike) -> NDArray:

@@ -35,6 +35,7 @@ from numpy.typing import NDArray
 
 from auvtrack.dynamics.plant import FORCE_NAMES
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES
+from auvtrack.kinematics.products import euler_rates, rotate
 from auvtrack.kinematics.rotations import j1_entries
 from auvtrack.signals import ACTUATOR_NAMES, Signal, signals_for
 
@@ -127,12 +128,9 @@ class Remus100Plant:
         vc, dvc = self.water(t)
         acc = self._accel(eta, nu, x[12:15], vc, dvc)
         cf, sf, ct, st = math.cos(eta[3]), math.sin(eta[3]), math.cos(eta[4]), math.sin(eta[4])
-        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = j1_entries(cf, sf, ct, st, math.cos(eta[5]),
-                                                                       math.sin(eta[5]))
+        R = j1_entries(cf, sf, ct, st, math.cos(eta[5]), math.sin(eta[5]))
         uu, v, w, p, q, r = nu
-        a = sf * q + cf * r
-        out = [r00 * uu + r01 * v + r02 * w, r10 * uu + r11 * v + r12 * w, r20 * uu + r21 * v + r22 * w,
-               p + a * st / ct, cf * q - sf * r, a / ct]
+        out = [*rotate(R, uu, v, w), *euler_rates(cf, sf, ct, st, p, q, r)]  # eq. (10)
         out += acc
         for k in range(3):
             lim = self._limits[k]

@@ -27,7 +27,8 @@ from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
 
 from auvtrack.autopilots.depth_heading import DepthHeadingAutopilot
-from auvtrack.kinematics.rotations import j1_entries, j2_entries
+from auvtrack.kinematics.products import euler_rates, rotate
+from auvtrack.kinematics.rotations import j1_entries
 from auvtrack.vehicles.remus.model import Remus100
 
 __all__ = ["Run", "AutopilotLoop", "pose_rate", "published_setup", "euler_run", "adaptive_run"]
@@ -59,11 +60,9 @@ class Run:
 def pose_rate(eta: NDArray, nu: NDArray) -> NDArray:
     """``eta_dot = J(eta) nu`` for one state, in scalar arithmetic (the integrator's hot path), shape (6,)."""
     cf, sf, ct, st = math.cos(eta[3]), math.sin(eta[3]), math.cos(eta[4]), math.sin(eta[4])
-    j1 = j1_entries(cf, sf, ct, st, math.cos(eta[5]), math.sin(eta[5]))
-    j2 = j2_entries(cf, sf, ct, st)
+    R = j1_entries(cf, sf, ct, st, math.cos(eta[5]), math.sin(eta[5]))
     u, v, w, p, q, r = nu.tolist()
-    return np.array([row[0] * u + row[1] * v + row[2] * w for row in j1]
-                    + [row[0] * p + row[1] * q + row[2] * r for row in j2])
+    return np.array([*rotate(R, u, v, w), *euler_rates(cf, sf, ct, st, p, q, r)])  # eq. (10)
 
 
 class AutopilotLoop:
