@@ -8,7 +8,7 @@ evaluates the same formulas as straight-line arithmetic on floats: at
 construction it writes the source of one function specialised to the masks,
 E's position, the gains, the controller's ``M^-1`` and the force basis G
 (constants inlined, products with known zeros left out, 3 x 3 inverses in closed
-form), and compiles it, as :mod:`auvtrack.vehicles._kernel` does for the model.
+form), and compiles it.
 Tests check it against the NumPy statement at random states.
 """
 

@@ -29,8 +29,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from auvtrack.errors import ConfigError, SimulationFailed
+from auvtrack.kinematics import velocities
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, Actuation
-from auvtrack.kinematics.products import body_rates, body_rates_as_printed, point, rotate_back
+from auvtrack.kinematics.products import point, rotate_back
 from auvtrack.kinematics.rotations import j1, j1_entries, jacobian
 from auvtrack.ocean.currents import ConstantCurrent
 from auvtrack.references import Reference
@@ -75,29 +76,6 @@ class Command(NamedTuple):
     nu_ground: NDArray
     error: NDArray
     current_body: NDArray
-
-
-def _matvec(matrix: NDArray):
-    """A fast ``v -> matrix @ v`` on Python lists, skipping zeros and unit entries."""
-    built: list[int | tuple[tuple[int, float], ...]] = []
-    for row in np.atleast_2d(matrix):
-        nz = tuple((j, float(v)) for j, v in enumerate(row) if v != 0.0)
-        built.append(nz[0][0] if len(nz) == 1 and nz[0][1] == 1.0 else nz)  # a copy
-    rows = tuple(built)
-
-    def matvec(v):
-        out = []
-        for row in rows:
-            if row.__class__ is int:
-                out.append(v[row])
-            else:
-                acc = 0.0
-                for j, c in row:
-                    acc += c * v[j]
-                out.append(acc)
-        return out
-
-    return matvec
 
 
 def _gains(gain: float | Sequence[float], k: int) -> tuple[float, ...]:
@@ -159,21 +137,13 @@ class KinematicController:
             raise ConfigError(
                 "controller.as_printed", "the lecture program's law needs he = position and/or angle blocks whole"
             )
-        sh_inv = np.linalg.inv(a.sh)
-        # (V_a, V_u) = M (w, V_u) with M = [[Sh^-1, -Sh^-1 Shu], [0, I]]: one product per call.
-        m = len(self._unact)
-        combine = np.eye(len(self._ctrl) + m)
-        combine[: len(self._ctrl), : len(self._ctrl)] = sh_inv
-        if m:
-            combine[: len(self._ctrl), len(self._ctrl) :] = -sh_inv @ a.shu
-        self._combine = _matvec(combine)
-        self._body_rates = body_rates_as_printed if as_printed else body_rates
-        # (index in eta, gain, is an angle) per controlled output.
+        # The block case's numbers for the compiled statement of eq. (37) (:mod:`.velocities`).
+        self._packed = velocities.pack(a, self.gain) if self._block else None
+        self._angular_drift = any(j >= 3 for j in self._unact)
+        # (index in eta, gain, is an angle) per controlled output: the general form's feedback.
         self._outputs = tuple(zip(self._ctrl, self.gain, self._angle))
-        # nu[j] = (V_a + V_u)[scatter[j]]: from actuated-then-unactuated order to u..r order.
-        order = self._act + self._unact
+        order = self._act + self._unact  # nu[j] = (V_a + V_u)[scatter[j]] in the general form
         self._scatter = tuple(order.index(j) for j in range(6))
-        self._identity_scatter = self._scatter == tuple(range(6))
         self._r = a.control_point
         self._s = a.s
 
@@ -187,14 +157,21 @@ class KinematicController:
 
         Returns ``(nu_ground, error, R, trig, vcb)`` as Python floats/tuples.
         """
-        px, py, pz, phi, th, psi = pose
+        px, py, pz, phi, th, psi = (float(v) for v in pose)
         cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th)
         R = j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi))
         cx, cy, cz = self._steady_current or self.current(t)
-        vcb = rotate_back(R, cx, cy, cz)
+        vcb = rotate_back(R, float(cx), float(cy), float(cz))
+        eta_d, deta_d = self.reference(t)
+        if self._block:
+            nu, e = velocities.block_law(
+                self._packed, 0, 1, R, cf, sf, ct, st, px, py, pz, phi, th, psi,
+                tuple(map(float, eta_d)), tuple(map(float, deta_d)),
+                vcb[0] + nu_r[0], vcb[1] + nu_r[1], vcb[2] + nu_r[2], float(nu_r[3]), float(nu_r[4]), float(nu_r[5]),
+                self._has_pos, self._has_ang, self.as_printed, self._angular_drift)
+            return list(nu), [e[i] for i in self._ctrl], R, (cf, sf, ct, st), vcb
         ex, ey, ez = self._r
         eta_e = point(R, px, py, pz, ex, ey, ez) + (phi, th, psi)
-        eta_d, deta_d = self.reference(t)
         err = []
         u = []
         for i, lam, is_angle in self._outputs:
@@ -206,22 +183,8 @@ class KinematicController:
         # Unactuated CG velocities over ground: the current plus the plant's own velocity relative to the
         # water (zero for the kinematic plant: the lecture's assumption).
         vu = [vcb[j] + nu_r[j] if j < 3 else nu_r[j] for j in self._unact]
-        if self._block:
-            # w = J[he, he]^-1 u: J1^T on the position block, J2^-1 (or J2^T as printed) on the angles.
-            w: list[float] = []
-            k = 0
-            if self._has_pos:
-                w += rotate_back(R, u[0], u[1], u[2])
-                k = 3
-            if self._has_ang:
-                w += self._body_rates(cf, sf, ct, st, u[k], u[k + 1], u[k + 2])
-            if vu:
-                w += vu
-            va = self._combine(w)
-        else:
-            va = self._general(t, pose, u, vu) + vu
-        nu = va if self._identity_scatter else [va[k] for k in self._scatter]
-        return nu, err, R, (cf, sf, ct, st), vcb
+        va = self._general(t, pose, u, vu) + vu
+        return [va[k] for k in self._scatter], err, R, (cf, sf, ct, st), vcb
 
     def _general(self, t, pose, u, vu):
         """Exact law for he that splits a block: solve (J S)[he, ha] V_a = u - (J S)[he, hu] V_u."""

@@ -11,8 +11,8 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-#: The library's statements the kernels compile (:mod:`auvtrack.sweeps._jit`), relative to the package.
-STATEMENTS = ("kinematics/products.py", "kinematics/rotations.py")
+#: The library's statements the kernels compile (:mod:`auvtrack.simulation.compiled`), relative to the package.
+STATEMENTS = ("kinematics/products.py", "kinematics/rotations.py", "vehicles/forces.py")
 #: Each kernel file and the files whose code its compiled functions contain, in dependency order
 #: (paths relative to the package folder).
 USES = (

@@ -7,8 +7,8 @@ The equations of :class:`~auvtrack.simulation.dynamic_loop.DynamicLoop` with a
 :class:`~auvtrack.dynamics.computed_torque.ComputedTorque`) and the pseudo-inverse step
 of the allocation (:class:`~auvtrack.dynamics.stages.AllocationStage`), for
 E's position controlled (x, y, z) on a spiral in a constant current. The model
-terms are those of :mod:`auvtrack.vehicles._kernel` with the matrices read from
-``fp`` instead of inlined. Tests hold it to the Python right-hand side to
+terms are the statements of :mod:`auvtrack.vehicles.forces`, compiled here with the
+matrices read from ``fp``. Tests hold it to the Python right-hand side to
 1e-10 on random states.
 
 Packed parameters (:func:`auvtrack.sweeps.dynamic_kernel.pack`): ``fp`` as the
@@ -29,9 +29,10 @@ import numpy as np
 from numba import njit
 
 from auvtrack.kinematics import products
-from auvtrack.sweeps._jit import statement
+from auvtrack.simulation.compiled import statement
 from auvtrack.sweeps._kernel_numba import _rotation, euler_rates, reference, rotate, rotate_back
 from auvtrack.sweeps._trig_numba import sincos
+from auvtrack.vehicles.forces import forces
 
 body_current_rate = statement(products.body_current_rate)
 
@@ -46,33 +47,15 @@ _N, _ND, _INV, _GJ, _V, _LM, _LMG, _CPL = 64, 100, 136, 172, 250, 300, 336, 372
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def model_forces(fp, o, x, out, oo):
-    """``VehicleModel.forces_list(eta, nu_r)`` with x = (eta, nu_r, ...): C nu_r + D nu_r + g into out[oo:oo+6]."""
-    u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
-    ab0 = ab1 = ab2 = ab3 = ab4 = ab5 = 0.0
-    for j in range(6):
-        n = x[6 + j]
-        ab0 += fp[o + j] * n
-        ab1 += fp[o + 6 + j] * n
-        ab2 += fp[o + 12 + j] * n
-        ab3 += fp[o + 18 + j] * n
-        ab4 += fp[o + 24 + j] * n
-        ab5 += fp[o + 30 + j] * n
-    c = (q * ab2 - r * ab1, r * ab0 - p * ab2, p * ab1 - q * ab0,
-         v * ab2 - w * ab1 + q * ab5 - r * ab4, w * ab0 - u * ab2 + r * ab3 - p * ab5,
-         u * ab1 - v * ab0 + p * ab4 - q * ab3)
+    """``VehicleModel.forces_list(eta, nu_r)`` with x = (eta, nu_r, ...): C nu_r + D nu_r + g into out[oo:oo+6].
+
+    The statement :func:`auvtrack.vehicles.forces.forces`, with the kernels' own sine and cosine.
+    """
     sf, cf = sincos(x[3])
     st, ct = sincos(x[4])
-    dw, gx, gy, gz = fp[o + 144], fp[o + 145], fp[o + 146], fp[o + 147]
-    g = (dw * st, -dw * ct * sf, -dw * ct * cf, -gy * ct * cf + gz * ct * sf, gz * st + gx * ct * cf,
-         -gx * ct * sf - gy * st)
+    f = forces(fp, o, cf, sf, ct, st, x[6], x[7], x[8], x[9], x[10], x[11])
     for i in range(6):
-        acc = c[i]
-        for j in range(6):
-            acc += fp[o + 72 + 6 * i + j] * x[6 + j]
-        for j in range(6):
-            n = x[6 + j]
-            acc += fp[o + 108 + 6 * i + j] * (abs(n) * n)
-        out[oo + i] = acc + g[i]
+        out[oo + i] = f[i]
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array

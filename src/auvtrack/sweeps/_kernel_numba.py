@@ -2,8 +2,8 @@
 
 Each function mirrors a Python one, named in its docstring; keep them in step.
 
-The law is written once, :func:`_law`, for one run whose parameters are the
-column b of the block's transposed parameters P (N_FP rows of BLOCK, flat);
+The law is the library's statement :func:`auvtrack.kinematics.velocities.block_law`, compiled here for
+one run whose parameters are the column b of the block's transposed parameters P (N_FP rows of BLOCK, flat);
 :func:`kinematic_block` evaluates it for every run of a block. When only E's
 position is controlled (the attitude reference, whose ``atan2`` the compiler
 cannot vectorise, is not needed) and every angle is below 1e5 rad, that loop
@@ -17,21 +17,18 @@ import math
 import numpy as np
 from numba import njit
 
-from auvtrack.kinematics import products, rotations
-from auvtrack.sweeps._jit import statement
+from auvtrack.kinematics import products, rotations, velocities
+from auvtrack.simulation.compiled import statement
 from auvtrack.sweeps._trig_numba import sincos, sincos_small
 
 j1_entries = statement(rotations.j1_entries)
 rotate = statement(products.rotate)
 rotate_back = statement(products.rotate_back)
 euler_rates = statement(products.euler_rates)
-body_rates = statement(products.body_rates)
 point = statement(products.point)
+block_law = velocities.block_law
 
 TWO_PI = 2.0 * math.pi
-#: fp[LAW:LAW + 54]: the law's three (6, 3) matrices, row-major: body velocities from J1^T u (position block),
-#: from J2^-1 u (angle block) and from the current in body axes (:func:`auvtrack.sweeps.kernel.pack`).
-LAW = 64
 #: Runs in a block: the row length of the transposed parameters P (N_FP * BLOCK,), a constant so that
 #: all the law's reads of P are one range for the vectoriser's alias checks.
 BLOCK = 32
@@ -106,52 +103,23 @@ def _rotation(x):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _add_times(P, o, b, z0, z1, z2, n):
-    """``n + M z`` for the (6, 3) matrix M in rows o to o + 18 of P (row-major), column b; n a 6-tuple."""
-    return (n[0] + P[b + o * BLOCK] * z0 + P[b + (o + 1) * BLOCK] * z1 + P[b + (o + 2) * BLOCK] * z2,
-            n[1] + P[b + (o + 3) * BLOCK] * z0 + P[b + (o + 4) * BLOCK] * z1 + P[b + (o + 5) * BLOCK] * z2,
-            n[2] + P[b + (o + 6) * BLOCK] * z0 + P[b + (o + 7) * BLOCK] * z1 + P[b + (o + 8) * BLOCK] * z2,
-            n[3] + P[b + (o + 9) * BLOCK] * z0 + P[b + (o + 10) * BLOCK] * z1 + P[b + (o + 11) * BLOCK] * z2,
-            n[4] + P[b + (o + 12) * BLOCK] * z0 + P[b + (o + 13) * BLOCK] * z1 + P[b + (o + 14) * BLOCK] * z2,
-            n[5] + P[b + (o + 15) * BLOCK] * z0 + P[b + (o + 16) * BLOCK] * z1 + P[b + (o + 17) * BLOCK] * z2)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
 def _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, exact):
     """``ClosedLoop.__call__`` of the kinematic plant and ``KinematicController._law`` (block case, constant current).
 
     d/dt of the CG pose (a 6-tuple) at time t (s) and pose x (m, rad), for the run whose packed
-    parameters are P[b + (:) * BLOCK]. Eq. (37) as three fixed products: nu = M_p J1^T u_p + M_a J2^-1 u_a +
-    M_c J1^T v_c, where u_p, u_a are the position and angle blocks of deta_d + lambda e (eq. 38) and
-    the (6, 3) matrices M hold [Sh^-1, -Sh^-1 Shu] with the scatter to (u, v, w, p, q, r).
+    parameters are P[b + (:) * BLOCK]: the spiral reference and its attitude, then the library's
+    statement of eq. (37) (:func:`auvtrack.kinematics.velocities.block_law`) and eq. (10).
     """
     R, cf, sf, ct, st = _j1(x3, x4, x5, exact)
     p, d, a = _spiral(t, P[b + 12 * BLOCK], P[b + 13 * BLOCK], P[b + 14 * BLOCK], P[b + 15 * BLOCK],
                       P[b + 16 * BLOCK], P[b + 17 * BLOCK], exact)
-    cx, cy, cz = P[b + 9 * BLOCK], P[b + 10 * BLOCK], P[b + 11 * BLOCK]
-    c0, c1, c2 = rotate_back(R, cx, cy, cz)  # the current in body axes, J1^T v_c
-    n = _add_times(P, LAW + 36, b, c0, c1, c2, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
-    g = 0
-    if has_pos:
-        ex, ey, ez = P[b + 6 * BLOCK], P[b + 7 * BLOCK], P[b + 8 * BLOCK]
-        e0, e1, e2 = point(R, x0, x1, x2, ex, ey, ez)  # E (eq. 5)
-        u0 = d[0] + P[b + 0 * BLOCK] * (p[0] - e0)
-        u1 = d[1] + P[b + 1 * BLOCK] * (p[1] - e1)
-        u2 = d[2] + P[b + 2 * BLOCK] * (p[2] - e2)
-        w0, w1, w2 = rotate_back(R, u0, u1, u2)  # J1^T u_p
-        n = _add_times(P, LAW, b, w0, w1, w2, n)
-        g = 3
+    ang, rate = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
     if has_ang:
         ang, rate = _attitude(kind, p, d, a, P[b + 20 * BLOCK], P[b + 21 * BLOCK], P[b + 22 * BLOCK])
-        e0, e1, e2 = ang[0] - x3, ang[1] - x4, ang[2] - x5
-        e0 -= TWO_PI * np.rint(e0 / TWO_PI)  # math.remainder
-        e1 -= TWO_PI * np.rint(e1 / TWO_PI)
-        e2 -= TWO_PI * np.rint(e2 / TWO_PI)
-        ua = rate[0] + P[b + g * BLOCK] * e0
-        ub = rate[1] + P[b + (g + 1) * BLOCK] * e1
-        uc = rate[2] + P[b + (g + 2) * BLOCK] * e2
-        w0, w1, w2 = body_rates(cf, sf, ct, st, ua, ub, uc)  # J2^-1 u_a
-        n = _add_times(P, LAW + 18, b, w0, w1, w2, n)
+    c0, c1, c2 = rotate_back(R, P[b + 9 * BLOCK], P[b + 10 * BLOCK], P[b + 11 * BLOCK])  # the current, J1^T v_c
+    n, _ = block_law(P, b, BLOCK, R, cf, sf, ct, st, x0, x1, x2, x3, x4, x5,
+                     (p[0], p[1], p[2], ang[0], ang[1], ang[2]), (d[0], d[1], d[2], rate[0], rate[1], rate[2]),
+                     c0, c1, c2, 0.0, 0.0, 0.0, has_pos, has_ang, False, False)
     v0, v1, v2 = rotate(R, n[0], n[1], n[2])  # eq. (10)
     a0, a1, a2 = euler_rates(cf, sf, ct, st, n[3], n[4], n[5])
     return (v0, v1, v2, a0, a1, a2)

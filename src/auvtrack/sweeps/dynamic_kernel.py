@@ -68,12 +68,8 @@ def supports(scenario) -> str | None:
 
 
 def _model(fp: np.ndarray, at: int, model) -> None:
-    """M, M^-1, D_lin, D_quad (row-major), W - B and W r_g - B r_b of a VehicleModel into fp[at:at+148]."""
-    w, b = model.weight, model.buoyancy
-    fp[at:at + 144] = np.concatenate([model.mass_matrix.ravel(), model.mass_matrix_inv.ravel(),
-                                      model.linear_damping.ravel(), model.quadratic_damping.ravel()])
-    fp[at + 144] = w - b
-    fp[at + 145:at + 148] = w * model.r_g - b * model.r_b
+    """The packed VehicleModel (:func:`auvtrack.vehicles.forces.pack`) into fp[at:at+148]."""
+    fp[at:at + 148] = model.packed
 
 
 def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

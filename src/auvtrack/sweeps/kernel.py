@@ -30,6 +30,8 @@ import math
 
 import numpy as np
 
+from auvtrack.kinematics import velocities
+
 __all__ = ["available", "supports", "pack", "set_gain", "integrate_batch", "rhs", "cores", "OUTPUTS",
            "METHOD_CODES", "SLOTS"]
 
@@ -40,7 +42,7 @@ ATTITUDE_CODES = {"LookAt": 0, "Tangent": 1, "Fixed": 2}
 OUTPUTS = ("status", "t_end", "nfev", "steps", "pos_final", "pos_max", "phi_final", "phi_max", "theta_final",
            "theta_max", "psi_final", "psi_max", "xe_end", "ye_end", "ze_end", "t_sample", "t_lock", "theta_lock",
            "thrust_peak_fraction")
-N_FP = 128
+N_FP = 136  #: :data:`auvtrack.kinematics.velocities.SIZE`
 N_IP = 40
 
 
@@ -93,8 +95,8 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
     ip: path, attitude, k, m, has_pos, has_ang, controlled[6], unactuated[6], scatter[6], method,
     max_steps, kind (0: this kinematic loop).
-    fp: gains[6], r_E[3], current[3], path[8], attitude[3], sim [59:64], the law's matrices [64:118]
-    (:data:`~._kernel_numba.LAW`).
+    fp: gains[6], r_E[3], current[3], path[8], attitude[3], sim [59:64], the law's matrices [64:136]
+    (:func:`auvtrack.kinematics.velocities.pack`).
     """
     a = scenario.actuation
     ctrl, act, unact = a.controlled, a.actuated, a.unactuated
@@ -118,25 +120,7 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         fp[20:23] = att.point
     elif ip[1] == 2:
         fp[20:23] = att.angles
-    from auvtrack.sweeps._kernel_numba import LAW
-
-    # eq. (37): V_a = Sh^-1 (J[he, he]^-1 u) - Sh^-1 Shu V_u, then (V_a, V_u) scattered to (u, v, w, p, q, r)
-    combine = np.eye(k + m)
-    sh_inv = np.linalg.inv(a.sh)
-    combine[:k, :k] = sh_inv
-    if m:
-        combine[:k, k:] = -sh_inv @ a.shu
-    g = combine[[order.index(j) for j in range(6)]]
-    law = np.zeros((3, 6, 3))  # from J1^T u, from J2^-1 u, from the current in body axes
-    g0 = 3 * ip[4]
-    if ip[4]:
-        law[0] = g[:, 0:3]
-    if ip[5]:
-        law[1] = g[:, g0:g0 + 3]
-    for j, q in enumerate(unact):
-        if q < 3:  # an unactuated linear velocity drifts with the current; an angular one is zero
-            law[2][:, q] = g[:, k + j]
-    fp[LAW:LAW + 54] = law.ravel()
+    velocities.pack(a, fp[0:k], fp)  # the law's gains, r_E and matrices (eq. 37)
     pack_simulation(scenario, ip, fp)
     return np.array(scenario.initial_pose, dtype=float), ip, fp
 

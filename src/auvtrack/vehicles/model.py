@@ -43,7 +43,7 @@ from auvtrack.errors import ConfigError
 from auvtrack.kinematics.products import body_current_rate, rotate_back
 from auvtrack.kinematics.rotations import j1_entries
 from auvtrack.rules import finite_floats
-from auvtrack.vehicles._kernel import compile_kernels
+from auvtrack.vehicles import forces
 from auvtrack.vehicles.rigid_body import coriolis_from_mass, restoring_forces, rigid_body_mass
 
 __all__ = ["VehicleModel"]
@@ -175,11 +175,11 @@ class VehicleModel:
         self._compile()
 
     def _compile(self) -> None:
-        """The per-call kernels, specialised to this model's numbers (:mod:`._kernel`)."""
+        """The model's numbers packed for the compiled equations of motion (:mod:`.forces`)."""
         w, b = self.weight, self.buoyancy
-        self._forces, self._relative_acceleration = compile_kernels(
-            self.mass_matrix, self.mass_matrix_inv, self.linear_damping, self.quadratic_damping,
-            w - b, w * self.r_g - b * self.r_b)
+        self.packed = forces.pack(self.mass_matrix, self.mass_matrix_inv, self.linear_damping,
+                                  self.quadratic_damping, w - b, w * self.r_g - b * self.r_b)
+        self.packed.flags.writeable = False
 
     # ----------------------------------------------------------------- matrices
     def coriolis(self, nu_r: ArrayLike) -> NDArray:
@@ -219,12 +219,19 @@ class VehicleModel:
         nu_r : sequence of 6 floats
             Velocity of O relative to the water, body axes, m/s and rad/s.
         """
-        return self._forces(eta, nu_r)
+        phi, theta = float(eta[3]), float(eta[4])
+        u, v, w, p, q, r = map(float, nu_r)
+        return list(forces.forces(self.packed, 0, math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta),
+                                  u, v, w, p, q, r))
 
     def relative_acceleration_list(self, eta: Sequence[float], nu_r: Sequence[float],
                                    tau: Sequence[float]) -> list[float]:
         """``nu_r_dot = M^-1 (tau - C nu_r - D nu_r - g)`` as a list of 6 floats: the fast kernel."""
-        return self._relative_acceleration(eta, nu_r, tau)
+        phi, theta = float(eta[3]), float(eta[4])
+        u, v, w, p, q, r = map(float, nu_r)
+        t0, t1, t2, t3, t4, t5 = map(float, tau)
+        return list(forces.relative_acceleration(self.packed, 0, math.cos(phi), math.sin(phi), math.cos(theta),
+                                                 math.sin(theta), u, v, w, p, q, r, t0, t1, t2, t3, t4, t5))
 
     def acceleration_list(self, eta: Sequence[float], nu: Sequence[float], tau: Sequence[float],
                           current_inertial: Sequence[float] | None = None,

@@ -1,0 +1,99 @@
+"""Fossen's 6-DOF equations of motion on floats: ``C(nu) nu + D(nu) nu + g(eta)`` and ``M^-1 (tau - ...)``.
+
+One statement each, compiled by Numba (:func:`~auvtrack.simulation.compiled.statement`): the
+single-run path calls the compiled functions (a call costs about a microsecond, less than the
+straight-line Python this replaces), and the sweep kernels inline the same functions.
+
+The model's numbers travel as one packed float array ``P`` from offset ``o`` (:func:`pack`):
+M, M^-1, D_lin and D_quad as 36 row-major numbers each, then ``W - B`` and ``W r_g - B r_b``.
+Velocities ``(u, v, w, p, q, r)`` are relative to the water, body axes (m/s, rad/s); ``cf, sf,
+ct, st`` are cos and sin of roll and pitch (the caller's, so that a kernel may use its own sine).
+
+Equations (Fossen 2021): C(nu) nu from the mass matrix (Theorem 3.2), D(nu) = D_lin + D_quad
+diag(|nu|), g(eta) of weight at r_g and buoyancy at r_b (eq. 4.6), all about the body origin O.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from auvtrack.simulation.compiled import statement
+
+__all__ = ["pack", "forces", "relative_acceleration", "SIZE", "MASS", "MASS_INV", "D_LIN", "D_QUAD", "RESTORING"]
+
+#: Offsets in a packed model and its length.
+MASS, MASS_INV, D_LIN, D_QUAD, RESTORING = 0, 36, 72, 108, 144
+SIZE = 148
+
+
+def pack(mass: NDArray, mass_inv: NDArray, d_lin: NDArray, d_quad: NDArray, dw: float, moments: NDArray,
+         out: NDArray | None = None, at: int = 0) -> NDArray:
+    """The model's numbers in the layout the statements read, shape (SIZE,) (or into ``out[at:at + SIZE]``).
+
+    Parameters
+    ----------
+    mass, mass_inv, d_lin, d_quad : ndarray, shape (6, 6)
+        M (symmetric), M^-1, D_lin and D_quad (force ``D_quad (|nu| * nu)``).
+    dw : float
+        ``W - B``, N.
+    moments : ndarray, shape (3,)
+        ``W r_g - B r_b``, N m.
+    """
+    target = np.zeros(SIZE) if out is None else out
+    at = 0 if out is None else at
+    for offset, matrix in ((MASS, mass), (MASS_INV, mass_inv), (D_LIN, d_lin), (D_QUAD, d_quad)):
+        target[at + offset:at + offset + 36] = np.asarray(matrix, dtype=float).ravel()
+    target[at + RESTORING] = dw
+    target[at + RESTORING + 1:at + RESTORING + 4] = np.asarray(moments, dtype=float)
+    return target
+
+
+@statement
+def forces(P, o, cf, sf, ct, st, u, v, w, p, q, r):
+    """``C(nu) nu + D(nu) nu + g(eta)`` of the model packed at P[o:], body axes (N, N m), a 6-tuple."""
+    n = (u, v, w, p, q, r)
+    a0 = a1 = a2 = b0 = b1 = b2 = 0.0  # (a, b) = M nu: C(nu) nu = (omega x a, v x a + omega x b)
+    for j in range(6):
+        a0 += P[o + j] * n[j]
+        a1 += P[o + 6 + j] * n[j]
+        a2 += P[o + 12 + j] * n[j]
+        b0 += P[o + 18 + j] * n[j]
+        b1 += P[o + 24 + j] * n[j]
+        b2 += P[o + 30 + j] * n[j]
+    c = (q * a2 - r * a1, r * a0 - p * a2, p * a1 - q * a0,
+         v * a2 - w * a1 + q * b2 - r * b1, w * a0 - u * a2 + r * b0 - p * b2, u * a1 - v * a0 + p * b1 - q * b0)
+    k = o + RESTORING
+    dw, gx, gy, gz = P[k], P[k + 1], P[k + 2], P[k + 3]
+    g = (dw * st, -dw * ct * sf, -dw * ct * cf, -gy * ct * cf + gz * ct * sf, gz * st + gx * ct * cf,
+         -gx * ct * sf - gy * st)
+    return (_row(P, o, 0, n, c[0], g[0]), _row(P, o, 1, n, c[1], g[1]), _row(P, o, 2, n, c[2], g[2]),
+            _row(P, o, 3, n, c[3], g[3]), _row(P, o, 4, n, c[4], g[4]), _row(P, o, 5, n, c[5], g[5]))
+
+
+@statement
+def _row(P, o, i, n, coriolis, restoring):
+    """Row i of the sum: ``(C nu)_i + (D_lin nu)_i + (D_quad |nu| nu)_i + g_i``, summed in that order."""
+    acc = coriolis
+    for j in range(6):
+        acc += P[o + D_LIN + 6 * i + j] * n[j]
+    for j in range(6):
+        acc += P[o + D_QUAD + 6 * i + j] * (abs(n[j]) * n[j])
+    return acc + restoring
+
+
+@statement
+def relative_acceleration(P, o, cf, sf, ct, st, u, v, w, p, q, r, t0, t1, t2, t3, t4, t5):
+    """``nu_r_dot = M^-1 (tau - C nu - D nu - g)`` for tau = (t0 .. t5) (N, N m): a 6-tuple, m/s^2 and rad/s^2."""
+    f = forces(P, o, cf, sf, ct, st, u, v, w, p, q, r)
+    e = (t0 - f[0], t1 - f[1], t2 - f[2], t3 - f[3], t4 - f[4], t5 - f[5])
+    out0 = out1 = out2 = out3 = out4 = out5 = 0.0
+    m = o + MASS_INV
+    for j in range(6):
+        out0 += P[m + j] * e[j]
+        out1 += P[m + 6 + j] * e[j]
+        out2 += P[m + 12 + j] * e[j]
+        out3 += P[m + 18 + j] * e[j]
+        out4 += P[m + 24 + j] * e[j]
+        out5 += P[m + 30 + j] * e[j]
+    return (out0, out1, out2, out3, out4, out5)
