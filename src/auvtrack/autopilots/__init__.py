@@ -1,1 +1,1 @@
-"""autopilots."""
+"""Fossen's depth and heading autopilots, their setpoint stage and the metrics of a manoeuvre."""

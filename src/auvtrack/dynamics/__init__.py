@@ -1,1 +1,1 @@
-"""dynamics."""
+"""The dynamic half of the cascade: Fossen's plant, computed torque, thrust allocation."""

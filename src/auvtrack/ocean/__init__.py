@@ -1,1 +1,1 @@
-"""ocean."""
+"""The water: sea currents in inertial axes, with their rates."""

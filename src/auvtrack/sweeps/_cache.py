@@ -19,7 +19,7 @@ USES = (
     ("sweeps/_kernel_numba.py", ("sweeps/_trig_numba.py", *STATEMENTS)),
     ("sweeps/_dynamic_numba.py", ("sweeps/_kernel_numba.py", "sweeps/_trig_numba.py", *STATEMENTS)),
     ("sweeps/_integrator_numba.py", ("sweeps/_kernel_numba.py", "sweeps/_dynamic_numba.py", "sweeps/_trig_numba.py",
-                                     *STATEMENTS)),
+                                     "sweeps/_steps_numba.py", *STATEMENTS)),
 )
 
 

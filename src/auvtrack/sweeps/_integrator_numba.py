@@ -22,15 +22,13 @@ from numba import njit
 
 from auvtrack.sweeps._dynamic_numba import dynamic_rhs, thrust_fraction
 from auvtrack.sweeps._kernel_numba import BLOCK, _sample, kinematic_block
+from auvtrack.sweeps._steps_numba import _ERR, _H, _HABS, _MIN, _T, _TNEW, _TS, _combine, _dense, _error_norms
 
 #: ip[KIND]: 0 kinematic, 1 dynamic.
 KIND = 26
 #: Scratch space per run; w[FLAG] != 0 once the right-hand side has left what the kernel covers.
 W_SIZE = 512
 FLAG = W_SIZE - 1
-# per-run scalars of a block, sf[., b]: time, |h| proposed, step h, end of the step, min_step, error norm,
-# the stage's time
-_T, _HABS, _H, _TNEW, _MIN, _ERR, _TS = range(7)
 # per-run integers, si[., b]: status (-1 running), rejected, nfev, steps, next sample, samples, accepted
 _STATUS, _REJ, _NFEV, _STEPS, _NEXT, _NSAMP, _ACC = range(7)
 # which runs a dynamic stage evaluates: those running, or those whose step was accepted (typed int64, not
@@ -49,19 +47,6 @@ def _eval(t, Z, b, ip, fp, w, K, s, xb, kb):
         K[s, i, b] = kb[0, i]
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
-def _combine(Y, K, A, s, sf, Z):
-    """Z[:, b] = Y[:, b] + h_b sum_{j<s} A[s, j] K[j, :, b] for every run b (``rk_step``'s stage state)."""
-    nx, nb = Y.shape
-    for i in range(nx):
-        for b in range(nb):
-            Z[i, b] = 0.0
-        for j in range(s):
-            a = A[s, j]
-            for b in range(nb):
-                Z[i, b] += K[j, i, b] * a
-        for b in range(nb):
-            Z[i, b] = Y[i, b] + sf[_H, b] * Z[i, b]
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
@@ -84,24 +69,6 @@ def _stage(c, Z, K, s, ip, fp, P, sf, si, which, w, xb, kb):
             _eval(ts[b], Z, b, ip[b], fp[b], w[b], K, s, xb, kb)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
-def _dense(method, x, Y, b, h_dense, Q, F, ys):
-    """``RkDenseOutput`` (RK45) or ``Dop853DenseOutput`` of run b at the fraction x of its step, into ys."""
-    if method == 0:
-        for i in range(ys.shape[0]):
-            acc = 0.0
-            p = 1.0
-            for j in range(Q.shape[1]):
-                p *= x
-                acc += Q[i, j, b] * p
-            ys[i] = Y[i, b] + h_dense * acc
-    else:
-        for i in range(ys.shape[0]):
-            acc = 0.0
-            for n in range(F.shape[0]):
-                acc += F[F.shape[0] - 1 - n, i, b]
-                acc *= x if n % 2 == 0 else 1.0 - x
-            ys[i] = acc + Y[i, b]
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
@@ -285,39 +252,6 @@ def integrate_block(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, d
             out[b, 4 + i] = acc[b, i]
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
-def _error_norms(method, K, Y, YN, rkE, dE3, dE5, ns, fp, sf, Z):
-    """SciPy's error norm of each run's attempt into sf[:, _ERR] (Z is scratch: the scales)."""
-    nx, nb = Y.shape
-    for b in range(nb):
-        sf[_ERR, b] = 0.0
-    for i in range(nx):
-        for b in range(nb):
-            Z[i, b] = fp[b, 61] + max(abs(Y[i, b]), abs(YN[i, b])) * fp[b, 60]
-    if method == 0:
-        for i in range(nx):
-            for b in range(nb):
-                e = 0.0
-                for j in range(ns + 1):
-                    e += K[j, i, b] * rkE[j]
-                e = e * sf[_H, b] / Z[i, b]
-                sf[_ERR, b] += e * e
-        for b in range(nb):
-            sf[_ERR, b] = math.sqrt(sf[_ERR, b]) / math.sqrt(nx)
-        return
-    for b in range(nb):
-        e5s = e3s = 0.0
-        for i in range(nx):
-            e5 = e3 = 0.0
-            for j in range(ns + 1):
-                e5 += K[j, i, b] * dE5[j]
-                e3 += K[j, i, b] * dE3[j]
-            e5s += (e5 / Z[i, b]) ** 2
-            e3s += (e3 / Z[i, b]) ** 2
-        if e5s == 0 and e3s == 0:
-            sf[_ERR, b] = 0.0
-        else:
-            sf[_ERR, b] = abs(sf[_H, b]) * e5s / math.sqrt((e5s + 0.01 * e3s) * nx)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
