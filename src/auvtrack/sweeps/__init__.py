@@ -35,8 +35,15 @@ def __getattr__(name: str):
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-def load_sweep(name_or_path: str) -> SweepSpec:
+def load_sweep(name_or_path: str, progress=None) -> SweepSpec:
     """Read a scenario file with a ``[sweep]`` table and validate both.
+
+    Parameters
+    ----------
+    name_or_path : str
+        A built-in name or a file path.
+    progress : callable, optional
+        ``progress(done, total)`` while the values are checked (:meth:`SweepSpec.check`).
 
     Raises
     ------
@@ -47,7 +54,7 @@ def load_sweep(name_or_path: str) -> SweepSpec:
     from auvtrack.sweeps.spec import parse_sweep
 
     document, name = read_document(name_or_path)
-    return parse_sweep(document, name)
+    return parse_sweep(document, name, progress=progress)
 
 
 def _document(scenario) -> tuple[dict, str]:
@@ -101,6 +108,8 @@ def sweep(
     chunk_size : int, optional
         Runs per task.
     engine : {"auto", "scipy"}
+        (Any other value, a ``chunk_size`` or ``workers`` that is not a whole
+        number >= 1, is refused, as on the command line.)
         ``auto``: the compiled batch integrator for the runs it covers
         (:mod:`auvtrack.sweeps.kernel`), :func:`~auvtrack.simulation.simulate` for the
         others; ``scipy``: :func:`~auvtrack.simulate` for every run.
@@ -112,18 +121,27 @@ def sweep(
         per component), ``status`` ("ok", "failed", "invalid"), ``message``,
         ``t_end`` (s), ``nfev``, ``steps``, ``wall_time_s`` (s) and the metrics
         of each run's summary, flattened (``position_error_m.final``, m, ...).
-        Ordered by run.
+        Ordered by run. The metrics of runs that are not ok are NaN (a run
+        stopped at gimbal lock has metrics of a shorter run), so that
+        ``frame.mean()`` and the like are over the ok runs.
 
     Raises
     ------
     ConfigError
         An invalid scenario or sweep, before anything runs.
     """
-    from auvtrack.sweeps.engine import run_sweep
+    from auvtrack.errors import ConfigError
+    from auvtrack.sweeps.engine import check_options, run_sweep
     from auvtrack.sweeps.executors import executor_for
     from auvtrack.sweeps.spec import parse_sweep
     from auvtrack.sweeps.store import sweep_folder
 
+    check_options(chunk_size=chunk_size, engine=engine)  # what the command line refuses, refused here alike
+    if workers is not None and (not isinstance(workers, int) or isinstance(workers, bool) or workers < 1):
+        raise ConfigError("workers", f"must be a whole number >= 1 (local processes), got {workers!r}")
+    if not isinstance(vary, dict):
+        raise ConfigError("sweep.vary", f"expected a dict of dotted keys to grids or distributions, got "
+                          f"{type(vary).__name__}")
     document, name = _document(scenario)
     table: dict[str, Any] = {"vary": vary, "seed": seed}
     if runs is not None:

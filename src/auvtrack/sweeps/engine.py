@@ -9,13 +9,14 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from auvtrack.errors import ConfigError
 from auvtrack.simulation import interrupts
 from auvtrack.sweeps.executors import InProcess
-from auvtrack.sweeps.runs import run_chunk
+from auvtrack.sweeps.runs import ENGINES, run_chunk
 from auvtrack.sweeps.spec import SweepSpec
 from auvtrack.sweeps.store import ChunkStore, fingerprint
 
-__all__ = ["SweepRun", "run_sweep", "chunks_of", "default_chunk_size"]
+__all__ = ["SweepRun", "run_sweep", "chunks_of", "default_chunk_size", "check_options", "ok_metrics_only", "identity"]
 
 
 @dataclass
@@ -90,12 +91,12 @@ def run_sweep(
     """
     import pandas as pd
 
+    check_options(chunk_size=chunk_size, engine=engine)
     executor = executor or InProcess()
     store = None
     done: set[int] = set()
     if out is not None:
-        store = ChunkStore(out, {"fingerprint": fingerprint({"sweep": _identity(spec)}), "scenario": spec.name,
-                                 "runs_total": spec.total}, admitted=admitted)
+        store = ChunkStore(out, identity(spec), admitted=admitted, columns=spec.columns())
         done = store.done()
     pending = [k for k in range(spec.total) if k not in done]
     size = chunk_size or default_chunk_size(len(pending), executor.workers)
@@ -119,13 +120,57 @@ def run_sweep(
             interrupts.checkpoint()  # a Ctrl-C or SIGTERM during the chunk stops the sweep here, rows kept
     except KeyboardInterrupt:
         interrupted = True
+        interrupts.consume()  # acted on: a second signal stops the writing of the tables (each file whole)
     wall = time.perf_counter() - start
     made = finished - len(done)
     if store is not None:
         frame = store.read()
     else:
         frame = pd.DataFrame(rows).sort_values("run", ignore_index=True) if rows else pd.DataFrame({"run": []})
-    return SweepRun(frame, made, len(done), wall, interrupted, executor.workers)
+    return SweepRun(ok_metrics_only(frame, spec), made, len(done), wall, interrupted, executor.workers)
+
+
+def check_options(*, chunk_size=None, engine: str = "auto") -> None:
+    """Refuse a ``chunk_size`` or ``engine`` the command line would refuse.
+
+    Raises
+    ------
+    ConfigError
+        Naming the parameter (``chunk_size``, ``engine``).
+    """
+    if chunk_size is not None and (not isinstance(chunk_size, int) or isinstance(chunk_size, bool)
+                                   or chunk_size < 1):
+        raise ConfigError("chunk_size", f"must be a whole number >= 1 (runs per task), got {chunk_size!r}")
+    if engine not in ENGINES:
+        raise ConfigError("engine", f"must be one of {', '.join(repr(e) for e in ENGINES)}, got {engine!r}")
+
+
+def ok_metrics_only(frame, spec: SweepSpec):
+    """The frame with the metrics of runs not ok blanked (NaN), so that no mean mixes them in.
+
+    A run stopped at gimbal lock has metrics over the part it ran, which are
+    not comparable with a whole run's; its ``status``, ``message`` and
+    ``t_end`` say where and why it stopped (``auvtrack run FILE --sweep-run K``
+    makes it again in full). The chunk files keep the rows as made.
+    """
+    import numpy as np
+
+    if "status" not in frame.columns or frame.empty:
+        return frame
+    keep = {"run", "grid", "sample", "status", "message", "engine", "t_end", "nfev", "steps", "wall_time_s", "xe_end",
+            "ye_end", "ze_end",
+            *spec.columns()}
+    metrics = [c for c in frame.columns if c not in keep and np.issubdtype(frame[c].dtype, np.number)]
+    bad = frame["status"] != "ok"
+    if metrics and bad.any():
+        frame = frame.copy()
+        frame.loc[bad, metrics] = np.nan
+    return frame
+
+
+def identity(spec: SweepSpec) -> dict:
+    """What the sweep folder and each chunk carry: the sweep's fingerprint, name and size."""
+    return {"fingerprint": fingerprint({"sweep": _identity(spec)}), "scenario": spec.name, "runs_total": spec.total}
 
 
 def _identity(spec: SweepSpec) -> dict:

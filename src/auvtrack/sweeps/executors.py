@@ -13,9 +13,12 @@ from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
 from auvtrack.errors import ConfigError
+from auvtrack.simulation import interrupts
 
 __all__ = ["InProcess", "DaskExecutor", "executor_for", "MAX_WORKERS_PER_CORE"]
 
+#: Seconds between two looks at a pending signal while the chunks run on a cluster.
+POLL_S = 0.2
 #: ``--workers`` may start at most this many local processes per core (each one a Python with NumPy and the kernel).
 MAX_WORKERS_PER_CORE = 4
 
@@ -87,12 +90,21 @@ class DaskExecutor:
         return max(1, len(self.client.scheduler_info().get("workers", {})))
 
     def map_unordered(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
-        from distributed import as_completed
+        """Submit every item; yield results as they finish, acting on Ctrl-C or SIGTERM within :data:`POLL_S`."""
+        from distributed import wait
 
         futures = self.client.map(fn, list(items), pure=False)
+        waiting = set(futures)
         try:
-            for future in as_completed(futures):
-                yield future.result()
+            while waiting:
+                interrupts.checkpoint()
+                try:
+                    finished, _ = wait(list(waiting), timeout=POLL_S, return_when="FIRST_COMPLETED")
+                except TimeoutError:
+                    continue
+                for future in finished:
+                    waiting.discard(future)
+                    yield future.result()
         finally:
             self.client.cancel(futures)
 
@@ -111,12 +123,16 @@ class DaskExecutor:
 def executor_for(workers: int | None = None, scheduler: str | None = None):
     """The executor for ``--workers N`` / ``--scheduler ADDRESS``, in-process when neither is given."""
     if workers is not None and scheduler is not None:
-        raise ConfigError("--workers", "give --workers or --scheduler, not both")
+        raise ConfigError("workers", "give workers (--workers) or scheduler (--scheduler), not both")
+    if workers is not None and (not isinstance(workers, int) or isinstance(workers, bool)):
+        raise ConfigError("workers", f"must be a whole number >= 1 (local processes), got {workers!r}")
+    if scheduler is not None and (not isinstance(scheduler, str) or not scheduler.strip()):
+        raise ConfigError("scheduler", f"must be a scheduler address such as 'tcp://HOST:8786', got {scheduler!r}")
     if scheduler is not None:
         return DaskExecutor.connect(scheduler)
     if workers is not None:
         if workers < 1:
-            raise ConfigError("--workers", f"must be >= 1, got {workers}")
+            raise ConfigError("workers", f"must be a whole number >= 1 (local processes), got {workers!r}")
         cap = MAX_WORKERS_PER_CORE * (os.cpu_count() or 1)
         if workers > cap:
             raise ConfigError("--workers", f"{workers} local processes on {os.cpu_count()} cores: at most {cap} "

@@ -11,18 +11,23 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 from auvtrack.errors import ConfigError
+from auvtrack.simulation import interrupts
 from auvtrack.simulation.integrate import gimbal_lock_message
 from auvtrack.sweeps.spec import SweepSpec
 
-__all__ = ["run_one", "run_chunk", "flatten_metrics", "STATUSES", "END_COLUMNS", "ENGINES"]
+__all__ = ["run_one", "run_chunk", "warm_up", "KernelReady", "flatten_metrics", "STATUSES", "END_COLUMNS", "ENGINES"]
 
 #: Status of a run in ``runs.parquet``: "invalid" when its values make a scenario the loader refuses.
 STATUSES = ("ok", "failed", "invalid")
 #: Position of E (inertial, m) at the end of the run, kept as ``xe_end``, ``ye_end``, ``ze_end``.
 END_COLUMNS = ("xe", "ye", "ze")
+#: Runs of the first slice of a kernel batch (two lockstep blocks); later slices last about SLICE_SECONDS.
+SLICE_RUNS = 64
+SLICE_SECONDS = 0.3
 #: ``auto``: the compiled kernel where it applies, else simulate; ``scipy``: simulate for every run.
 ENGINES = ("auto", "scipy")
 
@@ -52,7 +57,10 @@ def _row(spec: SweepSpec, k: int, values: dict[str, Any] | None = None) -> dict[
 def _simulated(row: dict[str, Any], scenario) -> dict[str, Any]:
     from auvtrack.simulation.simulate import simulate
 
-    result = simulate(scenario)
+    try:
+        result = simulate(scenario)
+    except ConfigError as exc:  # what simulate refuses before it starts (a step or row budget): the run's values
+        return _invalid(row, exc)
     if result.status == "interrupted":
         raise KeyboardInterrupt
     summary = result.summary()
@@ -145,25 +153,53 @@ def run_chunk(spec: SweepSpec, indices: Sequence[int], engine: str = "auto",
     return rows
 
 
-def warm_up(spec: SweepSpec, before: Callable[[], None] | None = None) -> float | None:
-    """Seconds to make the compiled kernel of this sweep ready (loaded from disk or compiled); None without one.
+@dataclass(frozen=True)
+class KernelReady:
+    """How the compiled kernel of a sweep was made ready.
+
+    Attributes
+    ----------
+    seconds : float
+        Wall time to load or compile it.
+    compiled : int
+        Functions Numba compiled (0: every one was loaded from the disk cache).
+    """
+
+    seconds: float
+    compiled: int
+
+    def describe(self) -> str:
+        """One line for the command: loaded from the disk cache, or compiled."""
+        if self.compiled:
+            return (f"compiled kernel: compiled in {self.seconds:.1f} s ({self.compiled} functions; cached on disk "
+                    "for the next sweeps)")
+        return f"compiled kernel: loaded from the disk cache in {self.seconds:.2f} s"
+
+
+def warm_up(spec: SweepSpec, before: Callable[[], None] | None = None) -> KernelReady | None:
+    """Make the compiled kernel of this sweep ready (loaded from disk or compiled); None without one.
 
     ``before`` is called just before, when there is a kernel to make ready (to tell the user what the wait is).
     """
-    from auvtrack.scenario.reader import from_document
+    from auvtrack.scenario.reader import Scenario, from_document
     from auvtrack.sweeps import bulk
 
     try:
-        module = bulk.kernel_for(from_document(spec.base, spec.name))
+        scenario = from_document(spec.base, spec.name)
     except ConfigError:
         return None
+    module = bulk.kernel_for(scenario) if isinstance(scenario, Scenario) else None
     if module is None:
         return None
     if before is not None:
         before()
+    from numba.core import event
+
     start = time.perf_counter()
-    module.warm()
-    return time.perf_counter() - start
+    with event.install_recorder("numba:compile") as recorder:
+        module.warm()
+    compiled = sum(1 for _, ev in recorder.buffer if ev.is_start)
+    return KernelReady(time.perf_counter() - start, compiled)
 
 
 def _per_run(spec: SweepSpec, rows: list[dict[str, Any]], engine: str, threads: int | None) -> None:
@@ -174,6 +210,7 @@ def _per_run(spec: SweepSpec, rows: list[dict[str, Any]], engine: str, threads: 
 
     batches: dict[Any, list] = {}
     for row in rows:
+        interrupts.checkpoint()
         try:
             scenario = spec.scenario(row["run"])
         except ConfigError as exc:
@@ -198,9 +235,18 @@ def _kernel_rows(module, spec: SweepSpec, rows: list[dict[str, Any]], he: list, 
     """
     if not rows:
         return
-    start = time.perf_counter()
-    out = module.integrate_batch(x0, ip, fp, threads=threads)
-    each = (time.perf_counter() - start) / len(rows)
+    done, size = 0, SLICE_RUNS
+    while done < len(rows):  # slices of about SLICE_SECONDS: Ctrl-C and SIGTERM are acted on between two
+        interrupts.checkpoint()
+        began, end = time.perf_counter(), min(len(rows), done + size)
+        _fill(module, spec, rows[done:end], he[done:end], module.integrate_batch(
+            x0[done:end], ip[done:end], fp[done:end], threads=threads), (time.perf_counter() - began) / (end - done))
+        per_run = (time.perf_counter() - began) / (end - done)  # the rows simulate re-made included
+        size = max(SLICE_RUNS, int(SLICE_SECONDS / max(per_run, 1e-9)) // SLICE_RUNS * SLICE_RUNS)
+        done = end
+
+
+def _fill(module, spec: SweepSpec, rows: list[dict[str, Any]], he: list, out, each: float) -> None:
     for row, mask, values in zip(rows, he, out):
         v = dict(zip(module.OUTPUTS, values.tolist()))
         if v["status"] == 0:

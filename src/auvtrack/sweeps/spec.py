@@ -1,4 +1,4 @@
-"""The ``[sweep]`` table: which scenario keys vary, over a grid or a distribution.
+"""The ``[sweep]`` table: which scenario keys vary (:mod:`.vary`), how many samples, which seed.
 
 A sweep is ``n_grid * runs`` runs. Run ``K`` is grid point ``K // runs`` (the
 product of the grid lists, the last list varying fastest) and sample
@@ -8,16 +8,15 @@ product of the grid lists, the last list varying fastest) and sample
 chunk, on any worker; every grid point sees the same draws (common random
 numbers), so that grid points are compared on the same currents and starts.
 
-A run's values override the parsed TOML document at their dotted keys, and the
-run's scenario is built from that document by the same loader as a file, so
-that every run is validated exactly like a file.
+A run's values override the parsed TOML document at their dotted keys
+(:mod:`.keys`), and the run's scenario is built from that document by the same
+loader as a file, so that every run is validated exactly like a file.
 """
 
 from __future__ import annotations
 
-import copy
 import math
-import re
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -26,60 +25,22 @@ import numpy as np
 from auvtrack.errors import ConfigError
 from auvtrack.scenario.reader import Scenario, from_document
 from auvtrack.scenario.schema import Table
+from auvtrack.simulation import interrupts
+from auvtrack.sweeps.keys import MISSING, get_key, set_key, with_values
+from auvtrack.sweeps.vary import Vary, parse_vary
 
-__all__ = ["Vary", "SweepSpec", "parse_sweep", "set_key", "get_key", "MAX_RUNS"]
+__all__ = ["Vary", "SweepSpec", "parse_sweep", "set_key", "get_key", "with_values", "MAX_RUNS", "MAX_TRIALS"]
 
-_SEGMENT = re.compile(r"^([A-Za-z_][A-Za-z0-9_-]*)((?:\[\d+\])*)$")
-_MISSING = object()
-DISTRIBUTIONS = ("uniform", "normal")
 #: Most runs one sweep may have (at about 2-10 ms a run, an hour or more of work).
 MAX_RUNS = 1_000_000
+#: Most values :meth:`SweepSpec.check` loads a scenario for (about 15 ms each): beyond, a spread subset of each grid.
+MAX_TRIALS = 2_000
+_AUTOPILOT = ("a [sweep] varies scenarios of the kinematic law (controller.type = 'kinematic', the default; dynamic "
+              "vehicles included), not of an autopilot: run each setting with auvtrack run")
 
 
-@dataclass(frozen=True)
-class Vary:
-    """One varied key.
-
-    Attributes
-    ----------
-    key : str
-        Dotted scenario key (``"current.velocity"``, ``"vehicle.thruster[0].max_thrust"``).
-    kind : str
-        ``"grid"``, ``"uniform"`` or ``"normal"``.
-    params : tuple
-        Grid: its values. Uniform: ``(lo, hi)``. Normal: ``(mean, sd)``. Each
-        value a float, or a tuple of floats for a vector key.
-    size : int or None
-        Number of components of a vector key; None for a scalar.
-    """
-
-    key: str
-    kind: str
-    params: tuple
-    size: int | None
-
-    @property
-    def where(self) -> str:
-        return f'sweep.vary."{self.key}"'
-
-    def columns(self) -> list[str]:
-        """Column names of this key in ``runs.parquet``: the key, or ``key[i]`` per component."""
-        return [self.key] if self.size is None else [f"{self.key}[{i}]" for i in range(self.size)]
-
-    def trial_values(self) -> list[tuple[str, Any]]:
-        """Values that must each make a valid scenario, with what they are (for messages)."""
-        if self.kind == "grid":
-            return [(f"grid value {_show(v)}", v) for v in self.params]
-        if self.kind == "uniform":
-            return [(f"low end {_show(self.params[0])}", self.params[0]),
-                    (f"high end {_show(self.params[1])}", self.params[1])]
-        return [(f"mean {_show(self.params[0])}", self.params[0])]
-
-    def draw(self, rng: np.random.Generator):
-        """A sample of the distribution: float, or tuple of floats for a vector key."""
-        a, b = (np.asarray(p, dtype=float) for p in self.params)
-        value = rng.uniform(a, b) if self.kind == "uniform" else rng.normal(a, b)
-        return float(value) if self.size is None else tuple(float(v) for v in value)
+def _whole(value, least: int) -> bool:
+    return isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_)) and value >= least
 
 
 @dataclass(frozen=True)
@@ -98,6 +59,14 @@ class SweepSpec:
         Samples of the distributions per grid point (1 for a pure grid).
     seed : int
         Root of the random streams.
+
+    Raises
+    ------
+    ConfigError
+        On construction (a file, a constructor call or ``dataclasses.replace``
+        alike), naming the full dotted key: ``sweep.vary`` empty or with a key
+        twice, ``sweep.runs`` not a whole number >= 1 or given for a pure grid,
+        ``sweep.seed`` not a whole number >= 0, more than :data:`MAX_RUNS` runs.
     """
 
     base: dict
@@ -105,6 +74,33 @@ class SweepSpec:
     vary: tuple[Vary, ...]
     runs: int = 1
     seed: int = 0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.base, dict):
+            raise ConfigError("", f"the scenario document must be a dict, got {type(self.base).__name__}")
+        if "sweep" in self.base:
+            raise ConfigError("sweep", "the base document must not hold the [sweep] table itself")
+        if not isinstance(self.name, str) or not self.name:
+            raise ConfigError("", f"the scenario name must be a non-empty string, got {self.name!r}")
+        if not isinstance(self.vary, tuple) or not all(isinstance(v, Vary) for v in self.vary):
+            raise ConfigError("sweep.vary", "must be a tuple of Vary")
+        if not self.vary:
+            raise ConfigError("sweep.vary", "empty: give at least one key to vary")
+        keys = [v.key for v in self.vary]
+        twice = next((k for k in keys if keys.count(k) > 1), None)
+        if twice is not None:
+            raise ConfigError(f'sweep.vary."{twice}"', "given twice")
+        if not _whole(self.runs, 1):
+            raise ConfigError("sweep.runs", f"expected a whole number >= 1, got {self.runs!r}")
+        if self.runs != 1 and not self.random:
+            raise ConfigError("sweep.runs", "given, but no key in [sweep.vary] has a distribution to sample "
+                              "(omit runs for a pure grid)")
+        if not _whole(self.seed, 0):
+            raise ConfigError("sweep.seed", f"expected a whole number >= 0, got {self.seed!r}")
+        if self.total > MAX_RUNS:
+            sizes = " x ".join(str(len(v.params)) for v in self.grid)
+            raise ConfigError("sweep", f"{self.total:,} runs ({sizes or 1} grid point(s) x {self.runs} sample(s)) "
+                              f"exceeds the cap of {MAX_RUNS:,} runs per sweep: split it into several sweeps")
 
     @property
     def grid(self) -> tuple[Vary, ...]:
@@ -163,11 +159,7 @@ class SweepSpec:
             The run's values make an invalid scenario (e.g. a normal sample of
             a gain below zero).
         """
-        scenario = from_document(self.document(k), self.name)
-        if not isinstance(scenario, Scenario):
-            raise ConfigError("controller.type", "a [sweep] varies scenarios of the kinematic law (the default "
-                              "controller.type = 'kinematic'), not of an autopilot")
-        return scenario
+        return _kinematic(from_document(self.document(k), self.name))
 
     def describe(self) -> str:
         """One line for ``auvtrack check``: the size of the sweep and what varies."""
@@ -179,32 +171,75 @@ class SweepSpec:
         return (f"sweep: {self.n_grid} grid point(s) x {self.runs} sample(s) = {self.total} runs, seed {self.seed}; "
                 f"varied: {', '.join(parts)}")
 
-    def check(self) -> None:
+    def trials(self) -> list[tuple[Vary, str, Any]]:
+        """The values :meth:`check` loads a scenario for: each grid value, uniform end and normal mean.
+
+        At most :data:`MAX_TRIALS` in all: a grid beyond its share is checked
+        at an evenly spread subset that holds its first, last, least and
+        greatest values (the others are checked as their runs are built: an
+        ``invalid`` row each).
+        """
+        every = [(v, what, value) for v in self.vary for what, value in v.trial_values()]
+        if len(every) <= MAX_TRIALS:
+            return every
+        share = max(4, MAX_TRIALS // len(self.vary))
+        out = []
+        for v in self.vary:
+            mine = [(v, what, value) for what, value in v.trial_values()]
+            if len(mine) > share:
+                keep = set(np.linspace(0, len(mine) - 1, share).round().astype(int).tolist())
+                if v.size is None and all(isinstance(p, (int, float)) and not isinstance(p, bool) for p in v.params):
+                    keep.update((int(np.argmin(v.params)), int(np.argmax(v.params))))
+                mine = [mine[i] for i in sorted(keep)]
+            out.extend(mine)
+        return out
+
+    def check(self, progress: Callable[[int, int], None] | None = None) -> None:
         """Refuse a varied key or value that cannot make a valid scenario, before anything runs.
 
-        Each grid value, each end of a uniform and each mean of a normal is
-        set alone into the base document, which must then load.
+        Each grid value, each end of a uniform and each mean of a normal
+        (:meth:`trials`) is set alone into the base document, which must then
+        load and pass the checks ``run`` makes before it starts (the step and
+        row budgets). Ctrl-C and SIGTERM are acted on between two values.
+
+        Parameters
+        ----------
+        progress : callable, optional
+            Called as ``progress(done, total)`` after each value.
         """
-        from_document(with_values(self.base, {}), self.name)
+        from auvtrack.simulation.budget import check_work
+
+        check_work(_kinematic(from_document(with_values(self.base, {}), self.name)))
         for v in self.vary:
             current = get_key(self.base, v.key, v.where)
-            if current is not _MISSING and isinstance(current, list) and _is_number_list(current):
+            if current is not MISSING and isinstance(current, list) and current \
+                    and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in current):
                 if v.size != len(current):
                     given = "a number" if v.size is None else f"{v.size} components"
                     raise ConfigError(v.where, f"wrong shape: {v.key} is a list of {len(current)} numbers in the "
                                       f"scenario, the sweep gives {given}")
-            elif current is not _MISSING and _is_number(current) and v.size is not None:
+            elif current is not MISSING and isinstance(current, (int, float)) and not isinstance(current, bool) \
+                    and v.size is not None:
                 raise ConfigError(v.where, f"wrong shape: {v.key} is a number in the scenario, the sweep gives "
                                   f"{v.size} components")
-            for what, value in v.trial_values():
-                document = with_values(self.base, {v.key: value})
-                try:
-                    from_document(document, self.name)
-                except ConfigError as exc:
-                    if exc.key == v.key and exc.message.startswith("unknown key"):
-                        raise ConfigError(v.where, exc.message) from None
-                    detail = exc.message if exc.key == v.key else str(exc)
-                    raise ConfigError(v.where, f"{detail} (with its {what})") from None
+        trials = self.trials()
+        for i, (v, what, value) in enumerate(trials):
+            interrupts.checkpoint()
+            try:
+                check_work(_kinematic(from_document(with_values(self.base, {v.key: value}), self.name)))
+            except ConfigError as exc:
+                if exc.key == v.key and exc.message.startswith("unknown key"):
+                    raise ConfigError(v.where, exc.message) from None
+                detail = exc.message if exc.key == v.key else str(exc)
+                raise ConfigError(v.where, f"{detail} (with its {what})") from None
+            if progress is not None:
+                progress(i + 1, len(trials))
+
+
+def _kinematic(scenario) -> Scenario:
+    if not isinstance(scenario, Scenario):
+        raise ConfigError("controller.type", _AUTOPILOT)
+    return scenario
 
 
 def _strides(sizes: list[int]) -> list[int]:
@@ -215,98 +250,19 @@ def _strides(sizes: list[int]) -> list[int]:
     return strides[::-1]
 
 
-def _show(value) -> str:
-    return repr(list(value)) if isinstance(value, tuple) else repr(value)
+def _check_keys(base: dict, items: tuple[Vary, ...], name: str) -> None:
+    """A misspelt varied key first (with its suggestion), before what it would otherwise cause (``sweep.runs``)."""
+    for v in items:
+        try:
+            from_document(with_values(base, {v.key: v.trial_values()[0][1]}), name)
+        except ConfigError as exc:
+            if exc.message.startswith("unknown key") and (exc.key == v.key or v.key.startswith(f"{exc.key}.")
+                                                          or exc.key.startswith(f"{v.key.split('.')[0]}.")):
+                raise ConfigError(v.where, exc.message) from None
 
 
-def _is_number(v) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool)
-
-
-def _is_number_list(v) -> bool:
-    return isinstance(v, list) and bool(v) and all(_is_number(x) for x in v)
-
-
-def _segments(key: str, where: str) -> list[str | int]:
-    if not isinstance(key, str) or not key:
-        raise ConfigError(where, "expected a dotted scenario key such as \"controller.gain\"")
-    out: list[str | int] = []
-    for part in key.split("."):
-        m = _SEGMENT.match(part)
-        if not m:
-            raise ConfigError(where, f"not a dotted scenario key: {part!r} (expected e.g. \"controller.gain\" or "
-                              "\"vehicle.thruster[0].max_thrust\")")
-        out.append(m.group(1))
-        out.extend(int(i) for i in re.findall(r"\[(\d+)\]", m.group(2)))
-    if out[0] == "sweep":
-        raise ConfigError(where, "the [sweep] table itself cannot be varied")
-    return out
-
-
-def get_key(document: dict, key: str, where: str = "sweep.vary"):
-    """The value at a dotted key of a document, or a sentinel when absent."""
-    node: Any = document
-    for seg in _segments(key, where):
-        if isinstance(seg, int):
-            if not isinstance(node, list) or seg >= len(node):
-                return _MISSING
-            node = node[seg]
-        elif isinstance(node, dict) and seg in node:
-            node = node[seg]
-        else:
-            return _MISSING
-    return node
-
-
-def set_key(document: dict, key: str, value, where: str = "sweep.vary") -> None:
-    """Set ``value`` at a dotted key of ``document`` in place, creating missing tables.
-
-    Raises
-    ------
-    ConfigError
-        A part of the key names something that is not a table (or a list, for ``[i]``).
-    """
-    segs = _segments(key, where)
-    node: Any = document
-    for i, seg in enumerate(segs):
-        last = i == len(segs) - 1
-        shown = key if last else ".".join(str(s) for s in segs[: i + 1])
-        if isinstance(seg, int):
-            if not isinstance(node, list) or seg >= len(node):
-                raise ConfigError(where, f"{shown}: no entry [{seg}] in the scenario")
-        elif not isinstance(node, dict):
-            raise ConfigError(where, f"{shown}: its parent is not a table in the scenario")
-        if last:
-            node[seg] = list(value) if isinstance(value, tuple) else value
-        else:
-            if isinstance(seg, str) and seg not in node:
-                node[seg] = {}
-            node = node[seg]
-
-
-def with_values(base: dict, values: dict[str, Any]) -> dict:
-    """A copy of ``base`` with each dotted key set to its value.
-
-    The tables and lists on the path to each key are copied; the rest is
-    shared with ``base``, which is never changed (the loader only reads).
-    """
-    document = dict(base)
-    for key, value in values.items():
-        node: Any = document
-        for seg in _segments(key, f'sweep.vary."{key}"')[:-1]:
-            try:
-                child = node[seg]
-            except (KeyError, IndexError, TypeError):
-                break  # set_key names what is missing
-            if not isinstance(child, (dict, list)):
-                break
-            node[seg] = child = copy.copy(child)
-            node = child
-        set_key(document, key, value, f'sweep.vary."{key}"')
-    return document
-
-
-def parse_sweep(document: dict, name: str = "scenario", *, check: bool = True) -> SweepSpec:
+def parse_sweep(document: dict, name: str = "scenario", *, check: bool = True,
+                progress: Callable[[int, int], None] | None = None) -> SweepSpec:
     """Read and validate the ``[sweep]`` table of a scenario document.
 
     Parameters
@@ -318,6 +274,8 @@ def parse_sweep(document: dict, name: str = "scenario", *, check: bool = True) -
     check : bool
         Also load a scenario for each grid value, uniform end and normal mean
         (:meth:`SweepSpec.check`).
+    progress : callable, optional
+        Passed to :meth:`SweepSpec.check`.
 
     Raises
     ------
@@ -331,13 +289,16 @@ def parse_sweep(document: dict, name: str = "scenario", *, check: bool = True) -
     table.used.update(("vary", "runs", "seed"))
     table.finish()  # a misspelt key first ("rnus"), not the "runs: missing" it would otherwise cause
     vary_table = table.table("vary", required=True)
-    items = tuple(_vary(key, value) for key, value in vary_table.data.items())
+    items = tuple(parse_vary(key, value) for key, value in vary_table.data.items())
     if not items:
         raise ConfigError("sweep.vary", "empty: give at least one key to vary")
+    base = {k: v for k, v in document.items() if k != "sweep"}
+    if check:
+        _check_keys(base, items, name)
     has_random = any(v.kind != "grid" for v in items)
     if table.has("runs"):
         runs = table.raw("runs")
-        if not isinstance(runs, int) or isinstance(runs, bool) or runs < 1:
+        if not _whole(runs, 1):
             raise ConfigError("sweep.runs", f"expected a whole number >= 1, got {runs!r}")
         if not has_random:
             raise ConfigError("sweep.runs", "given, but no key in [sweep.vary] has a distribution to sample "
@@ -346,80 +307,7 @@ def parse_sweep(document: dict, name: str = "scenario", *, check: bool = True) -
         raise ConfigError("sweep.runs", "missing: the number of samples of the distributions (per grid point)")
     else:
         runs = 1
-    seed = table.raw("seed", 0)
-    if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
-        raise ConfigError("sweep.seed", f"expected a whole number >= 0, got {seed!r}")
-    table.finish()
-    base = {k: v for k, v in document.items() if k != "sweep"}
-    spec = SweepSpec(base=base, name=name, vary=items, runs=runs, seed=seed)
-    if spec.total > MAX_RUNS:
-        sizes = " x ".join(str(len(v.params)) for v in spec.grid)
-        raise ConfigError("sweep", f"{spec.total:,} runs ({sizes or 1} grid point(s) x {runs} sample(s)) exceeds the "
-                          f"cap of {MAX_RUNS:,} runs per sweep: split it into several sweeps")
+    spec = SweepSpec(base=base, name=name, vary=items, runs=runs, seed=table.raw("seed", 0))
     if check:
-        spec.check()
+        spec.check(progress)
     return spec
-
-
-def _vary(key: str, value) -> Vary:
-    where = f'sweep.vary."{key}"'
-    _segments(key, where)
-    if isinstance(value, list):
-        return _grid(key, value, where)
-    if not isinstance(value, dict):
-        raise ConfigError(where, "expected a list of values (a grid) or {uniform = [lo, hi]} or "
-                          f"{{normal = [mean, sd]}}, got {value!r}")
-    tab = Table(value, where)
-    given = [d for d in DISTRIBUTIONS if tab.has(d)]
-    tab.used.update(DISTRIBUTIONS)
-    tab.finish()
-    if len(given) != 1:
-        raise ConfigError(where, "give exactly one of uniform = [lo, hi], normal = [mean, sd]")
-    kind = given[0]
-    raw = value[kind]
-    first, second = ("lo", "hi") if kind == "uniform" else ("mean", "sd")
-    if not isinstance(raw, list) or len(raw) != 2:
-        raise ConfigError(f"{where}.{kind}", f"expected [{first}, {second}], got {raw!r}")
-    a, b = raw
-    size: int | None
-    pa: tuple[float, ...]
-    pb: tuple[float, ...]
-    if _is_number(a) and _is_number(b):
-        size, pa, pb = None, (float(a),), (float(b),)
-    elif _is_number_list(a) and _is_number_list(b):
-        if len(a) != len(b):
-            raise ConfigError(f"{where}.{kind}", f"wrong shape: {first} has {len(a)} components, {second} {len(b)}")
-        size, pa, pb = len(a), tuple(float(x) for x in a), tuple(float(x) for x in b)
-    else:
-        raise ConfigError(f"{where}.{kind}", f"expected [{first}, {second}] as two numbers or two lists of numbers "
-                          f"(per component), got {raw!r}")
-    for i, (x, y) in enumerate(zip(pa, pb)):
-        at = "" if size is None else f" (component {i})"
-        if not (math.isfinite(x) and math.isfinite(y)):
-            raise ConfigError(f"{where}.{kind}", f"must be finite{at}, got {raw!r}")
-        if kind == "uniform" and x > y:
-            raise ConfigError(f"{where}.{kind}", f"impossible range{at}: lo = {x:g} > hi = {y:g}")
-        if kind == "normal" and y < 0:
-            raise ConfigError(f"{where}.{kind}", f"impossible spread{at}: sd = {y:g} < 0")
-    params = (pa[0], pb[0]) if size is None else (pa, pb)
-    return Vary(key, kind, params, size)
-
-
-def _grid(key: str, values: list, where: str) -> Vary:
-    if not values:
-        raise ConfigError(where, "an empty grid: give at least one value")
-    if all(_is_number(v) for v in values):
-        if not all(math.isfinite(v) for v in values):
-            raise ConfigError(where, f"grid values must be finite, got {values!r}")
-        return Vary(key, "grid", tuple(values), None)
-    if all(_is_number_list(v) for v in values):
-        sizes = {len(v) for v in values}
-        if len(sizes) != 1:
-            raise ConfigError(where, f"wrong shape: grid vectors of different lengths {sorted(sizes)}")
-        if not all(math.isfinite(x) for v in values for x in v):
-            raise ConfigError(where, f"grid values must be finite, got {values!r}")
-        return Vary(key, "grid", tuple(tuple(float(x) for x in v) for v in values), sizes.pop())
-    if all(isinstance(v, str) for v in values) or all(isinstance(v, bool) for v in values):
-        return Vary(key, "grid", tuple(values), None)
-    raise ConfigError(where, f"grid values must all be numbers, all lists of numbers, all strings or all "
-                      f"true/false, got {values!r}")
