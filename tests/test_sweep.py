@@ -268,7 +268,7 @@ def test_the_sweep_folder_is_protected_like_a_run_folder(tmp_path, capsys):
     assert main(["run", str(path), "--out", str(run_folder), "--no-video", "--t-final", "1"]) == 0
     capsys.readouterr()
     assert main(["sweep", str(path), "--out", str(run_folder)]) == 2
-    assert "not made by auvtrack sweep" in capsys.readouterr().err
+    assert "a sweep never writes into a run's folder" in capsys.readouterr().err
     # one process at a time: a folder locked by another command is refused
     fd = os.open(foreign, os.O_RDONLY | os.O_DIRECTORY)
     try:
@@ -279,8 +279,8 @@ def test_the_sweep_folder_is_protected_like_a_run_folder(tmp_path, capsys):
         os.close(fd)
 
 
-def test_a_signal_during_a_chunk_stops_the_sweep_after_it_with_the_rows_kept(tmp_path):
-    # Under the command, SIGINT/SIGTERM are deferred to safe points; the sweep's is the end of each chunk.
+def test_a_signal_during_a_chunk_stops_the_sweep_within_it_with_the_finished_chunks_kept(tmp_path):
+    # Under the command, SIGINT/SIGTERM are deferred to safe points: between two runs, two kernel slices, two chunks.
     import os
     import signal
 
@@ -290,13 +290,14 @@ def test_a_signal_during_a_chunk_stops_the_sweep_after_it_with_the_rows_kept(tmp
 
     def signal_in_second(s, idx):
         if idx[0] == 2:
-            os.kill(os.getpid(), signal.SIGINT)  # recorded, not raised: the chunk finishes
+            os.kill(os.getpid(), signal.SIGINT)  # recorded, not raised: acted on at the chunk's first safe point
         return run_chunk(s, idx)
 
     with interrupts.deferred_signals():
         outcome = run_sweep(spec, out=tmp_path, chunk_size=2, chunk_fn=signal_in_second)
         interrupts.consume()  # leave no signal pending for the tests after this one
-    assert outcome.interrupted and outcome.frame["run"].tolist() == [0, 1, 2, 3]
+    assert outcome.interrupted and outcome.frame["run"].tolist() == [0, 1]
+    assert run_sweep(spec, out=tmp_path, chunk_size=2).made == 4
 
 
 def test_python_api_with_out_writes_what_the_command_writes(tmp_path):

@@ -158,8 +158,8 @@ def sweep(
             summary = sweep_summary(outcome.frame, spec, wall_time=outcome.wall_time, made=outcome.made,
                                     skipped=outcome.skipped, workers=outcome.workers,
                                     interrupted=outcome.interrupted)
-            for name in ("sweep.json", *write_outputs(folder.path, outcome.frame, spec, summary)):
-                folder.record(name)
+            write_outputs(folder.path, outcome.frame, spec, summary, record=folder.record)
+            folder.record("sweep.json")
     if outcome.interrupted:
         raise KeyboardInterrupt
     return outcome.frame

@@ -7,15 +7,19 @@ import html
 import io
 import json
 import math
+import re
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
+from auvtrack.simulation import interrupts
+from auvtrack.sweeps.figure import sweep_figure
 from auvtrack.sweeps.spec import SweepSpec
 from auvtrack.sweeps.store import atomic_write
 
-__all__ = ["metric_columns", "parameter_columns", "sweep_summary", "sweep_figure", "write_outputs"]
+__all__ = ["metric_columns", "parameter_columns", "sweep_summary", "sweep_figure", "write_outputs", "failure_reasons",
+           "reason_counts", "failure_reason"]
 
 QUANTILES = (0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0)
 _NOT_METRICS = {"run", "grid", "sample", "status", "message", "engine", "t_end", "steps", "wall_time_s", "xe_end",
@@ -41,7 +45,7 @@ def sweep_summary(frame, spec: SweepSpec, *, wall_time: float, made: int, skippe
     """Everything ``summary.json`` of a sweep holds: counts, quantiles over the ok runs, speed."""
     has_status = "status" in frame.columns and len(frame) > 0
     counts = {str(k): int(v) for k, v in frame["status"].value_counts().items()} if has_status else {}
-    ok = frame[frame["status"] == "ok"] if has_status else frame
+    ok = frame[frame["status"] == "ok"] if has_status else frame.iloc[:0]
     quantiles = {}
     for c in metric_columns(frame, spec):
         values = ok[c].dropna().to_numpy(dtype=float)
@@ -55,12 +59,14 @@ def sweep_summary(frame, spec: SweepSpec, *, wall_time: float, made: int, skippe
         "complete": int(len(frame)) == spec.total,
         "interrupted": interrupted,
         "counts": counts,
+        "reasons_not_ok": reason_counts(frame),
+        "ok_runs": counts.get("ok", 0),
         "engines": {str(k): int(v) for k, v in frame["engine"].value_counts().items()} if "engine" in frame else {},
         "grid_points": spec.n_grid,
         "runs_per_grid_point": spec.runs,
         "seed": spec.seed,
         "vary": {v.key: {"kind": v.kind, "params": _plain(v.params)} for v in spec.vary},
-        "quantiles_of_ok_runs": quantiles,
+        "quantiles_of_ok_runs": quantiles,  # means and quantiles over the ok runs only (counts above)
         "made_now": made,
         "skipped_already_done": skipped,
         "workers": workers,
@@ -75,73 +81,36 @@ def _plain(obj):
     return obj
 
 
-def _log_scale(values: np.ndarray) -> bool:
-    v = values[np.isfinite(values) & (values > 0)]
-    return v.size > 1 and v.min() > 0 and v.max() / v.min() > 100
+def failure_reason(status: str, message: str) -> str:
+    """What stopped a run that is not ok, in a few words: ``at gimbal lock``, ``time budget reached``, ..."""
+    text = " ".join(str(message).split())
+    if status == "invalid":
+        key = text.split(":", 1)[0] if ":" in text else ""
+        return f"{key} refused" if key and " " not in key else "values the scenario refuses"
+    if text.startswith("gimbal lock"):
+        return "at gimbal lock"
+    head = re.split(r"[:(]| at t ?=", text, maxsplit=1)[0].strip(" ,;.")
+    return head[:60] or "no message"
 
 
-def sweep_figure(frame, spec: SweepSpec, max_parameters: int = 6):
-    """Distribution of each metric, and each metric against each varied parameter.
+def reason_counts(frame) -> dict[str, dict[str, int]]:
+    """Per status that is not ok, the count of each :func:`failure_reason`, most frequent first."""
+    if "status" not in frame.columns or frame.empty:
+        return {}
+    out: dict[str, dict[str, int]] = {}
+    bad = frame[frame["status"] != "ok"]
+    messages = bad["message"] if "message" in bad.columns else [""] * len(bad)
+    for status, message in zip(bad["status"], messages):
+        reasons = out.setdefault(str(status), {})
+        reason = failure_reason(str(status), message)
+        reasons[reason] = reasons.get(reason, 0) + 1
+    return {s: dict(sorted(r.items(), key=lambda kv: -kv[1])) for s, r in out.items()}
 
-    One row per metric: a histogram (ok runs), then a scatter against each
-    numeric varied parameter; runs that did not end ok are red crosses (at the
-    bottom edge when they have no value). Log axes for metrics spanning more
-    than two decades.
 
-    Returns
-    -------
-    matplotlib.figure.Figure
-    """
-    from matplotlib.figure import Figure
-    from matplotlib.transforms import blended_transform_factory
-
-    metrics = metric_columns(frame, spec)
-    params = parameter_columns(frame, spec)[:max_parameters]
-    rows, cols = max(1, len(metrics)), 1 + len(params)
-    fig = Figure(figsize=(3.2 * cols, 2.6 * rows))
-    fig.subplots_adjust(left=0.6 / (3.2 * cols), right=1 - 0.15 / (3.2 * cols), bottom=0.5 / (2.6 * rows),
-                        top=1 - 0.8 / (2.6 * rows), wspace=0.35, hspace=0.5)
-    ok = (frame["status"] == "ok").to_numpy() if "status" in frame.columns else np.ones(len(frame), bool)
-    for i, m in enumerate(metrics):
-        y = frame[m].to_numpy(dtype=float)
-        log = _log_scale(y[ok])
-        ax = fig.add_subplot(rows, cols, i * cols + 1)
-        good = y[ok & np.isfinite(y)]
-        bins: Any
-        if log:
-            good = good[good > 0]
-            bins = np.logspace(np.log10(good.min()), np.log10(good.max()), 30) if good.size else 10
-            ax.set_xscale("log")
-        else:
-            bins = 30
-        if good.size:
-            ax.hist(good, bins=bins, color="tab:blue")
-        ax.set_xlabel(m)
-        ax.set_ylabel("runs")
-        n_bad = int((~ok).sum())
-        ax.set_title(f"{good.size} ok" + (f", {n_bad} not ok" if n_bad else ""), fontsize=9)
-        for j, p in enumerate(params):
-            ax = fig.add_subplot(rows, cols, i * cols + 2 + j)
-            x = frame[p].to_numpy(dtype=float)
-            ax.scatter(x[ok], y[ok], s=6, alpha=0.6, color="tab:blue", label="ok")
-            if log:
-                ax.set_yscale("log")
-            bad = ~ok
-            if bad.any():
-                has = bad & np.isfinite(y)
-                ax.scatter(x[has], y[has], s=14, marker="x", color="tab:red", label="failed / invalid")
-                none = bad & ~np.isfinite(y)
-                if none.any():
-                    trans = blended_transform_factory(ax.transData, ax.transAxes)
-                    ax.scatter(x[none], np.full(none.sum(), 0.02), s=14, marker="x", color="tab:red",
-                               transform=trans, clip_on=False)
-            ax.set_xlabel(p)
-            if j == 0:
-                ax.set_ylabel(m)
-    if not metrics:
-        fig.add_subplot(1, 1, 1).text(0.5, 0.5, "no finished run has metrics", ha="center")
-    fig.suptitle(f"sweep of {spec.name}: {len(frame)} of {spec.total} runs")
-    return fig
+def failure_reasons(frame) -> list[str]:
+    """Lines for the command: ``failed: 4 at gimbal lock, 1 time budget reached`` per status not ok."""
+    return [f"{status}: " + ", ".join(f"{n} {reason}" for reason, n in reasons.items())
+            for status, reasons in reason_counts(frame).items()]
 
 
 def _report_html(frame, spec: SweepSpec, summary: dict, png: bytes) -> str:
@@ -150,6 +119,7 @@ def _report_html(frame, spec: SweepSpec, summary: dict, png: bytes) -> str:
     head = [("scenario", spec.name), ("runs", f"{summary['runs_done']} of {summary['runs_total']} "
                                              f"({spec.n_grid} grid points x {spec.runs} samples, seed {spec.seed})"),
             ("status", counts),
+            ("why not ok", "; ".join(failure_reasons(frame)) or "every run ended ok"),
             ("varied", "; ".join(f"{v.key}: {v.kind} {_plain(v.params)}" for v in spec.vary)),
             ("this invocation", f"{summary['made_now']} runs in {summary['wall_time_s']:.3g} s on "
                                 f"{summary['workers']} worker(s)" + (f", {rate:.4g} runs/s" if rate else "")
@@ -158,7 +128,9 @@ def _report_html(frame, spec: SweepSpec, summary: dict, png: bytes) -> str:
     qnames = [f"q{round(q * 100):02d}" for q in QUANTILES] + ["mean"]
     qrows = "".join(f"<tr><th>{html.escape(m)}</th>" + "".join(f"<td>{q[n]:.4g}</td>" for n in qnames) + "</tr>"
                     for m, q in summary["quantiles_of_ok_runs"].items())
-    qtable = f"<table><tr><th>metric (ok runs)</th>{''.join(f'<th>{n}</th>' for n in qnames)}</tr>{qrows}</table>"
+    qhead = "".join(f"<th>{n}</th>" for n in qnames)
+    qtable = (f"<table><tr><th>metric (over the {summary.get('ok_runs', 0)} ok runs only)</th>{qhead}</tr>"
+              f"{qrows}</table>")
     bad = frame[frame["status"] != "ok"] if "status" in frame.columns else frame.iloc[:0]
     brows = "".join(f"<tr><td>{int(r.run)}</td><td>{html.escape(str(r.status))}</td>"
                     f"<td>{html.escape(str(r.message))}</td></tr>" for r in bad.head(50).itertuples())
@@ -176,27 +148,56 @@ def _report_html(frame, spec: SweepSpec, summary: dict, png: bytes) -> str:
 <table>{table}</table>
 <h2>metrics</h2>
 {qtable}
-<img alt="each metric: distribution, and against each varied parameter" src="data:image/png;base64,{image}">
+<img style="max-width:100%" alt="each chosen metric: distribution, and against each varied parameter"
+ src="data:image/png;base64,{image}">
 {btable}
 </body></html>
 """
 
 
-def write_outputs(folder: str | Path, frame, spec: SweepSpec, summary: dict) -> list[str]:
-    """Write runs.parquet, runs.csv, summary.json, sweep.png and report.html; return their names."""
+def write_outputs(folder: str | Path, frame, spec: SweepSpec, summary: dict,
+                  record: Callable[[str], None] | None = None) -> list[str]:
+    """Write runs.parquet, runs.csv, summary.json, sweep.png and report.html; return their names.
+
+    Each file is written whole or not at all (:func:`~auvtrack.sweeps.store.atomic_write`);
+    ``record(name)`` is called after each. Ctrl-C and SIGTERM are acted on
+    between two files, and between pieces of the CSV.
+    """
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
+    written: list[str] = []
+
+    def done(name: str) -> None:
+        written.append(name)
+        if record is not None:
+            record(name)
+        interrupts.checkpoint()
+
+    interrupts.checkpoint()
     atomic_write(folder / "runs.parquet", lambda p: frame.to_parquet(p, index=False))
-    atomic_write(folder / "runs.csv", lambda p: frame.to_csv(p, index=False))
+    done("runs.parquet")
+    atomic_write(folder / "runs.csv", lambda p: _write_csv(frame, p))
+    done("runs.csv")
     text = json.dumps(_finite(summary), indent=2) + "\n"
     atomic_write(folder / "summary.json", lambda p: p.write_text(text, encoding="utf-8"))
+    done("summary.json")
     buffer = io.BytesIO()
-    sweep_figure(frame, spec).savefig(buffer, format="png", dpi=90)
+    sweep_figure(frame, spec, metric_columns(frame, spec), parameter_columns(frame, spec)).savefig(
+        buffer, format="png", dpi=100)
     png = buffer.getvalue()
     atomic_write(folder / "sweep.png", lambda p: p.write_bytes(png))
+    done("sweep.png")
     page = _report_html(frame, spec, summary, png)
     atomic_write(folder / "report.html", lambda p: p.write_text(page, encoding="utf-8"))
-    return ["runs.parquet", "runs.csv", "summary.json", "sweep.png", "report.html"]
+    done("report.html")
+    return written
+
+
+def _write_csv(frame, path: Path, piece: int = 20_000) -> None:
+    with open(path, "w", encoding="utf-8", newline="") as fh:
+        for start in range(0, max(len(frame), 1), piece):
+            interrupts.checkpoint()
+            frame.iloc[start: start + piece].to_csv(fh, index=False, header=start == 0)
 
 
 def _finite(obj):

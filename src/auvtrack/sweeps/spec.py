@@ -40,7 +40,7 @@ _AUTOPILOT = ("a [sweep] varies scenarios of the kinematic law (controller.type 
 
 
 def _whole(value, least: int) -> bool:
-    return isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_)) and value >= least
+    return bool(isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_)) and value >= least)
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,168 @@
+"""``sweep.png``: the few metrics that say most, each as a distribution and against each varied parameter.
+
+Panels are titled in words with their units (angles shown in degrees), runs
+that are not ok are drawn as crosses explained in a legend, and when a sweep
+has many metrics only the most telling are drawn (the tables keep them all):
+the position error at the end and over the last 90 % of the run, the largest
+attitude error, the use of the thrust or actuator limits; a metric that takes
+one value in every ok run is left out (named under the title).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from typing import Any
+
+import numpy as np
+
+__all__ = ["sweep_figure", "metric_title", "parameter_label", "chosen_metrics", "MAX_METRIC_ROWS",
+           "MAX_PARAMETER_COLUMNS"]
+
+#: Rows (metrics) and parameter columns of sweep.png at most.
+MAX_METRIC_ROWS = 4
+MAX_PARAMETER_COLUMNS = 3
+#: Points drawn per scatter panel at most (the runs not ok are always drawn).
+MAX_POINTS = 20_000
+
+_ANGLES = {"phi": "roll", "theta": "pitch", "psi": "yaw"}
+_ENTRIES = {"final": "at the end", "max_last_90pct": "largest over the last 90 %", "max": "largest",
+            "rms": "RMS", "mean": "mean"}
+_KEY_UNITS = {"controller.gain": "1/s", "controller.velocity_gain": "1/s", "controller.rate": "Hz",
+              "current.velocity": "m/s", "initial.position": "m", "initial.attitude": "rad",
+              "reference.radius": "m", "reference.pitch": "m", "reference.speed": "m/s", "simulation.t_final": "s",
+              "simulation.max_step": "s", "max_thrust": "N", "time_constant": "s", "lag": "s"}
+
+
+def metric_title(column: str) -> tuple[str, float]:
+    """A metric column's title in words with its unit, and the factor its values are shown with."""
+    name, _, entry = column.partition(".")
+    when = _ENTRIES.get(entry, entry.replace("_", " "))
+    m = re.fullmatch(r"(phi|theta|psi)_error_rad", name)
+    if m:
+        return f"{_ANGLES[m.group(1)]} error, {when} (deg)", 180.0 / math.pi
+    if name == "position_error_m":
+        return f"position error, {when} (m)", 1.0
+    if name in ("thrust", "actuators"):
+        what = "thrust" if name == "thrust" else "actuator"
+        if entry == "peak_fraction":
+            return f"peak {what} (fraction of its limit)", 1.0
+        if entry == "time_saturated_s":
+            return f"time at a {what} limit (s)", 1.0
+    if column == "nfev":
+        return "right-hand-side evaluations", 1.0
+    unit = next((u for suffix, u in (("_m", "m"), ("_rad", "rad"), ("_s", "s")) if name.endswith(suffix)), "")
+    words = name[: -len(unit) - 1] if unit else name
+    return f"{words.replace('_', ' ')}{', ' + when if when else ''}" + (f" ({unit})" if unit else ""), 1.0
+
+
+def parameter_label(column: str) -> str:
+    """A varied column's axis label: its key, with a unit when the key is a known one."""
+    key = re.sub(r"\[\d+\]$", "", column)
+    unit = _KEY_UNITS.get(key) or _KEY_UNITS.get(key.rsplit(".", 1)[-1])
+    return f"{column} ({unit})" if unit else column
+
+
+def chosen_metrics(frame, metrics: list[str], ok: np.ndarray) -> tuple[list[str], list[str]]:
+    """The metrics to draw (at most :data:`MAX_METRIC_ROWS`, most telling first) and those left out as constant."""
+    varying: list[str] = []
+    constant: list[str] = []
+    for m in metrics:
+        v = frame[m].to_numpy(dtype=float)[ok]
+        v = v[np.isfinite(v)]
+        (varying if v.size and np.ptp(v) > 0 else constant).append(m)
+    angles = [m for m in varying if re.fullmatch(r"(phi|theta|psi)_error_rad\.max_last_90pct", m)]
+    worst_angle = max(angles, key=lambda m: float(np.nanmedian(frame[m].to_numpy(dtype=float)[ok])), default=None)
+    order: list[str | None] = ["position_error_m.final", "position_error_m.max_last_90pct", worst_angle,
+                               "thrust.peak_fraction", "actuators.peak_fraction", "thrust.time_saturated_s",
+                               "actuators.time_saturated_s"]
+    chosen = [m for m in order if m is not None and m in varying]
+    chosen += [m for m in varying if m not in chosen and m != "nfev" and not m.startswith(("phi", "theta", "psi"))]
+    if not chosen and "nfev" in varying:
+        chosen = ["nfev"]
+    return chosen[:MAX_METRIC_ROWS], [m for m in constant if m != "nfev"]
+
+
+def _log_scale(values: np.ndarray) -> bool:
+    v = values[np.isfinite(values) & (values > 0)]
+    return v.size > 1 and v.max() / v.min() > 100
+
+
+def sweep_figure(frame, spec, metrics: list[str], params: list[str]):
+    """Distribution of each chosen metric, and the metric against each varied parameter.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        The sweep's rows (metrics of runs not ok are NaN).
+    spec : SweepSpec
+    metrics, params : list of str
+        Metric columns and numeric varied columns that take more than one value.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
+    from matplotlib.transforms import blended_transform_factory
+
+    status = frame["status"].to_numpy(dtype=str) if "status" in frame.columns else np.full(len(frame), "ok")
+    ok = status == "ok"
+    shown, constant = chosen_metrics(frame, metrics, ok)
+    params = params[:MAX_PARAMETER_COLUMNS]
+    rows, cols = max(1, len(shown)), 1 + len(params)
+    fig = Figure(figsize=(min(13.0, 4.2 * cols), 0.9 + 3.0 * rows), layout="constrained")
+    counts = {s: int((status == s).sum()) for s in ("ok", "failed", "invalid")}
+    rng = np.random.default_rng(0)
+    drawn = np.flatnonzero(ok)
+    if drawn.size > MAX_POINTS:
+        drawn = np.sort(rng.choice(drawn, MAX_POINTS, replace=False))
+    marks = {"failed": ("x", "tab:red"), "invalid": ("+", "black")}
+    for i, m in enumerate(shown):
+        title, factor = metric_title(m)
+        y = frame[m].to_numpy(dtype=float) * factor
+        good = y[ok & np.isfinite(y)]
+        log = _log_scale(good)
+        ax = fig.add_subplot(rows, cols, i * cols + 1)
+        bins: Any = 30
+        if log:
+            good = good[good > 0]
+            bins = np.logspace(np.log10(good.min()), np.log10(good.max()), 30)
+            ax.set_xscale("log")
+        if good.size:
+            ax.hist(good, bins=bins, color="tab:blue")
+        ax.set_xlabel(title)
+        ax.set_ylabel("ok runs")
+        ax.set_title(f"distribution over {good.size} ok runs", fontsize=10)
+        for j, p in enumerate(params):
+            ax = fig.add_subplot(rows, cols, i * cols + 2 + j)
+            x = frame[p].to_numpy(dtype=float)
+            ax.scatter(x[drawn], y[drawn], s=8, alpha=0.6, color="tab:blue")
+            if log:
+                ax.set_yscale("log")
+            trans = blended_transform_factory(ax.transData, ax.transAxes)
+            for s, (marker, color) in marks.items():
+                which = status == s
+                if which.any():  # no metrics (NaN): drawn along the bottom edge at their parameter value
+                    ax.scatter(x[which], np.full(which.sum(), 0.03), s=30, marker=marker, color=color,
+                               transform=trans, clip_on=False)
+            ax.set_xlabel(parameter_label(p))
+            ax.set_ylabel(title if j == 0 else "")
+            ax.set_title(f"against {p}", fontsize=10)
+    if not shown:
+        ax = fig.add_subplot(1, 1, 1)
+        ax.set_axis_off()
+        ax.text(0.5, 0.5, "no metric varies over the ok runs" if counts["ok"] else "no run ended ok",
+                ha="center", va="center", fontsize=12)
+    handles = [Line2D([], [], ls="", marker="o", color="tab:blue", label=f"ok ({counts['ok']})")]
+    for s, (marker, color) in marks.items():
+        if counts[s]:
+            what = "stopped early" if s == "failed" else "values the scenario refuses"
+            handles.append(Line2D([], [], ls="", marker=marker, color=color, markersize=8,
+                                  label=f"{s} ({counts[s]}: {what}; no metrics, drawn at the bottom)"))
+    fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=10, frameon=False)
+    head = f"sweep of {spec.name}: {len(frame)} of {spec.total} runs"
+    note = f"\none value in every ok run, not drawn: {', '.join(constant)}" if constant else ""
+    fig.suptitle(head + note, fontsize=12)
+    return fig
