@@ -100,7 +100,7 @@ def main(args) -> int:
             ready = warm_up(spec, _announce) if args.engine == "auto" and executor.workers == 1 \
                 and executor.threads is None else None
             if ready is not None:
-                print(ready.describe())
+                print(ready.describe(), flush=True)
             start_up = time.perf_counter() - entered
             with progress_bar(spec.total, "sweep", unit="runs") as update:
                 outcome = run_sweep(spec, out=out, executor=executor, chunk_size=args.chunk_size, progress=update,

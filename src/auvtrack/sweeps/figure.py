@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import re
+import textwrap
 from typing import Any
 
 import numpy as np
@@ -26,7 +27,7 @@ MAX_PARAMETER_COLUMNS = 3
 MAX_POINTS = 20_000
 
 _ANGLES = {"phi": "roll", "theta": "pitch", "psi": "yaw"}
-_ENTRIES = {"final": "at the end", "max_last_90pct": "largest over the last 90 %", "max": "largest",
+_ENTRIES = {"final": "at the end", "max_last_90pct": "largest over the last 90%", "max": "largest",
             "rms": "RMS", "mean": "mean"}
 _KEY_UNITS = {"controller.gain": "1/s", "controller.velocity_gain": "1/s", "controller.rate": "Hz",
               "current.velocity": "m/s", "initial.position": "m", "initial.attitude": "rad",
@@ -70,7 +71,8 @@ def chosen_metrics(frame, metrics: list[str], ok: np.ndarray) -> tuple[list[str]
     for m in metrics:
         v = frame[m].to_numpy(dtype=float)[ok]
         v = v[np.isfinite(v)]
-        (varying if v.size and np.ptp(v) > 0 else constant).append(m)
+        spread = np.ptp(v) if v.size else 0.0
+        (varying if v.size and spread > 1e-9 * max(np.abs(v).max(), 1e-300) else constant).append(m)
     angles = [m for m in varying if re.fullmatch(r"(phi|theta|psi)_error_rad\.max_last_90pct", m)]
     worst_angle = max(angles, key=lambda m: float(np.nanmedian(frame[m].to_numpy(dtype=float)[ok])), default=None)
     order: list[str | None] = ["position_error_m.final", "position_error_m.max_last_90pct", worst_angle,
@@ -121,6 +123,8 @@ def sweep_figure(frame, spec, metrics: list[str], params: list[str]):
     marks = {"failed": ("x", "tab:red"), "invalid": ("+", "black")}
     for i, m in enumerate(shown):
         title, factor = metric_title(m)
+        unit = title[title.rfind("(") + 1: -1] if title.endswith(")") else ""
+        title = title[: title.rfind(" (")] if unit else title
         y = frame[m].to_numpy(dtype=float) * factor
         good = y[ok & np.isfinite(y)]
         log = _log_scale(good)
@@ -132,9 +136,9 @@ def sweep_figure(frame, spec, metrics: list[str], params: list[str]):
             ax.set_xscale("log")
         if good.size:
             ax.hist(good, bins=bins, color="tab:blue")
-        ax.set_xlabel(title)
+        ax.set_xlabel(unit or "value")
         ax.set_ylabel("ok runs")
-        ax.set_title(f"distribution over {good.size} ok runs", fontsize=10)
+        ax.set_title(textwrap.fill(f"{title} ({good.size} ok runs)", 40), fontsize=10, fontweight="bold")
         for j, p in enumerate(params):
             ax = fig.add_subplot(rows, cols, i * cols + 2 + j)
             x = frame[p].to_numpy(dtype=float)
@@ -147,8 +151,13 @@ def sweep_figure(frame, spec, metrics: list[str], params: list[str]):
                 if which.any():  # no metrics (NaN): drawn along the bottom edge at their parameter value
                     ax.scatter(x[which], np.full(which.sum(), 0.03), s=30, marker=marker, color=color,
                                transform=trans, clip_on=False)
+            finite = x[np.isfinite(x)]
+            if finite.size:  # the crosses' values too (a transform in axes units does not widen the limits)
+                lo, hi = float(finite.min()), float(finite.max())
+                pad = 0.05 * (hi - lo) if hi > lo else 0.05 * max(abs(lo), 1.0)
+                ax.set_xlim(lo - pad, hi + pad)
             ax.set_xlabel(parameter_label(p))
-            ax.set_ylabel(title if j == 0 else "")
+            ax.set_ylabel(unit if j == 0 else "")
             ax.set_title(f"against {p}", fontsize=10)
     if not shown:
         ax = fig.add_subplot(1, 1, 1)
@@ -163,6 +172,7 @@ def sweep_figure(frame, spec, metrics: list[str], params: list[str]):
                                   label=f"{s} ({counts[s]}: {what}; no metrics, drawn at the bottom)"))
     fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=10, frameon=False)
     head = f"sweep of {spec.name}: {len(frame)} of {spec.total} runs"
-    note = f"\none value in every ok run, not drawn: {', '.join(constant)}" if constant else ""
+    names = list(dict.fromkeys(metric_title(c)[0].split(",")[0] for c in constant))
+    note = "\n" + textwrap.fill(f"not drawn, one value in every ok run: {', '.join(names)}", 110) if names else ""
     fig.suptitle(head + note, fontsize=12)
     return fig

@@ -1,0 +1,328 @@
+"""Issue 18, the sweep surface: what a sweep adopts, refuses, stops on, and shows."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+import tomllib
+
+import numpy as np
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
+import pytest
+
+import auvtrack
+from auvtrack.cli.main import main
+from auvtrack.errors import ConfigError
+from auvtrack.scenario.reader import builtin_text, from_document
+from auvtrack.simulation import interrupts
+from auvtrack.sweeps import parse_sweep
+from auvtrack.sweeps.engine import run_sweep
+from auvtrack.sweeps.store import FINGERPRINT_KEY
+
+pytestmark = pytest.mark.xdist_group("numba-kernel")
+
+BASE = (builtin_text("exercise3").replace("t_final = 200.0", "t_final = 2.0")
+        .replace("rtol = 1e-10", "rtol = 1e-6").replace("atol = 1e-10", "atol = 1e-6"))
+SWEEP = """
+[sweep]
+runs = 4
+seed = 3
+[sweep.vary]
+"controller.gain" = [2.0, 5.0]
+"current.velocity" = { uniform = [[-0.2, -0.2, 0.0], [0.2, 0.2, 0.0]] }
+"""
+# exercise1 with the attitude held at 89.99 deg: gains 1 and 3 reach gimbal lock, gain 0.05 does not in 20 s.
+LOCK = (builtin_text("exercise1").replace('attitude = "look-at"\nlook_at = [0.0, 0.0, 0.0]',
+                                          'attitude = "fixed"\nfixed = [0.0, 1.5707, 0.0]')
+        .replace("t_final = 200.0", "t_final = 20.0")
+        + '\n[sweep]\nruns = 2\nseed = 1\n[sweep.vary]\n"controller.gain" = [0.05, 1.0, 3.0]\n'
+          '"initial.position" = { normal = [[0.0, 0.0, 0.0], [0.3, 0.3, 0.3]] }\n')
+
+
+def write(tmp_path, text=BASE + SWEEP, name="ex3.toml"):
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def sweep_cli(capsys, *args):
+    code = main(["sweep", *map(str, args)])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def one_error_line(err: str, *words: str) -> None:
+    assert err.count("\n") == 1 and err.startswith("error: ") and "Traceback" not in err, err
+    for w in words:
+        assert w in err, err
+
+
+# ------------------------------------------------------------------------------------------------ 1. adoption
+def test_resuming_refuses_a_chunk_with_run_ids_outside_the_sweep(tmp_path, capsys):
+    path = write(tmp_path)
+    assert sweep_cli(capsys, path, "--out", tmp_path / "s", "--chunk-size", "4")[0] == 0
+    chunk = sorted((tmp_path / "s" / "chunks").glob("part-*.parquet"))[1]
+    table = pq.read_table(chunk)
+    runs = pa.array([r + 6 for r in table.column("run").to_pylist()], type=pa.int64())  # 10 .. 13 of 8 runs
+    pq.write_table(table.set_column(0, "run", runs), chunk)
+    code, _, err = sweep_cli(capsys, path, "--out", tmp_path / "s")
+    assert code == 2
+    one_error_line(err, chunk.name, "outside 0 .. 7")
+    assert json.loads((tmp_path / "s" / "summary.json").read_text())["runs_done"] == 8  # nothing rewritten
+
+
+def test_without_sweep_json_another_sweep_does_not_adopt_the_chunks(tmp_path, capsys):
+    assert sweep_cli(capsys, write(tmp_path), "--out", tmp_path / "s")[0] == 0
+    (tmp_path / "s" / "sweep.json").unlink()
+    other = write(tmp_path, BASE + SWEEP.replace("seed = 3", "seed = 4"), "other.toml")
+    code, _, err = sweep_cli(capsys, other, "--out", tmp_path / "s")
+    assert code == 2
+    one_error_line(err, "part-", "different sweep")
+    # the sweep that made them still resumes them (and puts its sweep.json back)
+    code, out, _ = sweep_cli(capsys, write(tmp_path), "--out", tmp_path / "s")
+    assert code == 0 and "0 made" in out and "8 already done" in out and (tmp_path / "s" / "sweep.json").is_file()
+
+
+def test_chunks_carry_the_sweeps_fingerprint(tmp_path):
+    spec = parse_sweep(tomllib.loads(BASE + SWEEP), "ex3")
+    run_sweep(spec, out=tmp_path, chunk_size=8)
+    (chunk,) = (tmp_path / "chunks").glob("part-*.parquet")
+    held = json.loads((tmp_path / "sweep.json").read_text())["fingerprint"]
+    assert pq.read_schema(chunk).metadata[FINGERPRINT_KEY].decode() == held
+
+
+def test_a_sweep_never_writes_into_a_runs_folder_even_with_force(tmp_path, capsys):
+    path = write(tmp_path)
+    run = tmp_path / "run"
+    assert main(["run", str(path), "--out", str(run), "--no-video"]) == 0
+    before = {p.name: p.read_bytes() for p in run.iterdir() if p.is_file()}
+    capsys.readouterr()
+    for force in ([], ["--force"]):
+        code, _, err = sweep_cli(capsys, path, "--out", run, *force)
+        assert code == 2
+        one_error_line(err, str(run), "a sweep never writes into a run's folder")
+    assert {p.name: p.read_bytes() for p in run.iterdir() if p.is_file()} == before
+
+
+# ------------------------------------------------------------------------------------------ 2. internal errors
+def test_a_sweep_of_an_autopilot_is_refused_up_front(tmp_path, capsys):
+    path = write(tmp_path, builtin_text("remus100-autopilot") + '\n[sweep]\n[sweep.vary]\n"controller.depth" = '
+                 "[10.0, 20.0]\n", "ap.toml")
+    code, _, err = sweep_cli(capsys, path, "--out", tmp_path / "s")
+    assert code == 2
+    one_error_line(err, "ap.toml", "controller.type", "autopilot")
+    assert not (tmp_path / "s").exists()
+
+
+def _truncate(chunk):
+    chunk.write_bytes(chunk.read_bytes()[:100])
+
+
+def _folder(chunk):
+    chunk.unlink()
+    chunk.mkdir()
+
+
+def _other_schema(chunk):
+    pq.write_table(pa.table({"run": [0, 1], "x": [1.0, 2.0]}, metadata=pq.read_schema(chunk).metadata), chunk)
+
+
+def _text_run(chunk):
+    table = pq.read_table(chunk)
+    pq.write_table(table.set_column(0, "run", pa.array([str(r) for r in table.column("run").to_pylist()])), chunk)
+
+
+def _dev_zero(chunk):
+    chunk.unlink()
+    chunk.symlink_to("/dev/zero")
+
+
+@pytest.mark.parametrize("damage, what", [(_truncate, "not a readable Parquet file"), (_folder, "is a folder"),
+                                          (_other_schema, "lacks the column(s)"), (_text_run, "not whole numbers"),
+                                          (_dev_zero, "symbolic link")])
+def test_resuming_over_a_damaged_chunk_is_a_one_line_error_naming_it(tmp_path, capsys, damage, what):
+    path = write(tmp_path)
+    assert sweep_cli(capsys, path, "--out", tmp_path / "s", "--chunk-size", "4")[0] == 0
+    chunk = sorted((tmp_path / "s" / "chunks").glob("part-*.parquet"))[0]
+    damage(chunk)
+    code, _, err = sweep_cli(capsys, path, "--out", tmp_path / "s")
+    assert code == 2
+    one_error_line(err, str(chunk), what)
+
+
+# ------------------------------------------------------------------------------------- 3. bounded, signals heard
+def _big_grid(tmp_path, n: int):
+    gains = ", ".join(f"{1.0 + i * 1e-3:.4f}" for i in range(n))
+    return write(tmp_path, BASE + f'\n[sweep]\n[sweep.vary]\n"controller.gain" = [{gains}]\n', "big.toml")
+
+
+@pytest.mark.e2e
+@pytest.mark.parametrize("signum, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_a_long_check_says_so_and_a_signal_stops_it(tmp_path, signum, status):
+    path = _big_grid(tmp_path, 1500)  # about 20 s of checking: each value loads a scenario
+    proc = subprocess.Popen([sys.executable, "-m", "auvtrack", "sweep", str(path), "--out", str(tmp_path / "s")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    note = proc.stderr.readline()
+    assert "checking the sweep: 1,500 values" in note
+    time.sleep(0.5)
+    proc.send_signal(signum)
+    _, err = proc.communicate(timeout=60)  # a bound against a hang, not a timing assertion
+    assert proc.returncode == status and "Traceback" not in err and "interrupted" in err
+    assert not (tmp_path / "s").exists()
+
+
+def test_checking_acts_on_a_signal_between_two_values(tmp_path):
+    spec = parse_sweep(tomllib.loads(_big_grid(tmp_path, 30).read_text()), "big", check=False)
+    seen = []
+
+    def progress(done, total):
+        seen.append(done)
+        if done == 3:
+            os.kill(os.getpid(), signal.SIGINT)
+
+    with interrupts.deferred_signals(), pytest.raises(KeyboardInterrupt):
+        spec.check(progress)
+    assert seen == [1, 2, 3]
+
+
+def test_a_huge_grid_is_checked_at_a_bounded_spread_subset(tmp_path):
+    from auvtrack.sweeps.spec import MAX_TRIALS
+
+    spec = parse_sweep(tomllib.loads(_big_grid(tmp_path, 5000).read_text()), "big", check=False)
+    trials = spec.trials()
+    values = [value for _, _, value in trials]
+    assert len(trials) <= MAX_TRIALS + 2 and values[0] == 1.0 and values[-1] == pytest.approx(5.999)
+
+
+def test_writing_the_tables_acts_on_a_signal_between_files_and_leaves_each_whole(tmp_path):
+    from auvtrack.sweeps.outputs import sweep_summary, write_outputs
+
+    spec = parse_sweep(tomllib.loads(BASE + SWEEP), "ex3")
+    frame = run_sweep(spec).frame
+    summary = sweep_summary(frame, spec, wall_time=1.0, made=8, skipped=0, workers=1, interrupted=False)
+    written = []
+    with interrupts.deferred_signals(), pytest.raises(KeyboardInterrupt):
+        os.kill(os.getpid(), signal.SIGTERM)  # recorded; acted on at the first safe point
+        write_outputs(tmp_path, frame, spec, summary, record=written.append)
+    assert written == [] and sorted(p.name for p in tmp_path.iterdir()) == []
+
+
+def test_a_sweep_that_could_take_hours_is_warned_of_up_front():
+    from auvtrack.sweeps.command import budget_warning
+
+    stiff = parse_sweep(tomllib.loads(BASE + '\n[sweep]\nruns = 1000\n[sweep.vary]\n"controller.gain" = '
+                                             "{uniform = [1.0, 2.0]}\n"), "stiff", check=False)
+    warning = budget_warning(stiff)
+    assert warning is not None and "1,000 runs" in warning and "8.33 h" in warning
+    assert "simulation.max_wall_time" in warning
+    assert budget_warning(parse_sweep(tomllib.loads(BASE + SWEEP), "ex3", check=False)) is None
+
+
+# ------------------------------------------------------------------------------------------------- 4. messages
+@pytest.mark.parametrize("sweep", ['runs = 5\n[sweep.vary]\n"controller.gian" = [1.0, 2.0]',
+                                   '[sweep.vary]\n"controller.gian" = {normal = [1.0, 0.1]}'])
+def test_a_misspelt_vary_key_is_named_before_sweep_runs(sweep):
+    with pytest.raises(ConfigError) as info:
+        parse_sweep(tomllib.loads(BASE + "\n[sweep]\n" + sweep + "\n"), "ex3")
+    assert info.value.key == 'sweep.vary."controller.gian"' and "did you mean 'gain'" in info.value.message
+
+
+def test_a_grid_value_the_run_budget_refuses_names_its_sweep_key_and_value():
+    text = builtin_text("exercise3-dynamic") + '\n[sweep]\n[sweep.vary]\n"controller.rate" = [10.0, 1e9]\n'
+    with pytest.raises(ConfigError) as info:
+        parse_sweep(tomllib.loads(text), "dyn")
+    assert info.value.key == 'sweep.vary."controller.rate"'
+    assert "grid value 1000000000.0" in info.value.message and "max_steps" in info.value.message
+
+
+# ----------------------------------------------------------------------------- 5. the library refuses alike
+@pytest.mark.parametrize("options, key", [({"chunk_size": -5}, "chunk_size"), ({"chunk_size": 0}, "chunk_size"),
+                                          ({"chunk_size": 2.5}, "chunk_size"), ({"engine": "cuda"}, "engine"),
+                                          ({"workers": 1.5}, "workers"), ({"workers": 0}, "workers"),
+                                          ({"runs": 0}, "sweep.runs"), ({"seed": -1, "runs": 2}, "sweep.seed")])
+def test_the_python_api_refuses_what_the_command_line_refuses(options, key):
+    vary = {"controller.gain": {"uniform": [2.0, 5.0]}} if "runs" in options or "seed" in options \
+        else {"controller.gain": [2.0, 5.0]}
+    with pytest.raises(ConfigError) as info:
+        auvtrack.sweep(from_document(tomllib.loads(BASE), "ex3"), vary, **options)
+    assert info.value.key == key, str(info.value)
+
+
+@pytest.mark.parametrize("change, key, text", [
+    (lambda s: dataclasses.replace(s, runs=0), "sweep.runs", ">= 1"),
+    (lambda s: dataclasses.replace(s, runs=2.5), "sweep.runs", ">= 1"),
+    (lambda s: dataclasses.replace(s, seed=-3), "sweep.seed", ">= 0"),
+    (lambda s: dataclasses.replace(s, vary=()), "sweep.vary", "empty"),
+    (lambda s: dataclasses.replace(s, vary=s.vary + s.vary[:1]), 'sweep.vary."controller.gain"', "twice"),
+    (lambda s: dataclasses.replace(s, vary=s.vary[:1], runs=4), "sweep.runs", "no key in [sweep.vary]"),
+    (lambda s: dataclasses.replace(s.vary[0], params=()), 'sweep.vary."controller.gain"', "empty grid"),
+    (lambda s: dataclasses.replace(s.vary[0], params=(1.0, float("nan"))), 'sweep.vary."controller.gain"', "finite"),
+    (lambda s: dataclasses.replace(s.vary[0], kind="lognormal"), 'sweep.vary."controller.gain"', "kind"),
+    (lambda s: dataclasses.replace(s.vary[1], params=((0.2, 0.0, 0.0), (0.1, 0.0, 0.0))),
+     'sweep.vary."current.velocity".uniform', "lo = 0.2 > hi = 0.1"),
+    (lambda s: dataclasses.replace(s.vary[1], size=2), 'sweep.vary."current.velocity".uniform', "wrong shape"),
+    (lambda s: dataclasses.replace(s.vary[1], kind="normal", params=((0.0,) * 3, (-1.0, 0.0, 0.0))),
+     'sweep.vary."current.velocity".normal', "sd = -1 < 0"),
+])
+def test_the_spec_dataclasses_validate_themselves(change, key, text):
+    spec = parse_sweep(tomllib.loads(BASE + SWEEP), "ex3", check=False)
+    with pytest.raises(ConfigError) as info:
+        change(spec)
+    assert info.value.key == key and text in info.value.message, str(info.value)
+
+
+# ------------------------------------------------------------------------------------ 6. what a user sees
+def test_the_command_says_why_runs_failed_and_how_the_kernel_was_made_ready(tmp_path, capsys):
+    code, out, _ = sweep_cli(capsys, write(tmp_path, LOCK, "lock.toml"), "--out", tmp_path / "s")
+    frame = pd.read_parquet(tmp_path / "s" / "runs.parquet")
+    failed = int((frame["status"] == "failed").sum())
+    assert code == 0 and 0 < failed < len(frame)
+    assert f"failed: {failed} at gimbal lock" in out
+    assert "compiled kernel: loaded from the disk cache in" in out or "compiled kernel: compiled in" in out
+    summary = json.loads((tmp_path / "s" / "summary.json").read_text())
+    assert summary["counts"] == {"failed": failed, "ok": len(frame) - failed}
+    assert summary["reasons_not_ok"] == {"failed": {"at gimbal lock": failed}}
+    ok = frame[frame["status"] == "ok"]
+    q = summary["quantiles_of_ok_runs"]["position_error_m.max_last_90pct"]
+    assert q["mean"] == pytest.approx(ok["position_error_m.max_last_90pct"].mean(), rel=1e-12)
+    assert q["q100"] == ok["position_error_m.max_last_90pct"].max()
+    report = (tmp_path / "s" / "report.html").read_text()
+    assert f"{failed} at gimbal lock" in report
+
+
+def test_the_frame_keeps_no_metrics_of_runs_not_ok_so_means_are_of_ok_runs():
+    spec = parse_sweep(tomllib.loads(LOCK), "lock")
+    frame = run_sweep(spec).frame
+    bad = frame["status"] != "ok"
+    assert bad.any() and (~bad).any()
+    assert frame.loc[bad, "position_error_m.final"].isna().all()
+    assert frame.loc[bad, "t_end"].notna().all() and frame.loc[bad, "message"].str.contains("gimbal lock").all()
+    assert frame["position_error_m.final"].mean() == pytest.approx(frame.loc[~bad, "position_error_m.final"].mean())
+
+
+def test_sweep_png_draws_few_titled_panels_and_explains_the_crosses():
+    from auvtrack.sweeps.figure import MAX_METRIC_ROWS, MAX_PARAMETER_COLUMNS, metric_title, sweep_figure
+    from auvtrack.sweeps.outputs import metric_columns, parameter_columns
+
+    spec = parse_sweep(tomllib.loads(LOCK), "lock")
+    frame = run_sweep(spec).frame
+    metrics = metric_columns(frame, spec)
+    assert len(metrics) > MAX_METRIC_ROWS  # six angle metrics, two position ones and nfev
+    fig = sweep_figure(frame, spec, metrics, parameter_columns(frame, spec))
+    axes = fig.get_axes()
+    assert len(axes) <= MAX_METRIC_ROWS * (1 + MAX_PARAMETER_COLUMNS)
+    titles = " ".join(ax.get_title() for ax in axes)
+    assert "position error, at the end" in titles and "_" not in titles.replace("controller.gain", "")
+    assert {ax.get_xlabel() for ax in axes} >= {"m", "controller.gain (1/s)"}
+    (legend,) = fig.legends
+    labels = [t.get_text() for t in legend.get_texts()]
+    failed = int((frame["status"] == "failed").sum())
+    assert any(label.startswith(f"failed ({failed}") for label in labels) and labels[0].startswith("ok (")
+    assert metric_title("theta_error_rad.final") == ("pitch error, at the end (deg)", pytest.approx(np.degrees(1)))
