@@ -326,3 +326,45 @@ def test_sweep_png_draws_few_titled_panels_and_explains_the_crosses():
     failed = int((frame["status"] == "failed").sum())
     assert any(label.startswith(f"failed ({failed}") for label in labels) and labels[0].startswith("ok (")
     assert metric_title("theta_error_rad.final") == ("pitch error, at the end (deg)", pytest.approx(np.degrees(1)))
+
+
+@pytest.mark.e2e
+def test_ctrl_c_while_the_runs_are_made_stops_within_the_chunk_and_keeps_the_finished_ones(tmp_path):
+    text = builtin_text("exercise3") + ('\n[sweep]\nruns = 3000\n[sweep.vary]\n"initial.position" = '
+                                        "{ normal = [[-0.5, 0.0, 0.0], [0.2, 0.2, 0.1]] }\n")
+    path = write(tmp_path, text, "long.toml")  # 3,000 runs of 200 s at rtol 1e-10: about a minute of work
+    proc = subprocess.Popen([sys.executable, "-m", "auvtrack", "sweep", str(path), "--out", str(tmp_path / "s"),
+                             "--chunk-size", "3000"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            cwd=tmp_path)
+    while "compiled kernel:" not in (line := proc.stdout.readline()):
+        assert line, proc.stderr.read()
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)  # a bound against a hang, not a timing assertion
+    assert proc.returncode == 130 and "Traceback" not in err, err
+    summary = json.loads((tmp_path / "s" / "summary.json").read_text())
+    # one chunk of all 3,000 runs: before, the signal was acted on only after it (all runs made)
+    assert summary["interrupted"] and summary["runs_done"] == 0 and "0 of 3000 runs" in out
+
+
+def test_a_sweep_folders_picture_and_page_are_made_again_from_its_own_files(tmp_path, capsys):
+    from auvtrack.sweeps.remake import is_sweep_folder, remake
+
+    path = write(tmp_path, LOCK, "lock.toml")
+    assert sweep_cli(capsys, path, "--out", tmp_path / "s")[0] == 0
+    folder = tmp_path / "s"
+    tables = (folder / "runs.parquet").read_bytes()
+    (folder / "sweep.png").unlink()
+    (folder / "report.html").unlink()
+    assert is_sweep_folder(folder) and not is_sweep_folder(tmp_path)
+    assert remake(folder, "plot") == ["sweep.png"] and not (folder / "report.html").exists()
+    assert remake(folder, "report") == ["sweep.png", "report.html"] and "at gimbal lock" in \
+        (folder / "report.html").read_text()
+    assert (folder / "runs.parquet").read_bytes() == tables
+    marker = json.loads((folder / ".auvtrack-run.json").read_text())
+    assert marker["kind"] == "sweep" and {"runs.parquet", "summary.json", "sweep.json"} <= set(marker["files"])
+    held = json.loads((folder / "sweep.json").read_text())
+    held["sweep"]["seed"] = 99  # no longer the sweep of its fingerprint
+    (folder / "sweep.json").write_text(json.dumps(held))
+    with pytest.raises(ConfigError, match="does not match its fingerprint"):
+        remake(folder)

@@ -16,7 +16,8 @@ from auvtrack.sweeps.runs import ENGINES, run_chunk
 from auvtrack.sweeps.spec import SweepSpec
 from auvtrack.sweeps.store import ChunkStore, fingerprint
 
-__all__ = ["SweepRun", "run_sweep", "chunks_of", "default_chunk_size", "check_options", "ok_metrics_only", "identity"]
+__all__ = ["SweepRun", "run_sweep", "chunks_of", "default_chunk_size", "check_options", "ok_metrics_only", "identity",
+           "spec_from_identity"]
 
 
 @dataclass
@@ -169,8 +170,38 @@ def ok_metrics_only(frame, spec: SweepSpec):
 
 
 def identity(spec: SweepSpec) -> dict:
-    """What the sweep folder and each chunk carry: the sweep's fingerprint, name and size."""
-    return {"fingerprint": fingerprint({"sweep": _identity(spec)}), "scenario": spec.name, "runs_total": spec.total}
+    """What ``sweep.json`` holds: the sweep's fingerprint (each chunk carries it too), name, size and the sweep."""
+    return {"fingerprint": fingerprint({"sweep": _identity(spec)}), "scenario": spec.name, "runs_total": spec.total,
+            "sweep": _identity(spec)}
+
+
+def spec_from_identity(held: dict, name: str) -> SweepSpec:
+    """The :class:`SweepSpec` a ``sweep.json`` was written for, checked against its fingerprint.
+
+    Raises
+    ------
+    ConfigError
+        The record holds no sweep, or not the one of its fingerprint.
+    """
+    from auvtrack.sweeps.vary import Vary
+
+    record = held.get("sweep") if isinstance(held, dict) else None
+    unreadable = ConfigError("", "sweep.json holds no sweep this version of auvtrack can read")
+    if not isinstance(record, dict):
+        raise unreadable
+    try:
+        vary = []
+        for key, kind, params in record["vary"]:
+            vector = any(isinstance(p, list) for p in params)
+            values = tuple(tuple(p) if isinstance(p, list) else p for p in params)
+            size = len(values[0]) if vector else None
+            vary.append(Vary(key, kind, values, size))
+        spec = SweepSpec(base=record["base"], name=name, vary=tuple(vary), runs=record["runs"], seed=record["seed"])
+    except (KeyError, TypeError, ValueError, IndexError):
+        raise unreadable from None
+    if identity(spec)["fingerprint"] != held.get("fingerprint"):
+        raise ConfigError("", "sweep.json: its sweep does not match its fingerprint (edited by hand?)")
+    return spec
 
 
 def _identity(spec: SweepSpec) -> dict:

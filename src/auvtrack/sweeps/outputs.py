@@ -21,6 +21,8 @@ from auvtrack.sweeps.store import atomic_write
 __all__ = ["metric_columns", "parameter_columns", "sweep_summary", "sweep_figure", "write_outputs", "failure_reasons",
            "reason_counts", "failure_reason"]
 
+#: The files :func:`write_outputs` writes, in order.
+TABLES = ("runs.parquet", "runs.csv", "summary.json", "sweep.png", "report.html")
 QUANTILES = (0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0)
 _NOT_METRICS = {"run", "grid", "sample", "status", "message", "engine", "t_end", "steps", "wall_time_s", "xe_end",
                 "ye_end", "ze_end"}
@@ -156,40 +158,42 @@ def _report_html(frame, spec: SweepSpec, summary: dict, png: bytes) -> str:
 
 
 def write_outputs(folder: str | Path, frame, spec: SweepSpec, summary: dict,
-                  record: Callable[[str], None] | None = None) -> list[str]:
+                  record: Callable[[str], None] | None = None, only: tuple[str, ...] | None = None) -> list[str]:
     """Write runs.parquet, runs.csv, summary.json, sweep.png and report.html; return their names.
 
     Each file is written whole or not at all (:func:`~auvtrack.sweeps.store.atomic_write`);
     ``record(name)`` is called after each. Ctrl-C and SIGTERM are acted on
-    between two files, and between pieces of the CSV.
+    between two files, and between pieces of the CSV. ``only`` names the
+    files to write (default: all five).
     """
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     written: list[str] = []
+    wanted = set(TABLES if only is None else only)
 
-    def done(name: str) -> None:
+    def put(name: str, write: Callable[[Path], object]) -> None:
+        if name not in wanted:
+            return
+        interrupts.checkpoint()
+        atomic_write(folder / name, write)
         written.append(name)
         if record is not None:
             record(name)
-        interrupts.checkpoint()
 
-    interrupts.checkpoint()
-    atomic_write(folder / "runs.parquet", lambda p: frame.to_parquet(p, index=False))
-    done("runs.parquet")
-    atomic_write(folder / "runs.csv", lambda p: _write_csv(frame, p))
-    done("runs.csv")
+    put("runs.parquet", lambda p: frame.to_parquet(p, index=False))
+    put("runs.csv", lambda p: _write_csv(frame, p))
     text = json.dumps(_finite(summary), indent=2) + "\n"
-    atomic_write(folder / "summary.json", lambda p: p.write_text(text, encoding="utf-8"))
-    done("summary.json")
-    buffer = io.BytesIO()
-    sweep_figure(frame, spec, metric_columns(frame, spec), parameter_columns(frame, spec)).savefig(
-        buffer, format="png", dpi=100)
-    png = buffer.getvalue()
-    atomic_write(folder / "sweep.png", lambda p: p.write_bytes(png))
-    done("sweep.png")
-    page = _report_html(frame, spec, summary, png)
-    atomic_write(folder / "report.html", lambda p: p.write_text(page, encoding="utf-8"))
-    done("report.html")
+    put("summary.json", lambda p: p.write_text(text, encoding="utf-8"))
+    if wanted & {"sweep.png", "report.html"}:
+        interrupts.checkpoint()
+        buffer = io.BytesIO()
+        sweep_figure(frame, spec, metric_columns(frame, spec), parameter_columns(frame, spec)).savefig(
+            buffer, format="png", dpi=100)
+        png = buffer.getvalue()
+        put("sweep.png", lambda p: p.write_bytes(png))
+        page = _report_html(frame, spec, summary, png)
+        put("report.html", lambda p: p.write_text(page, encoding="utf-8"))
+    interrupts.checkpoint()
     return written
 
 
