@@ -8,7 +8,9 @@ remote (``--scheduler tcp://HOST:8786``).
 
 from __future__ import annotations
 
+import contextlib
 import os
+import signal
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
@@ -59,6 +61,8 @@ class DaskExecutor:
     def __init__(self, client, cluster=None):
         self.client = client
         self.cluster = cluster
+        #: Tasks were left running (Ctrl-C, SIGTERM): a local cluster's workers are stopped at once on closing.
+        self.abandoned = False
 
     @classmethod
     def local(cls, workers: int) -> DaskExecutor:
@@ -107,8 +111,21 @@ class DaskExecutor:
                     yield future.result()
         finally:
             self.client.cancel(futures)
+            self.abandoned = self.abandoned or bool(waiting)
 
     def close(self) -> None:
+        """Close the client, and the local cluster this executor started.
+
+        When tasks were abandoned, the cluster's worker processes (started
+        here) are killed first: a running task cannot be cancelled, and the
+        nanny would otherwise wait seconds for it before killing its process.
+        """
+        if self.cluster is not None and self.abandoned:
+            for nanny in list(getattr(self.cluster, "workers", {}).values()):
+                pid = getattr(getattr(getattr(nanny, "process", None), "process", None), "pid", None)
+                if isinstance(pid, int) and pid > 0:
+                    with contextlib.suppress(OSError):
+                        os.kill(pid, signal.SIGKILL)
         self.client.close()
         if self.cluster is not None:
             self.cluster.close()

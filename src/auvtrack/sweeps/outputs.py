@@ -142,6 +142,8 @@ def _report_html(frame, spec: SweepSpec, summary: dict, png: bytes) -> str:
     from auvtrack.views.report import PAGE_STYLE
 
     image = base64.b64encode(png).decode("ascii")
+    picture = (f'<img style="max-width:100%" alt="each chosen metric: distribution, and against each varied '
+               f'parameter" src="data:image/png;base64,{image}">' if png else "<p>No run has finished yet.</p>")
     title = html.escape(f"auvtrack sweep: {spec.name}")
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{title}</title>
@@ -150,8 +152,7 @@ def _report_html(frame, spec: SweepSpec, summary: dict, png: bytes) -> str:
 <table>{table}</table>
 <h2>metrics</h2>
 {qtable}
-<img style="max-width:100%" alt="each chosen metric: distribution, and against each varied parameter"
- src="data:image/png;base64,{image}">
+{picture}
 {btable}
 </body></html>
 """
@@ -186,11 +187,13 @@ def write_outputs(folder: str | Path, frame, spec: SweepSpec, summary: dict,
     put("summary.json", lambda p: p.write_text(text, encoding="utf-8"))
     if wanted & {"sweep.png", "report.html"}:
         interrupts.checkpoint()
-        buffer = io.BytesIO()
-        sweep_figure(frame, spec, metric_columns(frame, spec), parameter_columns(frame, spec)).savefig(
-            buffer, format="png", dpi=100)
-        png = buffer.getvalue()
-        put("sweep.png", lambda p: p.write_bytes(png))
+        png = b""
+        if len(frame):  # no picture of nothing: a sweep stopped before its first chunk has none
+            buffer = io.BytesIO()
+            sweep_figure(frame, spec, metric_columns(frame, spec), parameter_columns(frame, spec)).savefig(
+                buffer, format="png", dpi=100)
+            png = buffer.getvalue()
+            put("sweep.png", lambda p: p.write_bytes(png))
         page = _report_html(frame, spec, summary, png)
         put("report.html", lambda p: p.write_text(page, encoding="utf-8"))
     interrupts.checkpoint()
