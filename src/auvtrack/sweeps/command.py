@@ -54,8 +54,10 @@ def _load(path: str):
     if trials <= CHECK_NOTE_TRIALS:
         spec.check()
         return spec
-    print(f"checking the sweep: {trials:,} values, each loads a scenario (about {trials * 0.015:.0f} s) ...",
-          file=sys.stderr, flush=True)
+    every = sum(len(v.trial_values()) for v in spec.vary)
+    subset = f" (a spread subset of its {every:,}; the others are checked as their runs are built)" \
+        if every > trials else ""
+    print(f"checking the sweep: {trials:,} values{subset}, each loads a scenario ...", file=sys.stderr, flush=True)
     with progress_bar(trials, "checking", unit="values") as update:
         spec.check(lambda done, total: update(done))
     return spec

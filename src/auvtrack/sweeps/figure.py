@@ -45,11 +45,11 @@ def metric_title(column: str) -> tuple[str, float]:
     if name == "position_error_m":
         return f"position error, {when} (m)", 1.0
     if name in ("thrust", "actuators"):
-        what = "thrust" if name == "thrust" else "actuator"
         if entry == "peak_fraction":
+            what = "thrust" if name == "thrust" else "actuator use"
             return f"peak {what} (fraction of its limit)", 1.0
         if entry == "time_saturated_s":
-            return f"time at a {what} limit (s)", 1.0
+            return f"time at {'a thrust' if name == 'thrust' else 'an actuator'} limit (s)", 1.0
     if column == "nfev":
         return "right-hand-side evaluations", 1.0
     unit = next((u for suffix, u in (("_m", "m"), ("_rad", "rad"), ("_s", "s")) if name.endswith(suffix)), "")
@@ -138,7 +138,7 @@ def sweep_figure(frame, spec, metrics: list[str], params: list[str]):
             ax.hist(good, bins=bins, color="tab:blue")
         ax.set_xlabel(unit or "value")
         ax.set_ylabel("ok runs")
-        ax.set_title(textwrap.fill(f"{title} ({good.size} ok runs)", 40), fontsize=10, fontweight="bold")
+        ax.set_title(textwrap.fill(f"{title} ({good.size:,} ok runs)", 40), fontsize=10, fontweight="bold")
         for j, p in enumerate(params):
             ax = fig.add_subplot(rows, cols, i * cols + 2 + j)
             x = frame[p].to_numpy(dtype=float)
@@ -171,7 +171,7 @@ def sweep_figure(frame, spec, metrics: list[str], params: list[str]):
             handles.append(Line2D([], [], ls="", marker=marker, color=color, markersize=8,
                                   label=f"{s} ({counts[s]}: {what}; no metrics, drawn at the bottom)"))
     fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=10, frameon=False)
-    head = f"sweep of {spec.name}: {len(frame)} of {spec.total} runs"
+    head = f"sweep of {spec.name}: {len(frame):,} of {spec.total:,} runs"
     names = list(dict.fromkeys(metric_title(c)[0].split(",")[0] for c in constant))
     note = "\n" + textwrap.fill(f"not drawn, one value in every ok run: {', '.join(names)}", 110) if names else ""
     fig.suptitle(head + note, fontsize=12)
