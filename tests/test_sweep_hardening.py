@@ -368,3 +368,54 @@ def test_a_sweep_folders_picture_and_page_are_made_again_from_its_own_files(tmp_
     (folder / "sweep.json").write_text(json.dumps(held))
     with pytest.raises(ConfigError, match="does not match its fingerprint"):
         remake(folder)
+
+
+def test_making_the_kernel_ready_acts_on_a_signal_without_waiting_for_the_compiler(monkeypatch):
+    import threading
+
+    from auvtrack.sweeps import bulk, runs
+
+    release = threading.Event()
+
+    class Slow:  # stands for a kernel that Numba takes a minute to compile
+        @staticmethod
+        def warm():
+            os.kill(os.getpid(), signal.SIGTERM)
+            release.wait(60)
+
+    monkeypatch.setattr(bulk, "kernel_for", lambda scenario: Slow)
+    spec = parse_sweep(tomllib.loads(BASE + SWEEP), "ex3", check=False)
+    try:
+        with interrupts.deferred_signals(), pytest.raises(KeyboardInterrupt):
+            runs.warm_up(spec)
+        assert not release.is_set()  # stopped while the "compiler" still ran
+    finally:
+        release.set()
+
+
+def _sweep_json_folder(folder):
+    (folder / "sweep.json").unlink()
+    (folder / "sweep.json").mkdir()
+
+
+def _sweep_json_dev_zero(folder):
+    (folder / "sweep.json").unlink()
+    (folder / "sweep.json").symlink_to("/dev/zero")
+
+
+def _chunk_copied(folder):
+    chunk = sorted((folder / "chunks").glob("part-*.parquet"))[0]
+    (folder / "chunks" / "part-999999999-4.parquet").write_bytes(chunk.read_bytes())
+
+
+@pytest.mark.parametrize("damage, name, what", [(_sweep_json_folder, "sweep.json", "not a regular file"),
+                                                (_sweep_json_dev_zero, "sweep.json", "symbolic link"),
+                                                (_chunk_copied, "part-999999999-4.parquet", "holds run 0, which")])
+def test_resuming_over_a_damaged_sweep_folder_is_a_one_line_error_naming_the_file(tmp_path, capsys, damage, name,
+                                                                                  what):
+    path = write(tmp_path)
+    assert sweep_cli(capsys, path, "--out", tmp_path / "s", "--chunk-size", "4")[0] == 0
+    damage(tmp_path / "s")
+    code, _, err = sweep_cli(capsys, path, "--out", tmp_path / "s")
+    assert code == 2
+    one_error_line(err, name, what)

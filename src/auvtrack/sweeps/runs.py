@@ -197,9 +197,37 @@ def warm_up(spec: SweepSpec, before: Callable[[], None] | None = None) -> Kernel
 
     start = time.perf_counter()
     with event.install_recorder("numba:compile") as recorder:
-        module.warm()
+        _heeding_signals(module.warm)
     compiled = sum(1 for _, ev in recorder.buffer if ev.is_start)
     return KernelReady(time.perf_counter() - start, compiled)
+
+
+def _heeding_signals(work: Callable[[], object], poll: float = 0.2) -> None:
+    """Run ``work`` in a helper thread, acting on Ctrl-C and SIGTERM every ``poll`` seconds meanwhile.
+
+    Compiling the kernel takes about a minute and cannot stop at a safe point
+    of its own; the helper is a daemon thread, so an interrupted command exits
+    without waiting for it (Numba writes its cache files whole, or not at all).
+    """
+    import threading
+
+    failure: list[BaseException] = []
+    finished = threading.Event()
+
+    def target() -> None:
+        try:
+            work()
+        except BaseException as exc:  # handed to the caller's thread
+            failure.append(exc)
+        finally:
+            finished.set()
+
+    threading.Thread(target=target, name="auvtrack-kernel-ready", daemon=True).start()
+    while not finished.wait(poll):
+        interrupts.checkpoint()
+    interrupts.checkpoint()
+    if failure:
+        raise failure[0]
 
 
 def _per_run(spec: SweepSpec, rows: list[dict[str, Any]], engine: str, threads: int | None) -> None:

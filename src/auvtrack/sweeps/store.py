@@ -223,13 +223,17 @@ class ChunkStore:
         OutputRefused
             A chunk file that is not this sweep's, naming it and what is wrong.
         """
-        out: set[int] = set()
+        out: dict[int, Path] = {}
         for f in self.files():
             interrupts.checkpoint()
             if f not in self._checked:
                 self._checked[f] = self._check(f)
-            out.update(self._checked[f])
-        return out
+            twice = next((r for r in self._checked[f] if r in out), None)
+            if twice is not None:
+                raise OutputRefused(f, f"holds run {twice}, which {out[twice].name} holds too (a copied chunk?); "
+                                    "remove one of them")
+            out.update(dict.fromkeys(self._checked[f], f))
+        return set(out)
 
     def write(self, rows: list[dict[str, Any]]) -> Path:
         """Write one finished chunk's rows, with the sweep's fingerprint in its metadata; return the file."""
