@@ -52,6 +52,12 @@ def write(tmp_path, text=BASE + SWEEP, name="ex3.toml"):
     return path
 
 
+def made(tmp_path):
+    """A sweep folder of BASE + SWEEP in two chunks (made in this process: no tables, no figure); its file."""
+    run_sweep(parse_sweep(tomllib.loads(BASE + SWEEP), "ex3"), out=tmp_path / "s", chunk_size=4)
+    return write(tmp_path)
+
+
 def sweep_cli(capsys, *args):
     code = main(["sweep", *map(str, args)])
     out, err = capsys.readouterr()
@@ -148,8 +154,7 @@ def _dev_zero(chunk):
                                           (_other_schema, "lacks the column(s)"), (_text_run, "not whole numbers"),
                                           (_dev_zero, "symbolic link")])
 def test_resuming_over_a_damaged_chunk_is_a_one_line_error_naming_it(tmp_path, capsys, damage, what):
-    path = write(tmp_path)
-    assert sweep_cli(capsys, path, "--out", tmp_path / "s", "--chunk-size", "4")[0] == 0
+    path = made(tmp_path)
     chunk = sorted((tmp_path / "s" / "chunks").glob("part-*.parquet"))[0]
     damage(chunk)
     code, _, err = sweep_cli(capsys, path, "--out", tmp_path / "s")
@@ -413,8 +418,7 @@ def _chunk_copied(folder):
                                                 (_chunk_copied, "part-999999999-4.parquet", "holds run 0, which")])
 def test_resuming_over_a_damaged_sweep_folder_is_a_one_line_error_naming_the_file(tmp_path, capsys, damage, name,
                                                                                   what):
-    path = write(tmp_path)
-    assert sweep_cli(capsys, path, "--out", tmp_path / "s", "--chunk-size", "4")[0] == 0
+    path = made(tmp_path)
     damage(tmp_path / "s")
     code, _, err = sweep_cli(capsys, path, "--out", tmp_path / "s")
     assert code == 2

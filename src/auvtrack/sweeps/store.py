@@ -79,6 +79,8 @@ def sweep_folder(folder: str | Path, force: bool = False):
         if run is not None:
             raise OutputRefused(path, f"holds a run of auvtrack ({run}): a sweep never writes into a run's folder, "
                                 "even with --force; give another --out")
+        if os.path.lexists(path / "sweep.json"):
+            _regular(path / "sweep.json", "sweep.json")
     files = tuple(f for f in OWN_FILES if f != "chunks")
     return RunFolder(folder, force=force or (path / "sweep.json").is_file(), own=files,
                      folders=("chunks",), kind="sweep")
