@@ -413,7 +413,7 @@ def _chunk_copied(folder):
     (folder / "chunks" / "part-999999999-4.parquet").write_bytes(chunk.read_bytes())
 
 
-@pytest.mark.parametrize("damage, name, what", [(_sweep_json_folder, "sweep.json", "not a regular file"),
+@pytest.mark.parametrize("damage, name, what", [(_sweep_json_folder, "sweep.json", "is a folder"),
                                                 (_sweep_json_dev_zero, "sweep.json", "symbolic link"),
                                                 (_chunk_copied, "part-999999999-4.parquet", "holds run 0, which")])
 def test_resuming_over_a_damaged_sweep_folder_is_a_one_line_error_naming_the_file(tmp_path, capsys, damage, name,

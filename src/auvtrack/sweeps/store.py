@@ -112,11 +112,12 @@ def _regular(path: Path, what: str) -> int:
         st = os.lstat(path)
     except OSError as exc:
         raise OutputRefused(path, f"cannot read it: {exc.strerror or exc}") from None
+    then = _REMAKE if what == "chunk file" else "remove it, and the same command writes it again"
     if stat.S_ISLNK(st.st_mode):
-        raise OutputRefused(path, f"is a symbolic link, not a {what} auvtrack wrote; {_REMAKE}")
+        raise OutputRefused(path, f"is a symbolic link, not a {what} auvtrack wrote; {then}")
     if not stat.S_ISREG(st.st_mode):
         kind = "a folder" if stat.S_ISDIR(st.st_mode) else "not a regular file"
-        raise OutputRefused(path, f"is {kind}, not a {what} auvtrack wrote; {_REMAKE}")
+        raise OutputRefused(path, f"is {kind}, not a {what} auvtrack wrote; {then}")
     return st.st_size
 
 
