@@ -14,6 +14,7 @@ The parts: :mod:`.spec` (the ``[sweep]`` table, values of run K), :mod:`.runs`
 from __future__ import annotations
 
 import contextlib
+import numbers
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -137,8 +138,11 @@ def sweep(
     from auvtrack.sweeps.store import sweep_folder
 
     check_options(chunk_size=chunk_size, engine=engine)  # what the command line refuses, refused here alike
-    if workers is not None and (not isinstance(workers, int) or isinstance(workers, bool) or workers < 1):
+    if workers is not None and (not isinstance(workers, numbers.Integral) or isinstance(workers, bool)
+                                  or workers < 1):
         raise ConfigError("workers", f"must be a whole number >= 1 (local processes), got {workers!r}")
+    workers = None if workers is None else int(workers)
+    chunk_size = None if chunk_size is None else int(chunk_size)
     if not isinstance(vary, dict):
         raise ConfigError("sweep.vary", f"expected a dict of dotted keys to grids or distributions, got "
                           f"{type(vary).__name__}")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import math
+import numbers
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -100,7 +101,7 @@ def run_sweep(
         store = ChunkStore(out, identity(spec), admitted=admitted, columns=spec.columns())
         done = store.done()
     pending = [k for k in range(spec.total) if k not in done]
-    size = chunk_size or default_chunk_size(len(pending), executor.workers)
+    size = int(chunk_size) if chunk_size else default_chunk_size(len(pending), executor.workers)
     threads = getattr(executor, "threads", None)
     fn = functools.partial(chunk_fn, spec) if chunk_fn else functools.partial(run_chunk, spec, engine=engine,
                                                                             threads=threads)
@@ -139,7 +140,7 @@ def check_options(*, chunk_size=None, engine: str = "auto") -> None:
     ConfigError
         Naming the parameter (``chunk_size``, ``engine``).
     """
-    if chunk_size is not None and (not isinstance(chunk_size, int) or isinstance(chunk_size, bool)
+    if chunk_size is not None and (not isinstance(chunk_size, numbers.Integral) or isinstance(chunk_size, bool)
                                    or chunk_size < 1):
         raise ConfigError("chunk_size", f"must be a whole number >= 1 (runs per task), got {chunk_size!r}")
     if engine not in ENGINES:

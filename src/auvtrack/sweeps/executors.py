@@ -9,6 +9,7 @@ remote (``--scheduler tcp://HOST:8786``).
 from __future__ import annotations
 
 import contextlib
+import numbers
 import os
 import signal
 from collections.abc import Callable, Iterable, Iterator
@@ -141,8 +142,9 @@ def executor_for(workers: int | None = None, scheduler: str | None = None):
     """The executor for ``--workers N`` / ``--scheduler ADDRESS``, in-process when neither is given."""
     if workers is not None and scheduler is not None:
         raise ConfigError("workers", "give workers (--workers) or scheduler (--scheduler), not both")
-    if workers is not None and (not isinstance(workers, int) or isinstance(workers, bool)):
+    if workers is not None and (not isinstance(workers, numbers.Integral) or isinstance(workers, bool)):
         raise ConfigError("workers", f"must be a whole number >= 1 (local processes), got {workers!r}")
+    workers = None if workers is None else int(workers)
     if scheduler is not None and (not isinstance(scheduler, str) or not scheduler.strip()):
         raise ConfigError("scheduler", f"must be a scheduler address such as 'tcp://HOST:8786', got {scheduler!r}")
     if scheduler is not None:
