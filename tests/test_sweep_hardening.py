@@ -423,3 +423,13 @@ def test_resuming_over_a_damaged_sweep_folder_is_a_one_line_error_naming_the_fil
     code, _, err = sweep_cli(capsys, path, "--out", tmp_path / "s")
     assert code == 2
     one_error_line(err, name, what)
+
+
+def test_invalid_runs_are_counted_by_the_key_their_values_broke():
+    from auvtrack.sweeps.outputs import failure_reasons
+
+    spec = parse_sweep(tomllib.loads(BASE + '\n[sweep]\nruns = 8\nseed = 3\n[sweep.vary]\n"controller.gain" = '
+                                            "{normal = [0.5, 1.0]}\n"), "ex3")
+    frame = run_sweep(spec).frame
+    invalid = int((frame["status"] == "invalid").sum())
+    assert 0 < invalid < 8 and failure_reasons(frame) == [f"invalid: {invalid} controller.gain refused"]
