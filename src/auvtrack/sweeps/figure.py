@@ -114,7 +114,7 @@ def sweep_figure(frame, spec, metrics: list[str], params: list[str]):
     shown, constant = chosen_metrics(frame, metrics, ok)
     params = params[:MAX_PARAMETER_COLUMNS]
     rows, cols = max(1, len(shown)), 1 + len(params)
-    fig = Figure(figsize=(min(13.0, 4.2 * cols), 0.9 + 3.0 * rows), layout="constrained")
+    fig = Figure(figsize=(min(11.0, 4.0 * cols), 0.9 + 2.8 * rows), layout="constrained")  # 1100 px: the page's width
     counts = {s: int((status == s).sum()) for s in ("ok", "failed", "invalid")}
     rng = np.random.default_rng(0)
     drawn = np.flatnonzero(ok)
