@@ -4,18 +4,21 @@ from __future__ import annotations
 
 import functools
 import math
+import numbers
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from auvtrack.errors import ConfigError
 from auvtrack.simulation import interrupts
 from auvtrack.sweeps.executors import InProcess
-from auvtrack.sweeps.runs import run_chunk
+from auvtrack.sweeps.runs import ENGINES, run_chunk
 from auvtrack.sweeps.spec import SweepSpec
 from auvtrack.sweeps.store import ChunkStore, fingerprint
 
-__all__ = ["SweepRun", "run_sweep", "chunks_of", "default_chunk_size"]
+__all__ = ["SweepRun", "run_sweep", "chunks_of", "default_chunk_size", "check_options", "ok_metrics_only", "identity",
+           "spec_from_identity"]
 
 
 @dataclass
@@ -90,15 +93,15 @@ def run_sweep(
     """
     import pandas as pd
 
+    check_options(chunk_size=chunk_size, engine=engine)
     executor = executor or InProcess()
     store = None
     done: set[int] = set()
     if out is not None:
-        store = ChunkStore(out, {"fingerprint": fingerprint({"sweep": _identity(spec)}), "scenario": spec.name,
-                                 "runs_total": spec.total}, admitted=admitted)
+        store = ChunkStore(out, identity(spec), admitted=admitted, columns=spec.columns())
         done = store.done()
     pending = [k for k in range(spec.total) if k not in done]
-    size = chunk_size or default_chunk_size(len(pending), executor.workers)
+    size = int(chunk_size) if chunk_size else default_chunk_size(len(pending), executor.workers)
     threads = getattr(executor, "threads", None)
     fn = functools.partial(chunk_fn, spec) if chunk_fn else functools.partial(run_chunk, spec, engine=engine,
                                                                             threads=threads)
@@ -119,13 +122,87 @@ def run_sweep(
             interrupts.checkpoint()  # a Ctrl-C or SIGTERM during the chunk stops the sweep here, rows kept
     except KeyboardInterrupt:
         interrupted = True
+        interrupts.consume()  # acted on: a second signal stops the writing of the tables (each file whole)
     wall = time.perf_counter() - start
     made = finished - len(done)
     if store is not None:
         frame = store.read()
     else:
         frame = pd.DataFrame(rows).sort_values("run", ignore_index=True) if rows else pd.DataFrame({"run": []})
-    return SweepRun(frame, made, len(done), wall, interrupted, executor.workers)
+    return SweepRun(ok_metrics_only(frame, spec), made, len(done), wall, interrupted, executor.workers)
+
+
+def check_options(*, chunk_size=None, engine: str = "auto") -> None:
+    """Refuse a ``chunk_size`` or ``engine`` the command line would refuse.
+
+    Raises
+    ------
+    ConfigError
+        Naming the parameter (``chunk_size``, ``engine``).
+    """
+    if chunk_size is not None and (not isinstance(chunk_size, numbers.Integral) or isinstance(chunk_size, bool)
+                                   or chunk_size < 1):
+        raise ConfigError("chunk_size", f"must be a whole number >= 1 (runs per task), got {chunk_size!r}")
+    if engine not in ENGINES:
+        raise ConfigError("engine", f"must be one of {', '.join(repr(e) for e in ENGINES)}, got {engine!r}")
+
+
+def ok_metrics_only(frame, spec: SweepSpec):
+    """The frame with the metrics of runs not ok blanked (NaN), so that no mean mixes them in.
+
+    A run stopped at gimbal lock has metrics over the part it ran, which are
+    not comparable with a whole run's; its ``status``, ``message`` and
+    ``t_end`` say where and why it stopped (``auvtrack run FILE --sweep-run K``
+    makes it again in full). The chunk files keep the rows as made.
+    """
+    import numpy as np
+
+    if "status" not in frame.columns or frame.empty:
+        return frame
+    keep = {"run", "grid", "sample", "status", "message", "engine", "t_end", "nfev", "steps", "wall_time_s", "xe_end",
+            "ye_end", "ze_end",
+            *spec.columns()}
+    metrics = [c for c in frame.columns if c not in keep and np.issubdtype(frame[c].dtype, np.number)]
+    bad = frame["status"] != "ok"
+    if metrics and bad.any():
+        frame = frame.copy()
+        frame.loc[bad, metrics] = np.nan
+    return frame
+
+
+def identity(spec: SweepSpec) -> dict:
+    """What ``sweep.json`` holds: the sweep's fingerprint (each chunk carries it too), name, size and the sweep."""
+    return {"fingerprint": fingerprint({"sweep": _identity(spec)}), "scenario": spec.name, "runs_total": spec.total,
+            "sweep": _identity(spec)}
+
+
+def spec_from_identity(held: dict, name: str) -> SweepSpec:
+    """The :class:`SweepSpec` a ``sweep.json`` was written for, checked against its fingerprint.
+
+    Raises
+    ------
+    ConfigError
+        The record holds no sweep, or not the one of its fingerprint.
+    """
+    from auvtrack.sweeps.vary import Vary
+
+    record = held.get("sweep") if isinstance(held, dict) else None
+    unreadable = ConfigError("", "sweep.json holds no sweep this version of auvtrack can read")
+    if not isinstance(record, dict):
+        raise unreadable
+    try:
+        vary = []
+        for key, kind, params in record["vary"]:
+            vector = any(isinstance(p, list) for p in params)
+            values = tuple(tuple(p) if isinstance(p, list) else p for p in params)
+            size = len(values[0]) if vector else None
+            vary.append(Vary(key, kind, values, size))
+        spec = SweepSpec(base=record["base"], name=name, vary=tuple(vary), runs=record["runs"], seed=record["seed"])
+    except (KeyError, TypeError, ValueError, IndexError):
+        raise unreadable from None
+    if identity(spec)["fingerprint"] != held.get("fingerprint"):
+        raise ConfigError("", "sweep.json: its sweep does not match its fingerprint (edited by hand?)")
+    return spec
 
 
 def _identity(spec: SweepSpec) -> dict:

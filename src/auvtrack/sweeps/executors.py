@@ -8,14 +8,20 @@ remote (``--scheduler tcp://HOST:8786``).
 
 from __future__ import annotations
 
+import contextlib
+import numbers
 import os
+import signal
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
 from auvtrack.errors import ConfigError
+from auvtrack.simulation import interrupts
 
 __all__ = ["InProcess", "DaskExecutor", "executor_for", "MAX_WORKERS_PER_CORE"]
 
+#: Seconds between two looks at a pending signal while the chunks run on a cluster.
+POLL_S = 0.2
 #: ``--workers`` may start at most this many local processes per core (each one a Python with NumPy and the kernel).
 MAX_WORKERS_PER_CORE = 4
 
@@ -56,6 +62,8 @@ class DaskExecutor:
     def __init__(self, client, cluster=None):
         self.client = client
         self.cluster = cluster
+        #: Tasks were left running (Ctrl-C, SIGTERM): a local cluster's workers are stopped at once on closing.
+        self.abandoned = False
 
     @classmethod
     def local(cls, workers: int) -> DaskExecutor:
@@ -87,16 +95,38 @@ class DaskExecutor:
         return max(1, len(self.client.scheduler_info().get("workers", {})))
 
     def map_unordered(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
-        from distributed import as_completed
+        """Submit every item; yield results as they finish, acting on Ctrl-C or SIGTERM within :data:`POLL_S`."""
+        from distributed import wait
 
         futures = self.client.map(fn, list(items), pure=False)
+        waiting = set(futures)
         try:
-            for future in as_completed(futures):
-                yield future.result()
+            while waiting:
+                interrupts.checkpoint()
+                try:
+                    finished, _ = wait(list(waiting), timeout=POLL_S, return_when="FIRST_COMPLETED")
+                except TimeoutError:
+                    continue
+                for future in finished:
+                    waiting.discard(future)
+                    yield future.result()
         finally:
             self.client.cancel(futures)
+            self.abandoned = self.abandoned or bool(waiting)
 
     def close(self) -> None:
+        """Close the client, and the local cluster this executor started.
+
+        When tasks were abandoned, the cluster's worker processes (started
+        here) are killed first: a running task cannot be cancelled, and the
+        nanny would otherwise wait seconds for it before killing its process.
+        """
+        if self.cluster is not None and self.abandoned:
+            for nanny in list(getattr(self.cluster, "workers", {}).values()):
+                pid = getattr(getattr(getattr(nanny, "process", None), "process", None), "pid", None)
+                if isinstance(pid, int) and pid > 0:
+                    with contextlib.suppress(OSError):
+                        os.kill(pid, signal.SIGKILL)
         self.client.close()
         if self.cluster is not None:
             self.cluster.close()
@@ -111,12 +141,17 @@ class DaskExecutor:
 def executor_for(workers: int | None = None, scheduler: str | None = None):
     """The executor for ``--workers N`` / ``--scheduler ADDRESS``, in-process when neither is given."""
     if workers is not None and scheduler is not None:
-        raise ConfigError("--workers", "give --workers or --scheduler, not both")
+        raise ConfigError("workers", "give workers (--workers) or scheduler (--scheduler), not both")
+    if workers is not None and (not isinstance(workers, numbers.Integral) or isinstance(workers, bool)):
+        raise ConfigError("workers", f"must be a whole number >= 1 (local processes), got {workers!r}")
+    workers = None if workers is None else int(workers)
+    if scheduler is not None and (not isinstance(scheduler, str) or not scheduler.strip()):
+        raise ConfigError("scheduler", f"must be a scheduler address such as 'tcp://HOST:8786', got {scheduler!r}")
     if scheduler is not None:
         return DaskExecutor.connect(scheduler)
     if workers is not None:
         if workers < 1:
-            raise ConfigError("--workers", f"must be >= 1, got {workers}")
+            raise ConfigError("workers", f"must be a whole number >= 1 (local processes), got {workers!r}")
         cap = MAX_WORKERS_PER_CORE * (os.cpu_count() or 1)
         if workers > cap:
             raise ConfigError("--workers", f"{workers} local processes on {os.cpu_count()} cores: at most {cap} "
