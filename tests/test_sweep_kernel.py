@@ -174,3 +174,11 @@ def test_an_edited_sibling_makes_the_kernels_that_hold_its_code_newer(tmp_path):
     before = {n: (tmp_path / n).stat().st_mtime for n in kernels}
     freshen(tmp_path)  # nothing newer: nothing touched
     assert {n: (tmp_path / n).stat().st_mtime for n in before} == before
+
+
+def test_the_kernels_say_why_they_cannot_make_an_autopilot_run():
+    from auvtrack.sweeps import dynamic_kernel, kernel
+
+    autopilot = auvtrack.load("remus100-autopilot")
+    for module in (kernel, dynamic_kernel):
+        assert "not the kinematic law" in module.supports(autopilot)

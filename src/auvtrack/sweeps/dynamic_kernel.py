@@ -45,8 +45,11 @@ def supports(scenario) -> str | None:
     """Why the compiled dynamic path cannot make this scenario, or None when it can."""
     from auvtrack.dynamics.plant import DynamicPlant
     from auvtrack.dynamics.stages import AllocationStage, VelocityStage
+    from auvtrack.scenario.kinematic import Scenario
     from auvtrack.simulation.dynamic_loop import DynamicLoop
 
+    if not isinstance(scenario, Scenario):
+        return f"{type(scenario).__name__}: not the kinematic law (an autopilot)"
     if scenario.dynamics is None:
         return "no dynamics"
     if scenario.dynamics.rate is not None:

@@ -57,7 +57,10 @@ def supports(scenario) -> str | None:
     """Why the compiled path cannot make this scenario, or None when it can."""
     from auvtrack.kinematics.plant import KinematicPlant
     from auvtrack.references import LectureProgramSpiral
+    from auvtrack.scenario.kinematic import Scenario
 
+    if not isinstance(scenario, Scenario):
+        return f"{type(scenario).__name__}: not the kinematic law (an autopilot)"
     if scenario.dynamics is not None:
         return "dynamics"
     if scenario.as_printed or isinstance(scenario.reference, LectureProgramSpiral):
