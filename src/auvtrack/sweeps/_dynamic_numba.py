@@ -107,7 +107,7 @@ def law(t, x, ip, fp, w):
     vx, vy, vz = fp[9], fp[10], fp[11]
     ex, ey, ez = fp[6], fp[7], fp[8]
     reference(t, ip, fp, w, np.int64(0))  # eta_d [0:6], deta_d [6:12], path acceleration [12:15]
-    model_forces(fp, CONTROL, x, w, 20)  # bias of the controller's model
+    model_forces(fp, np.int64(CONTROL), x, w, np.int64(20))  # bias of the controller's model (int64: one compilation)
     V = _V
     # nu_c1 = J1^T v_c [V:V+3]; nu over ground [V+3:V+9]; -omega x nu_c1 [V+9:V+12]
     c0, c1, c2 = rotate_back(R, vx, vy, vz)
@@ -225,7 +225,7 @@ def dynamic_rhs(t, x, ip, fp, out, row, w):
         for j in range(nt):
             s += fp[a + 48 + MAX_THRUSTERS * i + j] * w[32 + j]
         w[40 + i] = s
-    model_forces(fp, PLANT, x, w, 46)
+    model_forces(fp, np.int64(PLANT), x, w, np.int64(46))
     for i in range(6):
         acc = 0.0
         for j in range(6):
