@@ -92,9 +92,9 @@ def test_too_few_thruster_forces_is_refused():
 
 
 @pytest.mark.parametrize("masks", MASKS, ids=lambda m: f"{m[0]}/{m[1]}")
-def test_float_kernel_equals_the_numpy_statement(masks):
-    """velocity_kernel.DynamicLawKernel gives the tau, V_adr and error of kinematic_law_rate + ComputedTorque."""
-    from auvtrack.dynamics.law_floats import DynamicLawKernel
+def test_compiled_law_equals_the_numpy_statement(masks):
+    """The compiled velocity_law.DynamicLaw gives the tau, V_adr and error of kinematic_law_rate + ComputedTorque."""
+    from auvtrack.dynamics.velocity_law import DynamicLaw
 
     rng = np.random.default_rng(2)
     k = len(Actuation.from_names(*masks, R_E).actuated)
@@ -102,7 +102,7 @@ def test_float_kernel_equals_the_numpy_statement(masks):
     law = _law(masks, lam)
     mass = _random_spd(rng)
     basis = np.linalg.qr(rng.normal(size=(6, k)))[0] if k < 6 else np.eye(6)
-    kernel = DynamicLawKernel(law.actuation, lam, kv, np.linalg.inv(mass), basis)
+    kernel = DynamicLaw(law.actuation, lam, kv, np.linalg.inv(mass), basis)
     ct = ComputedTorque(law.actuation, kv, mass, basis)
     for _ in range(20):
         t = rng.uniform(0, 30)
@@ -129,12 +129,12 @@ def test_closed_loop_velocity_error_decays_at_kv_and_e_converges():
     """Exact model, no limits: V_adr - nu_r[ha] = z(0) exp(-K_v t) (fit within 1 %) and E's error -> 0."""
     from scipy.integrate import solve_ivp
 
-    from auvtrack.dynamics.law_floats import DynamicLawKernel
+    from auvtrack.dynamics.velocity_law import DynamicLaw
 
     a = Actuation.from_names("u q r", "x y z", (0.5, 0.0, 0.0))
     mass, bias = _model()
     lam, kv = np.array([1.0, 1.0, 1.0]), np.array([2.0, 1.5, 3.0])
-    kernel = DynamicLawKernel(a, lam, kv, np.linalg.inv(mass), np.eye(6)[:, [0, 4, 5]])
+    kernel = DynamicLaw(a, lam, kv, np.linalg.inv(mass), np.eye(6)[:, [0, 4, 5]])
 
     def tau_of(t, x):
         eta, nu_r = x[:6], x[6:]

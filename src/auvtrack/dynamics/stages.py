@@ -21,8 +21,8 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
+from auvtrack.dynamics import velocity_law
 from auvtrack.dynamics.computed_torque import ComputedTorque, force_basis
-from auvtrack.dynamics.law_floats import DynamicLawKernel
 from auvtrack.errors import ConfigError, NotRealizableError
 from auvtrack.kinematics.actuation import VELOCITY_NAMES
 from auvtrack.signals import Signal
@@ -75,7 +75,7 @@ class VelocityStage:
         if abs(np.linalg.det(lmg)) < 1e-12 * max(1.0, np.abs(lmg).max()) ** lmg.shape[0]:
             raise NotRealizableError("vehicle.thruster", "the thrusters cannot steer the actuated velocities "
                                      f"({a.actuated_names}): L M^-1 G is singular (D3)")
-        self._kernel = DynamicLawKernel(a, law.gain, self.velocity_gain, model.mass_matrix_inv, basis)
+        self._law = velocity_law.DynamicLaw(a, law.gain, self.velocity_gain, model.mass_matrix_inv, basis)  # D1-D3
         self._forces = model.forces_list
         self._jet = law.reference.jet
         self._current = law.current
@@ -94,7 +94,7 @@ class VelocityStage:
             vc, dvc = self._steady, (0.0, 0.0, 0.0)
         else:
             vc, dvc = self._current(t), self._current.rate(t)
-        tau, v_adr, _ = self._kernel(eta, nu_r, eta_d, deta_d, dd_eta_d, vc, dvc, bias)
+        tau, v_adr, _ = self._law(eta, nu_r, eta_d, deta_d, dd_eta_d, vc, dvc, bias, t)
         return VelocityCommand(tau, v_adr)
 
     def measured(self, t: float, x: Sequence[float]) -> tuple[Sequence[float], Sequence[float], list[float]]:

@@ -213,8 +213,17 @@ def j2_rate(attitude: ArrayLike, attitude_rate: ArrayLike) -> NDArray:
     """
     att, rates = np.asarray(attitude, dtype=float), np.asarray(attitude_rate, dtype=float)
     phi, theta, dphi, dtheta = float(att[0]), float(att[1]), float(rates[0]), float(rates[1])
-    cf, sf, ct, st = np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta)
+    return np.array(j2_rate_entries(np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta), dphi, dtheta))
+
+
+def j2_rate_entries(cf, sf, ct, st, dphi, dtheta):
+    """Entries of dJ2/dt (three rows of three) from cos/sin of phi, theta and their rates (rad/s).
+
+    ``dJ2/dphi * dphi + dJ2/dtheta * dtheta``; pure arithmetic (the compiled dynamic law calls it too).
+    """
     tt, sec2 = st / ct, 1.0 / (ct * ct)
-    by_phi = np.array([[0.0, cf * tt, -sf * tt], [0.0, -sf, -cf], [0.0, cf / ct, -sf / ct]])
-    by_theta = np.array([[0.0, sf * sec2, cf * sec2], [0.0, 0.0, 0.0], [0.0, sf * st * sec2, cf * st * sec2]])
-    return by_phi * dphi + by_theta * dtheta
+    return (
+        (0.0 * cf, cf * tt * dphi + sf * sec2 * dtheta, -sf * tt * dphi + cf * sec2 * dtheta),
+        (0.0 * cf, -sf * dphi + 0.0 * dtheta, -cf * dphi + 0.0 * dtheta),
+        (0.0 * cf, cf / ct * dphi + sf * st * sec2 * dtheta, -sf / ct * dphi + cf * st * sec2 * dtheta),
+    )

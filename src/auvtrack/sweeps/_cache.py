@@ -12,7 +12,8 @@ import os
 from pathlib import Path
 
 #: The library's statements the kernels compile (:mod:`auvtrack.simulation.compiled`), relative to the package.
-STATEMENTS = ("kinematics/products.py", "kinematics/rotations.py", "vehicles/forces.py")
+STATEMENTS = ("kinematics/products.py", "kinematics/rotations.py", "kinematics/velocities.py",
+              "vehicles/forces.py", "dynamics/velocity_law.py")
 #: Each kernel file and the files whose code its compiled functions contain, in dependency order
 #: (paths relative to the package folder).
 USES = (

@@ -28,21 +28,16 @@ import math
 import numpy as np
 from numba import njit
 
-from auvtrack.kinematics import products
-from auvtrack.simulation.compiled import statement
-from auvtrack.sweeps._kernel_numba import _rotation, euler_rates, reference, rotate, rotate_back
+from auvtrack.dynamics.velocity_law import dynamic_law
+from auvtrack.sweeps._kernel_numba import _rotation, euler_rates, reference, rotate
 from auvtrack.sweeps._trig_numba import sincos
 from auvtrack.vehicles.forces import forces
-
-body_current_rate = statement(products.body_current_rate)
 
 PLANT, CONTROL, BASIS, ALLOC = 64, 212, 360, 396
 N_FP = 508
 MAX_THRUSTERS = 8
-#: Scratch space: reference [0:15], bias [20:26], tau [26:32], f [32:40], tau applied [40:46],
-#: N [64:100], N_dot [100:136], A^-1 / (L M^-1 G)^-1 [136:172], Gauss-Jordan [172:244],
-#: law vectors [250:300], L M^-1 [300:336], L M^-1 G [336:372], coupling [372:408].
-_N, _ND, _INV, _GJ, _V, _LM, _LMG, _CPL = 64, 100, 136, 172, 250, 300, 336, 372
+#: Scratch space: reference [0:15], bias [20:26], tau [26:32], f [32:40], tau applied [40:46], plant forces
+#: [46:52], current [52:58]; the law's own (:mod:`auvtrack.dynamics.velocity_law`) from 58 on.
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
@@ -59,146 +54,19 @@ def model_forces(fp, o, x, out, oo):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
-def _invert(w, a, k, inv):
-    """Inverse of the k x k matrix at w[a:] (row stride 6) into w[inv:] (stride 6), Gauss-Jordan with pivoting.
-
-    Returns False when it is singular.
-    """
-    g = _GJ
-    for i in range(k):
-        for j in range(k):
-            w[g + 12 * i + j] = w[a + 6 * i + j]
-            w[g + 12 * i + k + j] = 1.0 if i == j else 0.0
-    for col in range(k):
-        piv, best = col, abs(w[g + 12 * col + col])
-        for i in range(col + 1, k):
-            if abs(w[g + 12 * i + col]) > best:
-                piv, best = i, abs(w[g + 12 * i + col])
-        if best == 0.0:
-            return False
-        if piv != col:
-            for j in range(2 * k):
-                w[g + 12 * col + j], w[g + 12 * piv + j] = w[g + 12 * piv + j], w[g + 12 * col + j]
-        d = 1.0 / w[g + 12 * col + col]
-        for j in range(2 * k):
-            w[g + 12 * col + j] *= d
-        for i in range(k):
-            f = w[g + 12 * i + col]
-            if i != col and f != 0.0:
-                for j in range(2 * k):
-                    w[g + 12 * i + j] -= f * w[g + 12 * col + j]
-    for i in range(k):
-        for j in range(k):
-            w[inv + 6 * i + j] = w[g + 12 * i + k + j]
-    return True
-
-
-@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def law(t, x, ip, fp, w):
     """``VelocityStage.__call__``: tau (body axes, N, N m) into w[26:32] for the state x (eta, nu_r).
 
-    Eq. (37-38), their rate (D2) and the computed torque (D3) for E's position
-    controlled, as :func:`~auvtrack.dynamics.computed_torque.kinematic_law_rate` and
-    :class:`~auvtrack.dynamics.computed_torque.ComputedTorque`. Returns False when A or
-    L M^-1 G is singular.
+    The library's statement :func:`auvtrack.dynamics.velocity_law.dynamic_law`, fed with the kernel's
+    spiral reference (E's position controlled), the constant current and the controller model's bias.
+    Returns False when A or L M^-1 G is singular.
     """
     R, cf, sf, ct, st = _rotation(x)
-    p, q, r = x[9], x[10], x[11]
-    vx, vy, vz = fp[9], fp[10], fp[11]
-    ex, ey, ez = fp[6], fp[7], fp[8]
     reference(t, ip, fp, w, np.int64(0))  # eta_d [0:6], deta_d [6:12], path acceleration [12:15]
     model_forces(fp, np.int64(CONTROL), x, w, np.int64(20))  # bias of the controller's model (int64: one compilation)
-    V = _V
-    # nu_c1 = J1^T v_c [V:V+3]; nu over ground [V+3:V+9]; -omega x nu_c1 [V+9:V+12]
-    c0, c1, c2 = rotate_back(R, vx, vy, vz)
-    w[V], w[V + 1], w[V + 2] = c0, c1, c2
-    for j in range(6):
-        w[V + 3 + j] = x[6 + j] + (w[V + j] if j < 3 else 0.0)
-    w[V + 9], w[V + 10], w[V + 11] = body_current_rate(p, q, r, c0, c1, c2, 0.0, 0.0, 0.0)  # constant current
-    k, m = ip[2], ip[3]
-    for n in range(k):
-        i = ip[6 + n]
-        r0, r1, r2 = R[i]
-        # row i of P = J S: (R, -R S(r_E)); of P_dot: (R S(omega), -R S(omega) S(r_E))
-        o0, o1, o2 = r1 * r - r2 * q, r2 * p - r0 * r, r0 * q - r1 * p
-        row = (r0, r1, r2, -(r1 * ez - r2 * ey), -(r2 * ex - r0 * ez), -(r0 * ey - r1 * ex))
-        drow = (o0, o1, o2, -(o1 * ez - o2 * ey), -(o2 * ex - o0 * ez), -(o0 * ey - o1 * ex))
-        pn = 0.0
-        for j in range(6):
-            w[_N + 6 * n + j] = row[j]
-            w[_ND + 6 * n + j] = drow[j]
-            pn += row[j] * w[V + 3 + j]
-        e = w[i] - (x[i] + r0 * ex + r1 * ey + r2 * ez)
-        lam = fp[n]
-        w[V + 12 + n] = w[6 + i] + lam * e  # w of eq. (37)
-        w[V + 18 + n] = w[12 + i] + lam * (w[6 + i] - pn)  # its rate
-        for a in range(k):
-            w[_LMG + 6 * n + a] = row[ip[28 + a]]  # A, held in the L M^-1 G block for now
-    if not _invert(w, _LMG, k, _INV):
-        return False
-    # resid = w - B V_u; V_adt = A^-1 resid; nu_hat; B_u = -A^-1 B
-    for n in range(k):
-        s = w[V + 12 + n]
-        for b in range(m):
-            s -= w[_N + 6 * n + ip[12 + b]] * w[V + 3 + ip[12 + b]]
-        w[V + 24 + n] = s
-    for n in range(k):
-        s = 0.0
-        for a in range(k):
-            s += w[_INV + 6 * n + a] * w[V + 24 + a]
-        w[V + 30 + n] = s  # V_adt
-        for b in range(m):
-            s2 = 0.0
-            for a in range(k):
-                s2 += w[_INV + 6 * n + a] * w[_N + 6 * a + ip[12 + b]]
-            w[_CPL + 6 * n + b] = -s2
-    for j in range(6):
-        w[V + 36 + j] = w[V + 3 + j]
-    for n in range(k):
-        w[V + 36 + ip[28 + n]] = w[V + 30 + n]
-    # drift a = A^-1 (w_dot - N_dot nu_hat - B nu_c_dot[hu]) - nu_c_dot[ha]; rhs of (D3)
-    for n in range(k):
-        s = w[V + 18 + n]
-        for j in range(6):
-            s -= w[_ND + 6 * n + j] * w[V + 36 + j]
-        for b in range(m):
-            jb = ip[12 + b]
-            s -= w[_N + 6 * n + jb] * (w[V + 9 + jb] if jb < 3 else 0.0)
-        w[V + 24 + n] = s
-    for n in range(k):
-        ja = ip[28 + n]
-        s = 0.0
-        for a in range(k):
-            s += w[_INV + 6 * n + a] * w[V + 24 + a]
-        drift = s - (w[V + 9 + ja] if ja < 3 else 0.0)
-        v_adr = w[V + 30 + n] - (w[V + ja] if ja < 3 else 0.0)
-        total = drift + fp[23 + n] * (v_adr - x[6 + ja])
-        for i in range(6):  # L M^-1 = M^-1[ha] - B_u M^-1[hu] (controller's model)
-            lm = fp[CONTROL + 36 + 6 * ja + i]
-            for b in range(m):
-                lm -= w[_CPL + 6 * n + b] * fp[CONTROL + 36 + 6 * ip[12 + b] + i]
-            w[_LM + 6 * n + i] = lm
-            total += lm * w[20 + i]
-        w[V + 42 + n] = total
-    for n in range(k):
-        for a in range(k):
-            s = 0.0
-            for i in range(6):
-                s += w[_LM + 6 * n + i] * fp[BASIS + 6 * i + a]
-            w[_LMG + 6 * n + a] = s
-    if not _invert(w, _LMG, k, _INV):
-        return False
-    for n in range(k):
-        s = 0.0
-        for a in range(k):
-            s += w[_INV + 6 * n + a] * w[V + 42 + a]
-        w[V + 30 + n] = s  # w_f
-    for i in range(6):
-        s = 0.0
-        for a in range(k):
-            s += fp[BASIS + 6 * i + a] * w[V + 30 + a]
-        w[26 + i] = s
-    return True
+    w[52], w[53], w[54] = fp[9], fp[10], fp[11]
+    w[55] = w[56] = w[57] = 0.0
+    return dynamic_law(x, R, cf, sf, ct, st, ip, fp, w)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
