@@ -27,16 +27,18 @@ kinematic, unchanged.
 
 from __future__ import annotations
 
-import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from auvtrack.errors import ConfigError
-from auvtrack.scenario.schema import Table
+from auvtrack.rules import is_number, number, vector
+from auvtrack.scenario.schema import Table, suggest
 
-__all__ = ["Dynamics", "read_dynamics", "dynamic_loop", "actuator_limits", "CONTROLLER_KEYS", "MODEL_FACTORS"]
+__all__ = ["Dynamics", "read_dynamics", "dynamic_loop", "actuator_limits", "check_rate", "lowest_stable_rate",
+           "CONTROLLER_KEYS", "MODEL_FACTORS"]
 
 #: Keys of [controller] that only a dynamic scenario reads.
 CONTROLLER_KEYS = ("velocity_gain", "rate", "model", "actuator_lead")
@@ -55,20 +57,34 @@ class Dynamics:
 
     Attributes
     ----------
-    model : VehicleModel
+    model : VehicleModel or a fin vehicle's model
         The plant's model (the truth), about the body origin O.
     thrusters : tuple of Thruster
-        Empty: an ideal vehicle that makes tau on its actuated DOFs directly.
+        The thrusters, in the order of B's columns; empty for a vehicle steered by fins, or with
+        ``ideal``.
     velocity_gain : tuple of float
-        K_v, 1/s, one per actuated velocity (or one for all).
+        K_v, 1/s, one per actuated velocity (or one for all), each > 0.
     model_factors : dict of str to float
-        Scale factors of the controller's model (:data:`MODEL_FACTORS`).
+        Scale factors of the controller's model (:data:`MODEL_FACTORS`), each > 0.
     rate : float or None
-        Controller rate, Hz; None: continuous.
+        Controller rate, Hz; None: continuous. Above ``max(velocity_gain) / 2`` (:func:`lowest_stable_rate`).
     initial_velocity : tuple of 6 float
         nu_r at t = 0, body axes.
     vehicle : str
         Built-in vehicle name, or "" for numbers given in the file.
+    initial_actuators : tuple of 3 float or None
+        A fin vehicle's actuators at t = 0 (rad, rad, rpm), within their limits; None: the first command.
+    lead : tuple of 3 float or None
+        A fin vehicle's actuator lead, s, each > 0 and at most the actuator's own time constant.
+    ideal : bool
+        True: an ideal vehicle without thrusters that makes tau on its actuated velocities directly
+        (a file: ``[vehicle] actuated`` and no thrusters). Must be said: no thrusters is not a default.
+
+    Raises
+    ------
+    ConfigError
+        However it is built (read from a file, constructed, or copied with :func:`dataclasses.replace`),
+        naming the scenario file's dotted key (``controller.rate``, ``initial.velocity[2]``).
     """
 
     model: Any
@@ -80,6 +96,56 @@ class Dynamics:
     vehicle: str = ""
     initial_actuators: tuple[float, ...] | None = None
     lead: tuple[float, ...] | None = None
+    ideal: bool = False
+
+    def __post_init__(self):
+        from auvtrack.kinematics.thrusters import Thruster
+        from auvtrack.vehicles import fin_kit, names
+        from auvtrack.vehicles.model import VehicleModel
+
+        fins = fin_kit(self.model) is not None
+        if not fins and not isinstance(self.model, VehicleModel):
+            raise ConfigError("vehicle.dynamics", "expected a vehicle model (a VehicleModel, or a built-in "
+                              f"vehicle's model), got {type(self.model).__name__}")
+        if not isinstance(self.vehicle, str) or (self.vehicle and self.vehicle not in names()):
+            raise ConfigError("vehicle.dynamics.model", f"unknown vehicle {self.vehicle!r}; built-in: "
+                              f"{', '.join(names())}")
+        if not isinstance(self.ideal, bool):
+            raise ConfigError("vehicle.actuated", f"ideal: expected true or false, got {self.ideal!r}")
+        thrusters = tuple(self.thrusters) if isinstance(self.thrusters, (tuple, list)) else None
+        if thrusters is None or not all(isinstance(th, Thruster) for th in thrusters):
+            raise ConfigError("vehicle.thruster", f"expected a tuple of Thruster, got {self.thrusters!r}")
+        object.__setattr__(self, "thrusters", thrusters)
+        if fins and (thrusters or self.ideal):
+            raise ConfigError("vehicle.thruster", "a vehicle steered by fins has no thrusters and is not ideal")
+        if not fins and bool(thrusters) == self.ideal:
+            raise ConfigError("vehicle.thruster", "thrusters and an ideal vehicle together (leave the thrusters "
+                              "out, or ideal = False)" if thrusters else "no thrusters: give them, or say ideal = "
+                              "True for a vehicle that makes tau on its actuated velocities directly (a file: "
+                              "[vehicle] actuated without thrusters)")
+        object.__setattr__(self, "velocity_gain", _gains(self.velocity_gain))
+        object.__setattr__(self, "model_factors", _factors(self.model_factors, fins))
+        object.__setattr__(self, "rate", _rate(self.rate, max(self.velocity_gain), "the velocity gain K_v"))
+        object.__setattr__(self, "initial_velocity", vector(self.initial_velocity, 6, "initial.velocity"))
+        for key, value in (("initial.actuators", self.initial_actuators), ("controller.actuator_lead", self.lead)):
+            if value is not None and not fins:
+                raise ConfigError(key, "only for a vehicle steered by fins (such as model = 'remus100')")
+        if self.initial_actuators is not None:
+            actuators = vector(self.initial_actuators, 3, "initial.actuators")
+            for i, (value, limit) in enumerate(zip(actuators, actuator_limits(self.model).values())):
+                if abs(value) > limit * (1 + 1e-12):
+                    raise ConfigError(f"initial.actuators[{i}]", f"beyond the limit {limit:.6g} (rudder and stern "
+                                      f"planes in rad, propeller in rpm), got {value:g}")
+            object.__setattr__(self, "initial_actuators", actuators)
+        if self.lead is not None:
+            lead = vector(self.lead, 3, "controller.actuator_lead")
+            lags = [float(v) for v in self.model.time_constants]
+            for i, (value, lag) in enumerate(zip(lead, lags)):
+                if not 0 < value <= lag * (1 + 1e-12):
+                    raise ConfigError(f"controller.actuator_lead[{i}]", f"must be > 0 and at most the actuator's "
+                                      f"own time constant {lag:g} s (lead = T is the plain command; a longer one "
+                                      f"only slows the actuator), got {value:g}")
+            object.__setattr__(self, "lead", lead)
 
     @property
     def fins(self) -> bool:
@@ -149,6 +215,74 @@ class Dynamics:
         return out
 
 
+def lowest_stable_rate(gain: float) -> float:
+    """The rate, Hz, at and below which a loop of gain ``gain`` (1/s) held between samples diverges: ``gain / 2``.
+
+    Continuous, the error decays as ``de/dt = -K e``; with the law's output held for ``h = 1 / rate`` the
+    error is multiplied by ``1 - K h`` each sample, which shrinks only while ``K h < 2``.
+    """
+    return gain / 2.0
+
+
+def check_rate(rate: float, gain: float, what: str, t_final: float | None = None) -> None:
+    """Refuse a controller rate the run cannot resolve: a hold longer than the run, or an unstable hold.
+
+    Parameters
+    ----------
+    rate : float
+        ``controller.rate``, Hz (finite, > 0).
+    gain : float
+        The fastest gain the held output closes a loop with, 1/s.
+    what : str
+        Its name, for the message ("the velocity gain K_v").
+    t_final : float, optional
+        The run's length, s: the hold ``1 / rate`` must be shorter (at least one sample after t = 0).
+    """
+    if t_final is not None and rate * t_final <= 1.0:
+        raise ConfigError("controller.rate", f"{rate:g} Hz holds its first output for {1 / rate:g} s, not shorter "
+                          f"than the run (t_final = {t_final:g} s): it must exceed 1 / t_final = {1 / t_final:g} Hz")
+    low = lowest_stable_rate(gain)
+    if rate <= low:
+        raise ConfigError("controller.rate", f"{rate:g} Hz is too slow for {what} ({gain:g} 1/s): held for "
+                          f"1/rate s, an error that decays at K is multiplied by 1 - K/rate each sample, which "
+                          f"diverges unless rate > K/2 = {low:g} Hz")
+
+
+def _rate(rate, gain: float, what: str) -> float | None:
+    if rate is None:
+        return None
+    value = number(rate, "controller.rate", positive=True)
+    check_rate(value, gain, what)
+    return value
+
+
+def _gains(value) -> tuple[float, ...]:
+    """K_v: one number or one per actuated velocity, each finite and > 0."""
+    if is_number(value):
+        return (number(value, "controller.velocity_gain", positive=True),)
+    items = list(value) if isinstance(value, (list, tuple)) else None
+    if not items:
+        raise ConfigError("controller.velocity_gain", f"expected a number or a list of numbers (1/s), got {value!r}")
+    key = "controller.velocity_gain" if len(items) == 1 else "controller.velocity_gain[{}]"
+    return tuple(number(g, key.format(i), positive=True) for i, g in enumerate(items))
+
+
+def _factors(value, fins: bool) -> dict[str, float]:
+    """The controller model's scale factors: known names, each finite and > 0; none for a fin vehicle."""
+    if not isinstance(value, Mapping):
+        raise ConfigError("controller.model", f"expected a table of scale factors, got {value!r}")
+    if fins and value:
+        raise ConfigError("controller.model", "not available for a vehicle steered by fins (its controller uses "
+                          "the published model)")
+    out = {}
+    for name, factor in value.items():
+        if name not in MODEL_FACTORS:
+            raise ConfigError(f"controller.model.{name}", f"unknown key{suggest(name, MODEL_FACTORS)} (valid: "
+                              f"{', '.join(MODEL_FACTORS)})")
+        out[name] = number(factor, f"controller.model.{name}", positive=True)
+    return out
+
+
 def actuator_limits(model) -> dict[str, float]:
     """``{"delta_r": rad, "delta_s": rad, "n_rpm": rpm}``: the limits of a fin vehicle's actuators."""
     return dict(zip(("delta_r", "delta_s", "n_rpm"), (float(v) for v in model.limits)))
@@ -163,6 +297,9 @@ def dynamic_loop(law, plant, stages, rate: float | None = None):
 
 def read_dynamics(veh: Table, ctl: Table, ini: Table, thrusters: tuple) -> Dynamics | None:
     """The :class:`Dynamics` of a document, or None for a kinematic scenario.
+
+    The tables' values are handed to :class:`Dynamics` as they are; it checks them (one path for a file,
+    a constructor call and :func:`dataclasses.replace`).
 
     Parameters
     ----------
@@ -190,36 +327,15 @@ def read_dynamics(veh: Table, ctl: Table, ini: Table, thrusters: tuple) -> Dynam
         raise ConfigError(veh.key("dynamics"), "expected a table [vehicle.dynamics]")
     model = dynamics_from_table(raw, veh.key("dynamics"))
     name = raw.get("model", "")
+    fins = fin_kit(model) is not None
     if name and not thrusters and not veh.has("actuated"):
         thrusters = get(name).thrusters
-    gain = ctl.raw("velocity_gain", 1.0)
-    gains = gain if isinstance(gain, list) else [gain]
-    for i, g in enumerate(gains):
-        if not isinstance(g, (int, float)) or isinstance(g, bool) or not math.isfinite(g) or g <= 0:
-            where = ctl.key("velocity_gain") + (f"[{i}]" if isinstance(gain, list) else "")
-            raise ConfigError(where, f"each gain must be a finite number > 0, got {g!r}")
-    rate = ctl.number("rate", positive=True) if ctl.has("rate") else None
-    fins = fin_kit(model) is not None
-    if fins and ctl.has("model"):
-        raise ConfigError(ctl.key("model"), f"not available for model = {name!r} (its controller uses the "
-                          "published model)")
-    factors_table = ctl.table("model")
-    factors = {k: factors_table.number(k, positive=True) for k in MODEL_FACTORS if factors_table.has(k)}
-    factors_table.finish()
+    factors = ctl.table("model")
+    factors.finish(expected=MODEL_FACTORS)
+    values = {k: factors.raw(k) for k in factors.data}
     velocity = ini.vector("velocity", 6, [0.0] * 6)
-    actuators = lead = None
-    for table, key in ((ini, "actuators"), (ctl, "actuator_lead")):
-        if table.has(key) and not fins:
-            raise ConfigError(table.key(key), "only for a vehicle steered by fins (such as model = 'remus100')")
-    if fins:
-        actuators = ini.vector("actuators", 3) if ini.has("actuators") else None
-        if actuators is not None:
-            for i, (value, limit) in enumerate(zip(actuators, actuator_limits(model).values())):
-                if abs(value) > limit:
-                    raise ConfigError(f"{ini.key('actuators')}[{i}]", f"beyond the limit {limit:g} "
-                                      f"(rudder and stern planes in rad, propeller in rpm), got {value:g}")
-        lead = ctl.vector("actuator_lead", 3) if ctl.has("actuator_lead") else None
-        if lead is not None and not all(v > 0 for v in lead):
-            raise ConfigError(ctl.key("actuator_lead"), f"expected 3 time constants > 0 (s), got {list(lead)}")
-    return Dynamics(model, tuple(thrusters), tuple(float(g) for g in gains), factors, rate, tuple(velocity), name,
-                    None if actuators is None else tuple(actuators), None if lead is None else tuple(lead))
+    actuators = ini.vector("actuators", 3) if ini.has("actuators") else None
+    lead = ctl.vector("actuator_lead", 3) if ctl.has("actuator_lead") else None
+    rate = ctl.raw("rate") if ctl.has("rate") else None
+    return Dynamics(model, tuple(thrusters), ctl.raw("velocity_gain", 1.0), values, rate, velocity, name,
+                    actuators, lead, ideal=not fins and not thrusters)

@@ -15,7 +15,7 @@ from auvtrack.errors import ConfigError
 from auvtrack.rules import check_magnitude, is_number
 from auvtrack.rules import number as _number
 
-__all__ = ["Table"]
+__all__ = ["Table", "suggest"]
 
 _MISSING = object()
 
@@ -90,7 +90,7 @@ class Table:
             choices = list(choices)
             if v not in choices:
                 valid = ", ".join(choices)
-                raise ConfigError(self.key(name), f"unknown value {v!r}{_suggest(v, choices)} (valid: {valid})")
+                raise ConfigError(self.key(name), f"unknown value {v!r}{suggest(v, choices)} (valid: {valid})")
         return v
 
     def boolean(self, name: str, default=_MISSING) -> bool:
@@ -99,24 +99,29 @@ class Table:
             raise ConfigError(self.key(name), f"expected true or false, got {v!r}")
         return v
 
-    def finish(self, elsewhere: Mapping[str, str] | None = None) -> None:
-        """Refuse keys that were never read.
+    def finish(self, elsewhere: Mapping[str, str] | None = None, expected: Iterable[str] = ()) -> None:
+        """Refuse keys that were never read, with a "did you mean" among the table's keys.
 
         Parameters
         ----------
         elsewhere : mapping of str to str, optional
             Keys valid in other variants of this table, with the reason they
             do not apply here (``"not used with path = 'circle'"``).
+        expected : iterable of str, optional
+            Keys the table takes that were not read (optional ones left out): suggested too.
         """
         elsewhere = elsewhere or {}
+        self.used.update(k for k in expected if k in self.data)
+        known = sorted(self.used | set(elsewhere) | set(expected))
         for name in self.data:
             if name in self.used:
                 continue
             if name in elsewhere:
                 raise ConfigError(self.key(name), elsewhere[name])
-            raise ConfigError(self.key(name), f"unknown key{_suggest(name, sorted(self.used | set(elsewhere)))}")
+            raise ConfigError(self.key(name), f"unknown key{suggest(name, known)}")
 
 
-def _suggest(word: str, options: list[str]) -> str:
-    close = difflib.get_close_matches(str(word), options, n=1, cutoff=0.6)
+def suggest(word: str, options: Iterable[str]) -> str:
+    """`` (did you mean 'x'?)`` for the option closest to ``word``, or ``""``."""
+    close = difflib.get_close_matches(str(word), list(options), n=1, cutoff=0.6)
     return f" (did you mean {close[0]!r}?)" if close else ""

@@ -35,12 +35,13 @@ def _actuated(veh: Table):
     """ha from ``actuated`` names, a ``thrusters`` preset, ``[[vehicle.thruster]]`` tables or a built-in vehicle."""
     given = [k for k in ("actuated", "thrusters", "thruster") if veh.has(k)]
     dyn = veh.raw("dynamics") if veh.has("dynamics") else None
-    builtin = dyn.get("model") if isinstance(dyn, dict) else None
-    if isinstance(builtin, str):
+    builtin = None
+    if isinstance(dyn, dict) and "model" in dyn:
         from auvtrack.vehicles import get, names
 
-        vehicle = get(builtin) if builtin in names() else None
-        if vehicle is not None and vehicle.actuated:  # steered by fins: its actuation is its own
+        builtin = Table(dyn, veh.key("dynamics")).string("model", choices=names())  # the full key if refused
+        vehicle = get(builtin)
+        if vehicle.actuated:  # steered by fins: its actuation is its own
             return _own_actuation(veh, given, vehicle), None
     if not given and isinstance(builtin, str):
         analysis = analyse(get(builtin).thrusters)  # the built-in vehicle's own thrusters

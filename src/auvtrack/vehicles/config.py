@@ -107,7 +107,8 @@ def dynamics_from_table(table: Mapping, prefix: str = "vehicle.dynamics") -> Veh
     for name in ("buoyancy", "volume"):
         if tab.has(name):
             kwargs[name] = tab.number(name)
-    tab.finish({"model": "give model or the numbers, not both", "current_axes": "only for model = 'remus100'"})
+    tab.finish({"model": "give model or the numbers, not both", "current_axes": "only for model = 'remus100'"},
+               expected=_NUMBERS)
     try:
         return VehicleModel(**kwargs, name=prefix)
     except ConfigError as err:
