@@ -81,7 +81,8 @@ def test_sampled_run_agrees_with_fossens_euler(euler):
     """Sampled at 50 Hz like the published code; only the plant's integration differs (Euler's O(h))."""
     scenario = sampled(auvtrack.load(NAME).with_simulation(t_final=50.0))
     r = auvtrack.simulate(scenario)
-    assert r.ok and r.steps == 2500 and r.nfev == 4 * 2500
+    # one RK4 step per sample at 50 Hz (h / T_min = 0.2), plus the 15 + 1 evaluations of the plant's Jacobian
+    assert r.ok and r.steps == 2500 and r.nfev == 4 * 2500 + 16
     coarse, fine = euler
     for t in (10.0, 25.0, 50.0):
         e_h, e_h2 = euler_pose(coarse, t), euler_pose(fine, t)

@@ -30,9 +30,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from auvtrack.autopilots.depth_heading import STATE_NAMES, DepthHeadingAutopilot
+from auvtrack.simulation.held import fastest_rate, rk4_steps, substeps
 from auvtrack.signals import Signal, ordered, signals_for
 
-__all__ = ["DepthHeadingStage", "SetpointLoop", "REFERENCE_COLUMNS"]
+__all__ = ["DepthHeadingStage", "SetpointLoop", "REFERENCE_COLUMNS", "hold_growth", "lowest_stable_rate",
+           "STABLE_GROWTH"]
+
+#: Largest |eigenvalue| of the one-sample map counted as stable (the integrators' modes sit at 1 - O(h)).
+STABLE_GROWTH = 1.001
 
 #: Columns the stage writes: the point it controls (O), the reference of each output and the errors.
 REFERENCE_COLUMNS = ("xe", "ye", "ze", "xe_ref", "ye_ref", "ze_ref", "phi_ref", "theta_ref", "psi_ref",
@@ -230,3 +235,79 @@ class SetpointLoop:
     def head_position(self, x: ArrayLike) -> NDArray:
         """Position of the controlled point O, inertial, for states of shape (..., nx): shape (..., 3)."""
         return np.asarray(x, dtype=float)[..., :3]
+
+
+def hold_growth(plant, autopilot: DepthHeadingAutopilot, operating: Sequence[float], t: float = 0.0) -> float:
+    """Largest |eigenvalue| of the sampled loop's one-sample map, linearised at ``operating``.
+
+    The map takes the plant's state and the controller's seven states at ``t_k`` to those at ``t_(k+1)``:
+    one published step of ``autopilot`` (at its ``sample_time`` h), then the plant integrated over h with the
+    command held, as :func:`auvtrack.simulation.held.solve_held` does. Above 1 (:data:`STABLE_GROWTH`) a
+    small error grows every sample: the hold is unstable, whatever the integration. x and y of O are left
+    out (nothing depends on them: their eigenvalue is 1 on every map).
+
+    Parameters
+    ----------
+    plant
+        Has ``rhs(t, x, u)`` (the REMUS 100 plant: 15 states).
+    autopilot : DepthHeadingAutopilot
+        Its ``state`` is used as scratch (reset it after).
+    operating : sequence of float
+        Plant states followed by the controller's seven.
+    t : float
+        The time of ``operating``, s (a current that changes in time is taken there).
+    """
+    h = autopilot.sample_time
+    n = len(operating) - autopilot.n_states
+    base = [float(v) for v in operating]
+    rhs = plant.rhs
+
+    def command(z: list[float]) -> list[float]:
+        autopilot.state = np.array(z[n:], dtype=float)
+        return autopilot.step(z[:6], z[6:12]).tolist()
+
+    m = substeps(h, fastest_rate(rhs, t, base[:n], command(base)))
+
+    def step(z: list[float]) -> NDArray:
+        u = command(z)
+        return np.array(rk4_steps(rhs, t, t + h, z[:n], u, m) + autopilot.state.tolist())
+
+    keep = [i for i in range(len(base)) if i not in (0, 1)]
+    columns = []
+    for i in keep:
+        d = 1e-6 * max(1.0, abs(base[i]))
+        up, down = list(base), list(base)
+        up[i] += d
+        down[i] -= d
+        columns.append((step(up) - step(down))[keep] / (2 * d))
+    jac = np.array(columns).T
+    if not np.all(np.isfinite(jac)):
+        return math.inf
+    return float(np.abs(np.linalg.eigvals(jac)).max())
+
+
+def lowest_stable_rate(plant, autopilot: DepthHeadingAutopilot, operating: Sequence[float], start: float,
+                       top: float = 1000.0, t: float = 0.0) -> float:
+    """The lowest rate, Hz, in ``[start, top]`` from which the hold is stable at ``operating`` (:func:`hold_growth`).
+
+    Bisection on the rate (to 1 %), the growth taken as falling with the rate; ``top`` if even that is
+    unstable. The autopilot is left at rest with its own sample time.
+    """
+    def stable(rate: float) -> bool:
+        autopilot.sample_time = 1.0 / rate
+        return hold_growth(plant, autopilot, operating, t) <= STABLE_GROWTH
+
+    saved = autopilot.sample_time
+    try:
+        low, high = start, top
+        if stable(low):
+            return low
+        if not stable(high):
+            return top
+        while high / low > 1.01:
+            mid = math.sqrt(low * high)
+            low, high = (low, mid) if stable(mid) else (mid, high)
+        return high
+    finally:
+        autopilot.sample_time = saved
+        autopilot.reset()

@@ -114,7 +114,7 @@ def read_depth_heading(ctl: Table) -> DepthHeadingSpec:
         if key not in names:
             raise ConfigError(table.key(key), f"unknown gain (valid: {', '.join(names)})")
     not_here = "not used with controller.type = 'depth-heading' (the autopilot has its own gains: [controller.gains])"
-    ctl.finish({k: not_here for k in ("gain", "velocity_gain", "model", "as_printed")})
+    ctl.finish({k: not_here for k in ("gain", "velocity_gain", "model", "as_printed", "actuator_lead")})
     try:
         gains = replace(DepthHeadingGains(), **overrides)
     except ConfigError as exc:

@@ -197,12 +197,16 @@ class Dynamics:
 
             plant = plant or self.plant(law.current)
             return fin_kit(self.model).stages(law, self.model, self.velocity_gain, plant, self.lead)
-        if self.thrusters:
-            config = configuration_matrix(self.thrusters)
-            return [VelocityStage(law, self.controller_model(), self.velocity_gain, config),
+        from auvtrack.checks.steering import check_steering
+
+        controller = self.controller_model()
+        config = configuration_matrix(self.thrusters) if self.thrusters else None
+        check_steering(law.actuation, self.model, controller, config, factors=self.model_factors)
+        if config is not None:
+            return [VelocityStage(law, controller, self.velocity_gain, config),
                     AllocationStage(Allocator.from_thrusters(self.thrusters))]
         basis = np.eye(6)[:, list(law.actuation.actuated)]
-        return [VelocityStage(law, self.controller_model(), self.velocity_gain, basis), ForceStage()]
+        return [VelocityStage(law, controller, self.velocity_gain, basis), ForceStage()]
 
     def describe(self) -> dict:
         """For the summary's settings."""

@@ -20,7 +20,8 @@ from auvtrack.kinematics.plant import KinematicPlant
 from auvtrack.kinematics.thrusters import ThrustAnalysis
 from auvtrack.references import LectureProgramSpiral, Reference
 from auvtrack.rules import check_magnitude, vector
-from auvtrack.scenario.dynamics import Dynamics, read_dynamics
+from auvtrack.scenario.autopilot import DEPTH_HEADING_KEYS
+from auvtrack.scenario.dynamics import Dynamics, check_rate, read_dynamics
 from auvtrack.scenario.schema import Table
 from auvtrack.scenario.sections import read_current, read_parameters, read_reference, read_thrusters, read_vehicle
 from auvtrack.scenario.settings import TOP_KEYS, SimulationSettings, read_simulation
@@ -105,6 +106,11 @@ class Scenario:
         if self.as_printed and not isinstance(self.reference, LectureProgramSpiral):
             raise ConfigError("controller.as_printed", "the lecture program's ref_traj is path = 'spiral' with "
                               "attitude = 'look-at' (a LectureProgramSpiral)")
+        if self.dynamics is not None and not isinstance(self.dynamics, Dynamics):
+            raise ConfigError("vehicle.dynamics", f"expected Dynamics or None, got {type(self.dynamics).__name__}")
+        if self.dynamics is not None and self.dynamics.rate is not None:
+            check_rate(self.dynamics.rate, max(self.gain + self.dynamics.velocity_gain),
+                       "the fastest gain max(controller.gain, velocity_gain)", self.simulation.t_final)
         self.controller()  # the law's own preconditions
         self.check_signals()
 
@@ -253,8 +259,9 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
     pose = ini.vector("position", 3, [0.0, 0.0, 0.0]) + ini.vector("attitude", 3, [0.0, 0.0, 0.0])
     dynamics = read_dynamics(veh, ctl, ini, read_thrusters(veh))
     veh.finish()
-    ctl.finish()
-    ini.finish()
+    ctl.finish({k: "only with controller.type = 'depth-heading' (the autopilot; without type, the controller is "
+                   "the kinematic law)" for k in DEPTH_HEADING_KEYS if k not in ("type", "rate")})
+    ini.finish({k: "only with controller.type = 'depth-heading' (the autopilot)" for k in ("ground_velocity",)})
 
     simulation = read_simulation(top.table("simulation"), SimulationSettings())
 

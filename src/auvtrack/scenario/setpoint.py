@@ -23,7 +23,7 @@ from typing import Any
 
 from auvtrack.errors import ConfigError
 from auvtrack.rules import vector
-from auvtrack.scenario.autopilot import DepthHeadingSpec, read_depth_heading
+from auvtrack.scenario.autopilot import MAX_RATE, DepthHeadingSpec, read_depth_heading
 from auvtrack.scenario.schema import Table
 from auvtrack.scenario.sections import read_current
 from auvtrack.scenario.settings import TOP_KEYS, SimulationSettings, read_simulation
@@ -37,6 +37,8 @@ VEHICLES = ("remus100",)
 #: (RK45 needs 3.6 times the evaluations, held back by stability, not accuracy; docs/remus100.md).
 SIMULATION_DEFAULTS = SimulationSettings(method="LSODA", rtol=1e-6, atol=1e-8, max_step=math.inf)
 _NOT_HERE = "not used with controller.type = 'depth-heading'"
+#: Operating points of :meth:`SetpointScenario.check_hold`, by what they depend on.
+_OPERATING: dict[str, tuple[Any, list[float]]] = {}
 
 
 @dataclass(frozen=True)
@@ -110,6 +112,55 @@ class SetpointScenario:
             raise ConfigError("vehicle.dynamics.model", f"controller.type = 'depth-heading' flies "
                               f"{', '.join(VEHICLES)}, got {self.vehicle!r}")
         self.model()  # checks current_axes
+        if self.controller.rate is not None:
+            self.check_hold()
+
+    def check_hold(self) -> None:
+        """Refuse a controller rate the run cannot resolve, or whose hold is unstable (:mod:`.autopilots.loop`).
+
+        - ``1 / rate`` not shorter than ``t_final``: the first output would be held for the whole run;
+        - the one-sample map of the loop (the published step, then the plant over 1/rate with the command
+          held), linearised about the cruise the continuous controller reaches by ``t_final``, has an
+          eigenvalue beyond 1: a small error grows every sample (the REMUS 100's published gains: below
+          about 6.5 Hz, where the stern planes beat between their limits). The message gives the lowest
+          stable rate.
+        """
+        from auvtrack.autopilots.loop import STABLE_GROWTH, hold_growth, lowest_stable_rate
+
+        rate, t_final = self.controller.rate, self.simulation.t_final
+        if rate * t_final <= 1.0:
+            raise ConfigError("controller.rate", f"{rate:g} Hz holds its first output for {1 / rate:g} s, not "
+                              f"shorter than the run (t_final = {t_final:g} s): it must exceed 1 / t_final = "
+                              f"{1 / t_final:g} Hz")
+        plant, operating = self._operating_point()
+        autopilot = self.controller.autopilot()
+        growth = hold_growth(plant, autopilot, operating, t_final)
+        if growth > STABLE_GROWTH:
+            low = lowest_stable_rate(plant, autopilot, operating, rate, MAX_RATE, t_final)
+            raise ConfigError("controller.rate", f"{rate:g} Hz is too slow for this autopilot: with its output "
+                              f"held for 1/rate s a small error grows {growth:.3g} times a sample (the loop "
+                              f"linearised about its cruise at t = {t_final:g} s), so the fins would beat between "
+                              f"their limits; stable from {low:.3g} Hz (published: 50)")
+
+    def _operating_point(self) -> tuple[Any, list[float]]:
+        """The plant and the continuous loop's state at ``t_final`` (15 + 7): the cruise the hold is judged at.
+
+        Loose tolerances (rtol 1e-3: a linearisation point); cached on what it depends on, not the rate.
+        """
+        spec = replace(self.controller, rate=None)
+        key = repr((spec, self.current.describe(), self.initial_pose, self.initial_velocity, self.velocity_over_ground,
+                    self.initial_actuators, self.current_axes, self.vehicle, self.simulation.t_final))
+        if key not in _OPERATING:
+            from auvtrack.simulation.core import solve
+
+            loop = replace(self, controller=spec, simulation=SIMULATION_DEFAULTS).closed_loop()
+            x0 = loop.initial_state(self.initial_pose)
+            run = solve(loop, x0, self.simulation.t_final, self.simulation.t_final, method="LSODA", rtol=1e-3,
+                        atol=1e-5, max_step=math.inf, max_wall_time=5.0)
+            if len(_OPERATING) > 64:
+                _OPERATING.clear()
+            _OPERATING[key] = (loop.plant, [float(v) for v in run.states[-1]])
+        return _OPERATING[key]
 
     def model(self):
         """Fossen's REMUS 100 with this scenario's current convention."""

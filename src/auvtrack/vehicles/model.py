@@ -168,6 +168,10 @@ class VehicleModel:
         self.mass_matrix_inv = np.linalg.inv(m)
         self.linear_damping = _matrix6(linear_damping, "linear_damping")
         self.quadratic_damping = _matrix6(quadratic_damping, "quadratic_damping")
+        from auvtrack.rules import check_dissipative, check_dissipative_quadratic  # damping takes energy out
+
+        check_dissipative(self.linear_damping, "linear_damping")
+        check_dissipative_quadratic(self.quadratic_damping, "quadratic_damping")
         for a in (self.mass_matrix, self.mass_matrix_inv, self.linear_damping, self.quadratic_damping,
                   self.rigid_body_mass, self.added_mass, self.inertia, self.r_g, self.r_b):
             a.flags.writeable = False
