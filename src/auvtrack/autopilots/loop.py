@@ -30,8 +30,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from auvtrack.autopilots.depth_heading import STATE_NAMES, DepthHeadingAutopilot
-from auvtrack.simulation.held import fastest_rate, rk4_steps, substeps
 from auvtrack.signals import Signal, ordered, signals_for
+from auvtrack.simulation.held import fastest_rate, rk4_steps, substeps
 
 __all__ = ["DepthHeadingStage", "SetpointLoop", "REFERENCE_COLUMNS", "hold_growth", "lowest_stable_rate",
            "STABLE_GROWTH"]

@@ -18,6 +18,8 @@ that order, each tried at its neutral value), or nothing (the thrusters).
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -64,11 +66,11 @@ def _neutral(model, name: str):
 
     if not isinstance(model, VehicleModel):
         return None
-    args = {"mass": model.mass, "inertia": model.inertia, "r_g": model.r_g, "r_b": model.r_b,
-            "buoyancy": model.buoyancy, "added_mass": model.added_mass}
+    args: dict[str, Any] = {"inertia": model.inertia, "r_g": model.r_g, "added_mass": model.added_mass}
     args[name] = {"r_g": np.zeros(3), "added_mass": np.zeros((6, 6)), "inertia": np.eye(3) * model.mass}[name]
     try:
-        return VehicleModel(**args)
+        return VehicleModel(model.mass, args["inertia"], args["r_g"], model.r_b, buoyancy=model.buoyancy,
+                            added_mass=args["added_mass"])
     except ValueError:
         return None
 

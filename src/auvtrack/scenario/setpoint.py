@@ -128,6 +128,8 @@ class SetpointScenario:
         from auvtrack.autopilots.loop import STABLE_GROWTH, hold_growth, lowest_stable_rate
 
         rate, t_final = self.controller.rate, self.simulation.t_final
+        if rate is None:
+            return
         if rate * t_final <= 1.0:
             raise ConfigError("controller.rate", f"{rate:g} Hz holds its first output for {1 / rate:g} s, not "
                               f"shorter than the run (t_final = {t_final:g} s): it must exceed 1 / t_final = "
