@@ -39,6 +39,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from auvtrack.errors import ConfigError
+from auvtrack.rules import is_number, number
 
 __all__ = ["DepthHeadingGains", "DepthHeadingAutopilot", "ssa"]
 
@@ -97,8 +98,9 @@ class DepthHeadingGains:
     def __post_init__(self):
         for f in fields(self):
             value = getattr(self, f.name)
-            if not (math.isfinite(value) and value > 0):
+            if not (is_number(value) and math.isfinite(value) and value > 0):
                 raise ConfigError(f"gains.{f.name}", f"must be a positive number, got {value!r}")
+            object.__setattr__(self, f.name, number(value, f"gains.{f.name}", positive=True))
 
 
 class DepthHeadingAutopilot:
@@ -129,16 +131,18 @@ class DepthHeadingAutopilot:
 
     def __init__(self, depth: float, heading: float, rpm: float, *, sample_time: float = 0.02,
                  gains: DepthHeadingGains | None = None):
-        if not (math.isfinite(depth) and 0.0 <= depth <= 100.0):
+        if not (is_number(depth) and math.isfinite(depth) and 0.0 <= depth <= 100.0):
             raise ConfigError("depth", f"must be between 0 and 100 m, got {depth!r}")
-        if not math.isfinite(heading):
+        if not (is_number(heading) and math.isfinite(heading)):
             raise ConfigError("heading", f"must be a finite angle, got {heading!r}")
-        if not (math.isfinite(rpm) and 0.0 <= rpm <= 1525.0):
+        if not (is_number(rpm) and math.isfinite(rpm) and 0.0 <= rpm <= 1525.0):
             raise ConfigError("rpm", f"must be between 0 and 1525 rpm, got {rpm!r}")
-        if not (math.isfinite(sample_time) and sample_time > 0.0):
+        if not (is_number(sample_time) and math.isfinite(sample_time) and sample_time > 0.0):
             raise ConfigError("sample_time", f"must be a positive number of seconds, got {sample_time!r}")
-        self.depth, self.heading, self.rpm = float(depth), float(heading), float(rpm)
-        self.sample_time = float(sample_time)
+        if gains is not None and not isinstance(gains, DepthHeadingGains):
+            raise ConfigError("gains", f"expected DepthHeadingGains, got {type(gains).__name__}")
+        self.depth, self.heading = float(depth), number(heading, "heading")
+        self.rpm, self.sample_time = float(rpm), float(sample_time)
         self.gains = gains or DepthHeadingGains()
         self.reset()
 

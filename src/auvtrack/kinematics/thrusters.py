@@ -22,6 +22,7 @@ from numpy.typing import NDArray
 
 from auvtrack.errors import ConfigError
 from auvtrack.kinematics.actuation import VELOCITY_NAMES
+from auvtrack.rules import number, vector
 
 __all__ = ["Thruster", "PRESETS", "configuration_matrix", "thrust_limits", "time_constants", "ThrustAnalysis",
            "analyse"]
@@ -61,27 +62,24 @@ class Thruster:
 
     def __post_init__(self):
         for name in ("position", "direction"):
-            value = np.asarray(getattr(self, name), dtype=float)
-            if value.shape != (3,) or not np.all(np.isfinite(value)):
-                raise ConfigError(name, f"expected 3 finite numbers, got {getattr(self, name)!r}")
-            object.__setattr__(self, name, tuple(float(v) for v in value))
+            value = getattr(self, name)
+            if not (hasattr(value, "__len__") and len(value) == 3) or isinstance(value, (str, bytes)):
+                raise ConfigError(name, f"expected 3 finite numbers, got {value!r}")
+            object.__setattr__(self, name, vector(value, 3, name))
         if not any(self.direction):
             raise ConfigError("direction", "must not be the zero vector")
         if self.max_thrust is None:
             if self.min_thrust is not None:
                 raise ConfigError("min_thrust", "needs max_thrust too")
         else:
-            if not float(self.max_thrust) > 0 or not np.isfinite(self.max_thrust):
-                raise ConfigError("max_thrust", f"must be a finite number > 0, got {self.max_thrust!r}")
-            lower = -float(self.max_thrust) if self.min_thrust is None else float(self.min_thrust)
-            if not lower < self.max_thrust or not np.isfinite(lower):
-                raise ConfigError("min_thrust", f"must be finite and below max_thrust ({self.max_thrust:g} N), "
+            upper = number(self.max_thrust, "max_thrust", positive=True)
+            lower = -upper if self.min_thrust is None else number(self.min_thrust, "min_thrust")
+            if not lower < upper:
+                raise ConfigError("min_thrust", f"must be finite and below max_thrust ({upper:g} N), "
                                   f"got {self.min_thrust!r}")
-            object.__setattr__(self, "max_thrust", float(self.max_thrust))
+            object.__setattr__(self, "max_thrust", upper)
             object.__setattr__(self, "min_thrust", lower)
-        if not float(self.time_constant) >= 0 or not np.isfinite(self.time_constant):
-            raise ConfigError("time_constant", f"must be a finite number >= 0 s, got {self.time_constant!r}")
-        object.__setattr__(self, "time_constant", float(self.time_constant))
+        object.__setattr__(self, "time_constant", number(self.time_constant, "time_constant", minimum=0.0))
 
 
 _AFT, _ARM = -0.6, 0.15

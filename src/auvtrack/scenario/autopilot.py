@@ -21,6 +21,7 @@ from dataclasses import dataclass, field, fields, replace
 
 from auvtrack.autopilots.depth_heading import DepthHeadingAutopilot, DepthHeadingGains
 from auvtrack.errors import ConfigError
+from auvtrack.rules import number
 from auvtrack.scenario.schema import Table
 
 __all__ = ["CONTROLLER_TYPES", "DepthHeadingSpec", "controller_type", "read_depth_heading"]
@@ -63,8 +64,13 @@ class DepthHeadingSpec:
     gains: DepthHeadingGains = field(default_factory=DepthHeadingGains)
 
     def __post_init__(self):
-        if self.rate is not None and not (math.isfinite(self.rate) and 0.0 < self.rate <= MAX_RATE):
-            raise ConfigError("controller.rate", f"must be a number of Hz in (0, {MAX_RATE:g}], got {self.rate!r}")
+        if self.rate is not None:
+            rate = number(self.rate, "controller.rate", positive=True)
+            if rate > MAX_RATE:
+                raise ConfigError("controller.rate", f"must be a number of Hz in (0, {MAX_RATE:g}], got {rate:g}")
+            object.__setattr__(self, "rate", rate)
+        if not isinstance(self.gains, DepthHeadingGains):
+            raise ConfigError("controller.gains", f"expected DepthHeadingGains, got {type(self.gains).__name__}")
         try:
             self.autopilot()
         except ConfigError as exc:
