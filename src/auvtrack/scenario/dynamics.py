@@ -140,11 +140,10 @@ class Dynamics:
         if self.lead is not None:
             lead = vector(self.lead, 3, "controller.actuator_lead")
             lags = [float(v) for v in self.model.time_constants]
-            for i, (value, lag) in enumerate(zip(lead, lags)):
-                if not 0 < value <= lag * (1 + 1e-12):
-                    raise ConfigError(f"controller.actuator_lead[{i}]", f"must be > 0 and at most the actuator's "
-                                      f"own time constant {lag:g} s (lead = T is the plain command; a longer one "
-                                      f"only slows the actuator), got {value:g}")
+            if not all(0 < value <= lag * (1 + 1e-12) for value, lag in zip(lead, lags)):
+                raise ConfigError("controller.actuator_lead", f"expected 3 time constants, each > 0 and at most the "
+                                  f"actuator's own ({', '.join(f'{v:g}' for v in lags)} s: lead = T is the plain "
+                                  f"command, a longer one only slows the actuator), got {list(lead)}")
             object.__setattr__(self, "lead", lead)
 
     @property
