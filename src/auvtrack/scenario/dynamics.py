@@ -211,7 +211,8 @@ class Dynamics:
         """For the summary's settings."""
         out = {"vehicle": self.vehicle or self.model.name, "velocity_gain": list(self.velocity_gain),
                "controller_model": dict(self.model_factors), "rate_hz": self.rate,
-               "initial_velocity": list(self.initial_velocity), "thrusters": len(self.thrusters)}
+               "initial_velocity": list(self.initial_velocity), "thrusters": len(self.thrusters),
+               "ideal": self.ideal}
         if self.fins:
             out.update(actuator_limits=actuator_limits(self.model), current_axes=self.model.current_axes,
                        actuator_lead_s=list(self.lead) if self.lead else None)

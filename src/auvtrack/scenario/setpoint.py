@@ -96,6 +96,9 @@ class SetpointScenario:
         if not isinstance(self.current, Current):
             raise ConfigError("current", f"expected a current (ConstantCurrent, ExpressionCurrent), got "
                               f"{type(self.current).__name__}")
+        if not isinstance(self.velocity_over_ground, bool):
+            raise ConfigError("initial.ground_velocity", f"velocity_over_ground: expected true or false, got "
+                              f"{self.velocity_over_ground!r}")
         pose = vector(self.initial_pose, 6, "initial.position")
         if abs(pose[4]) >= math.radians(89.9):
             raise ConfigError("initial.attitude[1]", "theta must be within +-89.9 deg (J2 is singular at +-90 deg)")
@@ -143,6 +146,17 @@ class SetpointScenario:
                               f"held for 1/rate s a small error grows {growth:.3g} times a sample (the loop "
                               f"linearised about its cruise at t = {t_final:g} s), so the fins would beat between "
                               f"their limits; stable from {low:.3g} Hz (published: 50)")
+
+    def substeps(self) -> int:
+        """RK4 steps per sample of the sampled run (:func:`auvtrack.simulation.held.substeps`); 1 if continuous."""
+        from auvtrack.simulation.held import fastest_rate, substeps
+
+        if self.controller.rate is None:
+            return 1
+        plant, operating = self._operating_point()
+        n = len(plant.state_names)
+        x = operating[:n]
+        return substeps(1.0 / self.controller.rate, fastest_rate(plant.rhs, 0.0, x, x[12:15]))
 
     def _operating_point(self) -> tuple[Any, list[float]]:
         """The plant and the continuous loop's state at ``t_final`` (15 + 7): the cruise the hold is judged at.
@@ -224,14 +238,15 @@ class SetpointScenario:
             "initial_actuators": list(self.initial_actuators),
             "document": self.document,
             "simulation": {"t_final": sim.t_final, "rtol": sim.rtol, "atol": sim.atol, "sample": sim.sample,
-                           "method": "RK4 per sample (zero-order hold)" if self.controller.rate else sim.method,
+                           "method": "RK4 sub-steps per sample (zero-order hold)" if self.controller.rate else sim.method,
                            "max_steps": sim.max_steps, "max_step": max_step, "max_wall_time": sim.max_wall_time},
         }
 
     def describe_lines(self) -> list[str]:
         """What ``auvtrack check`` prints about the controller and the vehicle."""
         c = self.controller
-        timing = (f"sampled at {c.rate:g} Hz with a zero-order hold (one RK4 step per sample)" if c.rate
+        timing = (f"sampled at {c.rate:g} Hz with a zero-order hold ({self.substeps()} RK4 step(s) per sample, each "
+                  "within the plant's fastest time constant)" if c.rate
                   else "in continuous time (its 7 states integrated with the plant's 15)")
         model = self.model()
         fin, rpm = math.degrees(float(model.limits[0])), float(model.limits[2])
