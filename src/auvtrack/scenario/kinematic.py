@@ -106,6 +106,12 @@ class Scenario:
         if self.as_printed and not isinstance(self.reference, LectureProgramSpiral):
             raise ConfigError("controller.as_printed", "the lecture program's ref_traj is path = 'spiral' with "
                               "attitude = 'look-at' (a LectureProgramSpiral)")
+        for name in ("name", "description"):
+            if not isinstance(getattr(self, name), str):
+                raise ConfigError(name, f"expected a string, got {getattr(self, name)!r}")
+        if self.thrusters is not None and not isinstance(self.thrusters, ThrustAnalysis):
+            raise ConfigError("vehicle.thruster", f"expected a ThrustAnalysis or None, got "
+                              f"{type(self.thrusters).__name__}")
         if self.dynamics is not None and not isinstance(self.dynamics, Dynamics):
             raise ConfigError("vehicle.dynamics", f"expected Dynamics or None, got {type(self.dynamics).__name__}")
         if self.dynamics is not None and self.dynamics.rate is not None:

@@ -96,6 +96,9 @@ class SetpointScenario:
         if not isinstance(self.current, Current):
             raise ConfigError("current", f"expected a current (ConstantCurrent, ExpressionCurrent), got "
                               f"{type(self.current).__name__}")
+        for name in ("name", "description"):
+            if not isinstance(getattr(self, name), str):
+                raise ConfigError(name, f"expected a string, got {getattr(self, name)!r}")
         if not isinstance(self.velocity_over_ground, bool):
             raise ConfigError("initial.ground_velocity", f"velocity_over_ground: expected true or false, got "
                               f"{self.velocity_over_ground!r}")
