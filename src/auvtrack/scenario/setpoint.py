@@ -241,7 +241,8 @@ class SetpointScenario:
             "initial_actuators": list(self.initial_actuators),
             "document": self.document,
             "simulation": {"t_final": sim.t_final, "rtol": sim.rtol, "atol": sim.atol, "sample": sim.sample,
-                           "method": "RK4 sub-steps per sample (zero-order hold)" if self.controller.rate else sim.method,
+                           "method": "RK4 sub-steps per sample (zero-order hold)" if self.controller.rate
+                           else sim.method,
                            "max_steps": sim.max_steps, "max_step": max_step, "max_wall_time": sim.max_wall_time},
         }
 
