@@ -58,7 +58,7 @@ def fins() -> Dynamics:
     ({"rate": math.nan}, "controller.rate", "finite"),
     ({"rate": 0.0}, "controller.rate", "> 0"),
     ({"rate": "10"}, "controller.rate", "expected a number"),
-    ({"rate": 1e-9}, "controller.rate", "rate > K/2 = 1 Hz"),
+    ({"rate": 1e-9}, "controller.rate", "(K_v)/2 = 1 Hz"),
     ({"initial_velocity": (math.nan,) * 6}, "initial.velocity", "6 finite numbers"),
     ({"initial_velocity": (0.0,) * 5}, "initial.velocity", "6 finite numbers"),
     ({"model": None}, "vehicle.dynamics", "expected a vehicle model"),
@@ -119,16 +119,36 @@ def test_replace_keeps_a_valid_spec_and_normalises_its_numbers(thrusters):
 
 
 # ---------------------------------------------------------------- the controller's rate against the run
-def test_a_rate_at_or_below_half_the_fastest_gain_is_refused():
-    """exercise3-dynamic: Lambda = 1, K_v = 2 1/s. Held for h = 1/rate, the error is multiplied by
-    1 - K h a sample: |1 - 2/rate| < 1 needs rate > 1 Hz exactly (at 1 Hz the factor is -1)."""
-    err = refusal(lambda: from_document(document("exercise3-dynamic", controller={"rate": 1.0})))
-    assert err.key == "controller.rate" and "1 - K/rate" in err.message and "K/2 = 1 Hz" in err.message
-    ok = from_document(document("exercise3-dynamic", controller={"rate": 1.01}))
-    assert ok.sample_rate == 1.01
-    # the kinematic gain counts too: Lambda = 4 > K_v = 2 puts the bound at 2 Hz
-    err = refusal(lambda: from_document(document("exercise3-dynamic", controller={"rate": 1.5, "gain": 4.0})))
-    assert "K/2 = 2 Hz" in err.message and "controller.gain" in err.message
+def test_a_rate_at_or_below_half_the_cascades_gain_is_refused():
+    """exercise3-dynamic: Lambda = 1, K_v = 2 1/s. Held for h, E's error and its rate evolve by
+    [[1 - h^2 K L / 2, h - h^2 (L + K) / 2], [-h K L, 1 - h (L + K)]], stable (Jury) while (L + K) h < 2:
+    rate > 1.5 Hz. At 1.5 Hz an eigenvalue is -1."""
+    h = 1 / 1.5
+    k, lam = 2.0, 1.0
+    step = np.array([[1 - h * h / 2 * k * lam, h - h * h / 2 * (lam + k)], [-h * k * lam, 1 - h * (lam + k)]])
+    assert np.abs(np.linalg.eigvals(step)).max() == pytest.approx(1.0, abs=1e-12)
+    for rate in (1.0, 1.5):
+        err = refusal(lambda: from_document(document("exercise3-dynamic", controller={"rate": rate})))
+        assert err.key == "controller.rate" and "(Lambda + K_v)/2 = 1.5 Hz" in err.message
+    assert from_document(document("exercise3-dynamic", controller={"rate": 1.51})).sample_rate == 1.51
+    # the kinematic gain counts: Lambda = 4 puts the bound at 3 Hz
+    err = refusal(lambda: from_document(document("exercise3-dynamic", controller={"rate": 2.5, "gain": 4.0})))
+    assert "(Lambda + K_v)/2 = 3 Hz" in err.message
+    # the spec alone knows K_v only: its own loop's bound
+    s = auvtrack.load("exercise3-dynamic")
+    err = refusal(lambda: dataclasses.replace(s.dynamics, rate=1.0))
+    assert "(K_v)/2 = 1 Hz" in err.message
+    err = refusal(lambda: dataclasses.replace(s, dynamics=dataclasses.replace(s.dynamics, rate=1.2)))
+    assert "(Lambda + K_v)/2 = 1.5 Hz" in err.message
+
+
+def test_the_bound_is_where_the_sampled_run_stops_converging():
+    """Just above the bound the run converges (measured before this rule: at 1.05 Hz, which K_v / 2 alone accepts,
+    E's error grew to 2.4 m in 60 s)."""
+    s = auvtrack.load("exercise3-dynamic").with_simulation(t_final=40.0)
+    r = auvtrack.simulate(dataclasses.replace(s, dynamics=dataclasses.replace(s.dynamics, rate=1.6)))
+    e = np.linalg.norm(np.column_stack([r["err_x"], r["err_y"], r["err_z"]]), axis=1)
+    assert r.ok and e[r["t"] > 30].max() < 0.01
 
 
 def test_a_hold_as_long_as_the_run_is_refused():

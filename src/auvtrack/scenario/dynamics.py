@@ -67,7 +67,8 @@ class Dynamics:
     model_factors : dict of str to float
         Scale factors of the controller's model (:data:`MODEL_FACTORS`), each > 0.
     rate : float or None
-        Controller rate, Hz; None: continuous. Above ``max(velocity_gain) / 2`` (:func:`lowest_stable_rate`).
+        Controller rate, Hz; None: continuous. Above ``max(velocity_gain) / 2`` (:func:`lowest_stable_rate`;
+        a :class:`~auvtrack.scenario.kinematic.Scenario` asks ``(max(gain) + max(velocity_gain)) / 2``).
     initial_velocity : tuple of 6 float
         nu_r at t = 0, body axes.
     vehicle : str
@@ -125,7 +126,7 @@ class Dynamics:
                               "[vehicle] actuated without thrusters)")
         object.__setattr__(self, "velocity_gain", _gains(self.velocity_gain))
         object.__setattr__(self, "model_factors", _factors(self.model_factors, fins))
-        object.__setattr__(self, "rate", _rate(self.rate, max(self.velocity_gain), "the velocity gain K_v"))
+        object.__setattr__(self, "rate", _rate(self.rate, max(self.velocity_gain), "K_v"))
         object.__setattr__(self, "initial_velocity", vector(self.initial_velocity, 6, "initial.velocity"))
         for key, value in (("initial.actuators", self.initial_actuators), ("controller.actuator_lead", self.lead)):
             if value is not None and not fins:
@@ -220,10 +221,16 @@ class Dynamics:
 
 
 def lowest_stable_rate(gain: float) -> float:
-    """The rate, Hz, at and below which a loop of gain ``gain`` (1/s) held between samples diverges: ``gain / 2``.
+    """The rate, Hz, at and below which a loop held between samples diverges: ``gain / 2``.
 
-    Continuous, the error decays as ``de/dt = -K e``; with the law's output held for ``h = 1 / rate`` the
-    error is multiplied by ``1 - K h`` each sample, which shrinks only while ``K h < 2``.
+    ``gain`` is ``K_v`` for the velocity loop alone, ``Lambda + K_v`` for the cascade. Continuous, the
+    velocity error decays as ``dz/dt = -K_v z``; with the output held for ``h = 1 / rate`` it is multiplied
+    by ``1 - K_v h`` each sample, which shrinks only while ``K_v h < 2``. Under it the kinematic law's
+    error (``de/dt = -Lambda e`` once the velocity follows) and the velocity error evolve by the one-sample
+    map ``[[1 - h^2 K L / 2, h - h^2 (L + K) / 2], [-h K L, 1 - h (L + K)]]`` (L = Lambda, K = K_v; E's
+    error and its rate, the computed torque held), whose eigenvalues stay inside the unit circle
+    (Jury: ``1 + trace + det = 4 - 2 h (L + K) > 0``, the other conditions then hold) exactly while
+    ``(Lambda + K_v) h < 2``.
     """
     return gain / 2.0
 
@@ -236,9 +243,9 @@ def check_rate(rate: float, gain: float, what: str, t_final: float | None = None
     rate : float
         ``controller.rate``, Hz (finite, > 0).
     gain : float
-        The fastest gain the held output closes a loop with, 1/s.
+        The rate of the loop the held output closes, 1/s (:func:`lowest_stable_rate`).
     what : str
-        Its name, for the message ("the velocity gain K_v").
+        Its name, for the message ("K_v", "Lambda + K_v").
     t_final : float, optional
         The run's length, s: the hold ``1 / rate`` must be shorter (at least one sample after t = 0).
     """
@@ -247,9 +254,9 @@ def check_rate(rate: float, gain: float, what: str, t_final: float | None = None
                           f"than the run (t_final = {t_final:g} s): it must exceed 1 / t_final = {1 / t_final:g} Hz")
     low = lowest_stable_rate(gain)
     if rate <= low:
-        raise ConfigError("controller.rate", f"{rate:g} Hz is too slow for {what} ({gain:g} 1/s): held for "
-                          f"1/rate s, an error that decays at K is multiplied by 1 - K/rate each sample, which "
-                          f"diverges unless rate > K/2 = {low:g} Hz")
+        raise ConfigError("controller.rate", f"{rate:g} Hz is too slow for {what} = {gain:g} 1/s: with the output "
+                          f"held for h = 1/rate, the errors shrink each sample only while ({what}) h < 2, so "
+                          f"rate must exceed ({what})/2 = {low:g} Hz")
 
 
 def _rate(rate, gain: float, what: str) -> float | None:
@@ -299,7 +306,8 @@ def dynamic_loop(law, plant, stages, rate: float | None = None):
     return SampledLoop(law, plant, stages, rate) if rate else DynamicLoop(law, plant, stages)
 
 
-def read_dynamics(veh: Table, ctl: Table, ini: Table, thrusters: tuple) -> Dynamics | None:
+def read_dynamics(veh: Table, ctl: Table, ini: Table, thrusters: tuple, law_gain: float | None = None
+                  ) -> Dynamics | None:
     """The :class:`Dynamics` of a document, or None for a kinematic scenario.
 
     The tables' values are handed to :class:`Dynamics` as they are; it checks them (one path for a file,
@@ -311,6 +319,9 @@ def read_dynamics(veh: Table, ctl: Table, ini: Table, thrusters: tuple) -> Dynam
         ``[vehicle]``, ``[controller]`` and ``[initial]``.
     thrusters : tuple of Thruster
         Those ``[vehicle]`` gives (a preset or tables); empty if none.
+    law_gain : float, optional
+        The kinematic law's largest gain Lambda, 1/s: a rate is then judged against ``Lambda + K_v``
+        (the cascade's bound) before the spec is built, so that the first refusal states the real bound.
 
     Raises
     ------
@@ -341,5 +352,8 @@ def read_dynamics(veh: Table, ctl: Table, ini: Table, thrusters: tuple) -> Dynam
     actuators = ini.vector("actuators", 3) if ini.has("actuators") else None
     lead = ctl.vector("actuator_lead", 3) if ctl.has("actuator_lead") else None
     rate = ctl.raw("rate") if ctl.has("rate") else None
+    if rate is not None and law_gain is not None:
+        gain = law_gain + max(_gains(ctl.raw("velocity_gain", 1.0)))
+        check_rate(number(rate, "controller.rate", positive=True), gain, "Lambda + K_v")
     return Dynamics(model, tuple(thrusters), ctl.raw("velocity_gain", 1.0), values, rate, velocity, name,
                     actuators, lead, ideal=not fins and not thrusters)

@@ -115,8 +115,8 @@ class Scenario:
         if self.dynamics is not None and not isinstance(self.dynamics, Dynamics):
             raise ConfigError("vehicle.dynamics", f"expected Dynamics or None, got {type(self.dynamics).__name__}")
         if self.dynamics is not None and self.dynamics.rate is not None:
-            check_rate(self.dynamics.rate, max(self.gain + self.dynamics.velocity_gain),
-                       "the fastest gain max(controller.gain, velocity_gain)", self.simulation.t_final)
+            check_rate(self.dynamics.rate, max(self.gain) + max(self.dynamics.velocity_gain), "Lambda + K_v",
+                       self.simulation.t_final)
         self.controller()  # the law's own preconditions
         self.check_signals()
 
@@ -263,7 +263,7 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
 
     ini = top.table("initial")
     pose = ini.vector("position", 3, [0.0, 0.0, 0.0]) + ini.vector("attitude", 3, [0.0, 0.0, 0.0])
-    dynamics = read_dynamics(veh, ctl, ini, read_thrusters(veh))
+    dynamics = read_dynamics(veh, ctl, ini, read_thrusters(veh), max(float(g) for g in gains))
     veh.finish()
     ctl.finish({k: "only with controller.type = 'depth-heading' (the autopilot; without type, the controller is "
                    "the kinematic law)" for k in DEPTH_HEADING_KEYS if k not in ("type", "rate")})
