@@ -128,7 +128,7 @@ def test_a_rate_at_or_below_half_the_cascades_gain_is_refused():
     step = np.array([[1 - h * h / 2 * k * lam, h - h * h / 2 * (lam + k)], [-h * k * lam, 1 - h * (lam + k)]])
     assert np.abs(np.linalg.eigvals(step)).max() == pytest.approx(1.0, abs=1e-12)
     for rate in (1.0, 1.5):
-        err = refusal(lambda: from_document(document("exercise3-dynamic", controller={"rate": rate})))
+        err = refusal(lambda rate=rate: from_document(document("exercise3-dynamic", controller={"rate": rate})))
         assert err.key == "controller.rate" and "(Lambda + K_v)/2 = 1.5 Hz" in err.message
     assert from_document(document("exercise3-dynamic", controller={"rate": 1.51})).sample_rate == 1.51
     # the kinematic gain counts: Lambda = 4 puts the bound at 3 Hz
