@@ -121,3 +121,17 @@ def test_the_refusal_is_what_the_simulation_shows():
         late = run.t > 150.0
         beat[rate] = np.ptp(run.states[late, 13])
     assert beat[6.0] > 0.8 * 2 * FIN_LIMIT and beat[8.0] < 0.01
+
+
+def test_the_command_line_refuses_an_unstable_hold_in_one_line_exit_2(tmp_path):
+    from clitools import cli
+
+    text = builtin_text(NAME).replace("# rate = 50.0 ", "rate = 3.0 #")
+    path = tmp_path / "slow.toml"
+    path.write_text(text, encoding="utf-8")
+    for command in (["check", path], ["run", path, "--out", tmp_path / "out"]):
+        done = cli(*command)
+        lines = done.stderr.strip().splitlines()
+        assert done.returncode == 2 and len(lines) == 1
+        assert lines[0].startswith(f"error: {path}: controller.rate: 3 Hz is too slow for this autopilot")
+    assert not (tmp_path / "out").exists()
