@@ -79,6 +79,19 @@ def check_steering(actuation, plant_model, controller_model, configuration=None,
                    prefix: str = "vehicle.dynamics") -> None:
     """Refuse thrusters, a vehicle or a controller model with which (D3) cannot be solved; name its key.
 
+    Parameters
+    ----------
+    actuation : Actuation
+        The actuated and controlled DOFs and E.
+    plant_model, controller_model : VehicleModel
+        The plant's model and the one the law uses (the same object when the model is known).
+    configuration : array_like, shape (6, n), optional
+        Thrust configuration matrix B; None: an ideal vehicle.
+    factors : dict of str to float, optional
+        ``[controller.model]``'s scale factors (to name the one to blame).
+    prefix : str
+        Dotted name of the vehicle's table.
+
     Raises
     ------
     NotRealizableError

@@ -67,7 +67,21 @@ def fastest_rate(rhs: Callable, t: float, x: list[float], u) -> float:
     """``rho`` (1/s): the spectral radius of ``d rhs / d x`` at ``(t, x, u)``, by forward differences.
 
     ``1 / rho`` is the plant's fastest time constant there (the REMUS 100: its 0.1-s fin lag, rho = 10).
-    0 when it cannot be estimated (a non-finite derivative).
+
+    Parameters
+    ----------
+    rhs : callable
+        ``rhs(t, x, u) -> dx/dt``, lists of floats.
+    t : float
+    x : list of float
+        The state.
+    u
+        The input, held.
+
+    Returns
+    -------
+    float
+        0 when it cannot be estimated (a non-finite derivative); ``len(x) + 1`` calls of ``rhs``.
     """
     f0 = rhs(t, x, u)
     columns = []
@@ -165,7 +179,26 @@ def solve_held(loop, x0, t_final: float, sample: float, *, max_wall_time: float 
 
 
 def rk4_steps(rhs: Callable, a: float, b: float, x: list[float], u, m: int) -> list[float]:
-    """``m`` classical RK4 steps of ``dx/dt = rhs(t, x, u)`` from ``a`` to ``b``, ``u`` held."""
+    """``m`` classical RK4 steps of ``dx/dt = rhs(t, x, u)`` from ``a`` to ``b``, ``u`` held.
+
+    Parameters
+    ----------
+    rhs : callable
+        ``rhs(t, x, u) -> dx/dt``, lists of floats.
+    a, b : float
+        The interval, s.
+    x : list of float
+        The state at ``a``.
+    u
+        The held input.
+    m : int
+        Steps of ``(b - a) / m``; the last ends exactly at ``b``.
+
+    Returns
+    -------
+    list of float
+        The state at ``b``.
+    """
     h = (b - a) / m
     for j in range(m):
         t = a + j * h if j else a
