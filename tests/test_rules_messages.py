@@ -129,3 +129,9 @@ def test_other_controller_types_keys_name_the_type_both_ways():
     assert err.key == "initial.ground_velocity" and "controller.type = 'depth-heading'" in err.message
     err = refusal(document("remus100-autopilot", controller={"actuator_lead": [0.1, 0.1, 0.3]}))
     assert err.key == "controller.actuator_lead" and "controller.type = 'depth-heading'" in err.message
+
+
+def test_vehicle_numbers_in_an_autopilot_file_name_the_controller_type():
+    doc = document("remus100-autopilot", **{"vehicle.dynamics": {"mass": 31.0}})
+    err = refusal(doc)
+    assert err.key == "vehicle.dynamics.mass" and "controller.type = 'depth-heading'" in err.message

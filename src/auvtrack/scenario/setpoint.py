@@ -28,6 +28,7 @@ from auvtrack.scenario.schema import Table
 from auvtrack.scenario.sections import read_current
 from auvtrack.scenario.settings import TOP_KEYS, SimulationSettings, read_simulation
 from auvtrack.simulation.blocks import Current
+from auvtrack.vehicles.config import NUMBER_KEYS
 
 __all__ = ["SetpointScenario", "from_document", "VEHICLES", "SIMULATION_DEFAULTS"]
 
@@ -280,7 +281,7 @@ def from_document(document: dict, name: str = "scenario") -> SetpointScenario:
     dyn = veh.table("dynamics", required=True)
     vehicle = dyn.string("model", choices=VEHICLES)
     current_axes = dyn.string("current_axes", "yaw", choices=("yaw", "full"))
-    dyn.finish()
+    dyn.finish({k: f"{_NOT_HERE} (it flies the built-in {vehicle} with its published numbers)" for k in NUMBER_KEYS})
     veh.finish({k: f"{_NOT_HERE} (the autopilot controls the hull centre's depth and heading through the "
                    "vehicle's own fins and propeller)"
                 for k in ("control_point", "controlled", "actuated", "thrusters", "thruster")})

@@ -36,11 +36,12 @@ from auvtrack.vehicles.model import VehicleModel
 from auvtrack.vehicles.registry import get, names
 from auvtrack.vehicles.remus.model import Remus100
 
-__all__ = ["dynamics_from_table"]
+__all__ = ["dynamics_from_table", "NUMBER_KEYS", "CURRENT_AXES"]
 
 #: How the REMUS 100 turns the current into body axes: by the heading only (as published) or J1^T v_c.
 CURRENT_AXES = ("full", "yaw")
-_NUMBERS = ("mass", "inertia", "r_g", "r_b", "buoyancy", "volume", "rho", "gravity", "added_mass",
+#: Keys of a [vehicle.dynamics] table that gives the numbers instead of a built-in model.
+NUMBER_KEYS = ("mass", "inertia", "r_g", "r_b", "buoyancy", "volume", "rho", "gravity", "added_mass",
             "linear_damping", "quadratic_damping", "origin")
 
 
@@ -89,7 +90,7 @@ def dynamics_from_table(table: Mapping, prefix: str = "vehicle.dynamics") -> Veh
         model = get(name).model
         if isinstance(model, Remus100):
             model = Remus100(current_axes=tab.string("current_axes", "full", choices=CURRENT_AXES))
-        tab.finish({k: "not used with model = '...' (a built-in vehicle has its own numbers)" for k in _NUMBERS}
+        tab.finish({k: "not used with model = '...' (a built-in vehicle has its own numbers)" for k in NUMBER_KEYS}
                    | {"current_axes": "only for model = 'remus100'"})
         return model
     kwargs = {
@@ -108,7 +109,7 @@ def dynamics_from_table(table: Mapping, prefix: str = "vehicle.dynamics") -> Veh
         if tab.has(name):
             kwargs[name] = tab.number(name)
     tab.finish({"model": "give model or the numbers, not both", "current_axes": "only for model = 'remus100'"},
-               expected=_NUMBERS)
+               expected=NUMBER_KEYS)
     try:
         return VehicleModel(**kwargs, name=prefix)
     except ConfigError as err:
