@@ -112,6 +112,14 @@ def test_an_ideal_vehicle_must_be_said(thrusters):
     assert s.dynamics is not None and s.dynamics.ideal and s.dynamics.thrusters == ()
 
 
+def test_a_gain_count_that_fits_no_actuation_is_refused_when_the_scenario_is_built():
+    s = auvtrack.load("exercise3-dynamic")  # u, q, r actuated
+    err = refusal(lambda: dataclasses.replace(s, dynamics=dataclasses.replace(s.dynamics, velocity_gain=(1.0, 2.0))))
+    assert err.key == "controller.velocity_gain" and "one number or 3" in err.message
+    err = refusal(lambda: dataclasses.replace(s.dynamics, velocity_gain=(1.0,) * 7))
+    assert err.key == "controller.velocity_gain" and "at most 6" in err.message
+
+
 def test_replace_keeps_a_valid_spec_and_normalises_its_numbers(thrusters):
     copy = dataclasses.replace(thrusters, velocity_gain=[3, 2, 1], rate=20, initial_velocity=np.zeros(6))
     assert copy.velocity_gain == (3.0, 2.0, 1.0) and copy.rate == 20.0 and copy.initial_velocity == (0.0,) * 6
@@ -200,3 +208,19 @@ def test_a_quadratic_damping_that_injects_energy_is_refused():
     err = refusal(lambda: VehicleModel(31.0, [0.1, 4.0, 4.0], quadratic_damping=d))
     assert err.key == "quadratic_damping" and "injects energy" in err.message
     VehicleModel(31.0, [0.1, 4.0, 4.0], quadratic_damping=_damping([[1.0, 0.5], [0.5, 1.0]]))  # dissipative
+
+
+HOSTILE = (None, "x", math.nan, math.inf, -1.0, 0.0, 1e300, True, [], (1.0,) * 7, {}, object())
+SECTIONS = ("vehicle.", "controller.", "initial.")
+
+
+@pytest.mark.parametrize("name", [f.name for f in dataclasses.fields(Dynamics)])
+def test_every_field_of_the_spec_refuses_hostile_values_with_a_file_key(thrusters, fins, name):
+    """No bare TypeError or AttributeError: each hostile value is kept (when it means something) or refused
+    with the scenario file's dotted key."""
+    for spec in (thrusters, fins):
+        for value in HOSTILE:
+            try:
+                dataclasses.replace(spec, **{name: value})
+            except ConfigError as err:
+                assert err.key.startswith(SECTIONS) and "\n" not in str(err), (name, value, err)

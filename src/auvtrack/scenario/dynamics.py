@@ -274,6 +274,9 @@ def _gains(value) -> tuple[float, ...]:
     items = list(value) if isinstance(value, (list, tuple)) else None
     if not items:
         raise ConfigError("controller.velocity_gain", f"expected a number or a list of numbers (1/s), got {value!r}")
+    if len(items) > 6:
+        raise ConfigError("controller.velocity_gain", f"expected one number or one per actuated velocity (at most "
+                          f"6), got {len(items)}")
     key = "controller.velocity_gain" if len(items) == 1 else "controller.velocity_gain[{}]"
     return tuple(number(g, key.format(i), positive=True) for i, g in enumerate(items))
 

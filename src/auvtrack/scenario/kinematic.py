@@ -114,6 +114,10 @@ class Scenario:
                               f"{type(self.thrusters).__name__}")
         if self.dynamics is not None and not isinstance(self.dynamics, Dynamics):
             raise ConfigError("vehicle.dynamics", f"expected Dynamics or None, got {type(self.dynamics).__name__}")
+        k = len(self.actuation.actuated)
+        if self.dynamics is not None and len(self.dynamics.velocity_gain) not in (1, k):
+            raise ConfigError("controller.velocity_gain", f"expected one number or {k} (one per actuated velocity), "
+                              f"got {len(self.dynamics.velocity_gain)}")
         if self.dynamics is not None and self.dynamics.rate is not None:
             check_rate(self.dynamics.rate, max(self.gain) + max(self.dynamics.velocity_gain), "Lambda + K_v",
                        self.simulation.t_final)
