@@ -224,3 +224,9 @@ def test_every_field_of_the_spec_refuses_hostile_values_with_a_file_key(thruster
                 dataclasses.replace(spec, **{name: value})
             except ConfigError as err:
                 assert err.key.startswith(SECTIONS) and "\n" not in str(err), (name, value, err)
+
+
+def test_an_empty_gain_list_with_a_rate_is_a_config_error():
+    """The rate's bound reads max(Lambda): an empty gain list must still end in the gain's own refusal."""
+    err = refusal(lambda: from_document(document("exercise3-dynamic", controller={"gain": [], "rate": 10.0})))
+    assert err.key == "controller.gain"

@@ -267,7 +267,7 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
 
     ini = top.table("initial")
     pose = ini.vector("position", 3, [0.0, 0.0, 0.0]) + ini.vector("attitude", 3, [0.0, 0.0, 0.0])
-    dynamics = read_dynamics(veh, ctl, ini, read_thrusters(veh), max(float(g) for g in gains))
+    dynamics = read_dynamics(veh, ctl, ini, read_thrusters(veh), max((float(g) for g in gains), default=None))
     veh.finish()
     ctl.finish({k: "only with controller.type = 'depth-heading' (the autopilot; without type, the controller is "
                    "the kinematic law)" for k in DEPTH_HEADING_KEYS if k not in ("type", "rate")})
