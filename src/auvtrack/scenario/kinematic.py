@@ -20,7 +20,8 @@ from auvtrack.kinematics.plant import KinematicPlant
 from auvtrack.kinematics.thrusters import ThrustAnalysis
 from auvtrack.references import LectureProgramSpiral, Reference
 from auvtrack.rules import check_magnitude, vector
-from auvtrack.scenario.dynamics import Dynamics, read_dynamics
+from auvtrack.scenario.autopilot import DEPTH_HEADING_KEYS
+from auvtrack.scenario.dynamics import Dynamics, check_rate, read_dynamics
 from auvtrack.scenario.schema import Table
 from auvtrack.scenario.sections import read_current, read_parameters, read_reference, read_thrusters, read_vehicle
 from auvtrack.scenario.settings import TOP_KEYS, SimulationSettings, read_simulation
@@ -105,6 +106,21 @@ class Scenario:
         if self.as_printed and not isinstance(self.reference, LectureProgramSpiral):
             raise ConfigError("controller.as_printed", "the lecture program's ref_traj is path = 'spiral' with "
                               "attitude = 'look-at' (a LectureProgramSpiral)")
+        for name in ("name", "description"):
+            if not isinstance(getattr(self, name), str):
+                raise ConfigError(name, f"expected a string, got {getattr(self, name)!r}")
+        if self.thrusters is not None and not isinstance(self.thrusters, ThrustAnalysis):
+            raise ConfigError("vehicle.thruster", f"expected a ThrustAnalysis or None, got "
+                              f"{type(self.thrusters).__name__}")
+        if self.dynamics is not None and not isinstance(self.dynamics, Dynamics):
+            raise ConfigError("vehicle.dynamics", f"expected Dynamics or None, got {type(self.dynamics).__name__}")
+        k = len(self.actuation.actuated)
+        if self.dynamics is not None and len(self.dynamics.velocity_gain) not in (1, k):
+            raise ConfigError("controller.velocity_gain", f"expected one number or {k} (one per actuated velocity), "
+                              f"got {len(self.dynamics.velocity_gain)}")
+        if self.dynamics is not None and self.dynamics.rate is not None:
+            check_rate(self.dynamics.rate, max(self.gain) + max(self.dynamics.velocity_gain), "Lambda + K_v",
+                       self.simulation.t_final)
         self.controller()  # the law's own preconditions
         self.check_signals()
 
@@ -251,10 +267,11 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
 
     ini = top.table("initial")
     pose = ini.vector("position", 3, [0.0, 0.0, 0.0]) + ini.vector("attitude", 3, [0.0, 0.0, 0.0])
-    dynamics = read_dynamics(veh, ctl, ini, read_thrusters(veh))
+    dynamics = read_dynamics(veh, ctl, ini, read_thrusters(veh), max((float(g) for g in gains), default=None))
     veh.finish()
-    ctl.finish()
-    ini.finish()
+    ctl.finish({k: "only with controller.type = 'depth-heading' (the autopilot; without type, the controller is "
+                   "the kinematic law)" for k in DEPTH_HEADING_KEYS if k not in ("type", "rate")})
+    ini.finish({k: "only with controller.type = 'depth-heading' (the autopilot)" for k in ("ground_velocity",)})
 
     simulation = read_simulation(top.table("simulation"), SimulationSettings())
 

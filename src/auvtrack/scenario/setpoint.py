@@ -23,11 +23,12 @@ from typing import Any
 
 from auvtrack.errors import ConfigError
 from auvtrack.rules import vector
-from auvtrack.scenario.autopilot import DepthHeadingSpec, read_depth_heading
+from auvtrack.scenario.autopilot import MAX_RATE, DepthHeadingSpec, read_depth_heading
 from auvtrack.scenario.schema import Table
 from auvtrack.scenario.sections import read_current
 from auvtrack.scenario.settings import TOP_KEYS, SimulationSettings, read_simulation
 from auvtrack.simulation.blocks import Current
+from auvtrack.vehicles.config import NUMBER_KEYS
 
 __all__ = ["SetpointScenario", "from_document", "VEHICLES", "SIMULATION_DEFAULTS"]
 
@@ -37,6 +38,8 @@ VEHICLES = ("remus100",)
 #: (RK45 needs 3.6 times the evaluations, held back by stability, not accuracy; docs/remus100.md).
 SIMULATION_DEFAULTS = SimulationSettings(method="LSODA", rtol=1e-6, atol=1e-8, max_step=math.inf)
 _NOT_HERE = "not used with controller.type = 'depth-heading'"
+#: Operating points of :meth:`SetpointScenario.check_hold`, by what they depend on.
+_OPERATING: dict[str, tuple[Any, list[float]]] = {}
 
 
 @dataclass(frozen=True)
@@ -94,6 +97,12 @@ class SetpointScenario:
         if not isinstance(self.current, Current):
             raise ConfigError("current", f"expected a current (ConstantCurrent, ExpressionCurrent), got "
                               f"{type(self.current).__name__}")
+        for name in ("name", "description"):
+            if not isinstance(getattr(self, name), str):
+                raise ConfigError(name, f"expected a string, got {getattr(self, name)!r}")
+        if not isinstance(self.velocity_over_ground, bool):
+            raise ConfigError("initial.ground_velocity", f"velocity_over_ground: expected true or false, got "
+                              f"{self.velocity_over_ground!r}")
         pose = vector(self.initial_pose, 6, "initial.position")
         if abs(pose[4]) >= math.radians(89.9):
             raise ConfigError("initial.attitude[1]", "theta must be within +-89.9 deg (J2 is singular at +-90 deg)")
@@ -110,6 +119,68 @@ class SetpointScenario:
             raise ConfigError("vehicle.dynamics.model", f"controller.type = 'depth-heading' flies "
                               f"{', '.join(VEHICLES)}, got {self.vehicle!r}")
         self.model()  # checks current_axes
+        if self.controller.rate is not None:
+            self.check_hold()
+
+    def check_hold(self) -> None:
+        """Refuse a controller rate the run cannot resolve, or whose hold is unstable (:mod:`.autopilots.loop`).
+
+        - ``1 / rate`` not shorter than ``t_final``: the first output would be held for the whole run;
+        - the one-sample map of the loop (the published step, then the plant over 1/rate with the command
+          held), linearised about the cruise the continuous controller reaches by ``t_final``, has an
+          eigenvalue beyond 1: a small error grows every sample (the REMUS 100's published gains: below
+          about 6.5 Hz, where the stern planes beat between their limits). The message gives the lowest
+          stable rate.
+        """
+        from auvtrack.autopilots.loop import STABLE_GROWTH, hold_growth, lowest_stable_rate
+
+        rate, t_final = self.controller.rate, self.simulation.t_final
+        if rate is None:
+            return
+        if rate * t_final <= 1.0:
+            raise ConfigError("controller.rate", f"{rate:g} Hz holds its first output for {1 / rate:g} s, not "
+                              f"shorter than the run (t_final = {t_final:g} s): it must exceed 1 / t_final = "
+                              f"{1 / t_final:g} Hz")
+        plant, operating = self._operating_point()
+        autopilot = self.controller.autopilot()
+        growth = hold_growth(plant, autopilot, operating, t_final)
+        if growth > STABLE_GROWTH:
+            low = lowest_stable_rate(plant, autopilot, operating, rate, MAX_RATE, t_final)
+            raise ConfigError("controller.rate", f"{rate:g} Hz is too slow for this autopilot: with its output "
+                              f"held for 1/rate s a small error grows {growth:.3g} times a sample (the loop "
+                              f"linearised about its cruise at t = {t_final:g} s), so the fins would beat between "
+                              f"their limits; stable from {low:.3g} Hz (published: 50)")
+
+    def substeps(self) -> int:
+        """RK4 steps per sample of the sampled run (:func:`auvtrack.simulation.held.substeps`); 1 if continuous."""
+        from auvtrack.simulation.held import fastest_rate, substeps
+
+        if self.controller.rate is None:
+            return 1
+        plant, operating = self._operating_point()
+        n = len(plant.state_names)
+        x = operating[:n]
+        return substeps(1.0 / self.controller.rate, fastest_rate(plant.rhs, 0.0, x, x[12:15]))
+
+    def _operating_point(self) -> tuple[Any, list[float]]:
+        """The plant and the continuous loop's state at ``t_final`` (15 + 7): the cruise the hold is judged at.
+
+        Loose tolerances (rtol 1e-3: a linearisation point); cached on what it depends on, not the rate.
+        """
+        spec = replace(self.controller, rate=None)
+        key = repr((spec, self.current.describe(), self.initial_pose, self.initial_velocity, self.velocity_over_ground,
+                    self.initial_actuators, self.current_axes, self.vehicle, self.simulation.t_final))
+        if key not in _OPERATING:
+            from auvtrack.simulation.core import solve
+
+            loop = replace(self, controller=spec, simulation=SIMULATION_DEFAULTS).closed_loop()
+            x0 = loop.initial_state(self.initial_pose)
+            run = solve(loop, x0, self.simulation.t_final, self.simulation.t_final, method="LSODA", rtol=1e-3,
+                        atol=1e-5, max_step=math.inf, max_wall_time=5.0)
+            if len(_OPERATING) > 64:
+                _OPERATING.clear()
+            _OPERATING[key] = (loop.plant, [float(v) for v in run.states[-1]])
+        return _OPERATING[key]
 
     def model(self):
         """Fossen's REMUS 100 with this scenario's current convention."""
@@ -171,14 +242,16 @@ class SetpointScenario:
             "initial_actuators": list(self.initial_actuators),
             "document": self.document,
             "simulation": {"t_final": sim.t_final, "rtol": sim.rtol, "atol": sim.atol, "sample": sim.sample,
-                           "method": "RK4 per sample (zero-order hold)" if self.controller.rate else sim.method,
+                           "method": "RK4 sub-steps per sample (zero-order hold)" if self.controller.rate
+                           else sim.method,
                            "max_steps": sim.max_steps, "max_step": max_step, "max_wall_time": sim.max_wall_time},
         }
 
     def describe_lines(self) -> list[str]:
         """What ``auvtrack check`` prints about the controller and the vehicle."""
         c = self.controller
-        timing = (f"sampled at {c.rate:g} Hz with a zero-order hold (one RK4 step per sample)" if c.rate
+        timing = (f"sampled at {c.rate:g} Hz with a zero-order hold ({self.substeps()} RK4 step(s) per sample, each "
+                  "within the plant's fastest time constant)" if c.rate
                   else "in continuous time (its 7 states integrated with the plant's 15)")
         model = self.model()
         fin, rpm = math.degrees(float(model.limits[0])), float(model.limits[2])
@@ -208,7 +281,7 @@ def from_document(document: dict, name: str = "scenario") -> SetpointScenario:
     dyn = veh.table("dynamics", required=True)
     vehicle = dyn.string("model", choices=VEHICLES)
     current_axes = dyn.string("current_axes", "yaw", choices=("yaw", "full"))
-    dyn.finish()
+    dyn.finish({k: f"{_NOT_HERE} (it flies the built-in {vehicle} with its published numbers)" for k in NUMBER_KEYS})
     veh.finish({k: f"{_NOT_HERE} (the autopilot controls the hull centre's depth and heading through the "
                    "vehicle's own fins and propeller)"
                 for k in ("control_point", "controlled", "actuated", "thrusters", "thruster")})
