@@ -59,8 +59,6 @@ def test_steering_is_judged_by_a_condition_number_that_mass_leaves_alone(setup):
     check_steering(actuation, model, scaled, b, factors={"mass": 1e4})  # a wrong model, not a singular one
 
 
-@pytest.mark.xfail(strict=True, reason="dynamics/stages.py (not this branch's) still refuses on det(L M^-1 G) < "
-                   "1e-12 with key vehicle.thruster; see the report for the one-line change")
 def test_a_100_tonne_vehicle_and_a_heavy_controller_model_in_a_file_are_accepted():
     doc = document("exercise3-dynamic", vehicle={"thrusters": "four-thruster"})
     doc["vehicle"]["dynamics"] = {"mass": 1e5, "inertia": [1e4, 1e5, 1e5], "r_g": [0.0, 0.0, 0.02],

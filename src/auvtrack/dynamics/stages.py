@@ -21,6 +21,7 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
+from auvtrack.checks.steering import MAX_CONDITION
 from auvtrack.dynamics import velocity_law
 from auvtrack.dynamics.computed_torque import ComputedTorque, force_basis
 from auvtrack.errors import ConfigError, NotRealizableError
@@ -72,7 +73,7 @@ class VelocityStage:
         self.torque = ComputedTorque(a, velocity_gain, model.mass_matrix, basis)
         self.velocity_gain = tuple(float(v) for v in self.torque.gain)
         lmg = self.torque.system(_rest_coupling(a))[1]
-        if abs(np.linalg.det(lmg)) < 1e-12 * max(1.0, np.abs(lmg).max()) ** lmg.shape[0]:
+        if not np.all(np.isfinite(lmg)) or np.linalg.cond(lmg) > MAX_CONDITION:  # scale-free (a 100 t vehicle)
             raise NotRealizableError("vehicle.thruster", "the thrusters cannot steer the actuated velocities "
                                      f"({a.actuated_names}): L M^-1 G is singular (D3)")
         self._law = velocity_law.DynamicLaw(a, law.gain, self.velocity_gain, model.mass_matrix_inv, basis)  # D1-D3
