@@ -20,7 +20,8 @@ from numpy.typing import NDArray
 
 from auvtrack.simulation.compiled import statement
 
-__all__ = ["pack", "forces", "relative_acceleration", "SIZE", "MASS", "MASS_INV", "D_LIN", "D_QUAD", "RESTORING"]
+__all__ = ["pack", "forces", "relative_acceleration", "restoring", "quadratic", "SIZE", "MASS", "MASS_INV", "D_LIN",
+           "D_QUAD", "RESTORING"]
 
 #: Offsets in a packed model and its length.
 MASS, MASS_INV, D_LIN, D_QUAD, RESTORING = 0, 36, 72, 108, 144
@@ -50,6 +51,39 @@ def pack(mass: NDArray, mass_inv: NDArray, d_lin: NDArray, d_quad: NDArray, dw: 
 
 
 @statement
+def restoring(dw, gx, gy, gz, cf, sf, ct, st):
+    """g(eta): restoring forces and moments of weight at r_g and buoyancy at r_b, body axes (N, N m), a 6-tuple.
+
+    ``dw = W - B`` (N), ``(gx, gy, gz) = W r_g - B r_b`` (N m); ``cf, sf, ct, st``: cos and sin of roll and pitch.
+    The equations of motion carry it on the left-hand side (``M nu_dot + C nu + D nu + g = tau``).
+    """
+    return (dw * st, -dw * ct * sf, -dw * ct * cf, -gy * ct * cf + gz * ct * sf, gz * st + gx * ct * cf,
+            -gx * ct * sf - gy * st)
+
+
+@statement
+def quadratic(Q, o, u, v, w, p, q, r):
+    """``(sum_jk Q[i, j, k] nu_j nu_k)_i`` for the (6, 6, 6) array packed row-major at Q[o:]: a 6-tuple.
+
+    ``C(nu) nu`` of a model whose C is given by its values on the unit vectors (``Q[i, j, k] = C(e_j)[i, k]``),
+    as the REMUS 100's, whose published C_A has entries zeroed that Theorem 3.2 would keep.
+    """
+    n = (u, v, w, p, q, r)
+    out0 = out1 = out2 = out3 = out4 = out5 = 0.0
+    for j in range(6):
+        for k in range(6):
+            nn = n[j] * n[k]
+            b = o + 6 * j + k
+            out0 += Q[b] * nn
+            out1 += Q[b + 36] * nn
+            out2 += Q[b + 72] * nn
+            out3 += Q[b + 108] * nn
+            out4 += Q[b + 144] * nn
+            out5 += Q[b + 180] * nn
+    return (out0, out1, out2, out3, out4, out5)
+
+
+@statement
 def forces(P, o, cf, sf, ct, st, u, v, w, p, q, r):
     """``C(nu) nu + D(nu) nu + g(eta)`` of the model packed at P[o:], body axes (N, N m), a 6-tuple."""
     n = (u, v, w, p, q, r)
@@ -64,9 +98,7 @@ def forces(P, o, cf, sf, ct, st, u, v, w, p, q, r):
     c = (q * a2 - r * a1, r * a0 - p * a2, p * a1 - q * a0,
          v * a2 - w * a1 + q * b2 - r * b1, w * a0 - u * a2 + r * b0 - p * b2, u * a1 - v * a0 + p * b1 - q * b0)
     k = o + RESTORING
-    dw, gx, gy, gz = P[k], P[k + 1], P[k + 2], P[k + 3]
-    g = (dw * st, -dw * ct * sf, -dw * ct * cf, -gy * ct * cf + gz * ct * sf, gz * st + gx * ct * cf,
-         -gx * ct * sf - gy * st)
+    g = restoring(P[k], P[k + 1], P[k + 2], P[k + 3], cf, sf, ct, st)
     return (_row(P, o, 0, n, c[0], g[0]), _row(P, o, 1, n, c[1], g[1]), _row(P, o, 2, n, c[2], g[2]),
             _row(P, o, 3, n, c[3], g[3]), _row(P, o, 4, n, c[4], g[4]), _row(P, o, 5, n, c[5], g[5]))
 

@@ -14,6 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from auvtrack.kinematics.rotations import skew
+from auvtrack.vehicles.forces import restoring
 
 __all__ = ["rigid_body_mass", "coriolis_from_mass", "restoring_forces", "restoring_entries"]
 
@@ -94,16 +95,12 @@ def restoring_forces(attitude: ArrayLike, weight: float, buoyancy: float, r_g: A
 
 def restoring_entries(phi: float, theta: float, weight: float, buoyancy: float,
                       r_g: tuple[float, float, float], r_b: tuple[float, float, float]) -> tuple[float, ...]:
-    """:func:`restoring_forces` on floats (roll and pitch in rad, r_g and r_b as 3 floats): 6 floats, N and N m."""
-    sf, cf, st, ct = math.sin(phi), math.cos(phi), math.sin(theta), math.cos(theta)
+    """:func:`restoring_forces` on floats (roll and pitch in rad, r_g and r_b as 3 floats): 6 floats, N and N m.
+
+    The statement :func:`auvtrack.vehicles.forces.restoring` (compiled), on this body's numbers.
+    """
     xg, yg, zg = r_g
     xb, yb, zb = r_b
     w, b = weight, buoyancy
-    return (
-        (w - b) * st,
-        -(w - b) * ct * sf,
-        -(w - b) * ct * cf,
-        -(yg * w - yb * b) * ct * cf + (zg * w - zb * b) * ct * sf,
-        (zg * w - zb * b) * st + (xg * w - xb * b) * ct * cf,
-        -(xg * w - xb * b) * ct * sf - (yg * w - yb * b) * st,
-    )
+    return restoring(w - b, xg * w - xb * b, yg * w - yb * b, zg * w - zb * b, math.cos(phi), math.sin(phi),
+                     math.cos(theta), math.sin(theta))

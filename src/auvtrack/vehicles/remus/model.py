@@ -39,6 +39,7 @@ from auvtrack.errors import ConfigError
 from auvtrack.kinematics.products import body_current_rate, rotate_back
 from auvtrack.kinematics.rotations import j1_entries
 from auvtrack.rules import finite_floats
+from auvtrack.vehicles.forces import quadratic
 from auvtrack.vehicles.hull import CrossFlowDrag, hull_lift_drag, spheroid_k_factors
 from auvtrack.vehicles.remus.fins import Fin
 from auvtrack.vehicles.remus.propeller import Propeller
@@ -130,7 +131,8 @@ class Remus100:
             basis[j] = coriolis_from_mass(self.rigid_body_mass, e) + c_a
         # shape (36, 6): C(nu) = (basis @ nu).reshape(6, 6)
         self._coriolis_basis = np.ascontiguousarray(basis.reshape(6, 36).T)
-        self._coriolis_nu = _compile_quadratic(basis)
+        # Q[i, j, k] = C(e_j)[i, k], row-major: C(nu) nu for the compiled quadratic form (vehicles.forces)
+        self._quadratic = np.ascontiguousarray(basis.transpose(1, 0, 2)).ravel()
 
         # Linear damping from time constants (surge, sway, heave: 20 s; yaw: 1 s)
         # and damping ratios (roll 0.3, pitch 0.8) at the restoring frequencies.
@@ -281,7 +283,8 @@ class Remus100:
         y_cf, n_cf = self.cross_flow(vr, r)
         fade = math.exp(-3.0 * speed)
         d = self._damping
-        c0, c1, c2, c3, c4, c5 = self._coriolis_nu(ur, vr, wr, p, q, r)
+        c0, c1, c2, c3, c4, c5 = quadratic(self._quadratic, 0, float(ur), float(vr), float(wr), float(p), float(q),
+                                           float(r))
         g0, g1, g2, g3, g4, g5 = self._restoring(eta[3], eta[4])
         return [x_h - fade * d[0] * ur - c0 - g0, y_cf - fade * d[1] * vr - c1 - g1, z_h - d[2] * wr - c2 - g2,
                 -d[3] * p - c3 - g3, -d[4] * q - c4 - g4, n_cf - d[5] * r - c5 - g5]
@@ -360,29 +363,6 @@ class Remus100:
             rad/s, rad/s, rpm/s.
         """
         return (self.clip_controls(commanded) - np.asarray(actual, dtype=float)) / self.time_constants
-
-
-def _compile_quadratic(basis: NDArray):
-    """``C(nu) nu`` as a compiled function of the six floats of nu, from ``basis[j] = C(e_j)``.
-
-    ``(C(nu) nu)_i = sum_jk C(e_j)[i, k] nu_j nu_k``: the terms with the same
-    pair {j, k} are added and the zero ones left out (17 products for the
-    REMUS 100), written out as straight-line source (as :mod:`._kernel` does).
-    """
-    names = ("u", "v", "w", "p", "q", "r")
-    rows = []
-    for i in range(6):
-        coef: dict[tuple[int, int], float] = {}
-        for j in range(6):
-            for k in range(6):
-                key = (min(j, k), max(j, k))
-                coef[key] = coef.get(key, 0.0) + float(basis[j, i, k])
-        terms = [f"{c!r}*{names[j]}*{names[k]}" for (j, k), c in sorted(coef.items()) if c != 0.0]
-        rows.append(" + ".join(terms) or "0.0")
-    src = "def coriolis_nu(u, v, w, p, q, r):\n    return (" + ", ".join(rows) + ")\n"
-    namespace: dict = {}
-    exec(compile(src, "<auvtrack.vehicles.remus.model>", "exec"), namespace)  # our own generated code
-    return namespace["coriolis_nu"]
 
 
 def remus100(**options) -> Remus100:
