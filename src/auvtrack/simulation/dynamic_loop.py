@@ -15,7 +15,6 @@ the input), and :class:`SampledLoop` reports the held values in its outputs.
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Callable
 
 import numpy as np
@@ -23,6 +22,7 @@ from numpy.typing import NDArray
 from scipy.integrate import OdeSolution
 
 from auvtrack.simulation.core import Trajectory, sample_times
+from auvtrack.simulation.guard import Guard
 from auvtrack.simulation.integrate import integrate
 from auvtrack.simulation.loop import ClosedLoop
 
@@ -108,18 +108,15 @@ def solve_sampled(loop: SampledLoop, x0, t_final: float, sample: float, *, max_s
     n = max(1, math.ceil(t_final / period - 1e-9))
     ts, pieces = [0.0], []
     nfev = steps = 0
-    status, message, t_end = "ok", "completed", 0.0
-    start = time.perf_counter()
+    guard = Guard(max_wall_time, max_steps, budget_hint="raise simulation.max_wall_time, or lower controller.rate",
+                  steps_hint="lower controller.rate or shorten the run")
+    what = "steps over the controller's samples"
     rhs = loop.plant.rhs
     for k in range(n):
         a, b = k * period, min((k + 1) * period, t_final)
-        left = start + max_wall_time - time.perf_counter()
-        if left <= 0 or steps >= max_steps:
-            status = "failed"
-            message = (_budget_message(max_wall_time, a, steps) if left <= 0 else
-                       f"step limit reached: {max_steps} steps by t = {a:.6g} s (lower controller.rate or "
-                       "shorten the run)")
+        if not guard.go_on(a, steps, what=what):  # the step limit and the budget, between intervals
             break
+        left = guard.left
         u = loop.control(a, x.tolist())
         run = integrate(lambda t, y, u=u: rhs(t, y.tolist(), u), (a, b), x, max_steps=max_steps - steps,
                         max_wall_time=left, **kwargs)
@@ -128,20 +125,16 @@ def solve_sampled(loop: SampledLoop, x0, t_final: float, sample: float, *, max_s
         if run.solution is not None:
             ts.extend(run.solution.ts[1:].tolist())
             pieces.extend(run.solution.interpolants)
-            t_end = run.t_end
-            x = run.solution(t_end)
+            guard.t_end = run.t_end
+            x = run.solution(run.t_end)
         if run.status != "ok":
-            status, message = run.status, run.message
-            if message.startswith("time budget reached"):  # it was given what was left: state the whole budget
-                message = _budget_message(max_wall_time, run.t_end, steps)
+            guard.status, guard.message = run.status, run.message
+            if run.message.startswith("time budget reached"):  # it was given what was left: state the whole budget
+                guard.message = guard.budget_message(run.t_end, steps, what)
             break
-    wall = time.perf_counter() - start
+    wall = guard.wall_time
+    t_end, status, message = guard.t_end, guard.status, guard.message
     solution = OdeSolution(ts, pieces)
     loop.dense = solution
     t = sample_times(t_end, sample)
     return Trajectory(t, solution(t).T, solution, t_end, status, message, nfev, steps, wall)
-
-
-def _budget_message(max_wall_time: float, t: float, steps: int) -> str:
-    return (f"time budget reached: {max_wall_time:g} s of integration by t = {t:.6g} s ({steps} steps over the "
-            "controller's samples; raise simulation.max_wall_time, or lower controller.rate)")

@@ -32,7 +32,6 @@ output interval is a whole number of holds).
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Callable
 
 import numpy as np
@@ -40,6 +39,7 @@ from numpy.typing import NDArray
 
 from auvtrack.errors import SimulationFailed
 from auvtrack.simulation.core import Trajectory, sample_times
+from auvtrack.simulation.guard import Guard
 
 __all__ = ["solve_held", "substeps", "fastest_rate", "rk4_steps", "Nodes"]
 
@@ -137,11 +137,9 @@ def solve_held(loop, x0, t_final: float, sample: float, *, max_wall_time: float 
     rhs = loop.plant.rhs
     x = [float(v) for v in np.asarray(x0, dtype=float)]
     ts, xs = [0.0], [x]
-    status, message = "ok", "completed"
-    start = time.perf_counter()
-    deadline = start + max_wall_time
+    guard = Guard(max_wall_time, pitch_limit=pitch_limit, progress=progress)
     k, m, nfev = 0, 1, 0
-    try:
+    with guard.watching():
         for k in range(n):
             a, b = k * period, min((k + 1) * period, t_final)
             u = loop.control(a, x)
@@ -154,28 +152,13 @@ def solve_held(loop, x0, t_final: float, sample: float, *, max_wall_time: float 
                 raise SimulationFailed(f"the state is not finite at t = {b:.6g} s")
             ts.append(b)
             xs.append(x)
-            if abs(x[4]) >= pitch_limit:
-                status, message = "failed", (f"gimbal lock: theta reached {math.degrees(x[4]):.4g} deg at "
-                                             f"t = {b:.6g} s (J2 is singular at theta = +-90 deg)")
+            if guard.gimbal_lock(x[4], b) or not guard.go_on(b, k + 1, more=k + 1 < n, what="samples"):
                 break
-            if time.perf_counter() > deadline and k + 1 < n:
-                status, message = "failed", (f"time budget reached: {max_wall_time:g} s of integration by "
-                                             f"t = {b:.6g} s (raise simulation.max_wall_time)")
-                break
-            if progress is not None:
-                progress(b)
-    except SimulationFailed as exc:
-        status, message = "failed", str(exc)
-    except (ArithmeticError, ValueError) as exc:
-        status, message = "failed", f"evaluation failed after t = {ts[-1]:.6g} s: {exc}"
-    except KeyboardInterrupt as exc:
-        who = f"by {exc.args[0]}" if exc.args and str(exc.args[0]).startswith("SIG") else "by the user"
-        status, message = "interrupted", f"interrupted {who} at t = {ts[-1]:.6g} s"
-    wall = time.perf_counter() - start
+    wall = guard.wall_time
     dense = Nodes(np.array(ts), np.array(xs))
     t_end = ts[-1]
     t = sample_times(t_end, sample)
-    return Trajectory(t, dense(t).T, dense, t_end, status, message, nfev, len(ts) - 1, wall)
+    return Trajectory(t, dense(t).T, dense, t_end, guard.status, guard.message, nfev, len(ts) - 1, wall)
 
 
 def rk4_steps(rhs: Callable, a: float, b: float, x: list[float], u, m: int) -> list[float]:

@@ -9,7 +9,6 @@ when it fails or is interrupted with Ctrl-C, which ``solve_ivp`` cannot.
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -17,7 +16,7 @@ import numpy as np
 from scipy.integrate import BDF, DOP853, LSODA, RK23, RK45, OdeSolution, Radau
 from scipy.optimize import brentq
 
-from auvtrack.errors import SimulationFailed
+from auvtrack.simulation.guard import Guard
 
 __all__ = ["METHODS", "Integration", "integrate"]
 
@@ -48,12 +47,6 @@ class Integration:
     message: str
     nfev: int
     steps: int
-
-
-def gimbal_lock_message(theta: float, t_end: float) -> str:
-    """What a run stopped at gimbal lock says: the pitch limit reached, ``theta`` (rad), at ``t_end`` (s)."""
-    return (f"gimbal lock: theta reached {math.degrees(theta):.4g} deg at t = {t_end:.6g} s "
-            "(J2 is singular at theta = +-90 deg)")
 
 
 def _past_limit(t, piece, sign, limit):
@@ -106,46 +99,29 @@ def integrate(
     t0, tf = float(t_span[0]), float(t_span[1])
     ts = [t0]
     pieces = []
-    status, message, t_end = "ok", "completed", t0
     solver = None
-    deadline = time.perf_counter() + max_wall_time
-    try:
+    guard = Guard(max_wall_time, max_steps, pitch_limit, progress,
+                  budget_hint="raise simulation.max_wall_time, or try a smaller gain or a smoother reference",
+                  steps_hint="a stiff problem? try a smaller gain, looser tolerances or method = 'Radau'")
+    guard.t_end = t0
+    with guard.watching():
         solver = METHODS[method](fun, t0, np.asarray(x0, dtype=float), tf, rtol=rtol, atol=atol, max_step=max_step)
         while solver.status == "running":
             t_prev = solver.t
             step_message = solver.step()
             if solver.status == "failed":
-                status, message = "failed", f"solver failed at t = {solver.t:.6g} s: {step_message}"
+                guard.fail(f"solver failed at t = {solver.t:.6g} s: {step_message}")
                 break
             piece = solver.dense_output()
             ts.append(solver.t)
             pieces.append(piece)
-            t_end = solver.t
-            if abs(solver.y[4]) >= pitch_limit:
+            guard.t_end = solver.t
+            if abs(solver.y[4]) >= pitch_limit:  # the exact time J2 went singular, from the dense output
                 sign = math.copysign(1.0, solver.y[4])
-                t_end = brentq(_past_limit, t_prev, solver.t, args=(piece, sign, pitch_limit), xtol=1e-12)
-                status = "failed"
-                message = gimbal_lock_message(sign * pitch_limit, t_end)
+                t_lock = brentq(_past_limit, t_prev, solver.t, args=(piece, sign, pitch_limit), xtol=1e-12)
+                guard.gimbal_lock(sign * pitch_limit, t_lock)
                 break
-            if len(pieces) >= max_steps and solver.status == "running":
-                status = "failed"
-                message = (f"step limit reached: {max_steps} steps by t = {t_end:.6g} s (a stiff problem? try a "
-                           "smaller gain, looser tolerances or method = 'Radau')")
+            if not guard.go_on(solver.t, len(pieces), more=solver.status == "running"):
                 break
-            if time.perf_counter() > deadline and solver.status == "running":
-                status = "failed"
-                message = (f"time budget reached: {max_wall_time:g} s of integration by t = {t_end:.6g} s "
-                           f"({len(pieces)} steps; raise simulation.max_wall_time, or try a smaller gain or a "
-                           "smoother reference)")
-                break
-            if progress is not None:
-                progress(solver.t)
-    except SimulationFailed as exc:
-        status, message = "failed", str(exc)
-    except (ArithmeticError, ValueError) as exc:  # e.g. a reference expression out of its domain
-        status, message = "failed", f"evaluation failed after t = {t_end:.6g} s: {exc}"
-    except KeyboardInterrupt as exc:
-        who = f"by {exc.args[0]}" if exc.args and str(exc.args[0]).startswith("SIG") else "by the user"
-        status, message = "interrupted", f"interrupted {who} at t = {t_end:.6g} s"
     solution = OdeSolution(ts, pieces) if pieces else None
-    return Integration(solution, t_end, status, message, solver.nfev if solver else 0, len(pieces))
+    return Integration(solution, guard.t_end, guard.status, guard.message, solver.nfev if solver else 0, len(pieces))

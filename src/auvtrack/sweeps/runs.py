@@ -16,7 +16,7 @@ from typing import Any
 
 from auvtrack.errors import ConfigError
 from auvtrack.simulation import interrupts
-from auvtrack.simulation.integrate import gimbal_lock_message
+from auvtrack.simulation.guard import gimbal_lock_message
 from auvtrack.sweeps.spec import SweepSpec
 
 __all__ = ["run_one", "run_chunk", "warm_up", "KernelReady", "flatten_metrics", "STATUSES", "END_COLUMNS", "ENGINES"]
