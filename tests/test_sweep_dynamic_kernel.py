@@ -103,3 +103,35 @@ seed = 3
         for c in ("position_error_m.final", "position_error_m.max_last_90pct", "thrust.peak_fraction",
                   "thrust.time_saturated_s"):
             assert a[c] == pytest.approx(b[c], rel=1e-6, abs=1e-9), c
+
+
+def _lagged_text() -> str:
+    """exercise3-dynamic with its four thrusters as tables, three of them lagged (0.05, 0.1, 0.2 s), one not."""
+    from auvtrack.kinematics.thrusters import PRESETS
+
+    tables = []
+    for thruster, lag in zip(PRESETS["four-thruster"], (0.05, 0.0, 0.1, 0.2)):
+        tables.append(f"[[vehicle.thruster]]\nposition = {list(thruster.position)}\ndirection = "
+                      f"{list(thruster.direction)}\nmax_thrust = {thruster.max_thrust}\nmin_thrust = "
+                      f"{thruster.min_thrust}\ntime_constant = {lag}\n")
+    return TEXT.replace("[vehicle.dynamics]", "\n".join(tables) + "\n[vehicle.dynamics]")
+
+
+def test_thruster_lags_are_states_of_the_compiled_loop_as_of_the_python_one():
+    sc = scenario(_lagged_text())
+    loop = sc.closed_loop()
+    assert len(loop.initial_state(list(sc.initial_pose))) == 15  # 12 + the three lagged thrusters
+    assert dynamic_kernel.supports(sc) is None
+    loop, _, ip, fp = unlimited(sc)
+    rng = np.random.default_rng(5)
+    for _ in range(100):
+        x = np.concatenate([rng.normal(0, 3, 3), rng.uniform(-1, 1, 2), rng.uniform(-4, 4, 1),
+                            rng.normal(0, 0.5, 6), rng.uniform(-20, 25, 3)])
+        t = rng.uniform(0, 200)
+        got, within = dynamic_kernel.rhs(t, x, ip, fp)
+        assert within
+        np.testing.assert_allclose(got, loop(t, x), rtol=1e-10, atol=1e-10)
+
+
+def test_a_whole_run_with_lagged_thrusters_takes_scipys_steps():
+    assert_compiled_run_is_simulates(scenario(_lagged_text(), t_final=30.0), dynamic_kernel.pack, atol=1e-9)

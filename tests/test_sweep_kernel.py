@@ -153,27 +153,27 @@ seed = 1
                 assert value == b[key], key
 
 
-def test_an_edited_sibling_makes_the_kernels_that_hold_its_code_newer(tmp_path):
-    import os
+def test_an_edited_statement_clears_the_caches_that_may_hold_its_code(tmp_path):
+    """Numba hashes a function's own file only: an edit of any compiled file must clear every cache of them."""
+    from auvtrack.simulation.compiled_cache import DIGEST_FILE, SOURCES, freshen
 
-    from auvtrack.sweeps._cache import USES, freshen
-
-    for name in {n for target, used in USES for n in (target, *used)}:
+    for name in SOURCES:
         (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
-        (tmp_path / name).write_text("")
-        os.utime(tmp_path / name, (1000.0, 1000.0))
-    kernels = ("sweeps/_kernel_numba.py", "sweeps/_dynamic_numba.py", "sweeps/_integrator_numba.py")
-    for edited in ("sweeps/_trig_numba.py", "kinematics/products.py"):  # the sine and cosine; a library statement
-        os.utime(tmp_path / edited, (2000.0, 2000.0))
-        freshen(tmp_path)
-        for target in kernels:
-            assert (tmp_path / target).stat().st_mtime > 2000.0, (edited, target)
-        for name in kernels:
-            os.utime(tmp_path / name, (1000.0, 1000.0))
-        os.utime(tmp_path / edited, (1000.0, 1000.0))
-    before = {n: (tmp_path / n).stat().st_mtime for n in kernels}
-    freshen(tmp_path)  # nothing newer: nothing touched
-    assert {n: (tmp_path / n).stat().st_mtime for n in before} == before
+        (tmp_path / name).write_text(f"# {name}\n")
+    cache = tmp_path / "sweeps" / "__pycache__"
+    cache.mkdir()
+    stale = [cache / "_integrator_numba.integrate_block-122.py311.nbi",
+             cache / "_integrator_numba.integrate_block-122.py311.1.nbc"]
+    other = cache / "bulk.cpython-311.pyc"  # not Numba's: kept
+    for path in (*stale, other):
+        path.write_text("")
+    assert freshen(tmp_path, force=True) == 2 and not any(p.exists() for p in stale) and other.exists()
+    assert (cache / DIGEST_FILE).is_file()
+    for path in stale:
+        path.write_text("")  # compiled again, from the same sources
+    assert freshen(tmp_path, force=True) == 0 and all(p.exists() for p in stale)
+    (tmp_path / "kinematics" / "products.py").write_text("# edited\n")  # a statement the kernel inlines
+    assert freshen(tmp_path, force=True) == 2 and not any(p.exists() for p in stale)
 
 
 def test_the_kernels_say_why_they_cannot_make_an_autopilot_run():

@@ -17,9 +17,18 @@ from collections.abc import Callable
 
 from numba import njit
 
+from auvtrack.simulation.compiled_cache import freshen
+
 __all__ = ["statement"]
+
+freshen()  # before anything compiled is loaded from the disk cache
 
 
 def statement(function: Callable) -> Callable:
-    """``function`` compiled by Numba (cached, inlined into compiled callers, NumPy's float error model)."""
+    """``function`` compiled by Numba (cached, inlined into compiled callers, NumPy's float error model).
+
+    The first call in a process makes sure no cache holds code of an older edit of any compiled file
+    (:func:`auvtrack.simulation.compiled_cache.freshen`).
+    """
+    freshen()
     return njit(cache=True, error_model="numpy", inline="always")(function)

@@ -18,10 +18,6 @@ import numbers
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from auvtrack.sweeps._cache import freshen
-
-freshen()  # before any kernel is loaded from the disk cache
-
 if TYPE_CHECKING:
     from auvtrack.sweeps.spec import SweepSpec
 

@@ -17,7 +17,7 @@ kinematic kernel's for the law (gains [0:6], r_E [6:9], current [9:12], path
 ``PLANT``, the controller's at ``CONTROL`` (each M, M^-1, D_lin, D_quad as 36
 row-major numbers, W - B, W r_g - B r_b), the force basis G (6 x 6, k columns
 used) at ``BASIS``, the pseudo-inverse (8 x 6), B (6 x 8) and the thrust
-limits (8 + 8) at ``ALLOC``. ``ip``: k [2], controlled [6:12], unactuated
+limits (8 + 8) and the inverse time constants (8; 0: no lag) at ``ALLOC``. ``ip``: k [2], controlled [6:12], unactuated
 [12:18], thrusters [27], actuated [28:34].
 """
 
@@ -34,7 +34,7 @@ from auvtrack.sweeps._trig_numba import sincos
 from auvtrack.vehicles.forces import forces
 
 PLANT, CONTROL, BASIS, ALLOC = 64, 212, 360, 396
-N_FP = 508
+N_FP = 516  #: ALLOC + 120: pseudo-inverse, B, the limits and the inverse time constants
 MAX_THRUSTERS = 8
 #: Scratch space: reference [0:15], bias [20:26], tau [26:32], f [32:40], tau applied [40:46], plant forces
 #: [46:52], current [52:58]; the law's own (:mod:`auvtrack.dynamics.velocity_law`) from 58 on.
@@ -71,22 +71,29 @@ def law(t, x, ip, fp, w):
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def dynamic_rhs(t, x, ip, fp, out, row, w):
-    """``DynamicLoop.__call__``: d/dt of (eta, nu_r), shape (12,), into out[row].
+    """``DynamicLoop.__call__``: d/dt of (eta, nu_r, the lagged thrusters' forces) into out[row].
 
-    Thrusts are the pseudo-inverse allocation of the law's tau; when one leaves
+    Thrust commands are the pseudo-inverse allocation of the law's tau; when one leaves
     its limits (the allocator would then solve a QP) or the law is singular,
-    w[-1] is set and the run must be re-made by ``simulate``.
+    w[-1] is set and the run must be re-made by ``simulate``. A thruster with a time
+    constant applies its state (the force it has reached), the others their command.
     """
     if not law(t, x, ip, fp, w):
         w[w.shape[0] - 1] = 1.0
     nt = ip[27]
     a = ALLOC
+    lagged = 0
     for j in range(nt):
         f = 0.0
         for i in range(6):
             f += fp[a + 6 * j + i] * w[26 + i]
         if not (fp[a + 96 + j] <= f <= fp[a + 104 + j]):
             w[w.shape[0] - 1] = 1.0
+        inv = fp[a + 112 + j]  # 1 / its time constant, or 0: no lag
+        if inv > 0.0:  # a lagged thruster: its force is a state that follows the command (DynamicPlant.rhs)
+            out[row, 12 + lagged] = (f - x[12 + lagged]) * inv
+            f = x[12 + lagged]
+            lagged += 1
         w[32 + j] = f
     for i in range(6):
         s = 0.0
@@ -109,7 +116,7 @@ def dynamic_rhs(t, x, ip, fp, out, row, w):
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def thrust_fraction(t, x, ip, fp, w, out):
     """The largest thrust at (t, x) as a fraction of its limit, ``max(f / max_thrust, f / min_thrust)``
-    over the thrusters with finite limits (``Result.thrust``), or NaN when none has; out (1, 12) scratch.
+    over the thrusters with finite limits (``Result.thrust``), or NaN when none has; out (1, nx) scratch.
 
     Through :func:`dynamic_rhs`: a thrust outside its limits sets w[-1], as in the integration.
     """

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from auvtrack.kinematics.thrusters import time_constants
 from auvtrack.sweeps import _dynamic_numba as layout
 from auvtrack.sweeps.kernel import (
     ATTITUDE_CODES,
@@ -65,8 +66,8 @@ def supports(scenario) -> str | None:
     if [type(s) for s in loop.stages] != [VelocityStage, AllocationStage]:
         return "stages other than velocity law and allocation"
     plant = loop.plant
-    if not plant.thrusters or plant._lagged or len(plant.thrusters) > layout.MAX_THRUSTERS:
-        return "thrusters with lag, none, or more than 8"
+    if not plant.thrusters or len(plant.thrusters) > layout.MAX_THRUSTERS:
+        return "no thrusters, or more than 8"
     return None
 
 
@@ -113,6 +114,8 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     fp[at + 48:at + 96] = config.ravel()
     fp[at + 96:at + 96 + n] = allocation.allocator.lower
     fp[at + 104:at + 104 + n] = allocation.allocator.upper
+    lags = time_constants(plant.thrusters)
+    fp[at + 112:at + 112 + n] = [1.0 / T if T > 0 else 0.0 for T in lags]
     pack_simulation(scenario, ip, fp)
     return np.array(loop.initial_state(scenario.initial_pose), dtype=float), ip, fp
 
@@ -125,10 +128,10 @@ def set_gain(scenario, fp: np.ndarray, gain: np.ndarray) -> None:
 
 
 def rhs(t: float, x: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> tuple[np.ndarray, bool]:
-    """The compiled right-hand side at one state: (d/dt (eta, nu_r), shape (12,); within what it covers)."""
+    """The compiled right-hand side at one state: (d/dt (eta, nu_r, lagged forces), shape (nx,); within its cover)."""
     from auvtrack.sweeps._integrator_numba import W_SIZE
 
-    out = np.empty((1, 12))
+    out = np.empty((1, len(x)))
     w = np.zeros(W_SIZE)
     layout.dynamic_rhs(float(t), np.asarray(x, dtype=float), ip, fp, out, 0, w)
     return out[0], w[-1] == 0.0

@@ -1,0 +1,94 @@
+"""Keep Numba's disk cache of the compiled statements and kernels honest across edits and upgrades.
+
+Numba checks a cached function against the content of its own source file only (a SHA-256 of the
+file, in Numba 0.68), but the kernels hold the code of other files: the integrator inlines the
+right-hand sides, which inline the library's statements (:mod:`auvtrack.simulation.compiled`).
+Edit one statement, or install a release whose statements changed beside an unchanged kernel
+file, and Numba would load the old code without a word. (Touching the files, as this module once
+did, no longer invalidates anything since Numba hashes the content.)
+
+:func:`freshen` keeps one digest of every file in :data:`SOURCES` beside each cache folder they use;
+when the digest differs, it removes the cache files of all of them there, so everything compiled
+from them is compiled again (about a minute for the sweep kernels). It runs once per process, before
+the first statement is made.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from pathlib import Path
+
+__all__ = ["SOURCES", "freshen", "digest", "cache_folders"]
+
+#: Every module whose functions Numba compiles with cache=True, relative to the package: if any of
+#: them changes, the compiled code of all of them may hold a stale copy of it.
+SOURCES = (
+    "kinematics/products.py", "kinematics/rotations.py", "kinematics/velocities.py", "vehicles/forces.py",
+    "dynamics/velocity_law.py", "simulation/compiled.py", "simulation/compiled_cache.py",
+    "sweeps/_trig_numba.py", "sweeps/_kernel_numba.py", "sweeps/_dynamic_numba.py", "sweeps/_steps_numba.py",
+    "sweeps/_integrator_numba.py",
+)
+DIGEST_FILE = "auvtrack-compiled.sha256"
+_done = False
+
+
+def digest(package: Path) -> str:
+    """SHA-256 over the contents of every file of :data:`SOURCES` (a missing one counts as empty)."""
+    h = hashlib.sha256()
+    for name in SOURCES:
+        h.update(name.encode())
+        try:
+            h.update((package / name).read_bytes())
+        except OSError:
+            pass
+    return h.hexdigest()
+
+
+def cache_folders(source: Path) -> list[Path]:
+    """Where Numba may keep the cache of functions defined in ``source``: as its locators choose them.
+
+    ``NUMBA_CACHE_DIR`` (with Numba's sub-folder for the source's folder), the ``__pycache__`` beside
+    the source, and the user-wide cache; only those that exist.
+    """
+    folder = source.resolve().parent
+    sub = f"{folder.name}_{hashlib.sha1(str(folder).encode()).hexdigest()}"  # Numba's get_suitable_cache_subpath
+    candidates = [folder / "__pycache__"]
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        candidates.append(Path(os.environ["NUMBA_CACHE_DIR"]) / sub)
+    candidates.append(Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "numba" / sub)
+    return [c for c in candidates if c.is_dir()]
+
+
+PACKAGE = Path(__file__).resolve().parents[1]
+
+
+def freshen(package: Path = PACKAGE, force: bool = False) -> int:
+    """Remove the cache files of :data:`SOURCES` wherever their digest is not today's; returns how many.
+
+    Once per process unless ``force``. A folder that cannot be written is left as it is.
+    """
+    global _done
+    if _done and not force:
+        return 0
+    _done = True
+    today = digest(package)
+    removed = 0
+    folders: dict[Path, list[str]] = {}
+    for name in SOURCES:
+        for folder in cache_folders(package / name):
+            folders.setdefault(folder, []).append(Path(name).stem)
+    for folder, stems in folders.items():
+        mark = folder / DIGEST_FILE
+        try:
+            if mark.is_file() and mark.read_text().strip() == today:
+                continue
+            for stem in stems:
+                for pattern in (f"{stem}.*.nbi", f"{stem}.*.nbc"):
+                    for path in folder.glob(pattern):
+                        path.unlink()
+                        removed += 1
+            mark.write_text(today + "\n")
+        except OSError:
+            continue
+    return removed
