@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES
 from auvtrack.kinematics.products import euler_rates, rotate
 from auvtrack.kinematics.rotations import j1_entries
-from auvtrack.kinematics.thrusters import configuration_matrix, time_constants
+from auvtrack.kinematics.thrusters import configuration_matrix, thrust_limits, time_constants
 from auvtrack.signals import Signal, signals_for
 
 __all__ = ["DynamicPlant", "FORCE_NAMES"]
@@ -69,6 +69,8 @@ class DynamicPlant:
         lags = time_constants(self.thrusters) if n else np.zeros(0)
         self._lagged = tuple(i for i in range(n) if lags[i] > 0)
         self._inv_lag = tuple(1.0 / lags[i] for i in self._lagged)
+        lower, upper = thrust_limits(self.thrusters) if n else (np.zeros(0), np.zeros(0))
+        self._stops = tuple((float(lower[i]), float(upper[i])) for i in self._lagged)
         # tau = B f as sparse rows: ((j, B_ij), ...) per row i, zeros left out.
         self._b = tuple(tuple((j, float(v)) for j, v in enumerate(row) if v != 0.0) for row in self.configuration)
         self.thrust_names = tuple(f"thrust_{i + 1}" for i in range(n))
@@ -91,10 +93,12 @@ class DynamicPlant:
         return x[:6], x[6:12]
 
     def thrust(self, x: Sequence[float], u: Sequence[float]) -> list[float]:
-        """Force of each thruster (N): its state when lagged, else its command."""
+        """Force of each thruster (N): its state when lagged, held within its limits (a physical stop: the
+        integrator's overshoot of a lag toward a command at the limit is never applied), else its command."""
         f = list(u)
         for k, i in enumerate(self._lagged):
-            f[i] = x[12 + k]
+            lo, hi = self._stops[k]
+            f[i] = min(hi, max(lo, x[12 + k]))
         return f
 
     def tau(self, x: Sequence[float], u: Sequence[float]) -> list[float]:

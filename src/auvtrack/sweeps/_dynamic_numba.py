@@ -92,7 +92,7 @@ def dynamic_rhs(t, x, ip, fp, out, row, w):
         inv = fp[a + 112 + j]  # 1 / its time constant, or 0: no lag
         if inv > 0.0:  # a lagged thruster: its force is a state that follows the command (DynamicPlant.rhs)
             out[row, 12 + lagged] = (f - x[12 + lagged]) * inv
-            f = x[12 + lagged]
+            f = min(fp[a + 104 + j], max(fp[a + 96 + j], x[12 + lagged]))  # its state, within its stops
             lagged += 1
         w[32 + j] = f
     for i in range(6):

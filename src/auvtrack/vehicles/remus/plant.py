@@ -122,11 +122,18 @@ class Remus100Plant:
         rel = self.relative(t, x)
         return rel[:6], rel[6:12]
 
+    def actual(self, x: Sequence[float]) -> list[float]:
+        """The actuators as they act: the lag states (rudder, stern planes rad, propeller rpm) held within their
+        limits, a physical stop (the integrator's overshoot of a lag toward a command at the limit, 4.5e-7 rad
+        at loose tolerances, is never applied)."""
+        lim = self._limits
+        return [min(lim[k], max(-lim[k], x[12 + k])) for k in range(3)]
+
     def rhs(self, t: float, x: Sequence[float], u: Sequence[float]) -> list[float]:
         """dx/dt (15 floats) for the commands ``u = (delta_r, delta_s, n)`` (rad, rad, rpm)."""
         eta, nu = x[:6], x[6:12]
         vc, dvc = self.water(t)
-        acc = self._accel(eta, nu, x[12:15], vc, dvc)
+        acc = self._accel(eta, nu, self.actual(x), vc, dvc)
         cf, sf, ct, st = math.cos(eta[3]), math.sin(eta[3]), math.cos(eta[4]), math.sin(eta[4])
         R = j1_entries(cf, sf, ct, st, math.cos(eta[5]), math.sin(eta[5]))
         uu, v, w, p, q, r = nu
@@ -147,7 +154,7 @@ class Remus100Plant:
         for tk, xk in zip(np.asarray(t, dtype=float).tolist(), states.tolist()):
             r = self.relative(tk, xk)
             rel.append(r)
-            taus.append(model._actuator_tau(xk[6:9], r[6:9], xk[12:15]))
+            taus.append(model._actuator_tau(xk[6:9], r[6:9], self.actual(xk)))
         nu_r = np.array(rel, dtype=float).reshape(len(t), -1)[:, 6:12]
         data.update({name: nu_r[:, i] for i, name in enumerate(VELOCITY_NAMES)})
         data.update({name: states[:, 6 + i] for i, name in enumerate(_GROUND_NAMES)})
@@ -155,7 +162,8 @@ class Remus100Plant:
         tau = np.array(taus, dtype=float).reshape(len(t), 6)
         data.update({name: tau[:, i] for i, name in enumerate(FORCE_NAMES)})
         limits = np.asarray(self._limits)
-        data.update({name: states[:, 12 + i] for i, name in enumerate(ACTUATOR_NAMES[:3])})
+        actual = np.clip(states[:, 12:15], -limits, limits)  # as applied: within the stops (see actual)
+        data.update({name: actual[:, i] for i, name in enumerate(ACTUATOR_NAMES[:3])})
         commanded = np.clip(inputs[:, :3], -limits, limits)
         data.update({name: commanded[:, i] for i, name in enumerate(ACTUATOR_NAMES[3:])})
         return data
