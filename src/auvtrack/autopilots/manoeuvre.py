@@ -58,7 +58,7 @@ def step_response(t: NDArray, y: NDArray, target: float, band: float = 0.02) -> 
     beyond = (y - target) * math.copysign(1.0, step) if step else np.zeros_like(y)
     overshoot = float(max(0.0, beyond.max()) / abs(step) * 100.0) if step else 0.0
     return {"settling_time_s": settle, "overshoot_pct": overshoot, "final_error": float(target - y[-1]),
-            "band": width}
+            "final": float(y[-1]), "band": width}
 
 
 def time_where(t: NDArray, mask: NDArray) -> float:
@@ -113,6 +113,7 @@ def manoeuvre_metrics(data: Mapping[str, NDArray], depth: float, heading: float,
     out: dict = {"band_pct": band * 100.0,
                  "depth_m": step_response(t, data["z"], depth, band),
                  "heading_deg": step_response(t, psi, target, band)}
+    out["heading_deg"]["final"] = math.degrees(heading) - out["heading_deg"]["final_error"]  # on the setpoint's turn
     fins = {}
     for name in ("delta_r", "delta_s"):
         if name in data:
@@ -130,7 +131,9 @@ def manoeuvre_lines(table: Mapping) -> list[tuple[str, str]]:
         if not m:
             continue
         settle = f"{m['settling_time_s']:.1f} s" if m["settling_time_s"] is not None else "not settled"
-        lines.append((f"{what}", f"final error {m['final_error']:.3g} {unit}, settles within {table['band_pct']:g} % "
+        at = f" (at {m['final']:.5g} {unit})" if "final" in m else ""
+        final = f"final error {m['final_error']:.3g} {unit}{at}"
+        lines.append((f"{what}", f"{final}, settles within {table['band_pct']:g} % "
                       f"of the step (+-{m['band']:.3g} {unit}) at {settle}, overshoot {m['overshoot_pct']:.2g} %"))
     for name, f in table.get("fins", {}).items():
         lines.append((f"fin {name}", f"RMS {f['rms_deg']:.2f} deg, peak {f['peak_deg']:.2f} deg, travel "
@@ -141,25 +144,58 @@ def manoeuvre_lines(table: Mapping) -> list[tuple[str, str]]:
 _ACTUATOR_NAMES = {"delta_r": "rudder", "delta_s": "stern planes", "n_rpm": "propeller"}
 
 
+def _peak_value(name: str, value: float) -> str:
+    return f"{value:.4g} rpm" if name == "n_rpm" else f"{math.degrees(value):.3g} deg"
+
+
+def _held(name: str, at: float, saturated: float) -> str:
+    """One actuator's time at its limit: saturated (asked for more), asked for exactly, or both."""
+    label = _ACTUATOR_NAMES.get(name, name)
+    if saturated >= at:
+        return f"{label} {at:.3g} s"
+    if saturated <= 0:
+        return f"{label} {at:.3g} s as commanded (asked for the limit exactly: not saturated)"
+    return f"{label} {at:.3g} s ({saturated:.3g} s of it saturated)"
+
+
 def limit_lines(summary: Mapping) -> list[tuple[str, str]]:
     """``(label, text)`` lines of a run's thrust or actuator use against the limits (``summary.json``'s tables).
 
     For the command line and the report: a run that spent time at its limits says so where it says "ok".
+    Saturated means asked for more than the limit (the command clipped); a command exactly at its limit is said
+    to be so, not saturated. The peaks are given in their units (N, deg, rpm) when the tables hold them.
     """
     lines = []
     duration = float(summary.get("t_end") or 0.0)
     thrust = summary.get("thrust") or {}
     fractions = {k: v for k, v in (thrust.get("peak_fraction_of_limit") or {}).items() if v is not None}
+    newtons = thrust.get("peak_N") or {}
     if fractions:
         worst = max(fractions, key=fractions.__getitem__)
-        lines.append(("thrusters", f"peak {100 * fractions[worst]:.0f} % of a limit ({worst}); saturated "
+        peak = f"; largest |thrust| {max(newtons.values()):.3g} N" if newtons else ""
+        lines.append(("thrusters", f"peak {100 * fractions[worst]:.0f} % of a limit ({worst}){peak}; saturated "
                       f"{thrust.get('time_saturated_s', 0.0):.3g} s of {duration:g} s"))
+    elif newtons:
+        lines.append(("thrusters", f"peak {max(newtons.values()):.3g} N (largest |thrust|; no finite limits)"))
+    elif thrust.get("ideal"):
+        tau = ", ".join(f"{k} {v:.3g} {'N' if k[-1] in 'XYZ' else 'N m'}"
+                        for k, v in thrust.get("peak_tau", {}).items())
+        lines.append(("thrusters", f"none: {thrust.get('meaning', 'an ideal vehicle')}"
+                      + (f"; peak |tau|: {tau}" if tau else "")))
     act = summary.get("actuators") or {}
     if act:
+        values = act.get("peak") or {}
         peaks = ", ".join(f"{_ACTUATOR_NAMES.get(k, k)} {100 * v:.0f} %"
+                          + (f" ({_peak_value(k, values[k])})" if k in values else "")
                           for k, v in act.get("peak_fraction_of_limit", {}).items())
-        held = act.get("time_saturated_s", {})
-        at = ", ".join(f"{_ACTUATOR_NAMES.get(k, k)} {v:.3g} s" for k, v in held.items() if k != "any" and v > 0)
-        lines.append(("actuators", f"peaks {peaks} of their limits; at a limit: {at or 'never'}"
-                      + (f" (saturated {held['any']:.3g} s of {duration:g} s)" if held.get("any") else "")))
+        sat = act.get("time_saturated_s", {})
+        at_limit = act.get("time_at_limit_s") or {k: v for k, v in sat.items() if k != "any"}
+        at = ", ".join(_held(k, v, sat.get(k, 0.0)) for k, v in at_limit.items() if v > 0)
+        any_time = sat.get("any") or 0.0
+        if any_time and not any(sat.get(k, 0.0) > 0 for k in at_limit):
+            tail = (f"{at + '; ' if at else 'no command at a limit'} (the allocation was short of the force asked "
+                    f"for {any_time:.3g} s of {duration:g} s)")
+        else:
+            tail = (at or "never") + (f" (saturated {any_time:.3g} s of {duration:g} s)" if any_time else "")
+        lines.append(("actuators", f"peaks {peaks} of their limits; at a limit: {tail}"))
     return lines

@@ -74,25 +74,19 @@ def _write_views(result, folder, video: str | None) -> str | None:
     from auvtrack.views.plotting import figures_for
     from auvtrack.views.report import write_report
 
-    def figure(make: Callable) -> Callable[[Path], object]:
-        return lambda p: make(result).savefig(p)
-
-    targets: list[tuple[str, Callable[[Path], object]]] = [(name, figure(make))
+    targets: list[tuple[str, Callable[[Path], object]]] = [(name, _figure_writer(make, result))
                                                            for name, make in figures_for(result).items()]
     targets.append(("report.html", lambda p: write_report(result, p)))
     if result.t.size == 0:  # not even the first row could be computed: nothing to draw
         targets = []
     if video and result.t.size > 1 and result.status != "interrupted":
         targets.append((f"animation.{video}", lambda p: _animate(result, p)))
+    writing: list[str] = []
     try:
-        for name, make in targets:
-            interrupts.checkpoint()
-            with folder.file(name) as tmp:
-                make(tmp)
-        interrupts.checkpoint()
+        _write_targets(folder, targets, writing)
     except KeyboardInterrupt as exc:
         interrupts.consume()
-        return f"interrupted ({exc.args[0] if exc.args else 'SIGINT'}) while writing {name}"
+        return f"interrupted ({exc.args[0] if exc.args else 'SIGINT'}) while writing {writing[-1] if writing else '?'}"
     return None
 
 
@@ -123,22 +117,48 @@ def remake(args) -> int:
             raise ConfigError("", f"{folder_path}/trajectory.csv: one row only, nothing to animate")
         targets = [(f"animation.{args.video}", lambda p: _animate(result, p))]
     with RunFolder(folder_path, create=False) as folder:
-        for name, make in targets:
-            interrupts.checkpoint()
-            with folder.file(name) as tmp:
-                make(tmp)
-        interrupts.checkpoint()
-    print(f"wrote {folder_path}/: {', '.join(name for name, _ in targets)}")
+        _write_targets(folder, targets)
+    print(f"wrote {folder_path}/: {', '.join(folder.written) or 'nothing (no picture has data)'}")
     return 0
 
 
+class _Empty(Exception):
+    """A figure without data: not written."""
+
+
 def _figure_writer(make, result) -> Callable[[Path], object]:
-    """``path -> None`` that draws one figure of ``result`` and saves it."""
-    return lambda path: make(result).savefig(path)
+    """``path -> None`` that draws one figure of ``result`` and saves it; :class:`_Empty` when it has no data."""
+    from auvtrack.views.plotting import has_data
+
+    def write(path: Path) -> None:
+        fig = make(result)
+        if not has_data(fig):
+            raise _Empty
+        fig.savefig(path)
+
+    return write
+
+
+def _write_targets(folder, targets, writing: list[str] | None = None) -> None:
+    """Write each ``(name, writer)`` whole into ``folder``; a figure without data is left out, never written empty.
+
+    ``writing`` (optional) gets the name of each file as it is begun, for a message on Ctrl-C.
+    """
+    for name, make in targets:
+        if writing is not None:
+            writing.append(name)
+        interrupts.checkpoint()
+        try:
+            with folder.file(name) as tmp:
+                make(tmp)
+        except _Empty:
+            continue
+    interrupts.checkpoint()
 
 
 def _print_summary(result, out: Path, written: list[str]) -> None:
     from auvtrack.autopilots.manoeuvre import limit_lines, manoeuvre_lines
+    from auvtrack.results.usage import summary_lines
     from auvtrack.signals import format_metric
 
     s = result.summary()
@@ -148,6 +168,6 @@ def _print_summary(result, out: Path, written: list[str]) -> None:
     )
     for key, m in s["metrics"].items():
         print(f"  {format_metric(key, m)}")
-    for label, text in manoeuvre_lines(s.get("manoeuvre", {})) + limit_lines(s):
+    for label, text in summary_lines(s) + manoeuvre_lines(s.get("manoeuvre", {})) + limit_lines(s):
         print(f"  {label}: {text}")
     print(f"wrote {out}/: {', '.join(written)}")

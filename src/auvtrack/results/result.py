@@ -20,12 +20,20 @@ from numpy.typing import NDArray
 
 from auvtrack.results.saved import read_saved
 from auvtrack.results.tables import COLUMNS, FINE_FILE, Interpolated, jsonable, read_csv, write_csv
+from auvtrack.results.usage import (
+    PUBLISHED_ACTUATOR_LAGS,
+    PUBLISHED_ACTUATOR_LIMITS,
+    actuator_use,
+    cross_track,
+    free_outputs,
+    saturated_mask,
+    thrust_use,
+)
 from auvtrack.signals import Signal, signals_for
 
-__all__ = ["Result", "COLUMNS", "read_csv", "write_csv", "Interpolated", "FINE_FILE"]
+__all__ = ["Result", "COLUMNS", "read_csv", "write_csv", "Interpolated", "FINE_FILE", "PUBLISHED_ACTUATOR_LIMITS",
+           "PUBLISHED_ACTUATOR_LAGS"]
 
-#: The REMUS 100's published actuator limits: rudder and stern planes (rad), propeller (rpm).
-PUBLISHED_ACTUATOR_LIMITS = {"delta_r": math.radians(15.0), "delta_s": math.radians(15.0), "n_rpm": 1525.0}
 
 
 
@@ -80,6 +88,12 @@ class Result:
         missing = [s.name for s in self.signals if s.name not in self.data]
         if missing:
             raise ValueError(f"signals without data: {', '.join(missing)}")
+
+    def __repr__(self) -> str:
+        t = self.t if "t" in self.data else np.zeros(0)
+        span = f"t = {t[0]:g} .. {t[-1]:g} s" if t.size else "no samples"
+        return (f"<Result {self.scenario!r}: {self.status}, {t.size} samples, {span}, {len(self.signals)} signals, "
+                f"controlled {', '.join(self.controlled) or 'none'}>")
 
     def __getstate__(self) -> dict:
         state = dict(self.__dict__)
@@ -173,6 +187,8 @@ class Result:
             "controlled": list(self.controlled),
             "integration": {"nfev": self.nfev, "steps": self.steps, "wall_time_s": self.wall_time},
             "metrics": self.metrics(),
+            **({"cross_track": self._cross_track_table()} if self._cross_track_table() else {}),
+            **({"free": self.free()} if self.free() else {}),
             **({"thrust": self.thrust()} if self.thrust() else {}),
             **({"manoeuvre": self.manoeuvre()} if self.manoeuvre() else {}),
             **({"actuators": self.actuators()} if self.actuators() else {}),
@@ -180,25 +196,28 @@ class Result:
         }
 
     def thrust(self) -> dict:
-        """Thruster use of a dynamic run: peak of each as a fraction of its limit, and time saturated.
+        """Thruster use of a dynamic run (:func:`auvtrack.results.usage.thrust_use`); empty for a kinematic run.
 
-        The fraction is ``max(f / max_thrust, f / min_thrust)`` over the run
-        (1 = at a limit); ``time_saturated_s`` is the time the samples flagged
-        ``saturated`` hold (:meth:`time_where`). Empty for a kinematic run.
+        Each thruster's peak in N (``peak_N``) and as a fraction of its limit
+        (1 = at a limit), the time saturated; for a dynamic run without
+        thrusters (an ideal vehicle), what that means and the peak tau.
         """
-        limits = self.settings.get("dynamics", {}).get("thrust_limits") if isinstance(self.settings, dict) else None
-        if not limits or "thrust_1" not in self.data:
+        return thrust_use(self.t, self.data, self.settings if isinstance(self.settings, dict) else {})
+
+    def cross_track(self) -> NDArray | None:
+        """Cross-track error of E, m, shape (n,) (:func:`auvtrack.results.usage.cross_track`); None without a path."""
+        return None if self.setpoints() else cross_track(self.t, self.data, self.controlled)
+
+    def free(self) -> dict:
+        """The angles nobody controls (:func:`auvtrack.results.usage.free_outputs`); empty for a setpoint run."""
+        return {} if self.setpoints() else free_outputs(self.t, self.data, self.controlled)
+
+    def _cross_track_table(self) -> dict:
+        ct = self.cross_track()
+        if ct is None:
             return {}
-        peak, fraction = {}, {}
-        for i, (lo, hi) in enumerate(limits):
-            f = self.data[f"thrust_{i + 1}"]
-            name = f"thrust_{i + 1}"
-            peak[name] = float(np.abs(f).max())
-            ratios = [f.max() / hi if hi else 0.0, f.min() / lo if lo else 0.0]
-            fraction[name] = float(max(ratios)) if all(math.isfinite(v) for v in (lo, hi)) else None
-        saturated = self.data.get("saturated", np.zeros(self.t.size))
-        return {"peak_N": peak, "peak_fraction_of_limit": fraction,
-                "time_saturated_s": self.time_where(saturated > 0)}
+        tail = self.t >= 0.1 * self.t[-1]
+        return {"final_m": float(ct[-1]), "max_last_90pct_m": float(ct[tail].max())}
 
     def time_where(self, mask: NDArray) -> float:
         """Seconds during which ``mask`` (n,) holds, each sample's value held until the next sample.
@@ -245,26 +264,20 @@ class Result:
         command = self.data[f"{name}_cmd"] if f"{name}_cmd" in self.data else self.data[name]
         return at_limit(command, self.actuator_limits()[name])
 
-    def actuators(self) -> dict:
-        """Fin and propeller use of a run of a fin vehicle: peak of each as a fraction of its limit, time at it.
+    def saturated(self, name: str) -> NDArray:
+        """Mask (n,) of the samples at which actuator ``name`` got less than asked for (:func:`.saturated_mask`)."""
+        return saturated_mask(self.data, self.settings if isinstance(self.settings, dict) else {}, name,
+                              self.actuator_limits()[name])
 
-        ``peak_fraction_of_limit``: ``max |actual| / limit`` (1 = at the limit);
-        ``time_saturated_s``: per actuator, the time it is commanded to the
-        limit (:meth:`time_where`), and under ``"any"`` the time the
-        allocation flagged ``saturated`` (or any actuator at its limit, when the
-        run has no such flag). Empty without the ``delta_r`` column.
+    def actuators(self) -> dict:
+        """Fin and propeller use of a fin vehicle's run (:func:`auvtrack.results.usage.actuator_use`).
+
+        Peaks as fractions of the limits, the time each was saturated (asked
+        for more than its limit) and the time at its limit. Empty without the
+        ``delta_r`` column.
         """
-        if "delta_r" not in self.data:
-            return {}
-        limits = self.actuator_limits()
-        names = [n for n in limits if n in self.data]
-        peak = {n: float(np.abs(self.data[n]).max()) for n in names}
-        fraction = {n: peak[n] / limits[n] for n in names}
-        at = {n: self.at_limit(n) for n in names}
-        flag = self.data["saturated"] > 0 if "saturated" in self.data else np.any(list(at.values()), axis=0)
-        seconds = {n: self.time_where(m) for n, m in at.items()}
-        seconds["any"] = self.time_where(flag)
-        return {"limits": limits, "peak": peak, "peak_fraction_of_limit": fraction, "time_saturated_s": seconds}
+        return actuator_use(self.t, self.data, self.settings if isinstance(self.settings, dict) else {},
+                            self.actuator_limits())
 
     # ------------------------------------------------------------ export
     def to_csv(self, path: str | Path) -> None:

@@ -21,6 +21,7 @@ from auvtrack.errors import ConfigError
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES
 from auvtrack.results.tables import COLUMNS, FINE_FILE, Interpolated
 from auvtrack.scenario.inputs import read_text
+from auvtrack.signals import ACTUATOR_NAMES
 from auvtrack.simulation.budget import MAX_ROWS
 
 __all__ = ["read_saved"]
@@ -55,6 +56,13 @@ def _names(v, valid) -> bool:
     return isinstance(v, list) and all(isinstance(x, str) and x in valid for x in v)
 
 
+def _limits_ok(dynamics: dict) -> bool:
+    pairs, fins = dynamics.get("thrust_limits", []), dynamics.get("actuator_limits", {})
+    pairs_ok = isinstance(pairs, list) and all(
+        isinstance(p, list) and len(p) == 2 and all(x is None or _number(x) for x in p) for p in pairs)
+    return pairs_ok and isinstance(fins, dict) and all(_number(x) and x > 0 for x in fins.values())
+
+
 #: summary.json: key -> (test, what it must be); every key is optional but must be right when present.
 _SUMMARY = {
     "scenario": (lambda v: isinstance(v, str), "a string"),
@@ -76,6 +84,8 @@ _SETTINGS = {
                          and all(_number(x) or isinstance(x, str) for x in v), "a list of 3 numbers or expressions"),
     "initial_pose": (lambda v: _numbers(v, 6), "a list of 6 numbers"),
     "document": (lambda v: isinstance(v, dict), "a table"),
+    "dynamics": (lambda v: isinstance(v, dict) and _limits_ok(v), "a table (thrust_limits: a list of [min, max] "
+                 "pairs of numbers or null; actuator_limits: a table of numbers > 0)"),
     "simulation": (lambda v: isinstance(v, dict) and all(_number(x) or isinstance(x, str) or x is None
                                                          for x in v.values()), "a table of numbers and strings"),
 }
@@ -96,7 +106,38 @@ _DYNAMIC_COLUMN = re.compile(r"(u|v|w|p|q|r)_cmd|tau_[XYZKMN]|thrust_[1-9][0-9]{
                              r"|(delta_r|delta_s|n_rpm)(_cmd)?")
 
 
-def _check_csv(path: Path, text: str) -> dict[str, np.ndarray]:
+#: Groups of columns a run writes whole or not at all: a saved run that has one of them has them all.
+_GROUPS = (tuple(f"{n}_cmd" for n in VELOCITY_NAMES), tuple(f"tau_{n}" for n in "XYZKMN"), ACTUATOR_NAMES)
+
+
+def _check_groups(path: Path, header: list[str], settings: dict) -> None:
+    """Refuse a dynamic run missing one column of a group, or a thruster its summary lists (naming the column)."""
+    present = set(header)
+    for group in _GROUPS:
+        absent = [c for c in group if c not in present]
+        if absent and len(absent) < len(group):
+            raise _bad(path, f"column {absent[0]} missing (a run with {next(c for c in group if c in present)} "
+                       f"has all of {', '.join(group)})")
+    thrusts = sorted(int(c[7:]) for c in header if c.startswith("thrust_"))
+    dynamics = settings.get("dynamics") if isinstance(settings, dict) else None
+    limits = dynamics.get("thrust_limits") if isinstance(dynamics, dict) else None
+    wanted = len(limits) if isinstance(limits, list) and limits else (max(thrusts) if thrusts else 0)
+    if thrusts and wanted < max(thrusts):
+        raise _bad(path, f"column thrust_{max(thrusts)} is not a thruster of this run (summary.json lists {wanted})")
+    gaps = [k for k in range(1, wanted + 1) if k not in thrusts]
+    if gaps and (thrusts or "u_cmd" in present):
+        raise _bad(path, f"column thrust_{gaps[0]} missing (summary.json lists {wanted} thrusters)")
+
+
+def _nan_allowed(header: list[str], settings: dict) -> set[str]:
+    """Columns where NaN is what the run writes: V_adr of the velocities nobody actuates (all of them without
+    ``settings.actuated``); NaN anywhere else is refused."""
+    actuated = settings.get("actuated") if isinstance(settings, dict) else None
+    actuated = actuated if isinstance(actuated, list) else []
+    return {f"{n}_cmd" for n in VELOCITY_NAMES if n not in actuated and f"{n}_cmd" in header}
+
+
+def _check_csv(path: Path, text: str, settings: dict | None = None) -> dict[str, np.ndarray]:
     reader = csv.reader(io.StringIO(text))
     header = next(reader, None)
     if header is None:
@@ -108,6 +149,9 @@ def _check_csv(path: Path, text: str) -> dict[str, np.ndarray]:
         what = f"columns {', '.join(absent[:4])}{' ...' if len(absent) > 4 else ''} missing" if absent else \
             "columns not those auvtrack writes"
         raise _bad(path, f"not a saved run of auvtrack ({what})")
+    settings = settings or {}
+    _check_groups(path, header, settings)
+    nan_ok = np.array([c in _nan_allowed(header, settings) for c in header])
     rows = []
     for line, row in enumerate(reader, start=2):
         if len(row) != len(header):
@@ -118,6 +162,9 @@ def _check_csv(path: Path, text: str) -> dict[str, np.ndarray]:
             raise _bad(path, f"line {line}: a value is not a number") from None
         if not all(math.isfinite(v) for v in values[:len(COLUMNS)]) or any(math.isinf(v) for v in values):
             raise _bad(path, f"line {line}: a value is not finite")
+        bad = [c for c, v, ok in zip(header, values, nan_ok) if math.isnan(v) and not ok]
+        if bad:
+            raise _bad(path, f"line {line}: column {bad[0]} is NaN (not a number), where this run writes numbers")
         rows.append(values)
     if not rows:
         raise _bad(path, "no rows")
@@ -160,10 +207,11 @@ def read_saved(folder: str | Path) -> dict[str, Any]:
     except (ValueError, RecursionError) as exc:
         raise _bad(summary_path, f"cannot read the saved run: not JSON ({' '.join(str(exc).split())[:80]})") from None
     _check_summary(summary_path, summary)
-    data = _check_csv(folder / "trajectory.csv", _read(folder / "trajectory.csv", MAX_CSV_BYTES))
+    settings = summary.get("settings", {})
+    data = _check_csv(folder / "trajectory.csv", _read(folder / "trajectory.csv", MAX_CSV_BYTES), settings)
     dense = None
     if (folder / FINE_FILE).is_file():  # the fine samples the run's pictures drew (transient panels)
-        fine = _check_csv(folder / FINE_FILE, _read(folder / FINE_FILE, MAX_CSV_BYTES))
+        fine = _check_csv(folder / FINE_FILE, _read(folder / FINE_FILE, MAX_CSV_BYTES), settings)
         if set(fine) == set(data):
             dense = Interpolated({k: np.concatenate([data[k], fine[k]]) for k in data})
     integ = summary.get("integration", {})
@@ -176,6 +224,6 @@ def read_saved(folder: str | Path) -> dict[str, Any]:
         nfev=int(integ.get("nfev", 0)),
         steps=int(integ.get("steps", 0)),
         wall_time=float(integ.get("wall_time_s", 0.0)),
-        settings=summary.get("settings", {}),
+        settings=settings,
         dense=dense,
     )

@@ -9,6 +9,7 @@ panels come from :mod:`auvtrack.views.panels`, which the report draws too.
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -16,8 +17,10 @@ from matplotlib.figure import Figure
 
 from auvtrack.results.result import Result
 from auvtrack.views.panels import PATH_COLORS, Panel, error_panels, is_setpoint, path_labels, velocity_panels, waypoints
+from auvtrack.views.run_kind import error_story
 
 __all__ = ["trajectory_figure", "errors_figure", "velocities_figure", "depth_heading_figure", "save_all", "view_box",
+           "flat_box", "has_data", "drawn_figures",
            "FIGURES", "SETPOINT_FIGURES", "figures_for"]
 
 
@@ -43,24 +46,59 @@ def view_box(*clouds: np.ndarray, pad: float = 0.05, min_fraction: float = 0.4) 
     return (lo + hi) / 2, half
 
 
-def set_ned_axes(ax, centre: np.ndarray, half: np.ndarray, zoom: float = 1.0) -> None:
-    """Limits ``centre +- half`` at one scale on all three axes; NED: larger z is drawn lower."""
+#: Motion whose vertical extent is below this fraction of its horizontal one is drawn with its depth exaggerated.
+FLAT_FRACTION = 0.1
+#: Height of the box of a nearly flat motion, as a fraction of its longest horizontal side.
+FLAT_BOX_HEIGHT = 0.3
+
+
+def flat_box(*clouds: np.ndarray, pad: float = 0.05) -> tuple[np.ndarray, np.ndarray, float]:
+    """:func:`view_box`, or for a nearly flat motion a box whose height is fitted to the depths it spans.
+
+    Returns
+    -------
+    centre, half : ndarray, shape (3,)
+        As :func:`view_box`.
+    exaggeration : float
+        How much the vertical is stretched against the horizontal (1: true
+        proportions, one scale on all axes).
+    """
+    pts = np.vstack([np.asarray(c).reshape(-1, 3) for c in clouds])
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    spans = hi - lo
+    horizontal = float(max(spans[0], spans[1]))
+    if horizontal <= 0 or spans[2] >= FLAT_FRACTION * horizontal:
+        centre, half = view_box(*clouds, pad=pad)
+        return centre, half, 1.0
+    centre, half = view_box(*clouds, pad=pad)
+    half[2] = max(spans[2] / 2 * (1 + 4 * pad), 0.01 * horizontal, 1e-3)  # room around the depths it spans
+    height = FLAT_BOX_HEIGHT * float(max(half[0], half[1]))
+    return centre, half, height / half[2]
+
+
+def set_ned_axes(ax, centre: np.ndarray, half: np.ndarray, zoom: float = 1.0, exaggeration: float = 1.0) -> None:
+    """Limits ``centre +- half``, one scale on all three axes (the vertical stretched by ``exaggeration``);
+    NED: larger z is drawn lower."""
     half = np.broadcast_to(np.asarray(half, dtype=float), (3,))
     ax.set_xlim(centre[0] - half[0], centre[0] + half[0])
     ax.set_ylim(centre[1] - half[1], centre[1] + half[1])
     ax.set_zlim(centre[2] + half[2], centre[2] - half[2])
-    ax.set_box_aspect(tuple(half / half.max()), zoom=zoom)
+    drawn = half * np.array([1.0, 1.0, exaggeration])
+    ax.set_box_aspect(tuple(drawn / drawn.max()), zoom=zoom)
     ax.set_xlabel("x north (m)")
     ax.set_ylabel("y east (m)")
-    ax.set_zlabel("z down (m)", labelpad=10)
+    stretched = f" (×{exaggeration:.2g} vertical)" if exaggeration > 1.0 else ""
+    ax.set_zlabel(f"z down (m){stretched}", labelpad=10)
     ax.tick_params(axis="z", pad=4)
 
 
 def trajectory_figure(result: Result) -> Figure:
     """3D paths of the reference (dashed), of E and of the CG, start, end and waypoints marked.
 
-    Equal scale on all axes, the box fitted to the motion; NED made visible:
-    z (down) is drawn downwards.
+    Equal scale on all axes where the motion is 3-D, the box fitted to the
+    motion; a nearly flat motion (a survey at one depth) gets a vertical axis
+    fitted to its depths, exaggerated and said so in the title and the z label
+    (:func:`flat_box`). NED made visible: z (down) is drawn downwards.
 
     Returns
     -------
@@ -83,10 +121,12 @@ def trajectory_figure(result: Result) -> Figure:
     if len(marks):
         ax.scatter(*marks.T, s=60, marker="D", facecolors="none", edgecolors="black", linewidths=1.3,
                    label="waypoints", depthshade=False)
-    centre, half = view_box(ref, head, cg, marks)
-    set_ned_axes(ax, centre, half, zoom=0.95)
+    centre, half, stretch = flat_box(ref, head, cg, marks)
+    set_ned_axes(ax, centre, half, zoom=0.95, exaggeration=stretch)
     status = "" if result.ok else f" [{result.status}]"
-    ax.set_title(f"{result.scenario}{status}: paths, inertial frame (NED, z down)")
+    scale = ("true proportions" if stretch == 1.0 else
+             f"nearly flat: depth exaggerated ×{stretch:.2g} (z spans {2 * half[2]:.3g} m)")
+    ax.set_title(f"{result.scenario}{status}: paths, inertial frame (NED, z down)\n{scale}")
     ax.legend(loc="upper left", fontsize=9)
     fig.subplots_adjust(left=0.0, right=0.9, bottom=0.02, top=0.95)
     return fig
@@ -98,12 +138,9 @@ def draw_panel(ax, panel: Panel, legend: str = "upper right") -> None:
         ax.plot(s.t, s.y, color=s.color, lw=s.width, ls="--" if s.dash else "-", label=s.label)
     if panel.log:
         ax.set_yscale("log")
-    for k, level in enumerate(panel.levels):
-        ax.axhline(level.y, color="0.3", lw=1.0, ls=":")
-        ax.annotate(level.label, xy=(0.98, level.y), xycoords=("axes fraction", "data"), ha="right",
-                    va="bottom" if k % 2 == 0 else "top", xytext=(0, 4 if k % 2 == 0 else -4),
-                    textcoords="offset points", fontsize=7.5, color="0.15",
-                    bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.8))
+    for k, level in enumerate(panel.levels):  # explained in the legend, which finds room: never over the title
+        ax.axhline(level.y, color=("0.3", "tab:red", "tab:green")[k % 3], lw=1.1, ls=":",
+                   label=textwrap.fill(level.label.replace("\n", " "), 58))
     if panel.ylim is not None:
         ax.set_ylim(*panel.ylim)
         _mark_peaks(ax, panel)
@@ -113,8 +150,8 @@ def draw_panel(ax, panel: Panel, legend: str = "upper right") -> None:
     ax.set_xlabel("t (s)")
     ax.set_title(panel.title, fontsize=10, loc="left")
     ax.grid(alpha=0.3, which="both" if panel.log else "major")
-    ncol = 1 if panel.log else min(len(panel.series), 5)
-    ax.legend(loc=legend, fontsize=8, ncol=ncol, framealpha=0.85)
+    ncol = 1 if panel.log or panel.levels else min(len(panel.series), 5)
+    ax.legend(loc=legend, fontsize=7.5 if panel.levels else 8, ncol=ncol, framealpha=0.85)
 
 
 def _mark_peaks(ax, panel: Panel) -> None:
@@ -151,7 +188,7 @@ def _panel_figure(panels: list[Panel], title: str, subtitle: str = "") -> Figure
         else:
             for j, p in enumerate(row):
                 draw_panel(fig.add_subplot(grid[i, j]), p, legend="upper right" if j == 0 else "best")
-    fig.suptitle(title + (f"\n{subtitle}" if subtitle else ""), fontsize=12 if not subtitle else 11)
+    fig.suptitle(title + (f"\n{subtitle}" if subtitle else ""), fontsize=12 if not subtitle else 10)
     fig.tight_layout()
     return fig
 
@@ -165,7 +202,9 @@ def errors_figure(result: Result) -> Figure:
     and the whole run, with the level the error settles at explained (the
     integrator's tolerance, or a steady error).
     """
-    return _panel_figure(error_panels(result), f"{result.scenario}: tracking error of E")
+    story = error_story(result)
+    caption = textwrap.fill(story.caption(), 110) if story is not None else ""
+    return _panel_figure(error_panels(result), f"{result.scenario}: tracking error of E", caption)
 
 
 def velocities_figure(result: Result) -> Figure:
@@ -206,12 +245,40 @@ def figures_for(result: Result) -> dict:
     return {**base, **figures_of(result)}
 
 
+def has_data(fig: Figure) -> bool:
+    """True when some axes of ``fig`` draw a finite value: a curve, a marker (not only limits or a zero line).
+
+    A figure without is never written: an empty picture says nothing.
+    """
+    for ax in fig.axes:
+        for line in ax.get_lines():
+            if hasattr(line, "get_data_3d"):
+                values = np.asarray(line.get_data_3d()[2], dtype=float)
+            elif line.get_transform().contains_branch(ax.transData):
+                values = np.asarray(line.get_ydata(), dtype=float)
+            else:  # axhline, axvline: a limit, a level, the zero line
+                continue
+            if np.isfinite(values).any():
+                return True
+    return False
+
+
+def drawn_figures(result: Result) -> dict:
+    """``{file name: Figure}`` of the pictures of ``result`` that have data (an empty picture is never written)."""
+    out = {}
+    for name, make in figures_for(result).items():
+        fig = make(result)
+        if has_data(fig):
+            out[name] = fig
+    return out
+
+
 def save_all(result: Result, folder: str | Path) -> list[Path]:
-    """Write the PNG figures of a run into ``folder``; return their paths."""
+    """Write the PNG figures of a run that have data into ``folder``; return their paths."""
     folder = Path(folder)
     written = []
-    for name, make in figures_for(result).items():
+    for name, fig in drawn_figures(result).items():
         path = folder / name
-        make(result).savefig(path)
+        fig.savefig(path)
         written.append(path)
     return written

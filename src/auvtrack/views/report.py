@@ -16,6 +16,7 @@ import numpy as np
 
 from auvtrack.autopilots.manoeuvre import limit_lines, manoeuvre_lines
 from auvtrack.results.result import Result
+from auvtrack.results.usage import summary_lines
 from auvtrack.scenario.toml_text import dumps
 from auvtrack.signals import ANGULAR, LINEAR, metric_label
 from auvtrack.views.panels import (
@@ -139,7 +140,8 @@ def _summary_rows(result: Result) -> list[tuple[str, str]]:
         label = label if key.startswith("position") else f"{label} of E"
         rows.append((f"{label} ({unit})", f"final {m['final']:.3g} {unit}, max over the last 90 %: "
                                             f"{m['max_last_90pct']:.3g} {unit}"))
-    rows += [(label, text) for label, text in manoeuvre_lines(s.get("manoeuvre", {})) + limit_lines(s)]
+    rows += [(label, text) for label, text in summary_lines(s) + manoeuvre_lines(s.get("manoeuvre", {}))
+             + limit_lines(s)]
     return rows
 
 
