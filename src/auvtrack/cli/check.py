@@ -46,7 +46,7 @@ def check(args) -> int:
         axes = "J1(eta)^T v_c" if scenario.dynamics.model.current_axes == "full" else "the heading only"
         fins = (f"the {scenario.dynamics.vehicle} is steered by fins: {get(scenario.dynamics.vehicle).description}; "
                 f"current turned into body axes by {axes}")
-    _print_analysis(scenario.actuation, scenario.thrusters, fins)
+    _print_analysis(scenario.actuation, scenario.thrusters, fins, _ideal_dynamics(scenario))
     _print_simulation(scenario)
     if "sweep" in scenario.document:
         from auvtrack.sweeps import parse_sweep
@@ -68,11 +68,31 @@ def _print_simulation(scenario) -> None:
     print(f"simulation: t = 0 .. {sim.t_final:g} s, {how}, samples every {sim.sample:g} s")
 
 
-def _print_analysis(actuation, thrust, fins: str = "") -> None:
+def _ideal_dynamics(scenario) -> str:
+    """What a dynamic scenario without thrusters or fins is: an ideal vehicle (empty for any other)."""
+    dyn = scenario.dynamics
+    if dyn is None or dyn.fins or dyn.thrusters:
+        return ""
+    from auvtrack.vehicles import get
+
+    names = scenario.actuation.actuated_names
+    try:
+        own = len(get(dyn.vehicle).thrusters)
+    except ConfigError:  # a model given in the file, not a built-in: no thrusters of its own
+        own = 0
+    unused = (f"; the {dyn.vehicle}'s {own} built-in thrusters are NOT used (remove [vehicle] actuated to use "
+              "them, or list [[vehicle.thruster]])") if own else ""
+    return (f"dynamics: the {dyn.vehicle}'s mass, damping and restoring forces, as an ideal vehicle: the velocity "
+            f"loop makes tau on {names} directly ([vehicle] actuated), with no thrusters and no thrust limits{unused}")
+
+
+def _print_analysis(actuation, thrust, fins: str = "", ideal: str = "") -> None:
     if thrust is not None:
         print(thrust.describe())
     elif fins:
         print(f"thrust configuration matrix B: none ({fins})")
+    elif ideal:
+        print(f"thrust configuration matrix B: none (an ideal vehicle)\n{ideal}")
     else:
         print("thrust configuration matrix B: none (the vehicle names its actuated velocities; no thrusters given)")
     print(actuation.describe())

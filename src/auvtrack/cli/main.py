@@ -46,7 +46,9 @@ def _positive(text: str) -> float:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="auvtrack", description="Trajectory-tracking control of AUVs (kinematic model).")
+    parser = _Parser(prog="auvtrack", description="Trajectory-tracking control of underwater vehicles: the lecture's "
+                     "kinematic law, Fossen dynamics with thrusters, the REMUS 100 with fins and depth/heading "
+                     "autopilots, and sweeps.")
     parser.add_argument("--version", action="version", version=f"auvtrack {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
@@ -115,6 +117,10 @@ def main(argv: list[str] | None = None) -> int:
             try:
                 code = _main(argv)
                 interrupts.checkpoint()  # a signal that came when no loop was there to see it
+                try:
+                    sys.stdout.flush()  # here, not at exit: a reader that went away is a normal end
+                except BrokenPipeError:
+                    _silence_stdout()
                 return code
             except KeyboardInterrupt:
                 received = interrupts.received()
@@ -154,6 +160,9 @@ def _main(argv: list[str] | None) -> int:
     except ConfigError as exc:
         print(error_line(getattr(args, "scenario", None), exc), file=sys.stderr)
         return EXIT_BAD_INPUT
+    except BrokenPipeError:  # the reader went away (`auvtrack list | head -2`): a normal end, said nowhere
+        _silence_stdout()
+        return 0
     except OSError as exc:  # e.g. a disk full while writing
         where = f"{exc.filename}: " if exc.filename else ""
         print(one_line(f"error: {where}{exc.strerror or exc}"), file=sys.stderr)
@@ -163,6 +172,16 @@ def _main(argv: list[str] | None) -> int:
         return EXIT_BAD_INPUT
     except Exception as exc:  # the last resort: a bug, told in one line, the traceback in a file
         return internal_error(exc)
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null, so that flushing it at exit finds no closed pipe to complain about."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError):  # stdout is not a file (a test's StringIO): nothing to flush into a pipe
+        pass
 
 
 def internal_error(exc: BaseException) -> int:

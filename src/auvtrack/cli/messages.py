@@ -18,10 +18,12 @@ MAX_MESSAGE = 400  #: characters of an error line
 
 
 def one_line(text: str, tail: str = "") -> str:
-    """``text`` on one line, cut to :data:`MAX_MESSAGE` characters, then ``tail``."""
+    """``text`` on one line, cut at a word boundary to at most :data:`MAX_MESSAGE` characters, then ``tail``."""
     text = " ".join(text.split())
-    if len(text) > MAX_MESSAGE:
-        text = text[: MAX_MESSAGE - 3] + "..."
+    if len(text) > MAX_MESSAGE:  # cut at a word boundary, never mid-word
+        cut = text[: MAX_MESSAGE - 3]
+        space = cut.rfind(" ")
+        text = (cut[:space] if space > MAX_MESSAGE // 2 else cut).rstrip(" ,;:(") + "..."
     return text + tail
 
 

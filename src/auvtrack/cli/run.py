@@ -40,6 +40,7 @@ def run(args) -> int:
     with RunFolder(out, force=args.force) as folder:
         with progress_bar(scenario.simulation.t_final, "simulating", unit="s") as update:
             result = simulate(scenario, progress=_checked(update))
+        _note_builtin_thrusters(result)
         # The data first, so that nothing after it (pictures, Ctrl-C) can lose the integration.
         with folder.file("trajectory.csv") as tmp:
             result.to_csv(tmp)
@@ -55,6 +56,23 @@ def run(args) -> int:
     if result.status == "interrupted" or late is not None:
         return interrupts.exit_status(signum or 2)
     return 0 if result.ok else EXIT_FAILED
+
+
+def _note_builtin_thrusters(result) -> None:
+    """Record in a dynamic run's settings how many thrusters its built-in vehicle has (``builtin_thrusters``).
+
+    A run without thrusters is an ideal vehicle; its summary then says whether it left a built-in's thrusters
+    unused (``[vehicle] actuated`` given beside ``[vehicle.dynamics] model``).
+    """
+    dyn = result.settings.get("dynamics") if isinstance(result.settings, dict) else None
+    if not isinstance(dyn, dict) or not isinstance(dyn.get("vehicle"), str):
+        return
+    from auvtrack.vehicles import get
+
+    try:
+        dyn["builtin_thrusters"] = len(get(dyn["vehicle"]).thrusters)
+    except ConfigError:  # a model of the file's own
+        return
 
 
 def _checked(update):

@@ -62,10 +62,13 @@ def thrust_use(t: NDArray, data: Mapping[str, NDArray], settings: Mapping) -> di
         actuated = [n for n in settings.get("actuated") or [] if isinstance(n, str) and n in _FORCE]
         tau = {_FORCE[n]: float(np.abs(data[_FORCE[n]]).max()) for n in actuated if _FORCE[n] in data}
         vehicle = dyn.get("vehicle") or "vehicle"
+        own = dyn.get("builtin_thrusters")
+        unused = (f"the {vehicle}'s {own} built-in thrusters unused" if isinstance(own, int) and own > 0 else
+                  f"the {vehicle} without thrusters" if own == 0 else
+                  f"the {vehicle}'s own thrusters, if it has any, unused")
         return {"ideal": True, "thrusters": 0,
-                "meaning": f"an ideal vehicle: the velocity loop makes tau on {', '.join(actuated)} directly, without "
-                           f"thrusters or limits; [vehicle] actuated names them, so the {vehicle}'s own thrusters, if "
-                           "it has any, are not used",
+                "meaning": f"an ideal vehicle making tau on {', '.join(actuated)} directly ([vehicle] actuated), "
+                           f"without thrusters or thrust limits; {unused}",
                 "peak_tau": tau}
     limits = dyn.get("thrust_limits") if isinstance(dyn, Mapping) else None
     limits = limits if isinstance(limits, list) else []
@@ -145,7 +148,8 @@ def cross_track(t: NDArray, data: Mapping[str, NDArray], controlled) -> NDArray 
 
 
 def free_outputs(t: NDArray, data: Mapping[str, NDArray], controlled) -> dict:
-    """The angles nobody controls, rad: final value, and min and max over the last 90 % of the run (continuous)."""
+    """The angles nobody controls, rad (continuous, unwrapped): final value, the largest magnitude and when, and
+    min and max over the last 90 % of the run."""
     if t.size == 0:
         return {}
     tail = t >= t[0] + 0.1 * (t[-1] - t[0])
@@ -154,7 +158,9 @@ def free_outputs(t: NDArray, data: Mapping[str, NDArray], controlled) -> dict:
         if n in controlled or n not in data:
             continue
         y = np.unwrap(np.asarray(data[n], dtype=float))
-        out[n] = {"final_rad": float(y[-1]), "min_last_90pct_rad": float(y[tail].min()),
+        k = int(np.argmax(np.abs(y)))
+        out[n] = {"final_rad": float(y[-1]), "max_abs_rad": float(abs(y[k])), "max_abs_at_s": float(t[k]),
+                  "min_last_90pct_rad": float(y[tail].min()),
                   "max_last_90pct_rad": float(y[tail].max()), "max_abs_last_90pct_rad": float(np.abs(y[tail]).max())}
     return out
 
@@ -169,6 +175,7 @@ def summary_lines(summary: Mapping) -> list[tuple[str, str]]:
     names = {"phi": "roll φ", "theta": "pitch θ", "psi": "heading ψ"}
     for name, f in (summary.get("free") or {}).items():
         lines.append((f"free {names.get(name, name)} (not controlled)",
-                      f"final {f['final_rad']:.3g} rad ({math.degrees(f['final_rad']):.4g} deg), over the last 90 %: "
+                      f"final {f['final_rad']:.3g} rad ({math.degrees(f['final_rad']):.4g} deg), largest "
+                      f"|{name}| {f['max_abs_rad']:.2g} rad at t = {f['max_abs_at_s']:.3g} s, over the last 90 %: "
                       f"{f['min_last_90pct_rad']:.3g} .. {f['max_last_90pct_rad']:.3g} rad"))
     return lines

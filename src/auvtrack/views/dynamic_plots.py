@@ -61,17 +61,31 @@ def actuators_figure(result: Result) -> Figure:
     rows = [a for a in _ACTUATORS if a[0] in result.data]
     fig, axes = _stack(len(rows), 1.7)
     for ax, (name, cmd, label, unit, k) in zip(axes, rows):
-        if cmd in result.data:
-            ax.plot(t, k * result[cmd], ls="--", color="k", lw=1.0, label="commanded")
-        ax.plot(t, k * result[name], color="tab:blue", lw=1.2, label="actual")
+        command = result[cmd] if cmd in result.data else None
+        _pair(ax, t, k * result[name], None if command is None else k * command, "actual (lagged)", "commanded",
+              unit)
         for value in (-limits[name], limits[name]):
             ax.axhline(k * value, color="tab:red", ls="--", lw=0.9)
-        _shade(ax, t, result.at_limit(name))
+        _shade(ax, t, result.saturated(name))
         ax.set_ylabel(f"{label} ({unit})")
         ax.legend(loc="best", fontsize=8)
         ax.grid(alpha=0.3)
-    return _finish(fig, axes, "fins and propeller: commanded and actual (lagged); dashed red: limits; shaded: at the "
-                   "limit", f"{result.scenario}: actuators")
+    return _finish(fig, axes, "fins and propeller: actual (wide, pale) under the command (dashed); dashed red: limits; "
+                   "shaded: saturated (asked for more than the limit)", f"{result.scenario}: actuators")
+
+
+def _pair(ax, t, actual, command, actual_label: str, command_label: str, unit: str) -> None:
+    """An actual signal wide and pale, its command dashed and dark on top: both visible where they coincide.
+
+    The legend gives their largest difference, so that a gap too small to see is still said.
+    """
+    if command is not None and np.isfinite(command).any():
+        gap = float(np.nanmax(np.abs(actual - command)))
+        ax.plot(t, actual, color="#7fb3e0", lw=3.2, label=f"{actual_label} (largest |actual − commanded| "
+                f"{gap:.2g} {unit})")
+        ax.plot(t, command, ls="--", color="black", lw=1.0, dashes=(4, 2), label=command_label)
+    else:
+        ax.plot(t, actual, color="tab:blue", lw=1.3, label=actual_label)
 
 
 def thrusters_figure(result: Result) -> Figure:
@@ -101,12 +115,12 @@ def velocity_tracking_figure(result: Result) -> Figure:
     fig, axes = _stack(len(act), 1.6)
     for ax, n in zip(axes, act):
         unit = "m/s" if n in "uvw" else "rad/s"
-        ax.plot(t, result[f"{n}_cmd"], ls="--", color="k", lw=1.0, label=f"{n} commanded (V_adr)")
-        ax.plot(t, result[n], color="tab:blue", lw=1.2, label=f"{n} achieved")
+        _pair(ax, t, result[n], result[f"{n}_cmd"], f"{n} achieved", f"{n} commanded (V_adr)", unit)
         ax.set_ylabel(f"{n} ({unit})")
         ax.legend(loc="best", fontsize=8)
         ax.grid(alpha=0.3)
-    return _finish(fig, axes, "velocity loop: commanded against achieved, relative to the water",
+    return _finish(fig, axes, "velocity loop, relative to the water: achieved (wide, pale) under the command V_adr "
+                   "(dashed)",
                    f"{result.scenario}: velocities commanded and achieved")
 
 
@@ -118,12 +132,12 @@ FIGURES = {"thrusters.png": thrusters_figure, "velocity_tracking.png": velocity_
 def figures_of(result: Result) -> dict:
     """The entries of :data:`FIGURES` that ``result`` has the columns for.
 
-    thrusters.png for a run with thrusters (``thrust_1``...), or a dynamic run
-    without fins (its page is then empty but says so); velocity_tracking.png
+    thrusters.png for a run with thrusters (``thrust_1``...; an ideal vehicle,
+    which has none, gets no thrusters.png); velocity_tracking.png
     for a run with commanded velocities (``u_cmd``); actuators.png for a run
     with fins (``delta_r``).
     """
     fins = "delta_r" in result.data
-    wanted = {"thrusters.png": "thrust_1" in result.data or (is_dynamic(result) and not fins),
+    wanted = {"thrusters.png": any(n.startswith("thrust_") for n in result.data),
               "velocity_tracking.png": is_dynamic(result), "actuators.png": fins}
     return {name: make for name, make in FIGURES.items() if wanted[name]}

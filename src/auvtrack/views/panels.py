@@ -102,7 +102,8 @@ def _free(result: Result) -> list[Panel]:
             series = [Series(symbol(n), result.t, angles[n], COLORS[n], 1.4) for n in group]
             key = "free-angle" if len(group) == len(free_ang) else f"free-angle-{'-'.join(group)}"
             what = "uncontrolled angle" + "s" * (len(group) > 1)
-            panels.append(Panel(key, f"{what}, free to drift (continuous, not wrapped): "
+            how = "set by the dynamics" if "u_cmd" in result.data else "free to drift"
+            panels.append(Panel(key, f"{what}, {how} (continuous, not wrapped): "
                                 + ", ".join(map(symbol, group)), "angle (deg)", series))
     return panels
 

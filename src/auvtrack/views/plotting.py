@@ -124,11 +124,13 @@ def trajectory_figure(result: Result) -> Figure:
     centre, half, stretch = flat_box(ref, head, cg, marks)
     set_ned_axes(ax, centre, half, zoom=0.95, exaggeration=stretch)
     status = "" if result.ok else f" [{result.status}]"
-    scale = ("true proportions" if stretch == 1.0 else
-             f"nearly flat: depth exaggerated ×{stretch:.2g} (z spans {2 * half[2]:.3g} m)")
+    depths = np.concatenate([ref[:, 2], head[:, 2], cg[:, 2]])
+    scale = ("true proportions, one scale on all axes" if stretch == 1.0 else
+             f"nearly flat (depths {depths.min():.3g} to {depths.max():.3g} m): vertical axis fitted to the motion, "
+             f"exaggerated ×{stretch:.2g}")
     ax.set_title(f"{result.scenario}{status}: paths, inertial frame (NED, z down)\n{scale}")
     ax.legend(loc="upper left", fontsize=9)
-    fig.subplots_adjust(left=0.0, right=0.9, bottom=0.02, top=0.95)
+    fig.subplots_adjust(left=0.0, right=0.9, bottom=0.02, top=0.92)
     return fig
 
 
@@ -188,8 +190,10 @@ def _panel_figure(panels: list[Panel], title: str, subtitle: str = "") -> Figure
         else:
             for j, p in enumerate(row):
                 draw_panel(fig.add_subplot(grid[i, j]), p, legend="upper right" if j == 0 else "best")
-    fig.suptitle(title + (f"\n{subtitle}" if subtitle else ""), fontsize=12 if not subtitle else 10)
-    fig.tight_layout()
+    text = title + (f"\n{subtitle}" if subtitle else "")
+    fig.suptitle(text, fontsize=12 if not subtitle else 10)
+    height = fig.get_figheight()
+    fig.tight_layout(rect=(0.0, 0.0, 1.0, 1.0 - (0.15 + 0.19 * (text.count("\n") + 1)) / height))
     return fig
 
 
@@ -203,7 +207,7 @@ def errors_figure(result: Result) -> Figure:
     integrator's tolerance, or a steady error).
     """
     story = error_story(result)
-    caption = textwrap.fill(story.caption(), 110) if story is not None else ""
+    caption = textwrap.fill(story.caption(), 125) if story is not None else ""
     return _panel_figure(error_panels(result), f"{result.scenario}: tracking error of E", caption)
 
 

@@ -174,8 +174,9 @@ class ErrorStory:
             return (f"E starts on its reference: nothing converges; the {self.late_max:.2g} {u} left is within "
                     f"{tol}, not a control error")
         shape = f"periodic, period ≈ {self.period:.3g} s" if self.period else "varying along the path"
+        k, shown = (1e3, f"m{u}") if self.late_max < 1.0 else (1.0, u)
         return (f"E starts on or near its reference and its error does not decay: a steady error of the closed "
-                f"loop, {self.late_min:.2g} to {self.late_max:.2g} {u}, {shape}; far above {tol}")
+                f"loop, {k * self.late_min:.2g} to {k * self.late_max:.2g} {shown}, {shape}; far above {tol}")
 
 
 def error_story(result: Result) -> ErrorStory | None:
