@@ -24,6 +24,7 @@ from auvtrack.results.usage import (
     PUBLISHED_ACTUATOR_LAGS,
     PUBLISHED_ACTUATOR_LIMITS,
     actuator_use,
+    controlled_angles,
     cross_track,
     free_outputs,
     saturated_mask,
@@ -188,6 +189,7 @@ class Result:
             "integration": {"nfev": self.nfev, "steps": self.steps, "wall_time_s": self.wall_time},
             "metrics": self.metrics(),
             **({"cross_track": self._cross_track_table()} if self._cross_track_table() else {}),
+            **({"attitude": self.attitude()} if self.attitude() else {}),
             **({"free": self.free()} if self.free() else {}),
             **({"thrust": self.thrust()} if self.thrust() else {}),
             **({"manoeuvre": self.manoeuvre()} if self.manoeuvre() else {}),
@@ -207,6 +209,10 @@ class Result:
     def cross_track(self) -> NDArray | None:
         """Cross-track error of E, m, shape (n,) (:func:`auvtrack.results.usage.cross_track`); None without a path."""
         return None if self.setpoints() else cross_track(self.t, self.data, self.controlled)
+
+    def attitude(self) -> dict:
+        """The controlled angles, deg (:func:`auvtrack.results.usage.controlled_angles`); empty for a setpoint run."""
+        return {} if self.setpoints() else controlled_angles(self.t, self.data, self.controlled)
 
     def free(self) -> dict:
         """The angles nobody controls (:func:`auvtrack.results.usage.free_outputs`); empty for a setpoint run."""

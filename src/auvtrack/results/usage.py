@@ -24,6 +24,7 @@ from auvtrack.autopilots.manoeuvre import at_limit, time_where
 from auvtrack.signals import ANGLES, POSITIONS
 
 __all__ = ["summary_lines", "thrust_use", "saturated_mask", "actuator_use", "cross_track", "free_outputs",
+           "controlled_angles",
            "PUBLISHED_ACTUATOR_LIMITS", "PUBLISHED_ACTUATOR_LAGS"]
 
 #: The REMUS 100's published actuator limits: rudder and stern planes (rad), propeller (rpm).
@@ -147,6 +148,20 @@ def cross_track(t: NDArray, data: Mapping[str, NDArray], controlled) -> NDArray 
     return np.linalg.norm(e - (e * tangent).sum(axis=1)[:, None] * tangent, axis=1)
 
 
+def controlled_angles(t: NDArray, data: Mapping[str, NDArray], controlled) -> dict:
+    """The controlled angles of the vehicle, deg (continuous): final, min and max over the last 90 % of the run."""
+    if t.size == 0:
+        return {}
+    tail = t >= t[0] + 0.1 * (t[-1] - t[0])
+    out = {}
+    for n in ANGLES:
+        if n in controlled and n in data:
+            y = np.degrees(np.unwrap(np.asarray(data[n], dtype=float)))
+            out[n] = {"final_deg": float(y[-1]), "min_last_90pct_deg": float(y[tail].min()),
+                      "max_last_90pct_deg": float(y[tail].max())}
+    return out
+
+
 def free_outputs(t: NDArray, data: Mapping[str, NDArray], controlled) -> dict:
     """The angles nobody controls, rad (continuous, unwrapped): final value, the largest magnitude and when, and
     min and max over the last 90 % of the run."""
@@ -165,6 +180,10 @@ def free_outputs(t: NDArray, data: Mapping[str, NDArray], controlled) -> dict:
     return out
 
 
+def _deg(value: float) -> str:
+    return f"{value:.4g}" if abs(value) >= 1e-9 else "0"
+
+
 def summary_lines(summary: Mapping) -> list[tuple[str, str]]:
     """``(label, text)`` lines of the ``cross_track`` and ``free`` tables, for the command line and the report."""
     lines = []
@@ -173,6 +192,10 @@ def summary_lines(summary: Mapping) -> list[tuple[str, str]]:
         lines.append(("cross-track error of E (across the path)", f"final {ct['final_m']:.3g} m, max over the last "
                       f"90 %: {ct['max_last_90pct_m']:.3g} m"))
     names = {"phi": "roll φ", "theta": "pitch θ", "psi": "heading ψ"}
+    for name, a in (summary.get("attitude") or {}).items():
+        lo, hi, final = (_deg(a[k]) for k in ("min_last_90pct_deg", "max_last_90pct_deg", "final_deg"))
+        lines.append((f"{names.get(name, name)} (controlled)",
+                      f"over the last 90 %: {lo} .. {hi} deg, final {final} deg"))
     for name, f in (summary.get("free") or {}).items():
         lines.append((f"free {names.get(name, name)} (not controlled)",
                       f"final {f['final_rad']:.3g} rad ({math.degrees(f['final_rad']):.4g} deg), largest "

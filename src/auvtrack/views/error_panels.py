@@ -39,7 +39,7 @@ __all__ = ["error_panels", "LOG_FLOOR", "NORM_COLOR", "scaled_unit"]
 #: Values below this are drawn at it on the log scale (an exact zero has no logarithm).
 LOG_FLOOR = 1e-16
 #: The norm of several components: wide and pale, drawn under them.
-NORM_COLOR = "#9a9a9a"
+NORM_COLOR = "#c4c4c4"
 
 
 def scaled_unit(unit: str, size: float) -> tuple[str, float]:
@@ -55,7 +55,7 @@ def _components(label: str, names: list[str], samples: dict, factor: float = 1.0
     errs = np.column_stack([samples[f"err_{n}"] for n in names]) * factor
     series = [Series(symbol(n), samples["t"], e, COLORS[n]) for n, e in zip(names, errs.T)]
     if len(names) > 1:
-        series.insert(0, Series("norm", samples["t"], np.linalg.norm(errs, axis=1), NORM_COLOR, 3.2))
+        series.insert(0, Series("norm", samples["t"], np.linalg.norm(errs, axis=1), NORM_COLOR, 4.0))
     return series
 
 
@@ -105,9 +105,10 @@ def _converging(result: Result, story: ErrorStory) -> list[Panel]:
     whole = [_norm_series(label, names, unit, result.data) for label, names, unit in groups]
     ylabel = f"error norm ({' or '.join(unit for _, _, unit in groups)})"
     title = f"convergence, log scale (until the floor: first {story.convergence_end:.3g} s)"
-    return panels + [Panel("convergence", title, ylabel, series, log=True, half=True),
-                     Panel("whole-run", "whole run, log scale", ylabel, whole, log=True,
-                           levels=_floor_levels(result, story, whole), half=True)]
+    levels = _floor_levels(result, story, whole)
+    return panels + [Panel("convergence", title, ylabel, series, log=True, half=not levels),
+                     Panel("whole-run", "whole run, log scale", ylabel, whole, log=True, levels=levels,
+                           half=not levels)]
 
 
 def _following(result: Result, story: ErrorStory) -> list[Panel]:

@@ -193,7 +193,7 @@ def _panel_figure(panels: list[Panel], title: str, subtitle: str = "") -> Figure
     text = title + (f"\n{subtitle}" if subtitle else "")
     fig.suptitle(text, fontsize=12 if not subtitle else 10)
     height = fig.get_figheight()
-    fig.tight_layout(rect=(0.0, 0.0, 1.0, 1.0 - (0.15 + 0.19 * (text.count("\n") + 1)) / height))
+    fig.tight_layout(rect=(0.0, 0.0, 1.0, 1.0 - (0.05 + 0.17 * text.count("\n")) / height))
     return fig
 
 

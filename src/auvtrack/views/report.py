@@ -30,6 +30,8 @@ from auvtrack.views.panels import (
     velocity_panels,
     waypoints,
 )
+from auvtrack.views.plotting import flat_box
+from auvtrack.views.run_kind import error_story
 
 __all__ = ["report_html", "write_report", "PAGE_STYLE"]
 
@@ -66,11 +68,16 @@ def _paths_figure(result: Result):
     if len(marks):
         fig.add_trace(go.Scatter3d(x=marks[:, 0], y=marks[:, 1], z=marks[:, 2], mode="markers", name="waypoints",
                                    marker=dict(size=6, symbol="diamond-open", color="black")))
+    _, half, stretch = flat_box(result.columns(["xe_ref", "ye_ref", "ze_ref"]), head, result.columns(["x", "y", "z"]))
+    drawn = half * np.array([1.0, 1.0, stretch])
+    aspect = (dict(aspectmode="data") if stretch == 1.0 else
+              dict(aspectmode="manual", aspectratio=dict(zip("xyz", (drawn / drawn.max()).tolist()))))
+    stretched = f", ×{stretch:.2g} vertical: nearly flat motion" if stretch > 1.0 else ""
     fig.update_layout(
         title="paths in the inertial frame (NED: z down is drawn down); drag to rotate, scroll to zoom",
         height=640, margin=dict(l=0, r=0, t=50, b=0),
-        scene=dict(aspectmode="data", xaxis_title="x north (m)", yaxis_title="y east (m)",
-                   zaxis=dict(title="z down (m)", autorange="reversed")),
+        scene=dict(xaxis_title="x north (m)", yaxis_title="y east (m)",
+                   zaxis=dict(title=f"z down (m){stretched}", autorange="reversed"), **aspect),
     )
     return fig
 
@@ -159,21 +166,24 @@ def _dynamic_panels(result: Result) -> list[Panel]:
     thrusts = sorted((n for n in result.data if n.startswith("thrust_")), key=lambda n: int(n[7:]))
     panels = [Panel("thrusts", "thrust of each thruster (limits: summary.json)", "thrust (N)",
                     [Series(n, result.t, result[n], palette[i % len(palette)]) for i, n in enumerate(thrusts)])]
-    if "delta_r" in result.data:  # fins and propeller instead of thrusters
-        panels = [Panel("fins", "rudder and stern planes, commanded and actual (limits: summary.json)", "angle (deg)",
-                        [Series(n, result.t, np.degrees(result[n]), palette[i % len(palette)], dash=n.endswith("_cmd"))
-                         for i, n in enumerate(("delta_r", "delta_r_cmd", "delta_s", "delta_s_cmd"))]),
-                  Panel("propeller", "propeller speed, commanded and actual", "n (rpm)",
-                        [Series(n, result.t, result[n], palette[i % len(palette)], dash=n.endswith("_cmd"))
-                         for i, n in enumerate(("n_rpm", "n_rpm_cmd"))])]
+    if not thrusts:
+        panels = []
+    if "delta_r" in result.data:  # fins and propeller instead of thrusters: actual wide, the command dashed on top
+        def pair(n: str, color: str, k: float = 1.0) -> list[Series]:
+            return [Series(f"{n} actual", result.t, k * result[n], color, 3.0),
+                    Series(f"{n} commanded", result.t, k * result[f"{n}_cmd"], "#222222", 1.0, dash=True)]
+
+        panels = [Panel("fins", "rudder and stern planes, actual and commanded (limits: summary.json)", "angle (deg)",
+                        pair("delta_r", "#7fb3e0", 180 / np.pi) + pair("delta_s", "#f5b971", 180 / np.pi)),
+                  Panel("propeller", "propeller speed, actual and commanded", "n (rpm)", pair("n_rpm", "#7fb3e0"))]
     actuated = result.settings.get("actuated") or list(LINEAR + ANGULAR)
     for n in LINEAR + ANGULAR:
         if n in actuated and f"{n}_cmd" in result.data:
             unit = "m/s" if n in LINEAR else "rad/s"
-            panels.append(Panel(f"loop-{n}", f"{n} relative to the water: commanded V_adr and achieved",
-                                f"{n} ({unit})", [Series(f"{n} commanded", result.t, result[f"{n}_cmd"], "#d62728",
-                                                         dash=True), Series(f"{n} achieved", result.t, result[n],
-                                                                            COLORS[n])]))
+            panels.append(Panel(f"loop-{n}", f"{n} relative to the water: achieved and commanded V_adr",
+                                f"{n} ({unit})", [Series(f"{n} achieved", result.t, result[n], COLORS[n], 3.0),
+                                                  Series(f"{n} commanded", result.t, result[f"{n}_cmd"], "#222222",
+                                                         1.0, dash=True)]))
     return panels
 
 
@@ -185,7 +195,9 @@ def report_html(result: Result) -> str:
         figures = [_paths_figure(result), _panels_figure(setpoint_panels(result), "depth and heading against the "
                                                          "autopilot's reference models")]
     else:
-        figures = [_paths_figure(result), _panels_figure(error_panels(result), "tracking error of E"),
+        story = error_story(result)
+        caption = f"tracking error of E: {story.caption()}" if story is not None else "tracking error of E"
+        figures = [_paths_figure(result), _panels_figure(error_panels(result), caption),
                    _panels_figure(velocity_panels(result), "commands and free states (the kinematic law has no "
                                   "velocity or thrust limits)")]
     if "u_cmd" in result.data:  # a dynamic run: thrusts, and the velocity loop commanded against achieved

@@ -30,7 +30,7 @@ __all__ = ["ErrorStory", "error_story", "slowest_loop", "error_groups", "transie
 #: Samples of each fine panel (transient and convergence), saved in transient.csv.
 FINE_SAMPLES = 600
 #: A norm within this factor of the integrator's tolerance level is the integrator's, not the law's.
-TOLERANCE_FACTOR = 10.0
+TOLERANCE_FACTOR = 1.0
 
 
 def error_groups(result: Result) -> list[tuple[str, list[str], str]]:
@@ -161,9 +161,13 @@ class ErrorStory:
     period: float | None
     label: str
     unit: str
+    others: str = ""
 
     def caption(self) -> str:
         """One line for the figure: what the error is made of."""
+        return self._main() + (f"; {self.others}" if self.others else "")
+
+    def _main(self) -> str:
         u = self.unit
         tol = f"the integrator's tolerance (≈ {self.tolerance:.0e} {u}: rtol, atol)"
         if self.kind == "converging":
@@ -196,15 +200,24 @@ def error_story(result: Result) -> ErrorStory | None:
     transient = min(end, 8.0 * tau)
     if e0 > 3.0 * hi and e0 > TOLERANCE_FACTOR * tol:
         kind = "converging"
-        above = np.nonzero(norm > max(3.0 * floor, floor + 1e-3 * (e0 - floor)))[0]
+        # settled: within 3 times a floor of the integrator's, or within 1 % of the step of a steady error
+        band = 2.0 * floor if floor <= TOLERANCE_FACTOR * tol else 0.01 * (e0 - floor)
+        above = np.nonzero(norm > floor + max(band, 1e-3 * (e0 - floor)))[0]
         reached = float(t[min(above[-1] + 1, t.size - 1)]) if above.size else float(t[0])
         convergence = min(end, max(1.3 * reached, 3.0 * tau))
     else:
         kind = "tolerance" if hi <= TOLERANCE_FACTOR * tol else "steady"
         convergence = end
     period = _period(t[late], norm[late]) if kind == "steady" else None
+    others = []
+    for other, names_o, unit_o in groups[1:]:
+        norm_o = _norm(result, names_o)[late]
+        tol_o = tolerance_level(result, other)
+        others.append(f"the {other} error: within the integrator's tolerance" if norm_o.max() <= TOLERANCE_FACTOR
+                      * tol_o else f"the {other} error: {norm_o.min():.2g} to {norm_o.max():.2g} {unit_o} over the "
+                      "second half, a steady error")
     return ErrorStory(kind, tau, slowest_tau, what, transient, convergence, e0, floor, lo, hi, tol, period, label,
-                      unit)
+                      unit, "; ".join(others))
 
 
 def transient_end(result: Result) -> float:
