@@ -118,8 +118,21 @@ def test_free_angles_are_continuous_degrees(short_run):
     turning = np.linspace(0.0, 4 * np.pi, short_run.t.size)
     data = dict(short_run.data, psi=np.angle(np.exp(1j * turning)))
     fig = velocities_figure(dataclasses.replace(short_run, data=data, dense=None))
-    ax = [a for a in fig.axes if "uncontrolled angles" in a.get_title(loc="left")][0]
-    np.testing.assert_allclose(ax.get_lines()[2].get_ydata(), np.degrees(turning), atol=1e-9)
+    drawn = {line.get_label(): line for a in fig.axes if "uncontrolled angle" in a.get_title(loc="left")
+             for line in a.get_lines()}
+    np.testing.assert_allclose(drawn["ψ"].get_ydata(), np.degrees(turning), atol=1e-9)
+
+
+def test_a_free_angle_of_another_scale_gets_its_own_panel(short_run):
+    """A heading turning through 720 deg would squash a roll of a few degrees flat: they are drawn apart."""
+    roll = np.radians(3.0) * np.sin(short_run.t)
+    data = dict(short_run.data, phi=roll, theta=0.5 * roll, psi=np.linspace(0.0, 4 * np.pi, short_run.t.size))
+    fig = velocities_figure(dataclasses.replace(short_run, data=data, dense=None))
+    panels = {tuple(line.get_label() for line in a.get_lines() if not line.get_label().startswith("_")): a
+              for a in fig.axes if "uncontrolled angle" in a.get_title(loc="left")}
+    assert set(panels) == {("φ", "θ"), ("ψ",)}
+    lo, hi = panels[("φ", "θ")].get_ylim()
+    assert hi - lo < 10.0  # the roll's own scale (+-3 deg), not the heading's 720 deg
 
 
 def test_errors_figure_labels_and_the_tolerance_floor(short_run):
@@ -127,8 +140,10 @@ def test_errors_figure_labels_and_the_tolerance_floor(short_run):
     assert all(ax.get_xlabel() == "t (s)" for ax in fig.axes)
     assert all(ax.get_ylabel() for ax in fig.axes)
     whole = [ax for ax in fig.axes if "whole run" in ax.get_title(loc="left")][0]
-    note = " ".join(t.get_text() for t in whole.texts)
+    note = " ".join(t.get_text() for t in whole.get_legend().get_texts()).replace("\n", " ")
     assert "integrator's tolerance" in note and "rtol 1e-10" in note
+    # The level is explained in the legend, which finds room inside the axes: never over the panel's title.
+    assert not whole.texts
     # The transient panel draws fine samples (600 over 0.8 s), not the nine 0.1-s rows.
     assert len(fig.axes[0].get_lines()[0].get_xdata()) == 600
 

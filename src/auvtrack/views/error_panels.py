@@ -76,13 +76,20 @@ def _floor_levels(result: Result, story: ErrorStory, series: list[Series]) -> li
         label = s.label.split(" (")[0]
         tol = tolerance_level(result, "position" if label.startswith("|position") else "angle")
         if floor <= TOLERANCE_FACTOR * tol:
-            text = f"{label} ≈ {floor:.0e}: within the integrator's tolerance (≈ {tol:.0e}), not a control error"
+            text = (f"{label} ≈ {floor:.0e}: within the integrator's tolerance ({_tolerances(result)}: "
+                    f"≈ {tol:.0e}), not a control error")
         elif s.y[tail].max() <= 1.5 * s.y[tail].min():
             text = f"{label} settles at ≈ {floor:.2g}: a steady error"
         else:
             continue
         levels.append(Level(floor, text))
     return levels
+
+
+def _tolerances(result: Result) -> str:
+    sim = result.settings.get("simulation", {}) if isinstance(result.settings, dict) else {}
+    return f"rtol {sim.get('rtol', '?'):g}, atol {sim.get('atol', '?'):g}" if isinstance(sim.get("rtol"), float) \
+        and isinstance(sim.get("atol"), float) else "rtol, atol"
 
 
 def _converging(result: Result, story: ErrorStory) -> list[Panel]:
@@ -122,8 +129,8 @@ def _following(result: Result, story: ErrorStory) -> list[Panel]:
                             f"{label} error ({shown})", _components(label, names, result.data, factor)))
     if story.kind == "tolerance":
         whole = [_norm_series(label, names, unit, result.data) for label, names, unit in groups]
-        levels = [Level(story.tolerance, f"the integrator's tolerance here, atol + rtol·|η| ≈ {story.tolerance:.0e} "
-                        f"{story.unit}: the error is below it")]
+        levels = [Level(story.tolerance, f"the integrator's tolerance here, atol + rtol·|η| ({_tolerances(result)}) "
+                        f"≈ {story.tolerance:.0e} {story.unit}: the error is below it")]
         panels.append(Panel("whole-run", "the error norm against the integrator's tolerance, log scale",
                             f"error norm ({' or '.join(unit for _, _, unit in groups)})", whole, log=True,
                             levels=levels))
