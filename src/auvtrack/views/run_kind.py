@@ -171,8 +171,13 @@ class ErrorStory:
         u = self.unit
         tol = f"the integrator's tolerance (≈ {self.tolerance:.0e} {u}: rtol, atol)"
         if self.kind == "converging":
-            after = (f"then it stays at {tol}, not a control error" if self.floor <= TOLERANCE_FACTOR * self.tolerance
-                     else f"it settles at a steady error of {self.floor:.2g} {u}")
+            if self.floor <= TOLERANCE_FACTOR * self.tolerance:
+                after = f"then it stays at {tol}, not a control error"
+            elif self.late_max <= 1.5 * self.late_min:
+                after = f"it settles at a steady error of {self.floor:.2g} {u}"
+            else:
+                after = (f"over the second half of the run it stays between {self.late_min:.2g} and "
+                         f"{self.late_max:.2g} {u}")
             return (f"the initial error {self.e0:.2g} {u} decays (slowest loop: {self.slowest}); {after}")
         if self.kind == "tolerance":
             return (f"E starts on its reference: nothing converges; the {self.late_max:.2g} {u} left is within "
