@@ -62,16 +62,20 @@ def actuators_figure(result: Result) -> Figure:
     fig, axes = _stack(len(rows), 1.7)
     for ax, (name, cmd, label, unit, k) in zip(axes, rows):
         command = result[cmd] if cmd in result.data else None
-        _pair(ax, t, k * result[name], None if command is None else k * command, "actual (lagged)", "commanded",
-              unit)
+        saturated = result.saturated(name)
+        at = result.at_limit(name)
+        said = "commanded"
+        if at.mean() > 0.5 and not saturated.any():  # e.g. the autopilot's propeller: asked for its maximum
+            said = "commanded (at its limit, as asked: not saturated)"
+        _pair(ax, t, k * result[name], None if command is None else k * command, "actual (lagged)", said, unit)
         for value in (-limits[name], limits[name]):
-            ax.axhline(k * value, color="tab:red", ls="--", lw=0.9)
-        _shade(ax, t, result.saturated(name))
+            ax.axhline(k * value, color="tab:red", ls="--", lw=0.9, zorder=1)  # under a command at the limit
+        _shade(ax, t, saturated)
         ax.set_ylabel(f"{label} ({unit})")
         ax.legend(loc="best", fontsize=8)
         ax.grid(alpha=0.3)
-    return _finish(fig, axes, "fins and propeller: actual (wide, pale) under the command (dashed); dashed red: limits; "
-                   "shaded: saturated (asked for more than the limit)", f"{result.scenario}: actuators")
+    return _finish(fig, axes, "actual (wide, pale), command dashed on top; red dashed: limits; shaded: saturated "
+                   "(asked for more than a limit)", f"{result.scenario}: fins and propeller")
 
 
 def _pair(ax, t, actual, command, actual_label: str, command_label: str, unit: str) -> None:
@@ -102,7 +106,7 @@ def thrusters_figure(result: Result) -> Figure:
                 if np.isfinite(value):
                     ax.axhline(value, color="tab:red", ls="--", lw=0.9)
         _shade(ax, t, None if saturated is None else saturated > 0)
-        ax.set_ylabel(f"{name[7:]} (N)")
+        ax.set_ylabel(f"thruster {name[7:]} (N)")
         ax.grid(alpha=0.3)
     return _finish(fig, axes, "thrust of each thruster; dashed: its limits; shaded: allocation saturated",
                    f"{result.scenario}: thrusters")

@@ -78,13 +78,20 @@ def _commands(result: Result) -> list[Panel]:
     # (its ``u ... r`` are what the vehicle achieved: velocity_tracking.png compares the two).
     column = "{}_cmd" if "u_cmd" in result.data else "{}"
     for kind, names, unit in (("linear", LINEAR, "m/s"), ("angular", ANGULAR, "rad/s")):
-        group = [n for n in names if n in actuated]
-        if not group:
+        present = [n for n in names if n in actuated]
+        if not present:
             continue
-        series = [Series(n, result.t, result[column.format(n)], COLORS[n]) for n in group]
-        panel = Panel(f"velocity-{kind}", f"commanded {kind} velocities relative to the water, V_adr (eq. 38)",
-                      f"V_adr ({unit})", series)
-        panels.append(clip_to_steady(panel, t0, unit, [(fine["t"], fine[column.format(n)]) for n in group]))
+        steady = result.t >= t0 if result.t.size and (result.t >= t0).any() else np.ones(result.t.size, bool)
+        # a command 40 times smaller than its neighbour would be drawn flat on the zero line: a panel of its own
+        sizes = {n: np.abs(result[column.format(n)][steady]) for n in present}
+        groups = _scale_groups(sizes, measure=lambda y: float(np.nanmax(y)) if y.size else 0.0)
+        for group in groups:
+            series = [Series(n, result.t, result[column.format(n)], COLORS[n]) for n in group]
+            key = f"velocity-{kind}" if len(groups) == 1 else f"velocity-{kind}-{'-'.join(group)}"
+            panel = Panel(key, f"commanded {kind} velocit{'ies' if len(group) > 1 else 'y'} relative to the water, "
+                          f"V_adr (eq. 38){'' if len(groups) == 1 else ': ' + ', '.join(group)}", f"V_adr ({unit})",
+                          series)
+            panels.append(clip_to_steady(panel, t0, unit, [(fine["t"], fine[column.format(n)]) for n in group]))
     return panels
 
 
@@ -112,9 +119,11 @@ def _free(result: Result) -> list[Panel]:
 SCALE_RATIO = 5.0
 
 
-def _scale_groups(curves: dict[str, NDArray]) -> list[list[str]]:
-    """Names grouped so that the curves of a group have ranges within :data:`SCALE_RATIO` of each other."""
-    spans = {n: float(np.ptp(y)) if y.size else 0.0 for n, y in curves.items()}
+def _scale_groups(curves: dict[str, NDArray], measure: Callable[[NDArray], float] | None = None) -> list[list[str]]:
+    """Names grouped so that the curves of a group have sizes (``measure``: the range by default) within
+    :data:`SCALE_RATIO` of each other."""
+    size = measure or (lambda y: float(np.ptp(y)) if y.size else 0.0)
+    spans = {n: size(y) for n, y in curves.items()}
     groups: list[list[str]] = []
     for name in sorted(curves, key=lambda n: -spans[n]):
         top = spans[groups[-1][0]] if groups else 0.0

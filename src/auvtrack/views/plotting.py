@@ -125,10 +125,11 @@ def trajectory_figure(result: Result) -> Figure:
     set_ned_axes(ax, centre, half, zoom=0.95, exaggeration=stretch)
     status = "" if result.ok else f" [{result.status}]"
     depths = np.concatenate([ref[:, 2], head[:, 2], cg[:, 2]])
+    lo, hi = (round(float(v), 2) + 0.0 for v in (depths.min(), depths.max()))
     scale = ("true proportions, one scale on all axes" if stretch == 1.0 else
-             f"nearly flat (depths {depths.min():.3g} to {depths.max():.3g} m): vertical axis fitted to the motion, "
-             f"exaggerated ×{stretch:.2g}")
-    ax.set_title(f"{result.scenario}{status}: paths, inertial frame (NED, z down)\n{scale}")
+             f"nearly flat motion: depth exaggerated ×{stretch:.2g}, the vertical axis fitted to its depths "
+             f"({lo:g} to {hi:g} m)")
+    ax.set_title(f"{result.scenario}{status}: paths, inertial frame (NED, z down)\n" + textwrap.fill(scale, 80))
     ax.legend(loc="upper left", fontsize=9)
     fig.subplots_adjust(left=0.0, right=0.9, bottom=0.02, top=0.92)
     return fig
@@ -193,7 +194,7 @@ def _panel_figure(panels: list[Panel], title: str, subtitle: str = "") -> Figure
     text = title + (f"\n{subtitle}" if subtitle else "")
     fig.suptitle(text, fontsize=12 if not subtitle else 10)
     height = fig.get_figheight()
-    fig.tight_layout(rect=(0.0, 0.0, 1.0, 1.0 - (0.05 + 0.17 * text.count("\n")) / height))
+    fig.tight_layout(rect=(0.0, 0.0, 1.0, 1.0 - 0.06 * text.count("\n") / height))  # room under a long title
     return fig
 
 
