@@ -205,9 +205,10 @@ def error_story(result: Result) -> ErrorStory | None:
     transient = min(end, 8.0 * tau)
     if e0 > 3.0 * hi and e0 > TOLERANCE_FACTOR * tol:
         kind = "converging"
-        # settled: within 3 times a floor of the integrator's, or within 1 % of the step of a steady error
-        band = 2.0 * floor if floor <= TOLERANCE_FACTOR * tol else 0.01 * (e0 - floor)
-        above = np.nonzero(norm > floor + max(band, 1e-3 * (e0 - floor)))[0]
+        # settled: below twice the largest noise of the second half (a floor of the integrator's), or within 1 %
+        # of the step of a steady error
+        threshold = 2.0 * hi if floor <= TOLERANCE_FACTOR * tol else floor + 0.01 * (e0 - floor)
+        above = np.nonzero(norm > threshold)[0]
         reached = float(t[min(above[-1] + 1, t.size - 1)]) if above.size else float(t[0])
         convergence = min(end, max(1.3 * reached, 3.0 * tau))
     else:
@@ -220,7 +221,7 @@ def error_story(result: Result) -> ErrorStory | None:
         tol_o = tolerance_level(result, other)
         others.append(f"the {other} error: within the integrator's tolerance" if norm_o.max() <= TOLERANCE_FACTOR
                       * tol_o else f"the {other} error: {norm_o.min():.2g} to {norm_o.max():.2g} {unit_o} over the "
-                      "second half, a steady error")
+                      "second half: it does not decay")
     return ErrorStory(kind, tau, slowest_tau, what, transient, convergence, e0, floor, lo, hi, tol, period, label,
                       unit, "; ".join(others))
 
