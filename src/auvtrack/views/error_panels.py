@@ -76,7 +76,7 @@ def _floor_levels(result: Result, story: ErrorStory, series: list[Series]) -> li
         label = s.label.split(" (")[0]
         tol = tolerance_level(result, "position" if label.startswith("|position") else "angle")
         if floor <= TOLERANCE_FACTOR * tol:
-            text = (f"{label} ≈ {floor:.0e}: within the integrator's tolerance ({_tolerances(result)}: "
+            text = (f"{label} ≈ {floor:.0e}: the order of the integrator's tolerance ({_tolerances(result)}: "
                     f"≈ {tol:.0e}), not a control error")
         elif s.y[tail].max() <= 1.5 * s.y[tail].min():
             text = f"{label} settles at ≈ {floor:.2g}: a steady error"
@@ -129,8 +129,9 @@ def _following(result: Result, story: ErrorStory) -> list[Panel]:
                             f"{label} error ({shown})", _components(label, names, result.data, factor)))
     if story.kind == "tolerance":
         whole = [_norm_series(label, names, unit, result.data) for label, names, unit in groups]
+        where = "below it" if story.late_max <= story.tolerance else f"within {TOLERANCE_FACTOR:g} times it"
         levels = [Level(story.tolerance, f"the integrator's tolerance here, atol + rtol·|η| ({_tolerances(result)}) "
-                        f"≈ {story.tolerance:.0e} {story.unit}: the error is below it")]
+                        f"≈ {story.tolerance:.0e} {story.unit}: the error is {where}")]
         panels.append(Panel("whole-run", "the error norm against the integrator's tolerance, log scale",
                             f"error norm ({' or '.join(unit for _, _, unit in groups)})", whole, log=True,
                             levels=levels))

@@ -30,7 +30,7 @@ __all__ = ["ErrorStory", "error_story", "slowest_loop", "error_groups", "transie
 #: Samples of each fine panel (transient and convergence), saved in transient.csv.
 FINE_SAMPLES = 600
 #: A norm within this factor of the integrator's tolerance level is the integrator's, not the law's.
-TOLERANCE_FACTOR = 1.0
+TOLERANCE_FACTOR = 10.0
 
 
 def error_groups(result: Result) -> list[tuple[str, list[str], str]]:
@@ -89,15 +89,17 @@ def _norm(result: Result, names: list[str], data: dict | None = None) -> NDArray
 def tolerance_level(result: Result, label: str) -> float:
     """The error the integrator's tolerance allows in one group, its unit: ``atol + rtol * scale``.
 
-    ``scale`` is the largest magnitude of the group's coordinates of E over the
-    run (positions of E, m; angles of the vehicle, rad).
+    ``scale`` is the largest magnitude of the positions of E over the run (m),
+    or 1 rad for the angles (their errors are wrapped: an angle that has turned
+    many times does not loosen them).
     """
     sim = result.settings.get("simulation", {}) if isinstance(result.settings, dict) else {}
     rtol, atol = sim.get("rtol"), sim.get("atol")
     if not isinstance(rtol, (int, float)) or not isinstance(atol, (int, float)):
         return 0.0
-    cols = ("xe", "ye", "ze") if label == "position" else ANGLES
-    scale = max(float(np.abs(result[c]).max()) for c in cols) if result.t.size else 0.0
+    if label != "position" or not result.t.size:
+        return float(atol + rtol)
+    scale = max(float(np.abs(result[c]).max()) for c in ("xe", "ye", "ze"))
     return float(atol + rtol * max(scale, 1.0))
 
 
@@ -169,10 +171,11 @@ class ErrorStory:
 
     def _main(self) -> str:
         u = self.unit
-        tol = f"the integrator's tolerance (≈ {self.tolerance:.0e} {u}: rtol, atol)"
+        tol = f"the integrator's tolerance (atol + rtol·|η| ≈ {self.tolerance:.0e} {u})"
+        order = f"the order of {tol}: within {TOLERANCE_FACTOR:g} times it, the integrator's error, not a control error"
         if self.kind == "converging":
             if self.floor <= TOLERANCE_FACTOR * self.tolerance:
-                after = f"then it stays at {tol}, not a control error"
+                after = f"then it stays at {order}"
             elif self.late_max <= 1.5 * self.late_min:
                 after = f"it settles at a steady error of {self.floor:.2g} {u}"
             else:
@@ -180,8 +183,7 @@ class ErrorStory:
                          f"{self.late_max:.2g} {u}")
             return (f"the initial error {self.e0:.2g} {u} decays (slowest loop: {self.slowest}); {after}")
         if self.kind == "tolerance":
-            return (f"E starts on its reference: nothing converges; the {self.late_max:.2g} {u} left is within "
-                    f"{tol}, not a control error")
+            return (f"E starts on its reference: nothing converges; the {self.late_max:.2g} {u} left is {order}")
         shape = f"periodic, period ≈ {self.period:.3g} s" if self.period else "varying along the path"
         k, shown = (1e3, f"m{u}") if self.late_max < 1.0 else (1.0, u)
         return (f"E starts on or near its reference and its error does not decay: a steady error of the closed "
@@ -219,9 +221,11 @@ def error_story(result: Result) -> ErrorStory | None:
     for other, names_o, unit_o in groups[1:]:
         norm_o = _norm(result, names_o)[late]
         tol_o = tolerance_level(result, other)
-        others.append(f"the {other} error: within the integrator's tolerance" if norm_o.max() <= TOLERANCE_FACTOR
-                      * tol_o else f"the {other} error: {norm_o.min():.2g} to {norm_o.max():.2g} {unit_o} over the "
-                      "second half: it does not decay")
+        if norm_o.max() <= TOLERANCE_FACTOR * tol_o:
+            others.append(f"the {other} error: of the order of the integrator's tolerance")
+        else:
+            others.append(f"the {other} error: {norm_o.min():.2g} to {norm_o.max():.2g} {unit_o} over the second "
+                          "half: it does not decay")
     return ErrorStory(kind, tau, slowest_tau, what, transient, convergence, e0, floor, lo, hi, tol, period, label,
                       unit, "; ".join(others))
 
