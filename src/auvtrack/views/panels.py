@@ -83,8 +83,7 @@ def _commands(result: Result) -> list[Panel]:
             continue
         steady = result.t >= t0 if result.t.size and (result.t >= t0).any() else np.ones(result.t.size, bool)
         # a command 40 times smaller than its neighbour would be drawn flat on the zero line: a panel of its own
-        sizes = {n: np.abs(result[column.format(n)][steady]) for n in present}
-        groups = _scale_groups(sizes, measure=lambda y: float(np.nanmax(y)) if y.size else 0.0)
+        groups = _scale_groups({n: result[column.format(n)][steady] for n in present})
         for group in groups:
             series = [Series(n, result.t, result[column.format(n)], COLORS[n]) for n in group]
             key = f"velocity-{kind}" if len(groups) == 1 else f"velocity-{kind}-{'-'.join(group)}"
@@ -117,20 +116,28 @@ def _free(result: Result) -> list[Panel]:
 
 #: Curves whose ranges differ by more than this share no panel: the larger would squash the smaller flat.
 SCALE_RATIO = 5.0
+#: A range below this fraction of the largest value drawn is flat (see :func:`_scale_groups`).
+FLAT = 1e-4
 
 
-def _scale_groups(curves: dict[str, NDArray], measure: Callable[[NDArray], float] | None = None) -> list[list[str]]:
-    """Names grouped so that the curves of a group have sizes (``measure``: the range by default) within
-    :data:`SCALE_RATIO` of each other."""
-    size = measure or (lambda y: float(np.ptp(y)) if y.size else 0.0)
-    spans = {n: size(y) for n, y in curves.items()}
+def _scale_groups(curves: dict[str, NDArray]) -> list[list[str]]:
+    """Names grouped so that the curves of a group vary over ranges within :data:`SCALE_RATIO` of each other.
+
+    A curve that hardly varies (a range below :data:`FLAT` of the largest value drawn: a constant, integrator
+    noise) is flat at any of these scales and stays with the first group; so the panels never magnify noise.
+    """
+    spans = {n: float(np.ptp(y)) if y.size else 0.0 for n, y in curves.items()}
+    level = max((float(np.nanmax(np.abs(y))) for y in curves.values() if y.size), default=0.0)
+    varying = [n for n in curves if spans[n] > FLAT * level]
     groups: list[list[str]] = []
-    for name in sorted(curves, key=lambda n: -spans[n]):
-        top = spans[groups[-1][0]] if groups else 0.0
-        if groups and spans[name] * SCALE_RATIO >= top:
+    for name in sorted(varying, key=lambda n: -spans[n]):
+        if groups and spans[name] * SCALE_RATIO >= spans[groups[-1][0]]:
             groups[-1].append(name)
         else:
             groups.append([name])
+    if not groups:
+        return [list(curves)]
+    groups[0] += [n for n in curves if n not in varying]
     order = list(curves)
     return sorted(([n for n in order if n in g] for g in groups), key=lambda g: order.index(g[0]))
 
