@@ -78,6 +78,19 @@ def actuators_figure(result: Result) -> Figure:
                    "(asked for more than a limit)", f"{result.scenario}: fins and propeller")
 
 
+def _no_magnified_noise(ax, *curves) -> None:
+    """A curve that is constant but for noise keeps a range around its value (5 %), not one that magnifies it."""
+    values = np.concatenate([np.asarray(c, dtype=float).ravel() for c in curves if c is not None])
+    values = values[np.isfinite(values)]
+    if not values.size:
+        return
+    size = float(np.abs(values).max())
+    if np.ptp(values) < 1e-4 * size:
+        centre, half = float(values.mean()), 0.05 * size
+        ax.set_ylim(centre - half, centre + half)
+    ax.ticklabel_format(axis="y", useOffset=False)
+
+
 def _pair(ax, t, actual, command, actual_label: str, command_label: str, unit: str) -> None:
     """An actual signal wide and pale, its command dashed and dark on top: both visible where they coincide.
 
@@ -90,6 +103,7 @@ def _pair(ax, t, actual, command, actual_label: str, command_label: str, unit: s
         ax.plot(t, command, ls="--", color="black", lw=1.0, dashes=(4, 2), label=command_label)
     else:
         ax.plot(t, actual, color="tab:blue", lw=1.3, label=actual_label)
+    _no_magnified_noise(ax, actual, command)
 
 
 def thrusters_figure(result: Result) -> Figure:

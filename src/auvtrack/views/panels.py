@@ -109,6 +109,8 @@ def _free(result: Result) -> list[Panel]:
             key = "free-angle" if len(group) == len(free_ang) else f"free-angle-{'-'.join(group)}"
             what = "uncontrolled angle" + "s" * (len(group) > 1)
             how = "set by the dynamics" if "u_cmd" in result.data else "free to drift"
+            if all(np.ptp(angles[n]) < 1e-6 for n in group):  # nothing turns them (a 4-DOF ROV's roll, pitch)
+                how = "constant: nothing turns them"
             panels.append(Panel(key, f"{what}, {how} (continuous, not wrapped): "
                                 + ", ".join(map(symbol, group)), "angle (deg)", series))
     return panels
