@@ -139,11 +139,16 @@ class Result:
         Exact, from the integrator's dense output, for a run made in this
         process; for a run read back with :meth:`load`, interpolated linearly
         between its samples and those of ``transient.csv`` (exact at the
-        times saved there, see :meth:`save_fine`).
+        times saved there, see :meth:`save_fine`). Where the dense output
+        cannot be computed (a singular reference the solver stepped over), the
+        samples interpolated.
         """
         times = np.clip(np.asarray(times, dtype=float), self.t[0], self.t[-1])
         if self.dense is not None:
-            return self.dense(times)
+            try:
+                return self.dense(times)
+            except (ArithmeticError, ValueError):  # a time where the signals cannot be computed (a singular
+                pass  # reference between two samples the solver stepped over): the samples, interpolated
         return {name: np.interp(times, self.t, values) for name, values in self.data.items()}
 
     def columns(self, names: Iterable[str]) -> NDArray:

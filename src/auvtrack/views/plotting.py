@@ -253,9 +253,13 @@ def figures_for(result: Result) -> dict:
 def has_data(fig: Figure) -> bool:
     """True when some axes of ``fig`` draw a finite value: a curve, a marker (not only limits or a zero line).
 
-    A figure without is never written: an empty picture says nothing.
+    A figure without is never written: an empty picture says nothing. An object that is not a Matplotlib
+    figure (no axes to read) is taken to have data: only an empty figure is known to be empty.
     """
-    for ax in fig.axes:
+    axes = getattr(fig, "axes", None)
+    if axes is None:
+        return True
+    for ax in axes:
         for line in ax.get_lines():
             if hasattr(line, "get_data_3d"):
                 values = np.asarray(line.get_data_3d()[2], dtype=float)

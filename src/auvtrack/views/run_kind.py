@@ -254,5 +254,9 @@ def picture_times(result: Result) -> NDArray:
     """Times of the fine samples the pictures draw (transient and convergence panels), s, shape (m,)."""
     if result.t.size < 2:
         return np.asarray(result.t, dtype=float)
-    return np.unique(np.concatenate([np.linspace(0.0, transient_end(result), FINE_SAMPLES),
-                                     np.linspace(0.0, convergence_end(result), FINE_SAMPLES)]))
+    story = error_story(result)
+    # only a converging error has a fine convergence panel; the others draw the whole run from its samples
+    parts = [np.linspace(0.0, transient_end(result), FINE_SAMPLES)]
+    if story is not None and story.kind == "converging":
+        parts.append(np.linspace(0.0, story.convergence_end, FINE_SAMPLES))
+    return np.unique(np.concatenate(parts))
