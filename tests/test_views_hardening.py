@@ -152,6 +152,22 @@ def test_no_picture_without_data_is_written(ideal):
     assert cli("plot", folder).returncode == 0 and not (folder / "thrusters.png").exists()
 
 
+def test_plot_removes_an_empty_picture_an_earlier_version_left(ideal, tmp_path):
+    """A thrusters.png an older auvtrack wrote empty (listed in the marker) goes; a user's own file stays."""
+    from auvtrack.results.folder import MARKER
+
+    _, _, _, made = ideal
+    folder = tmp_path / "old"
+    shutil.copytree(made, folder)
+    (folder / "thrusters.png").write_bytes(b"\x89PNG empty")
+    marker = json.loads((folder / MARKER).read_text())
+    (folder / MARKER).write_text(json.dumps(marker | {"files": marker["files"] + ["thrusters.png"]}))
+    (folder / "notes.txt").write_text("mine")
+    assert cli("plot", folder).returncode == 0
+    assert not (folder / "thrusters.png").exists() and (folder / "notes.txt").read_text() == "mine"
+    assert "thrusters.png" not in json.loads((folder / MARKER).read_text())["files"]
+
+
 # ------------------------------------------------------------------ saturation is asking for more
 def test_a_command_asked_for_exactly_at_its_limit_is_not_saturation(run_scenario):
     result = run_scenario("remus100-autopilot", t_final=20.0)

@@ -136,6 +136,12 @@ def remake(args) -> int:
         targets = [(f"animation.{args.video}", lambda p: _animate(result, p))]
     with RunFolder(folder_path, create=False) as folder:
         _write_targets(folder, targets)
+        if args.command == "plot":  # a picture this run has no data for: one an earlier auvtrack left goes
+            from auvtrack.results.folder import OWN_FILES
+
+            for name in OWN_FILES:
+                if name.endswith(".png") and name not in folder.written:
+                    folder.discard(name)
     print(f"wrote {folder_path}/: {', '.join(folder.written) or 'nothing (no picture has data)'}")
     return 0
 
@@ -169,7 +175,8 @@ def _write_targets(folder, targets, writing: list[str] | None = None) -> None:
         try:
             with folder.file(name) as tmp:
                 make(tmp)
-        except _Empty:
+        except _Empty:  # never written; one an earlier auvtrack left here goes (it would be stale or empty)
+            folder.discard(name)
             continue
     interrupts.checkpoint()
 

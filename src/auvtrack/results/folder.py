@@ -136,6 +136,7 @@ class RunFolder:
         self.force = force
         self.create = create
         self.written: list[str] = []
+        self._discarded: list[str] = []
         self._created: list[Path] = []
         self._previous: list[str] | None = None
         self._lock: int | None = None
@@ -220,6 +221,16 @@ class RunFolder:
             yield tmp
         self.record(name)
 
+    def discard(self, name: str) -> None:
+        """Remove the file ``name`` if an earlier command of auvtrack wrote it here (its marker lists it).
+
+        For a picture that has no data now (an empty picture is never left behind); a file the marker does not
+        list is not auvtrack's and is left alone.
+        """
+        if name in (self._previous or []) and name not in self.written:
+            (self.path / name).unlink(missing_ok=True)
+            self._discarded.append(name)
+
     def record(self, name: str) -> None:
         """Note that the file ``name`` of :attr:`own` was written (by a writer of its own), for the marker."""
         if name not in self.own:
@@ -230,7 +241,7 @@ class RunFolder:
     # ------------------------------------------------------------- leaving
     def __exit__(self, *exc) -> None:
         try:
-            if self.written:
+            if self.written or self._discarded:
                 self._finish()
             else:
                 self._remove_created()
@@ -245,7 +256,8 @@ class RunFolder:
                     (self.path / name).unlink(missing_ok=True)
             files = list(self.written)
         else:  # pictures re-made in a saved run: the others stay
-            files = [n for n in self.own if n in previous or n in self.written or (self.path / n).exists()]
+            files = [n for n in self.own if n not in self._discarded
+                     and (n in previous or n in self.written or (self.path / n).exists())]
         with replaced_file(self.path / MARKER) as tmp:
             marker = {"written_by": "auvtrack", "files": files} | ({} if self.kind == "run" else {"kind": self.kind})
             tmp.write_text(json.dumps(marker, indent=1) + "\n",
