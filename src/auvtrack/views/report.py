@@ -198,8 +198,10 @@ def report_html(result: Result) -> str:
         story = error_story(result)
         caption = f"tracking error of E: {story.caption()}" if story is not None else "tracking error of E"
         figures = [_paths_figure(result), _panels_figure(error_panels(result), caption),
-                   _panels_figure(velocity_panels(result), "commands and free states (the kinematic law has no "
-                                  "velocity or thrust limits)")]
+                   _panels_figure(velocity_panels(result), "commands V_adr and free states (what the kinematic "
+                                  "law asks of the velocity loop; below: what it achieved)" if "u_cmd" in result.data
+                                  else "commands and free states (the kinematic law has no velocity or thrust "
+                                  "limits)")]
     if "u_cmd" in result.data:  # a dynamic run: thrusts, and the velocity loop commanded against achieved
         what = "fins and propeller" if "delta_r" in result.data else "thrusters"
         figures.append(_panels_figure(_dynamic_panels(result), f"{what}, and velocities commanded and achieved"))
