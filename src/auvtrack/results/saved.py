@@ -43,6 +43,16 @@ def _read(path: Path, limit: int) -> str:
         raise _bad(path, exc.message) from None
 
 
+def _clip(text: str, size: int) -> str:
+    """``text`` on one line, at most ``size`` characters, cut at a word (or a comma) with "...", never mid-word."""
+    text = " ".join(text.split())
+    if len(text) <= size:
+        return text
+    cut = text[: size - 3]
+    space = max(cut.rfind(" "), cut.rfind(","))
+    return (cut[:space] if space > size // 3 else cut).rstrip(" ,") + "..."
+
+
 def _number(v) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
@@ -97,7 +107,7 @@ def _check_summary(path: Path, summary) -> None:
     for table, rules, prefix in ((summary, _SUMMARY, ""), (summary.get("settings", {}), _SETTINGS, "settings.")):
         for key, (ok, what) in rules.items():
             if key in table and not ok(table[key]):
-                raise _bad(path, f"{prefix}{key}: expected {what}, got {json.dumps(table[key])[:60]}")
+                raise _bad(path, f"{prefix}{key}: expected {what}, got {_clip(json.dumps(table[key]), 60)}")
 
 
 #: Columns a dynamic run writes after the kinematic ones (NaN allowed there: commands of unactuated DOFs); the
@@ -205,7 +215,7 @@ def read_saved(folder: str | Path) -> dict[str, Any]:
     try:
         summary = json.loads(_read(summary_path, MAX_SUMMARY_BYTES))
     except (ValueError, RecursionError) as exc:
-        raise _bad(summary_path, f"cannot read the saved run: not JSON ({' '.join(str(exc).split())[:80]})") from None
+        raise _bad(summary_path, f"cannot read the saved run: not JSON ({_clip(str(exc), 80)})") from None
     _check_summary(summary_path, summary)
     settings = summary.get("settings", {})
     data = _check_csv(folder / "trajectory.csv", _read(folder / "trajectory.csv", MAX_CSV_BYTES), settings)
