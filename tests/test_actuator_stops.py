@@ -1,4 +1,4 @@
-"""A lagged or rate-limited actuator never leaves its limits, whatever the integrator's tolerance (issue 18, class 1)."""
+"""A lagged actuator never leaves its limits, whatever the integrator's tolerance (issue 18, class 1)."""
 
 from __future__ import annotations
 

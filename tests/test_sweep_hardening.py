@@ -433,3 +433,25 @@ def test_invalid_runs_are_counted_by_the_key_their_values_broke():
     frame = run_sweep(spec).frame
     invalid = int((frame["status"] == "invalid").sum())
     assert 0 < invalid < 8 and failure_reasons(frame) == [f"invalid: {invalid} controller.gain refused"]
+
+
+def test_a_sweeps_folder_holds_one_kind_of_thing_for_run_plot_report_and_animate(tmp_path, capsys):
+    """run never writes into a sweep's folder, even with --force; plot and report re-make its own pictures."""
+    from auvtrack.cli.main import main
+
+    path = write(tmp_path, LOCK, "lock.toml")
+    assert sweep_cli(capsys, path, "--out", tmp_path / "s")[0] == 0
+    folder = tmp_path / "s"
+    before = {p.name: p.read_bytes() for p in folder.iterdir() if p.is_file()}
+    capsys.readouterr()
+    for force in ([], ["--force"]):
+        code = main(["run", "exercise3", "--t-final", "1", "--no-video", "--out", str(folder), *force])
+        err = capsys.readouterr().err
+        assert code == 2
+        one_error_line(err, "holds a sweep of auvtrack", "never writes into a sweep's folder")
+    assert {p.name: p.read_bytes() for p in folder.iterdir() if p.is_file()} == before
+    (folder / "sweep.png").unlink()
+    assert main(["plot", str(folder)]) == 0 and (folder / "sweep.png").is_file()
+    assert "wrote" in capsys.readouterr().out
+    assert main(["animate", str(folder)]) == 2
+    one_error_line(capsys.readouterr().err, "a sweep's folder has no trajectory", "--sweep-run")

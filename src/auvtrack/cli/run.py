@@ -118,12 +118,21 @@ def _animate(result, path: Path) -> Path:
 
 
 def remake(args) -> int:
-    from auvtrack.results.folder import RunFolder
+    from auvtrack.results.folder import RunFolder, holds_sweep
     from auvtrack.results.result import Result
     from auvtrack.views.plotting import figures_for
     from auvtrack.views.report import write_report
 
     folder_path = Path(args.folder)
+    if holds_sweep(folder_path):  # a sweep's folder: its own pictures, from its checked chunks
+        if args.command == "animate":
+            raise ConfigError("", f"{folder_path}: a sweep's folder has no trajectory; make one run in full with "
+                              "auvtrack run FILE.toml --sweep-run K")
+        from auvtrack.sweeps.remake import remake as remake_sweep
+
+        written = remake_sweep(folder_path, args.command)
+        print(f"wrote {folder_path}/: {', '.join(written)}")
+        return 0
     result = Result.load(folder_path)
     targets: list[tuple[str, Callable[[Path], object]]]
     if args.command == "plot":

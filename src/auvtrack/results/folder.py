@@ -198,6 +198,9 @@ class RunFolder:
             p = self.path / name
             if os.path.lexists(p) and (p.is_symlink() or not p.is_dir()):
                 raise OutputRefused(self.given, f"{name} exists there and is not a folder")
+        if self.kind == "run" and holds_sweep(self.path):  # a folder holds one kind of thing, even with --force
+            raise OutputRefused(self.given, "holds a sweep of auvtrack (sweep.json): a run never writes into a "
+                                "sweep's folder, even with --force; give another --out")
         self._previous = _marker_files(self.path, self.own, self.kind)
         if self._previous is not None or self.force:
             return
@@ -275,3 +278,15 @@ class RunFolder:
         if self._lock is not None:
             os.close(self._lock)  # closing the descriptor releases the flock
             self._lock = None
+
+
+def holds_sweep(folder: str | Path) -> bool:
+    """True when ``folder`` holds a sweep of auvtrack (its ``sweep.json``, or a marker of kind ``sweep``)."""
+    folder = Path(folder)
+    if os.path.lexists(folder / "sweep.json"):
+        return True
+    try:
+        marker = json.loads((folder / MARKER).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    return isinstance(marker, dict) and marker.get("kind") == "sweep"

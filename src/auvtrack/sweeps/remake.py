@@ -10,27 +10,14 @@ a sweep's folder never receives a run's files.
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
 from auvtrack.errors import ConfigError
-from auvtrack.results.folder import OutputRefused
+from auvtrack.results.folder import OutputRefused, holds_sweep
 
 __all__ = ["is_sweep_folder", "remake"]
 
-
-def is_sweep_folder(folder: str | Path) -> bool:
-    """True when ``folder`` holds a sweep of auvtrack (its ``sweep.json``, or a marker of kind ``sweep``)."""
-    from auvtrack.results.folder import MARKER
-
-    folder = Path(folder)
-    if os.path.lexists(folder / "sweep.json"):
-        return True
-    try:
-        marker = json.loads((folder / MARKER).read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return False
-    return isinstance(marker, dict) and marker.get("kind") == "sweep"
+is_sweep_folder = holds_sweep  # the one rule, where run folders are kept (results/folder.py)
 
 
 def remake(folder: str | Path, command: str = "report") -> list[str]:
