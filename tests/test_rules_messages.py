@@ -133,3 +133,12 @@ def test_vehicle_numbers_in_an_autopilot_file_name_the_controller_type():
     doc = document("remus100-autopilot", **{"vehicle.dynamics": {"mass": 31.0}})
     err = refusal(doc)
     assert err.key == "vehicle.dynamics.mass" and "controller.type = 'depth-heading'" in err.message
+
+
+def test_thousands_of_thruster_tables_are_refused_at_once_with_the_key():
+    """2,000 [[vehicle.thruster]] tables once took more than 12 minutes to draw; the file is refused in one line."""
+    doc = document("exercise3-dynamic")
+    doc["vehicle"]["thruster"] = [{"position": [-0.6, 0.0, 0.0], "direction": [1.0, 0.0, 0.0], "max_thrust": 25.0}
+                                  for _ in range(2000)]
+    with pytest.raises(ConfigError, match=r"^vehicle\.thruster: 2000 thrusters: at most 32"):
+        from_document(doc, "many")

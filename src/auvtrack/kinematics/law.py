@@ -78,6 +78,15 @@ class Command(NamedTuple):
     current_body: NDArray
 
 
+def _gives_float_tuples(reference) -> bool:
+    """Whether ``reference(t)`` gives two tuples of Python floats (a SymPy constant may give an int)."""
+    try:
+        values = [reference(t) for t in (0.0, 1.0)]
+    except Exception:  # noqa: BLE001  (evaluated again, and refused with its key, by the scenario's checks)
+        return False
+    return all(type(v) is tuple and all(type(c) is float for c in v) for pair in values for v in pair)
+
+
 def _gains(gain: float | Sequence[float], k: int) -> tuple[float, ...]:
     values = np.atleast_1d(np.asarray(gain, dtype=float)).ravel()
     if values.size == 1:
@@ -139,6 +148,7 @@ class KinematicController:
             )
         # The block case's numbers for the compiled statement of eq. (37) (:mod:`.velocities`).
         self._packed = velocities.pack(a, self.gain) if self._block else None
+        self._float_reference = _gives_float_tuples(reference)  # else each call converts (the compiled law's types)
         self._angular_drift = any(j >= 3 for j in self._unact)
         # (index in eta, gain, is an angle) per controlled output: the general form's feedback.
         self._outputs = tuple(zip(self._ctrl, self.gain, self._angle))
@@ -157,7 +167,7 @@ class KinematicController:
 
         Returns ``(nu_ground, error, R, trig, vcb)`` as Python floats/tuples.
         """
-        px, py, pz, phi, th, psi = (float(v) for v in pose)
+        px, py, pz, phi, th, psi = pose  # floats: the loop's x.tolist(), command()'s conversion
         cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th)
         R = j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi))
         cx, cy, cz = self._steady_current or self.current(t)
@@ -166,7 +176,8 @@ class KinematicController:
         if self._block:
             nu, e = velocities.block_law(
                 self._packed, 0, 1, R, cf, sf, ct, st, px, py, pz, phi, th, psi,
-                tuple(map(float, eta_d)), tuple(map(float, deta_d)),
+                eta_d if self._float_reference else tuple(map(float, eta_d)),
+                deta_d if self._float_reference else tuple(map(float, deta_d)),
                 vcb[0] + nu_r[0], vcb[1] + nu_r[1], vcb[2] + nu_r[2], float(nu_r[3]), float(nu_r[4]), float(nu_r[5]),
                 self._has_pos, self._has_ang, self.as_printed, self._angular_drift)
             return list(nu), [e[i] for i in self._ctrl], R, (cf, sf, ct, st), vcb

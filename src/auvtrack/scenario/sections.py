@@ -72,6 +72,10 @@ def _own_actuation(veh: Table, given: list[str], vehicle) -> tuple[bool, ...]:
     return mask
 
 
+#: Thrusters a file may list: the allocation and thrusters.png grow with their count.
+MAX_THRUSTERS = 32
+
+
 def read_thrusters(veh: Table) -> tuple[Thruster, ...]:
     """The thrusters ``[vehicle]`` gives: a preset or ``[[vehicle.thruster]]`` tables; empty otherwise."""
     if veh.has("thrusters"):
@@ -81,6 +85,9 @@ def read_thrusters(veh: Table) -> tuple[Thruster, ...]:
     items = veh.raw("thruster")
     if not isinstance(items, list) or not items:
         raise ConfigError("vehicle.thruster", "expected one or more [[vehicle.thruster]] tables")
+    if len(items) > MAX_THRUSTERS:  # every later step (allocation, the pictures) grows with their count
+        raise ConfigError("vehicle.thruster", f"{len(items)} thrusters: at most {MAX_THRUSTERS} (a real vehicle has "
+                          "a few; an ROV of many thrusters is modelled by its groups)")
     thrusters = []
     for i, item in enumerate(items):
         tab = Table(item, f"vehicle.thruster[{i}]")

@@ -14,6 +14,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from auvtrack.errors import ConfigError
 from auvtrack.simulation import interrupts
 from auvtrack.simulation.guard import gimbal_lock_message
@@ -25,9 +27,10 @@ __all__ = ["run_one", "run_chunk", "warm_up", "KernelReady", "flatten_metrics", 
 STATUSES = ("ok", "failed", "invalid")
 #: Position of E (inertial, m) at the end of the run, kept as ``xe_end``, ``ye_end``, ``ze_end``.
 END_COLUMNS = ("xe", "ye", "ze")
-#: Runs of the first slice of a kernel batch (two lockstep blocks); later slices last about SLICE_SECONDS.
+#: Runs of one thread's part of a kernel batch (two lockstep blocks): a slice is a whole number of them for
+#: every thread, the first one part each, later ones lasting about SLICE_SECONDS.
 SLICE_RUNS = 64
-SLICE_SECONDS = 0.3
+SLICE_SECONDS = 0.6
 #: ``auto``: the compiled kernel where it applies, else simulate; ``scipy``: simulate for every run.
 ENGINES = ("auto", "scipy")
 
@@ -263,14 +266,24 @@ def _kernel_rows(module, spec: SweepSpec, rows: list[dict[str, Any]], he: list, 
     """
     if not rows:
         return
-    done, size = 0, SLICE_RUNS
+    # runs of one structure and like length side by side across the slices, as the kernel would put them
+    # within one batch (a block lasts as long as its longest run; a slice as long as its slowest block)
+    _, group = np.unique(ip, axis=0, return_inverse=True)
+    order = np.lexsort((fp[:, 59] / fp[:, 62], group.ravel()))
+    rows, he = [rows[i] for i in order], [he[i] for i in order]
+    x0, ip, fp = x0[order], ip[order], fp[order]
+    from auvtrack.sweeps.kernel import cores as kernel_cores
+
+    # a whole number of every thread's parts, so that no core idles while another ends a slice
+    whole = SLICE_RUNS * max(1, threads or kernel_cores())
+    done, size = 0, whole
     while done < len(rows):  # slices of about SLICE_SECONDS: Ctrl-C and SIGTERM are acted on between two
         interrupts.checkpoint()
         began, end = time.perf_counter(), min(len(rows), done + size)
         _fill(module, spec, rows[done:end], he[done:end], module.integrate_batch(
             x0[done:end], ip[done:end], fp[done:end], threads=threads), (time.perf_counter() - began) / (end - done))
         per_run = (time.perf_counter() - began) / (end - done)  # the rows simulate re-made included
-        size = max(SLICE_RUNS, int(SLICE_SECONDS / max(per_run, 1e-9)) // SLICE_RUNS * SLICE_RUNS)
+        size = max(whole, int(SLICE_SECONDS / max(per_run, 1e-9)) // whole * whole)
         done = end
 
 
