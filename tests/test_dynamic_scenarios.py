@@ -3,25 +3,14 @@
 from __future__ import annotations
 
 import re
-import tomllib
 
 import numpy as np
 import pytest
 
 import auvtrack
 from auvtrack.errors import ConfigError
-from auvtrack.scenario.reader import builtin_text, from_document
-
-
-def document(name: str, **changes) -> dict:
-    """The document of a built-in scenario with some tables changed: ``changes = {"initial": {"velocity": [...]}}``."""
-    doc = tomllib.loads(builtin_text(name))
-    for table, values in changes.items():
-        target = doc
-        for part in table.split("."):
-            target = target.setdefault(part, {})
-        target.update(values)
-    return doc
+from auvtrack.scenario.reader import from_document
+from scenario_docs import document
 
 
 def scenario(name: str, **changes):

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import tomllib
 
 import numpy as np
 import pytest
@@ -16,19 +15,9 @@ import pytest
 import auvtrack
 from auvtrack.errors import ConfigError
 from auvtrack.scenario.dynamics import Dynamics
-from auvtrack.scenario.reader import builtin_text, from_document
+from auvtrack.scenario.reader import from_document
 from auvtrack.vehicles import VehicleModel
-
-
-def document(name: str, **changes) -> dict:
-    """The document of a built-in scenario with some tables changed (``{"vehicle.dynamics": {...}}``)."""
-    doc = tomllib.loads(builtin_text(name))
-    for table, values in changes.items():
-        target = doc
-        for part in table.split("."):
-            target = target.setdefault(part, {})
-        target.update(values)
-    return doc
+from scenario_docs import document
 
 
 def refusal(build) -> ConfigError:

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import tomllib
-
 import numpy as np
 import pytest
 
@@ -12,18 +10,9 @@ from auvtrack.checks.steering import MAX_CONDITION, _coupling, check_steering, s
 from auvtrack.dynamics.computed_torque import ComputedTorque, force_basis
 from auvtrack.errors import ConfigError
 from auvtrack.kinematics.thrusters import Thruster, configuration_matrix
-from auvtrack.scenario.reader import builtin_text, from_document
+from auvtrack.scenario.reader import from_document
 from auvtrack.vehicles import VehicleModel, get
-
-
-def document(name: str, **changes) -> dict:
-    doc = tomllib.loads(builtin_text(name))
-    for table, values in changes.items():
-        target = doc
-        for part in table.split("."):
-            target = target.setdefault(part, {})
-        target.update(values)
-    return doc
+from scenario_docs import document
 
 
 def refusal(doc: dict) -> ConfigError:

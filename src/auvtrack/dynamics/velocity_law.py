@@ -249,6 +249,9 @@ class DynamicLaw:
         self.k = len(actuation.actuated)
         self._w = np.zeros(W_SIZE)
         self._x = np.zeros(12)
+        # Load (or compile) the statement now, so that no run's wall-time budget pays for it.
+        dynamic_law(self._x, rotations.j1_entries(1.0, 0.0, 1.0, 0.0, 1.0, 0.0), 1.0, 0.0, 1.0, 0.0, self.ip, self.fp,
+                    self._w)
 
     def __call__(self, eta: Sequence[float], nu_r: Sequence[float], eta_d: Sequence[float],
                  deta_d: Sequence[float], ddeta_d: Sequence[float], vc: Sequence[float], dvc: Sequence[float],

@@ -150,6 +150,10 @@ class KinematicController:
         self._packed = velocities.pack(a, self.gain) if self._block else None
         self._float_reference = _gives_float_tuples(reference)  # else each call converts (the compiled law's types)
         self._angular_drift = any(j >= 3 for j in self._unact)
+        if self._block:  # load (or compile) the statement now, so that no run's wall-time budget pays for it
+            zeros, eye = (0.0,) * 6, ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+            velocities.block_law(self._packed, 0, 1, eye, 1.0, 0.0, 1.0, 0.0, *zeros, zeros, zeros, *zeros,
+                                 self._has_pos, self._has_ang, self.as_printed, self._angular_drift)
         # (index in eta, gain, is an angle) per controlled output: the general form's feedback.
         self._outputs = tuple(zip(self._ctrl, self.gain, self._angle))
         order = self._act + self._unact  # nu[j] = (V_a + V_u)[scatter[j]] in the general form

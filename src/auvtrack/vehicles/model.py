@@ -184,6 +184,7 @@ class VehicleModel:
         self.packed = forces.pack(self.mass_matrix, self.mass_matrix_inv, self.linear_damping,
                                   self.quadratic_damping, w - b, w * self.r_g - b * self.r_b)
         self.packed.flags.writeable = False
+        self.relative_acceleration_list((0.0,) * 6, (0.0,) * 6, (0.0,) * 6)  # compiled now, not in a run's budget
 
     # ----------------------------------------------------------------- matrices
     def coriolis(self, nu_r: ArrayLike) -> NDArray:
