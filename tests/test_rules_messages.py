@@ -131,3 +131,32 @@ def test_thousands_of_thruster_tables_are_refused_at_once_with_the_key():
                                   for _ in range(2000)]
     with pytest.raises(ConfigError, match=r"^vehicle\.thruster: 2000 thrusters: at most 32"):
         from_document(doc, "many")
+
+
+def test_a_thruster_that_cannot_stop_is_refused_with_its_key():
+    doc = document("exercise3-dynamic")
+    doc["vehicle"]["thruster"] = [{"position": [-0.6, 0.0, 0.0], "direction": [1.0, 0.0, 0.0], "max_thrust": 25.0,
+                                   "min_thrust": 5.0}]
+    with pytest.raises(ConfigError, match=r"^vehicle\.thruster\[0\]\.min_thrust: must be at most 0 N"):
+        from_document(doc, "pushing")
+    assert Thruster((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), 25.0, 0.0).min_thrust == 0.0  # one that cannot reverse
+
+
+def test_built_in_models_name_themselves_when_numbers_are_given_beside_them():
+    doc = document("exercise3-dynamic", **{"vehicle.dynamics": {"linear_damping": [1.0] * 6}})
+    with pytest.raises(ConfigError, match=r"linear_damping: not used with model = 'four-thruster-auv'"):
+        from_document(doc, "both")
+
+
+def test_a_misspelt_vary_key_is_named_before_runs_with_its_whole_dotted_suggestion(tmp_path, capsys):
+    from auvtrack.cli.main import main
+    from auvtrack.scenario.reader import builtin_text
+
+    text = builtin_text("exercise3-dynamic") + '\n[sweep.vary]\n"controler.gain" = {uniform = [1.0, 2.0]}\n'
+    path = tmp_path / "typo.toml"
+    path.write_text(text)
+    assert main(["sweep", str(path), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and 'sweep.vary."controler.gain": unknown key' in err and "sweep.runs" not in err
+    with pytest.raises(ConfigError, match=r"did you mean 'controller\.gain'\?"):
+        auvtrack.sweep("exercise3", {"controller.gian": [1.0]})

@@ -77,6 +77,9 @@ class Thruster:
             if not lower < upper:
                 raise ConfigError("min_thrust", f"must be finite and below max_thrust ({upper:g} N), "
                                   f"got {self.min_thrust!r}")
+            if lower > 0:  # the allocation could then never leave tau at zero: a thruster that cannot stop
+                raise ConfigError("min_thrust", f"must be at most 0 N (a thruster that cannot stop pushes for ever; "
+                                  f"0 for one that cannot reverse), got {lower:g}")
             object.__setattr__(self, "max_thrust", upper)
             object.__setattr__(self, "min_thrust", lower)
         object.__setattr__(self, "time_constant", number(self.time_constant, "time_constant", minimum=0.0))

@@ -16,6 +16,7 @@ loader as a file, so that every run is validated exactly like a file.
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -258,7 +259,10 @@ def _check_keys(base: dict, items: tuple[Vary, ...], name: str) -> None:
         except ConfigError as exc:
             if exc.message.startswith("unknown key") and (exc.key == v.key or v.key.startswith(f"{exc.key}.")
                                                           or exc.key.startswith(f"{v.key.split('.')[0]}.")):
-                raise ConfigError(v.where, exc.message) from None
+                parent = exc.key.rpartition(".")[0]  # the suggestion as a whole dotted key, as the vary key is
+                message = re.sub(r"did you mean '([^']+)'", lambda m, p=parent: f"did you mean '{p}.{m.group(1)}'",
+                                 exc.message) if parent else exc.message
+                raise ConfigError(v.where, message) from None
 
 
 def parse_sweep(document: dict, name: str = "scenario", *, check: bool = True,
@@ -293,8 +297,7 @@ def parse_sweep(document: dict, name: str = "scenario", *, check: bool = True,
     if not items:
         raise ConfigError("sweep.vary", "empty: give at least one key to vary")
     base = {k: v for k, v in document.items() if k != "sweep"}
-    if check:
-        _check_keys(base, items, name)
+    _check_keys(base, items, name)  # always: cheap, and it must come before "sweep.runs: missing"
     has_random = any(v.kind != "grid" for v in items)
     if table.has("runs"):
         runs = table.raw("runs")

@@ -90,7 +90,7 @@ def dynamics_from_table(table: Mapping, prefix: str = "vehicle.dynamics") -> Veh
         model = get(name).model
         if isinstance(model, Remus100):
             model = Remus100(current_axes=tab.string("current_axes", "full", choices=CURRENT_AXES))
-        tab.finish({k: "not used with model = '...' (a built-in vehicle has its own numbers)" for k in NUMBER_KEYS}
+        tab.finish({k: f"not used with model = {name!r} (a built-in vehicle has its own numbers)" for k in NUMBER_KEYS}
                    | {"current_axes": "only for model = 'remus100'"})
         return model
     kwargs = {
