@@ -259,10 +259,15 @@ def _check_keys(base: dict, items: tuple[Vary, ...], name: str) -> None:
         except ConfigError as exc:
             if exc.message.startswith("unknown key") and (exc.key == v.key or v.key.startswith(f"{exc.key}.")
                                                           or exc.key.startswith(f"{v.key.split('.')[0]}.")):
-                parent = exc.key.rpartition(".")[0]  # the suggestion as a whole dotted key, as the vary key is
-                message = re.sub(r"did you mean '([^']+)'", lambda m, p=parent: f"did you mean '{p}.{m.group(1)}'",
-                                 exc.message) if parent else exc.message
-                raise ConfigError(v.where, message) from None
+                raise ConfigError(v.where, _whole_suggestion(exc.key, exc.message)) from None
+
+
+def _whole_suggestion(key: str, message: str) -> str:
+    """``message`` with its "did you mean 'x'" given as a whole dotted key under ``key``'s table."""
+    parent = key.rpartition(".")[0]
+    if not parent:
+        return message
+    return re.sub(r"did you mean '([^']+)'", lambda m: f"did you mean '{parent}.{m.group(1)}'", message)
 
 
 def parse_sweep(document: dict, name: str = "scenario", *, check: bool = True,
