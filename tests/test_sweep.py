@@ -48,7 +48,7 @@ def sweep_text(vary: str, head: str = "") -> str:
 
 
 @pytest.mark.parametrize("vary, head, key, text", [
-    ('"controller.gian" = [1.0]', "", 'sweep.vary."controller.gian"', "did you mean 'gain'"),
+    ('"controller.gian" = [1.0]', "", 'sweep.vary."controller.gian"', "did you mean 'controller.gain'"),
     ('"contoller.gain" = [1.0]', "", 'sweep.vary."contoller.gain"', "did you mean 'controller'"),
     ('"controller.gain" = {uniform = [5.0, 1.0]}', "runs = 2", 'sweep.vary."controller.gain".uniform',
      "impossible range: lo = 5 > hi = 1"),
@@ -219,7 +219,7 @@ def test_sweep_command_writes_its_files_and_run_k_is_remade_in_full(tmp_path, ca
     bad = subprocess.run([sys.executable, "-m", "auvtrack", "sweep", str(path)], capture_output=True, text=True,
                          timeout=300, cwd=tmp_path)
     assert bad.returncode == 2 and bad.stderr.strip().count("\n") == 0 and "Traceback" not in bad.stderr
-    assert "controller.gian" in bad.stderr and "did you mean 'gain'" in bad.stderr
+    assert "controller.gian" in bad.stderr and "did you mean 'controller.gain'" in bad.stderr
     assert not (tmp_path / "out").exists()  # nothing ran, nothing written
 
 

@@ -236,7 +236,7 @@ def test_a_sweep_that_could_take_hours_is_warned_of_up_front():
 def test_a_misspelt_vary_key_is_named_before_sweep_runs(sweep):
     with pytest.raises(ConfigError) as info:
         parse_sweep(tomllib.loads(BASE + "\n[sweep]\n" + sweep + "\n"), "ex3")
-    assert info.value.key == 'sweep.vary."controller.gian"' and "did you mean 'gain'" in info.value.message
+    assert info.value.key == 'sweep.vary."controller.gian"' and "did you mean 'controller.gain'" in info.value.message
 
 
 def test_a_grid_value_the_run_budget_refuses_names_its_sweep_key_and_value():
