@@ -182,7 +182,7 @@ def _write_targets(folder, targets, writing: list[str] | None = None) -> None:
             writing.append(name)
         interrupts.checkpoint()
         try:
-            with folder.file(name) as tmp:
+            with folder.file(name) as tmp, interrupts.abandonable():  # a picture is dropped whole on a signal
                 make(tmp)
         except _Empty:  # never written; one an earlier auvtrack left here goes (it would be stale or empty)
             folder.discard(name)

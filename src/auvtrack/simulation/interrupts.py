@@ -17,11 +17,12 @@ import threading
 from collections.abc import Iterator
 
 __all__ = ["Interrupted", "checkpoint", "deferred_signals", "pending", "consume", "received", "exit_status",
-           "install_early"]
+           "install_early", "abandonable"]
 
 _SIGNALS = (signal.SIGINT, signal.SIGTERM)
 _pending: list[int] = []  # received and not yet acted on
 _received: list[int] = []  # every signal received within deferred_signals
+_abandon: list[bool] = []  # within abandonable(): a signal raises at once
 
 
 class Interrupted(KeyboardInterrupt):
@@ -43,6 +44,8 @@ def _handler(signum, frame) -> None:
     if _pending:
         raise Interrupted(signum)
     _pending.append(signum)
+    if _abandon:  # work that may be dropped whole (a picture drawn into a temporary file): stop it now
+        raise Interrupted(signum)
 
 
 def checkpoint() -> None:
@@ -103,3 +106,18 @@ def deferred_signals() -> Iterator[None]:
             signal.signal(s, handler)
         _pending.clear()
         _received.clear()
+
+
+@contextlib.contextmanager
+def abandonable() -> Iterator[None]:
+    """Within the block a signal raises :class:`Interrupted` at once instead of waiting for a checkpoint.
+
+    For work that is dropped whole when interrupted and holds no state anyone reads after (drawing a
+    picture into its temporary file: a figure of 20,000 samples takes seconds without a checkpoint).
+    The signal stays pending, so if a library swallows the exception the next checkpoint still acts.
+    """
+    _abandon.append(True)
+    try:
+        yield
+    finally:
+        _abandon.pop()

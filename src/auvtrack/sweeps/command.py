@@ -112,7 +112,10 @@ def main(args) -> int:
         summary["kernel_ready_s"] = ready.seconds if ready is not None else None
         summary["kernel_compiled_functions"] = ready.compiled if ready is not None else None
         summary["start_up_s"] = start_up  # from the command's start to its first run: imports, checks, kernel
-        written = write_outputs(out, outcome.frame, spec, summary, record=folder.record)
+        # interrupted: the tables at once, not the picture and the page (seconds of drawing after a Ctrl-C);
+        # `auvtrack plot DIR` / `report DIR` make them from the kept chunks
+        only = ("runs.parquet", "runs.csv", "summary.json") if outcome.interrupted else None
+        written = write_outputs(out, outcome.frame, spec, summary, record=folder.record, only=only)
         folder.record("sweep.json")
     counts = ", ".join(f"{v} {k}" for k, v in summary["counts"].items()) or "no runs"
     rate = f", {summary['runs_per_second']:.4g} runs/s" if summary["runs_per_second"] else ""
@@ -122,7 +125,8 @@ def main(args) -> int:
         print(line)
     print(f"wrote {out}/: {', '.join(written)}")
     if outcome.interrupted:
-        print("interrupted: the finished runs are kept; the same command resumes", file=sys.stderr)
+        print(f"interrupted: the finished runs are kept; the same command resumes (auvtrack plot {out} draws "
+              "sweep.png of what is done)", file=sys.stderr)
         return interrupts.exit_status(interrupts.received() or 2)  # 130 for Ctrl-C, 143 for SIGTERM
     return 0
 
