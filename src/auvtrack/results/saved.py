@@ -169,9 +169,12 @@ def _check_csv(path: Path, text: str, settings: dict | None = None) -> dict[str,
         try:
             values = [float(v) for v in row]
         except ValueError:
-            raise _bad(path, f"line {line}: a value is not a number") from None
+            column, text = next((c, v) for c, v in zip(header, row) if not _is_float(v))
+            raise _bad(path, f"line {line}: column {column} is {_clip(repr(text), 40)}, not a number") from None
         if not all(math.isfinite(v) for v in values[:len(COLUMNS)]) or any(math.isinf(v) for v in values):
-            raise _bad(path, f"line {line}: a value is not finite")
+            column, value = next((c, v) for c, v in zip(header, values) if math.isinf(v)
+                                 or (c in COLUMNS and not math.isfinite(v)))
+            raise _bad(path, f"line {line}: column {column} is {value}, not a finite number")
         bad = [c for c, v, ok in zip(header, values, nan_ok) if math.isnan(v) and not ok]
         if bad:
             raise _bad(path, f"line {line}: column {bad[0]} is NaN (not a number), where this run writes numbers")
@@ -182,7 +185,37 @@ def _check_csv(path: Path, text: str, settings: dict | None = None) -> dict[str,
     t = table[:, 0]
     if t[0] < 0 or np.any(np.diff(t) <= 0):
         raise _bad(path, "times t must start at 0 or later and increase from row to row")
-    return {name: table[:, i].copy() for i, name in enumerate(header)}
+    data = {name: table[:, i].copy() for i, name in enumerate(header)}
+    if settings:  # trajectory.csv (the fine samples interpolate between its rows)
+        _check_ranges(path, data, settings)
+    return data
+
+
+def _check_ranges(path: Path, data: dict[str, np.ndarray], settings: dict) -> None:
+    """Values no run of auvtrack writes: a ``saturated`` flag other than 0 and 1, a thrust beyond its limits."""
+    if "saturated" in data and not np.all(np.isin(data["saturated"], (0.0, 1.0))):
+        bad = data["saturated"][~np.isin(data["saturated"], (0.0, 1.0))][0]
+        raise _bad(path, f"column saturated is {bad:g}: a flag, 0 or 1")
+    dynamics = settings.get("dynamics") if isinstance(settings, dict) else None
+    limits = dynamics.get("thrust_limits") if isinstance(dynamics, dict) else None
+    for k, pair in enumerate(limits if isinstance(limits, list) else [], start=1):
+        column = data.get(f"thrust_{k}")
+        if column is None or not isinstance(pair, list) or len(pair) != 2:
+            continue
+        lo, hi = (float(v) if v is not None else math.inf * s for v, s in zip(pair, (-1, 1)))
+        slack = 1e-9 * max(1.0, abs(lo) if math.isfinite(lo) else 0.0, abs(hi) if math.isfinite(hi) else 0.0)
+        outside = (column < lo - slack) | (column > hi + slack)
+        if np.any(outside):
+            raise _bad(path, f"column thrust_{k} is {column[outside][0]:g} N, beyond its limits "
+                       f"[{lo:g}, {hi:g}] N (summary.json)")
+
+
+def _is_float(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def read_saved(folder: str | Path) -> dict[str, Any]:
@@ -212,8 +245,9 @@ def read_saved(folder: str | Path) -> dict[str, Any]:
     if missing:
         raise _bad(folder, f"not a saved run ({', '.join(missing)} missing)")
     summary_path = folder / "summary.json"
+    text = _read(summary_path, MAX_SUMMARY_BYTES)  # its own one line if it is no regular file or too large
     try:
-        summary = json.loads(_read(summary_path, MAX_SUMMARY_BYTES))
+        summary = json.loads(text)
     except (ValueError, RecursionError) as exc:
         raise _bad(summary_path, f"cannot read the saved run: not JSON ({_clip(str(exc), 80)})") from None
     _check_summary(summary_path, summary)
