@@ -21,19 +21,17 @@ from numpy.typing import NDArray
 from auvtrack.results.saved import read_saved
 from auvtrack.results.tables import COLUMNS, FINE_FILE, Interpolated, jsonable, read_csv, write_csv
 from auvtrack.results.usage import (
-    PUBLISHED_ACTUATOR_LAGS,
-    PUBLISHED_ACTUATOR_LIMITS,
     actuator_use,
     controlled_angles,
     cross_track,
     free_outputs,
     saturated_mask,
     thrust_use,
+    vehicle_actuators,
 )
 from auvtrack.signals import Signal, signals_for
 
-__all__ = ["Result", "COLUMNS", "read_csv", "write_csv", "Interpolated", "FINE_FILE", "PUBLISHED_ACTUATOR_LIMITS",
-           "PUBLISHED_ACTUATOR_LAGS"]
+__all__ = ["Result", "COLUMNS", "read_csv", "write_csv", "Interpolated", "FINE_FILE"]
 
 
 
@@ -258,12 +256,11 @@ class Result:
     def actuator_limits(self) -> dict[str, float]:
         """``{"delta_r": rad, "delta_s": rad, "n_rpm": rpm}`` of a fin vehicle: the summary's, else the published.
 
-        The published REMUS 100 limits (15 deg, 15 deg, 1525 rpm) stand in for a
-
-        run whose settings do not give them.
+        The limits of the vehicle the settings name, from its built-in model, stand in for a run whose
+        settings do not give them.
         """
         given = self.settings.get("dynamics", {}).get("actuator_limits") if isinstance(self.settings, dict) else None
-        limits = dict(PUBLISHED_ACTUATOR_LIMITS)
+        limits = vehicle_actuators(self.settings if isinstance(self.settings, dict) else {})[0]
         if isinstance(given, dict):
             limits.update({k: float(v) for k, v in given.items() if k in limits})
         return limits

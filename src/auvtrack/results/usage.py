@@ -24,13 +24,20 @@ from auvtrack.autopilots.manoeuvre import at_limit, time_where
 from auvtrack.signals import ANGLES, POSITIONS
 
 __all__ = ["summary_lines", "thrust_use", "saturated_mask", "actuator_use", "cross_track", "free_outputs",
-           "controlled_angles",
-           "PUBLISHED_ACTUATOR_LIMITS", "PUBLISHED_ACTUATOR_LAGS"]
+           "controlled_angles", "vehicle_actuators"]
 
-#: The REMUS 100's published actuator limits: rudder and stern planes (rad), propeller (rpm).
-PUBLISHED_ACTUATOR_LIMITS = {"delta_r": math.radians(15.0), "delta_s": math.radians(15.0), "n_rpm": 1525.0}
-#: Its published actuator lags (time constants, s): fins 0.1 s, propeller 1 s.
-PUBLISHED_ACTUATOR_LAGS = {"delta_r": 0.1, "delta_s": 0.1, "n_rpm": 1.0}
+
+def vehicle_actuators(settings: Mapping) -> tuple[dict[str, float], dict[str, float]]:
+    """``(limits, lags)`` of the fin vehicle a run's settings name (``dynamics.vehicle`` or ``vehicle``), from its
+    built-in model (:func:`auvtrack.vehicles.fin_actuators`); a run that names none gets the first built-in's."""
+    from auvtrack.vehicles import fin_actuators
+
+    dyn = settings.get("dynamics") if isinstance(settings, Mapping) else None
+    name = dyn.get("vehicle") if isinstance(dyn, Mapping) else None
+    name = name if isinstance(name, str) else settings.get("vehicle") if isinstance(settings, Mapping) else None
+    found = fin_actuators(name) if isinstance(name, str) and name else None
+    found = found or fin_actuators("")
+    return (dict(found[0]), dict(found[1])) if found else ({}, {})
 
 
 #: The generalised force on each velocity.

@@ -109,16 +109,15 @@ class SetpointScenario:
         object.__setattr__(self, "initial_pose", pose)
         object.__setattr__(self, "initial_velocity", vector(self.initial_velocity, 6, "initial.velocity"))
         actuators = vector(self.initial_actuators, 3, "initial.actuators")
-        limits = (math.radians(15.0), math.radians(15.0), 1525.0)
+        if self.vehicle not in VEHICLES:
+            raise ConfigError("vehicle.dynamics.model", f"controller.type = 'depth-heading' flies "
+                              f"{', '.join(VEHICLES)}, got {self.vehicle!r}")
+        limits = self.model().limits.tolist()  # the vehicle's own (this also checks current_axes)
         for i, (value, limit) in enumerate(zip(actuators, limits)):
             if abs(value) > limit * (1 + 1e-12):
                 raise ConfigError(f"initial.actuators[{i}]", f"beyond the limit {limit:.6g} (rudder and stern planes "
                                   f"in rad, propeller in rpm), got {value:g}")
         object.__setattr__(self, "initial_actuators", actuators)
-        if self.vehicle not in VEHICLES:
-            raise ConfigError("vehicle.dynamics.model", f"controller.type = 'depth-heading' flies "
-                              f"{', '.join(VEHICLES)}, got {self.vehicle!r}")
-        self.model()  # checks current_axes
         if self.controller.rate is not None:
             self.check_hold()
 

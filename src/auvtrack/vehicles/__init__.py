@@ -17,7 +17,7 @@ to the water (dynamics.md).
 
 from auvtrack.vehicles.config import dynamics_from_table
 from auvtrack.vehicles.model import VehicleModel
-from auvtrack.vehicles.registry import Vehicle, fin_kit, get, names
+from auvtrack.vehicles.registry import Vehicle, fin_actuators, fin_kit, get, names
 from auvtrack.vehicles.remus.model import remus100
 
-__all__ = ["VehicleModel", "Vehicle", "get", "names", "dynamics_from_table", "fin_kit", "remus100"]
+__all__ = ["VehicleModel", "Vehicle", "get", "names", "dynamics_from_table", "fin_kit", "fin_actuators", "remus100"]

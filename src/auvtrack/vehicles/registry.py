@@ -10,6 +10,7 @@
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -21,7 +22,7 @@ from auvtrack.vehicles.model import VehicleModel
 from auvtrack.vehicles.remus.model import Remus100
 from auvtrack.vehicles.spheroid import remus100_hull
 
-__all__ = ["Vehicle", "get", "names", "fin_kit"]
+__all__ = ["Vehicle", "get", "names", "fin_kit", "fin_actuators"]
 
 
 @dataclass(frozen=True)
@@ -106,3 +107,24 @@ def fin_kit(vehicle_model: Any):
     from auvtrack.vehicles import remus
 
     return remus if remus.owns(vehicle_model) else None
+
+
+#: The actuators a fin vehicle's saved run has, in the order of its model's ``limits`` and ``time_constants``.
+FIN_ACTUATORS = ("delta_r", "delta_s", "n_rpm")
+
+
+@functools.cache
+def fin_actuators(name: str = "") -> tuple[dict[str, float], dict[str, float]] | None:
+    """``(limits, lags)`` of the built-in fin vehicle ``name`` (rad, rpm; s), from its own model; None if none is.
+
+    ``""`` gives the first built-in fin vehicle's: the stand-in for a saved run that names none.
+    """
+    candidates = [name] if name else list(names())
+    for candidate in candidates:
+        if candidate not in _BUILDERS:
+            continue
+        model = get(candidate).model
+        if hasattr(model, "limits") and hasattr(model, "time_constants"):
+            return (dict(zip(FIN_ACTUATORS, (float(v) for v in model.limits))),
+                    dict(zip(FIN_ACTUATORS, (float(v) for v in model.time_constants))))
+    return None

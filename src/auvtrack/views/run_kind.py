@@ -21,7 +21,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from auvtrack.results.result import PUBLISHED_ACTUATOR_LAGS, Result
+from auvtrack.results.result import Result
+from auvtrack.results.usage import vehicle_actuators
 from auvtrack.signals import ANGLES, POSITIONS
 
 __all__ = ["ErrorStory", "error_story", "slowest_loop", "error_groups", "transient_end", "convergence_end",
@@ -74,7 +75,9 @@ def slowest_loop(result: Result) -> tuple[float, float, str]:
     if lags:
         loops.append((max(lags), f"the thrusters' lag, {max(lags):g} s"))
     if "delta_r" in result.data:
-        loops.append((max(PUBLISHED_ACTUATOR_LAGS.values()), "the propeller's lag"))
+        fin_lags = vehicle_actuators(settings)[1]
+        if fin_lags:
+            loops.append((max(fin_lags.values()), "the propeller's lag"))
     if not loops:
         return 1.0, 1.0, "no gain given"
     tau, what = max(loops)
