@@ -176,6 +176,20 @@ def test_an_edited_statement_clears_the_caches_that_may_hold_its_code(tmp_path):
     assert freshen(tmp_path, force=True) == 2 and not any(p.exists() for p in stale)
 
 
+def test_every_compiled_file_is_one_whose_edits_clear_the_caches():
+    """A module that compiles with Numba (``statement``, ``called``, ``njit``) must be in SOURCES, or an edit of it
+    would leave a kernel that holds its code stale."""
+    import re
+    from pathlib import Path
+
+    from auvtrack.simulation.compiled_cache import PACKAGE, SOURCES
+
+    compiles = re.compile(r"^\s*@(statement|called|njit)\b|=\s*(statement|called)\([\w.]+\)", re.MULTILINE)
+    found = {str(path.relative_to(PACKAGE)) for path in PACKAGE.rglob("*.py") if compiles.search(path.read_text())}
+    assert found - set(SOURCES) == set(), "compiled but not in SOURCES"
+    assert found, "the pattern finds the compiled modules"
+
+
 def test_the_kernels_say_why_they_cannot_make_an_autopilot_run():
     from auvtrack.sweeps import dynamic_kernel, kernel
 

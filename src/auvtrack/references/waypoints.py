@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import bisect
 import math
 
 import numpy as np
@@ -11,8 +10,53 @@ from auvtrack.errors import ConfigError
 from auvtrack.references.base import Path, Vec3
 from auvtrack.references.catalog import PATHS, Key, register
 from auvtrack.rules import number, vector
+from auvtrack.simulation.compiled import statement
 
-__all__ = ["Waypoints", "rounded_corners"]
+__all__ = ["Waypoints", "rounded_corners", "spline_jet", "packed_size"]
+
+
+def packed_size(pieces: int) -> int:
+    """Length of a packed spline of ``pieces`` cubic pieces (:attr:`Waypoints.packed`): knots, coefficients, end."""
+    return pieces + 1 + 12 * pieces + 6
+
+
+def spline_jet(S, o, n, t):
+    """Position, velocity, acceleration and jerk (m, m/s, m/s^2, m/s^3; 12 floats) of the packed spline at t (s).
+
+    ``S[o:]`` holds the n + 1 knot times, the coefficients ``[piece][axis][power 3..0]`` (12 n), the end
+    position and velocity (6) (:attr:`Waypoints.packed`). On the piece of ``t`` (the last knot at or before
+    it, as ``bisect_right``): Horner's scheme and its derivatives; after the last knot, the straight run with
+    the end velocity. Plain floats: :meth:`Waypoints.jet` calls it compiled, and so do the sweep kernels.
+    """
+    end = o + n + 1 + 12 * n
+    if t > S[o + n]:
+        s = t - S[o + n]
+        return (S[end] + s * S[end + 3], S[end + 1] + s * S[end + 4], S[end + 2] + s * S[end + 5],
+                S[end + 3], S[end + 4], S[end + 5], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    lo, hi = 0, n + 1
+    while lo < hi:  # bisect_right over the knots
+        mid = (lo + hi) // 2
+        if t < S[o + mid]:
+            hi = mid
+        else:
+            lo = mid + 1
+    i = min(max(lo - 1, 0), n - 1)
+    h = t - S[o + i]
+    c = o + n + 1 + 12 * i
+    p0, d0, a0, j0 = _cubic(S[c], S[c + 1], S[c + 2], S[c + 3], h)
+    p1, d1, a1, j1 = _cubic(S[c + 4], S[c + 5], S[c + 6], S[c + 7], h)
+    p2, d2, a2, j2 = _cubic(S[c + 8], S[c + 9], S[c + 10], S[c + 11], h)
+    return (p0, p1, p2, d0, d1, d2, a0, a1, a2, j0, j1, j2)
+
+
+def _cubic(c3, c2, c1, c0, h):
+    """``c3 h^3 + c2 h^2 + c1 h + c0`` and its three derivatives, by Horner's scheme."""
+    return (((c3 * h + c2) * h + c1) * h + c0, (3.0 * c3 * h + 2.0 * c2) * h + c1, 6.0 * c3 * h + 2.0 * c2,
+            6.0 * c3)
+
+
+_cubic = statement(_cubic)
+_spline_jet = statement(spline_jet)
 
 
 @register(PATHS, "waypoints", Key("points", "raw"), "speed", "turn_radius")
@@ -66,28 +110,18 @@ class Waypoints(Path):
         self.t_end = float(self.knots[-1])
         self._p_end = self.spline(self.t_end)
         self._v_end = self._d1(self.t_end)
-        # The pieces' coefficients as floats, for the scalar jet the integrator calls (no NumPy per call).
-        self._knots = self.knots.tolist()
-        self._coef = np.transpose(self.spline.c, (1, 2, 0)).tolist()  # [piece][axis][power 3..0]
-        self._end = (tuple(self._p_end.tolist()), tuple(self._v_end.tolist()))
+        #: The spline packed for :func:`spline_jet`: knots, coefficients [piece][axis][power 3..0], end position and
+        #: velocity; shape (packed_size(pieces),).
+        self.pieces = len(self.knots) - 1
+        self.packed = np.concatenate([self.knots, np.transpose(self.spline.c, (1, 2, 0)).ravel(), self._p_end,
+                                      self._v_end])
 
     def jet(self, t, order: int = 3) -> tuple[Vec3, ...]:
         """As :meth:`Path.jet`; a float ``t`` is evaluated on floats (Horner on the piece), arrays by SciPy."""
         if not isinstance(t, float):
             return super().jet(t, order)  # arrays: __call__ and _jerk
-        if t > self.t_end:
-            (p_end, v_end), s = self._end, t - self.t_end
-            zero = (0.0, 0.0, 0.0)
-            return (tuple(p + s * v for p, v in zip(p_end, v_end)), v_end, zero, zero)[: order + 1]
-        i = min(max(bisect.bisect_right(self._knots, t) - 1, 0), len(self._coef) - 1)
-        h = t - self._knots[i]
-        out: list[list[float]] = [[], [], [], []]
-        for c3, c2, c1, c0 in self._coef[i]:
-            out[0].append(((c3 * h + c2) * h + c1) * h + c0)
-            out[1].append((3.0 * c3 * h + 2.0 * c2) * h + c1)
-            out[2].append(6.0 * c3 * h + 2.0 * c2)
-            out[3].append(6.0 * c3)
-        return tuple(tuple(v) for v in out[: order + 1])
+        j = _spline_jet(self.packed, 0, self.pieces, t)
+        return ((j[0], j[1], j[2]), (j[3], j[4], j[5]), (j[6], j[7], j[8]), (j[9], j[10], j[11]))[: order + 1]
 
     def __call__(self, t):
         if isinstance(t, (float, int)):

@@ -25,7 +25,8 @@ __all__ = ["SOURCES", "freshen", "digest", "cache_folders"]
 #: them changes, the compiled code of all of them may hold a stale copy of it.
 SOURCES = (
     "kinematics/products.py", "kinematics/rotations.py", "kinematics/velocities.py", "vehicles/forces.py",
-    "references/paths.py", "references/attitudes.py", "dynamics/plant.py",
+    "vehicles/torpedo.py", "vehicles/hull.py", "vehicles/fins.py", "vehicles/propeller.py",
+    "references/paths.py", "references/attitudes.py", "references/waypoints.py", "dynamics/plant.py",
     "dynamics/velocity_law.py", "simulation/compiled.py", "simulation/compiled_cache.py",
     "sweeps/_trig_numba.py", "sweeps/_kernel_numba.py", "sweeps/_dynamic_numba.py", "sweeps/_steps_numba.py",
     "sweeps/_integrator_numba.py",

@@ -21,7 +21,8 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["spheroid_k_factors", "hull_lift_drag", "hoerner_cross_flow_coefficient", "CrossFlowDrag"]
+__all__ = ["spheroid_k_factors", "hull_lift_drag", "lift_drag", "hoerner_cross_flow_coefficient", "CrossFlowDrag",
+           "cross_flow"]
 
 #: Oswald efficiency number of the hull seen as a wing.
 OSWALD_EFFICIENCY = 0.7
@@ -102,6 +103,12 @@ def hull_lift_drag(u_r: float, w_r: float, speed: float, *, rho: float, span: fl
     X, Z : float
         Force on the hull along body x and z, N.
     """
+    return lift_drag(u_r, w_r, speed, rho, span, area, cd0)
+
+
+def lift_drag(u_r: float, w_r: float, speed: float, rho: float, span: float, area: float,
+              cd0: float) -> tuple[float, float]:
+    """:func:`hull_lift_drag` with positional arguments: the statement on plain floats (the kernels compile it)."""
     alpha = math.atan2(w_r, u_r)
     aspect = span**2 / area
     cl_alpha = math.pi * aspect / (1.0 + math.sqrt(1.0 + (aspect / 2.0) ** 2))
@@ -157,16 +164,23 @@ class CrossFlowDrag:
             raise ValueError(f"strips must be at least 1, got {strips}")
         dx = length / strips
         self.stations: NDArray = -length / 2.0 + dx * np.arange(strips + 1)
-        self._stations = self.stations.tolist()
+        self.half_length, self.dx, self.strips = length / 2.0, dx, strips
         self.coefficient = hoerner_cross_flow_coefficient(beam, draft)
         self._k = 0.5 * rho * draft * self.coefficient * dx
 
     def __call__(self, v_r: float, r: float) -> tuple[float, float]:
         """Sway force Y (N) and yaw moment N (N m) at relative sway velocity v_r (m/s), yaw rate r (rad/s)."""
-        y = n = 0.0
-        for x in self._stations:  # 21 scalars: faster than NumPy's per-call overhead
-            flow = v_r + x * r
-            f = abs(flow) * flow
-            y += f
-            n += x * f
-        return -self._k * y, -self._k * n
+        return cross_flow(self._k, self.half_length, self.dx, self.strips, v_r, r)
+
+
+def cross_flow(k: float, half_length: float, dx: float, strips: int, v_r: float, r: float) -> tuple[float, float]:
+    """:meth:`CrossFlowDrag.__call__` on plain floats: ``k = 1/2 rho T C_D dx``, the stations ``-L/2 + i dx``,
+    i = 0..strips; sway force Y (N) and yaw moment N (N m). The statement the kernels compile."""
+    y = n = 0.0
+    for i in range(int(strips) + 1):
+        x = -half_length + dx * i
+        flow = v_r + x * r
+        f = abs(flow) * flow
+        y += f
+        n += x * f
+    return -k * y, -k * n

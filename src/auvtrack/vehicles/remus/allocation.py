@@ -20,13 +20,13 @@ Body axes of O (the hull centre), SI units; rpm for the propeller.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from auvtrack.vehicles import torpedo
 from auvtrack.vehicles.remus.model import Remus100
 
 __all__ = ["FinAllocation", "allocate", "allocate_floats", "fin_authority", "speed_for_moments"]
@@ -103,15 +103,11 @@ def allocate_floats(model: Remus100, nu1: Sequence[float], nu_r1: Sequence[float
     saturated : tuple of 3 bool
         Rudder, stern planes, propeller clipped.
     """
-    ur, vr, wr = nu_r1
-    u_rh2, u_rv2 = ur * ur + vr * vr, ur * ur + wr * wr
-    rudder, planes = model.rudder, model.stern_planes
-    delta_r, sat_r = rudder.angle_for_lift(u_rh2, n_wanted / rudder.x)   # N = x_r Y_r
-    delta_s, sat_s = planes.angle_for_lift(u_rv2, -m_wanted / planes.x)  # M = -x_s Z_s
-    fin_drag = rudder.drag(u_rh2, delta_r) + planes.drag(u_rv2, delta_s)
-    u, v, w = nu1
-    n_rpm, sat_n = model.propeller.rpm_for_force(x_wanted - fin_drag, math.sqrt(u * u + v * v + w * w))
-    return [delta_r, delta_s, n_rpm], (sat_r, sat_s, sat_n)
+    u, v, w = (float(x) for x in nu1)
+    ur, vr, wr = (float(x) for x in nu_r1)
+    d_r, d_s, n, sat_r, sat_s, sat_n = torpedo.allocate(model.packed, 0, u, v, w, ur, vr, wr, float(x_wanted),
+                                                       float(m_wanted), float(n_wanted))
+    return [d_r, d_s, n], (sat_r, sat_s, sat_n)
 
 
 def fin_authority(relative_speed: ArrayLike, model: Remus100 | None = None) -> tuple[NDArray, NDArray]:

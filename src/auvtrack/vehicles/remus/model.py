@@ -30,20 +30,17 @@ constant inertial current at any attitude.
 from __future__ import annotations
 
 import math
-from operator import mul
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from auvtrack.errors import ConfigError
-from auvtrack.kinematics.products import body_current_rate, rotate_back
-from auvtrack.kinematics.rotations import j1_entries
 from auvtrack.rules import finite_floats
-from auvtrack.vehicles.forces import quadratic
-from auvtrack.vehicles.hull import CrossFlowDrag, hull_lift_drag, spheroid_k_factors
-from auvtrack.vehicles.remus.fins import Fin
-from auvtrack.vehicles.remus.propeller import Propeller
-from auvtrack.vehicles.rigid_body import coriolis_from_mass, restoring_entries, rigid_body_mass
+from auvtrack.vehicles import torpedo
+from auvtrack.vehicles.fins import Fin
+from auvtrack.vehicles.hull import CrossFlowDrag, spheroid_k_factors
+from auvtrack.vehicles.propeller import Propeller
+from auvtrack.vehicles.rigid_body import coriolis_from_mass, rigid_body_mass
 
 __all__ = ["Remus100", "remus100", "CA_ZEROED"]
 
@@ -143,9 +140,6 @@ class Remus100:
                                         2.0 * 0.3 * w_roll * mdiag[3], 2.0 * 0.8 * w_pitch * mdiag[4],
                                         mdiag[5] / 1.0])
 
-        self._damping = self.linear_damping.tolist()
-        self._r_gb = (tuple(self.r_g.tolist()), tuple(self.r_b.tolist()))
-        self._m_inv = self.mass_inverse.tolist()
 
         # Hull: wing area 70 % of L d, parasitic drag Cd = 0.42 on the frontal area.
         self.wing_area = 0.7 * LENGTH * DIAMETER
@@ -158,9 +152,9 @@ class Remus100:
                                    kq_max=0.0312, ja_max=0.6632, wake=0.944, thrust_deduction=0.1,
                                    torque_scale=0.1, rpm_limit=rpm_limit)
         self.limits = np.array([fin_limit, fin_limit, rpm_limit])
-        self._fin_limit, self._rpm_limit = float(fin_limit), float(rpm_limit)
-        self._rudder_gain, self._planes_gain = self.rudder.gain, self.stern_planes.gain
         self.time_constants = np.array([fin_time_constant, fin_time_constant, rpm_time_constant])
+        #: The numbers the compiled statements read (:func:`auvtrack.vehicles.torpedo.pack`), shape (torpedo.SIZE,).
+        self.packed = torpedo.pack(self)
 
     # ------------------------------------------------------------------ current
     def current_velocity(self, eta: ArrayLike, nu: ArrayLike, current: ArrayLike | None,
@@ -192,16 +186,9 @@ class Remus100:
             return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
         vx, vy, vz = (float(v) for v in current)
         ax, ay, az = (0.0, 0.0, 0.0) if current_rate is None else (float(v) for v in current_rate)
-        psi = float(eta[5])
-        cp, sp = math.cos(psi), math.sin(psi)
-        p, q, r = float(nu[3]), float(nu[4]), float(nu[5])
-        if self.current_axes == "yaw":
-            uc, vc = cp * vx + sp * vy, -sp * vx + cp * vy
-            return (uc, vc, vz), (r * vc + cp * ax + sp * ay, -r * uc - sp * ax + cp * ay, az)
-        phi, theta = float(eta[3]), float(eta[4])
-        R = j1_entries(math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), cp, sp)
-        nu_c1 = rotate_back(R, vx, vy, vz)
-        return nu_c1, body_current_rate(p, q, r, *nu_c1, *rotate_back(R, ax, ay, az))
+        c = torpedo.water(self.packed, 0, float(eta[3]), float(eta[4]), float(eta[5]), float(nu[3]), float(nu[4]),
+                          float(nu[5]), vx, vy, vz, ax, ay, az)
+        return c[:3], c[3:]
 
     # ------------------------------------------------------------------ forces
     def clip_controls(self, controls: ArrayLike) -> NDArray:
@@ -231,19 +218,10 @@ class Remus100:
         return np.array(self._actuator_tau(nu1, nu_r1, np.asarray(controls, dtype=float)))
 
     def _actuator_tau(self, nu1, nu_r1, controls) -> tuple[float, ...]:
-        fin_limit, rpm_limit = self._fin_limit, self._rpm_limit
-        d_r = min(fin_limit, max(-fin_limit, float(controls[0])))
-        d_s = min(fin_limit, max(-fin_limit, float(controls[1])))
-        n = min(rpm_limit, max(-rpm_limit, float(controls[2])))
         u, v, w = nu1
         ur, vr, wr = nu_r1
-        u_rh2, u_rv2 = ur * ur + vr * vr, ur * ur + wr * wr
-        x_prop, k_prop = self.propeller.forces(n, math.sqrt(u * u + v * v + w * w))
-        k_r, k_s = self._rudder_gain, self._planes_gain
-        y_r = -k_r * u_rh2 * d_r
-        z_s = -k_s * u_rv2 * d_s
-        x_fins = -k_r * u_rh2 * d_r * d_r - k_s * u_rv2 * d_s * d_s
-        return (x_prop + x_fins, y_r, z_s, k_prop, -self.stern_planes.x * z_s, self.rudder.x * y_r)
+        return torpedo.actuator_forces(self.packed, 0, float(u), float(v), float(w), float(ur), float(vr), float(wr),
+                                       float(controls[0]), float(controls[1]), float(controls[2]))
 
     def hull_forces(self, eta: ArrayLike, nu_r: ArrayLike) -> NDArray:
         """Everything but the actuators and inertia: ``tau_hull - C nu_r - D nu_r - g``, shape (6,).
@@ -276,21 +254,8 @@ class Remus100:
 
     def _hull_list(self, eta, nu_r) -> list[float]:
         """:meth:`hull_forces` on sequences of floats, as a list: the integrator's hot path (no NumPy)."""
-        ur, vr, wr, p, q, r = nu_r
-        speed = math.sqrt(ur * ur + vr * vr + wr * wr)
-        x_h, z_h = hull_lift_drag(ur, wr, speed, rho=self.rho, span=self.diameter, area=self.wing_area,
-                                  cd0=self.cd0)
-        y_cf, n_cf = self.cross_flow(vr, r)
-        fade = math.exp(-3.0 * speed)
-        d = self._damping
-        c0, c1, c2, c3, c4, c5 = quadratic(self._quadratic, 0, float(ur), float(vr), float(wr), float(p), float(q),
-                                           float(r))
-        g0, g1, g2, g3, g4, g5 = self._restoring(eta[3], eta[4])
-        return [x_h - fade * d[0] * ur - c0 - g0, y_cf - fade * d[1] * vr - c1 - g1, z_h - d[2] * wr - c2 - g2,
-                -d[3] * p - c3 - g3, -d[4] * q - c4 - g4, n_cf - d[5] * r - c5 - g5]
-
-    def _restoring(self, phi: float, theta: float) -> tuple[float, ...]:
-        return restoring_entries(phi, theta, self.weight, self.buoyancy, *self._r_gb)
+        ur, vr, wr, p, q, r = (float(v) for v in nu_r)
+        return list(torpedo.hull_forces(self.packed, 0, float(eta[3]), float(eta[4]), ur, vr, wr, p, q, r))
 
     def coriolis(self, nu_r: ArrayLike) -> NDArray:
         """C(nu_r) = C_RB + C_A with the published C_A entries zeroed, shape (6, 6)."""
@@ -332,17 +297,13 @@ class Remus100:
 
     def acceleration_list(self, eta, nu, controls, current=None, current_rate=None) -> list[float]:
         """:meth:`acceleration` on sequences of floats, returning a list of 6 floats: the fast path."""
-        (uc, vc, wc), (a0, a1, a2) = self._current(eta, nu, current, current_rate)
-        u, v, w = nu[0], nu[1], nu[2]
-        nu_r = [u - uc, v - vc, w - wc, nu[3], nu[4], nu[5]]
-        hull = self._hull_list(eta, nu_r)
-        act = self._actuator_tau((u, v, w), (nu_r[0], nu_r[1], nu_r[2]), controls)
-        tau = [h + f for h, f in zip(hull, act)]
-        out = [sum(map(mul, row, tau)) for row in self._m_inv]
-        out[0] += a0
-        out[1] += a1
-        out[2] += a2
-        return out
+        vx, vy, vz = (0.0, 0.0, 0.0) if current is None else (float(v) for v in current)
+        ax, ay, az = (0.0, 0.0, 0.0) if current_rate is None else (float(v) for v in current_rate)
+        x, y, z, phi, theta, psi = (float(v) for v in eta)
+        u, v, w, p, q, r = (float(v) for v in nu)
+        return list(torpedo.acceleration(self.packed, 0, x, y, z, phi, theta, psi, u, v, w, p, q, r,
+                                         float(controls[0]), float(controls[1]), float(controls[2]),
+                                         vx, vy, vz, ax, ay, az))
 
     def actuator_rates(self, actual: ArrayLike, commanded: ArrayLike) -> NDArray:
         """Rates of the actuator positions: first-order lags towards the clipped command, shape (3,).

@@ -23,7 +23,41 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["Propeller"]
+__all__ = ["Propeller", "propeller_forces", "propeller_rpm"]
+
+
+def propeller_forces(n_rpm: float, speed: float, d: float, rho: float, d4: float, d5: float, kt0: float, kq0: float,
+                     kt_slope: float, kq_slope: float, wake: float, deduction: float,
+                     torque_scale: float) -> tuple[float, float]:
+    """Net surge force on the hull (N) and roll moment (N m) at n (rpm) and vehicle speed U (m/s): plain floats.
+
+    The statement of :meth:`Propeller.forces` (compiled for the kernels by :mod:`auvtrack.vehicles.torpedo`):
+    ``d`` the diameter (m), ``d4, d5`` its 4th and 5th powers, ``kt_slope = (KT_max - KT_0) / J_a,max``
+    (and KQ's), ``wake`` = V_a / U, ``deduction`` the thrust deduction t. ``n_rpm`` is used as given.
+    """
+    n = n_rpm / 60.0
+    if n > 0.0:
+        va_over_d = wake * speed / d
+        thrust = rho * d4 * (kt0 * n * n + kt_slope * va_over_d * n)
+        torque = rho * d5 * (kq0 * n * n + kq_slope * va_over_d * n)
+    else:
+        thrust = rho * d4 * kt0 * abs(n) * n
+        torque = rho * d5 * kq0 * abs(n) * n
+    return (1.0 - deduction) * thrust, torque_scale * torque
+
+
+def propeller_rpm(force: float, speed: float, limit: float, d: float, rho: float, d4: float, kt0: float,
+                  kt_slope: float, wake: float, deduction: float) -> tuple[float, bool]:
+    """The shaft speed (rpm, within +-``limit``) for a net surge force (N) at speed U (m/s), and whether it was
+    clipped: the statement of :meth:`Propeller.rpm_for_force` on plain floats (arguments as
+    :func:`propeller_forces`)."""
+    k = (1.0 - deduction) * rho * d4
+    if force >= 0.0:
+        lin = kt_slope * wake * speed / d
+        n_rpm = 60.0 * (-lin + math.sqrt(lin * lin + 4.0 * kt0 * force / k)) / (2.0 * kt0)
+    else:
+        n_rpm = -60.0 * math.sqrt(-force / (k * kt0))
+    return min(limit, max(-limit, n_rpm)), abs(n_rpm) > limit
 
 
 @dataclass(frozen=True)
@@ -69,16 +103,19 @@ class Propeller:
 
         ``n_rpm`` is used as given (clip it to the limit first).
         """
-        n = n_rpm / 60.0
-        d = self.diameter
-        if n > 0.0:
-            va_over_d = self.wake * speed / d
-            thrust = self.rho * d**4 * (self.kt0 * n * n + (self.kt_max - self.kt0) / self.ja_max * va_over_d * n)
-            torque = self.rho * d**5 * (self.kq0 * n * n + (self.kq_max - self.kq0) / self.ja_max * va_over_d * n)
-        else:
-            thrust = self.rho * d**4 * self.kt0 * abs(n) * n
-            torque = self.rho * d**5 * self.kq0 * abs(n) * n
-        return (1.0 - self.thrust_deduction) * thrust, self.torque_scale * torque
+        d, rho = self.diameter, self.rho
+        return propeller_forces(n_rpm, speed, d, rho, d**4, d**5, self.kt0, self.kq0, self.kt_slope, self.kq_slope,
+                                self.wake, self.thrust_deduction, self.torque_scale)
+
+    @property
+    def kt_slope(self) -> float:
+        """``(KT_max - KT_0) / J_a,max``: the slope of KT against J_a."""
+        return (self.kt_max - self.kt0) / self.ja_max
+
+    @property
+    def kq_slope(self) -> float:
+        """``(KQ_max - KQ_0) / J_a,max``."""
+        return (self.kq_max - self.kq0) / self.ja_max
 
     def rpm_for_force(self, force: float, speed: float) -> tuple[float, bool]:
         """Shaft speed that gives a net surge force at vehicle speed U, clipped to the limit (floats).
@@ -102,11 +139,5 @@ class Propeller:
             True when the wanted force needs more than the limit.
         """
         d = self.diameter
-        k = (1.0 - self.thrust_deduction) * self.rho * d**4
-        if force >= 0.0:
-            lin = (self.kt_max - self.kt0) / self.ja_max * self.wake * speed / d
-            n_rpm = 60.0 * (-lin + math.sqrt(lin * lin + 4.0 * self.kt0 * force / k)) / (2.0 * self.kt0)
-        else:
-            n_rpm = -60.0 * math.sqrt(-force / (k * self.kt0))
-        lim = self.rpm_limit
-        return min(lim, max(-lim, n_rpm)), abs(n_rpm) > lim
+        return propeller_rpm(force, speed, self.rpm_limit, d, self.rho, d**4, self.kt0, self.kt_slope, self.wake,
+                             self.thrust_deduction)

@@ -21,7 +21,28 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["Fin"]
+__all__ = ["Fin", "fin_angle", "fin_drag"]
+
+
+def fin_drag(gain: float, speed_sq: float, delta: float) -> float:
+    """Drag of a fin along body x, N: ``-gain U^2 delta^2`` with ``gain = 1/2 rho A CL_delta`` (plain floats)."""
+    return -gain * speed_sq * delta * delta
+
+
+def fin_angle(gain: float, limit: float, speed_sq: float, force: float) -> tuple[float, bool]:
+    """Deflection (rad) giving the lift ``force`` (N) in a flow of U^2 = ``speed_sq``, clipped to ``limit``.
+
+    The statement of :meth:`Fin.angle_for_lift` on plain floats (compiled for the kernels by
+    :mod:`auvtrack.vehicles.torpedo`): the inverse of ``lift = -gain U^2 delta``. Where U = 0 the
+    fin has no authority: 0 for a zero force, else the limit in the force's direction.
+    Returns ``(delta, saturated)``.
+    """
+    denom = gain * speed_sq
+    if denom > 0.0:
+        exact = -force / denom
+    else:
+        exact = 0.0 if force == 0.0 else -math.copysign(math.inf, force)
+    return min(limit, max(-limit, exact)), abs(exact) > limit
 
 
 @dataclass(frozen=True)
@@ -59,7 +80,7 @@ class Fin:
 
     def drag(self, speed_sq, delta):
         """Drag along body x, N: ``-1/2 rho U^2 A CL_delta delta^2`` (floats or arrays)."""
-        return -self.gain * speed_sq * delta * delta
+        return fin_drag(self.gain, speed_sq, delta)
 
     def angle_for_lift(self, speed_sq: float, force: float) -> tuple[float, bool]:
         """Deflection that gives a lift force, clipped to the limit (floats: the allocation's hot path).
@@ -80,13 +101,7 @@ class Fin:
         saturated : bool
             True when the wanted force needs more than the limit.
         """
-        denom = self.gain * speed_sq
-        if denom > 0.0:
-            exact = -force / denom
-        else:
-            exact = 0.0 if force == 0.0 else -math.copysign(math.inf, force)
-        lim = self.limit
-        return min(lim, max(-lim, exact)), abs(exact) > lim
+        return fin_angle(self.gain, self.limit, speed_sq, force)
 
     def max_lift(self, speed_sq: ArrayLike) -> NDArray | float:
         """Largest |lift| at the limit deflection, N."""
