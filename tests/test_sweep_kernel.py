@@ -180,7 +180,6 @@ def test_every_compiled_file_is_one_whose_edits_clear_the_caches():
     """A module that compiles with Numba (``statement``, ``called``, ``njit``) must be in SOURCES, or an edit of it
     would leave a kernel that holds its code stale."""
     import re
-    from pathlib import Path
 
     from auvtrack.simulation.compiled_cache import PACKAGE, SOURCES
 

@@ -12,7 +12,7 @@ from auvtrack.references.catalog import PATHS, Key, register
 from auvtrack.rules import number, vector
 from auvtrack.simulation.compiled import statement
 
-__all__ = ["Waypoints", "rounded_corners", "spline_jet", "packed_size"]
+__all__ = ["Waypoints", "rounded_corners", "spline_jet", "jet_at", "packed_size"]
 
 
 def packed_size(pieces: int) -> int:
@@ -56,7 +56,8 @@ def _cubic(c3, c2, c1, c0, h):
 
 
 _cubic = statement(_cubic)
-_spline_jet = statement(spline_jet)
+#: :func:`spline_jet` compiled (Waypoints.jet and the sweep kernels call it).
+jet_at = statement(spline_jet)
 
 
 @register(PATHS, "waypoints", Key("points", "raw"), "speed", "turn_radius")
@@ -120,7 +121,7 @@ class Waypoints(Path):
         """As :meth:`Path.jet`; a float ``t`` is evaluated on floats (Horner on the piece), arrays by SciPy."""
         if not isinstance(t, float):
             return super().jet(t, order)  # arrays: __call__ and _jerk
-        j = _spline_jet(self.packed, 0, self.pieces, t)
+        j = jet_at(self.packed, 0, self.pieces, t)
         return ((j[0], j[1], j[2]), (j[3], j[4], j[5]), (j[6], j[7], j[8]), (j[9], j[10], j[11]))[: order + 1]
 
     def __call__(self, t):

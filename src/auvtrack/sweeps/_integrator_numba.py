@@ -1,8 +1,9 @@
 """Numba code of SciPy's RK45 and DOP853 stepping (as ``solve_ivp``) for the compiled kernels of sweeps.
 
-One integrator for both closed loops: ``ip[KIND]`` picks the right-hand side,
-kinematic (:mod:`._kernel_numba`, 6 states) or dynamic (:mod:`._dynamic_numba`,
-12 states); the metrics of the samples are those of :func:`._kernel_numba._sample`.
+One integrator for every closed loop: ``ip[KIND]`` picks the right-hand side,
+kinematic (:mod:`._kernel_numba`, 6 states), dynamic with thrusters (:mod:`._dynamic_numba`,
+12 states and the lagged thrusters) or a vehicle steered by fins (:mod:`._fin_numba`, 15 states); the
+metrics of the samples are those of :func:`._kernel_numba._sample`.
 
 The runs of a block advance in lockstep, each with its own time, step size,
 acceptance and samples, exactly as each would alone: at every attempt all the
@@ -21,10 +22,11 @@ import numpy as np
 from numba import njit
 
 from auvtrack.sweeps._dynamic_numba import dynamic_rhs, thrust_fraction
+from auvtrack.sweeps._fin_numba import actuator_fraction, fin_rhs
 from auvtrack.sweeps._kernel_numba import BLOCK, _sample, kinematic_block
 from auvtrack.sweeps._steps_numba import _ERR, _H, _HABS, _MIN, _T, _TNEW, _TS, _combine, _dense, _error_norms
 
-#: ip[KIND]: 0 kinematic, 1 dynamic.
+#: ip[KIND]: 0 kinematic, 1 dynamic (thrusters), 2 a vehicle steered by fins.
 KIND = 26
 #: Scratch space per run; w[FLAG] != 0 once the right-hand side has left what the kernel covers.
 W_SIZE = 512
@@ -38,11 +40,14 @@ _LIVE, _ACCEPTED = np.int64(-1), np.int64(-2)
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _eval(t, Z, b, ip, fp, w, K, s, xb, kb):
-    """K[s, :, b] = f(t, Z[:, b]) for the dynamic run b of the block."""
+    """K[s, :, b] = f(t, Z[:, b]) for the dynamic run b of the block (thrusters or fins: ip[KIND])."""
     nx = Z.shape[0]
     for i in range(nx):
         xb[i] = Z[i, b]
-    dynamic_rhs(t, xb, ip, fp, kb, 0, w)
+    if ip[KIND] == 1:
+        dynamic_rhs(t, xb, ip, fp, kb, 0, w)
+    else:
+        fin_rhs(t, xb, ip, fp, kb, 0, w)
     for i in range(nx):
         K[s, i, b] = kb[0, i]
 
@@ -292,8 +297,8 @@ def _advance(b, method, ns, ip, fp, pitch_limit, K, Y, YN, Q, F, sf, si, w, acc,
             break
         _dense(method, (ts - t) / h_dense, Y, b, h_dense, Q, F, ys)
         _sample(ts, ys, ip, fp, thr, acc, w, hist, k)
-        if ip[KIND] == 1:  # the thrust the run's row reports: its peak fraction of the limits
-            f = thrust_fraction(ts, ys, ip, fp, w, kb)
+        if ip[KIND] != 0:  # the thrust or the actuators the run's row reports: their peak fraction of the limits
+            f = thrust_fraction(ts, ys, ip, fp, w, kb) if ip[KIND] == 1 else actuator_fraction(ys, fp)
             if not f <= acc[14]:
                 acc[14] = f
         si[_NEXT, b] = k + 1

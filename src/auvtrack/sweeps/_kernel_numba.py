@@ -19,7 +19,7 @@ import numpy as np
 from numba import njit
 
 from auvtrack.kinematics import products, rotations, velocities
-from auvtrack.references import attitudes, paths
+from auvtrack.references import attitudes, paths, waypoints
 from auvtrack.simulation.compiled import statement
 from auvtrack.sweeps._trig_numba import sincos, sincos_small
 
@@ -33,6 +33,9 @@ spiral_at = statement(paths.spiral_at)
 look_at_rate = statement(attitudes.look_at_rate)
 tangent_rate = statement(attitudes.tangent_rate)
 heading_rate = statement(attitudes.heading_rate)
+jet_at = waypoints.jet_at
+#: ip entries of a waypoint path: where its packed spline starts in fp, and its number of pieces.
+SPLINE_AT, PIECES = 35, 36
 
 TWO_PI = 2.0 * math.pi
 #: Runs in a block: the row length of the transposed parameters P (N_FP * BLOCK,), a constant so that
@@ -75,13 +78,18 @@ def _attitude(kind, p, d, a, g0, g1, g2):
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart (inlining it tripled the compile time)
 def reference(t, ip, fp, w, o):
-    """``Reference.__call__`` for Spiral with LookAt (0), Tangent (1) or Fixed (2): eta_d, deta_d into w[o:o+12].
+    """``Reference.__call__`` for Spiral (ip[0] = 0) or Waypoints (1) with LookAt (0), Tangent (1) or Fixed (2) (ip[1]):
+    eta_d, deta_d into w[o:o+12].
 
     The path's acceleration (``Spiral.__call__``'s third value) goes into w[o+12:o+15].
 
     The attitude is computed only when the angles are controlled (ip[5]).
     """
-    p, d, a = _spiral(t, fp[12], fp[13], fp[14], fp[15], fp[16], fp[17], True)
+    if ip[0] == 1:  # waypoints: the packed spline's jet (Waypoints.jet)
+        j = jet_at(fp, ip[SPLINE_AT], ip[PIECES], t)
+        p, d, a = (j[0], j[1], j[2]), (j[3], j[4], j[5]), (j[6], j[7], j[8])
+    else:
+        p, d, a = _spiral(t, fp[12], fp[13], fp[14], fp[15], fp[16], fp[17], True)
     for i in range(3):
         w[o + i], w[o + 6 + i], w[o + 12 + i] = p[i], d[i], a[i]
     if not ip[5]:  # angles not controlled: the law and the metrics read only the position

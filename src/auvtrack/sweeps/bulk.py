@@ -58,9 +58,9 @@ class Plan:
 
 def kernels() -> tuple:
     """The compiled kernels, in the order they are tried: modules with ``supports``, ``pack``, ..."""
-    from auvtrack.sweeps import dynamic_kernel, kernel
+    from auvtrack.sweeps import dynamic_kernel, fin_kernel, kernel
 
-    return (kernel, dynamic_kernel)
+    return (kernel, dynamic_kernel, fin_kernel)
 
 
 def kernel_for(scenario) -> Any:
@@ -126,4 +126,7 @@ def packed_runs(p: Plan, spec: SweepSpec, indices: Sequence[int],
         where, start = p.kernel.SLOTS[v.key]
         target = x0 if where == "x0" else fp
         target[:, start:start + 3] = column
+    finish = getattr(p.kernel, "finish", None)
+    if finish is not None:  # what follows from the varied values (a fin vehicle's start)
+        finish(x0, ip, fp)
     return x0, ip, fp, ok

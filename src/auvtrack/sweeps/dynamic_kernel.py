@@ -26,9 +26,9 @@ from auvtrack.sweeps.kernel import (
     ATTITUDE_CODES,
     N_IP,
     OUTPUTS,
-    PATH_CODES,
     available,
     integrate_batch,
+    pack_path,
     pack_simulation,
     row_metrics,
     shared_support,
@@ -76,7 +76,8 @@ def _model(fp: np.ndarray, at: int, model) -> None:
 
 
 def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``(x0, ip, fp)`` of a run: float64 (12,) (eta m, rad; nu_r m/s, rad/s), int64 (N_IP,), float64 (N_FP,)."""
+    """``(x0, ip, fp)`` of a run: float64 (12,) (eta m, rad; nu_r m/s, rad/s), int64 (N_IP,), float64 (N_FP, plus a
+    waypoint spline's numbers)."""
     loop = scenario.closed_loop()
     velocity, allocation = loop.stages
     plant = loop.plant
@@ -85,7 +86,6 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     k = len(ctl)
     ip = np.zeros(N_IP, np.int64)
     fp = np.zeros(layout.N_FP)
-    ip[0] = PATH_CODES[type(scenario.reference.path).__name__]
     ip[1] = ATTITUDE_CODES[type(scenario.reference.attitude).__name__]
     ip[2], ip[3], ip[4], ip[5] = k, len(un), 1, 0
     ip[6:6 + k] = ctl
@@ -96,8 +96,6 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     fp[0:k] = scenario.gain
     fp[6:9] = a.control_point
     fp[9:12] = scenario.current.velocity
-    p = scenario.reference.path
-    fp[12:19] = (p.radius, p.omega, *p.center, p.climb_rate, 0.0)
     fp[23:23 + len(act)] = velocity.velocity_gain
     _model(fp, layout.PLANT, plant.model)
     _model(fp, layout.CONTROL, velocity.model)
@@ -116,6 +114,7 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     lags = time_constants(plant.thrusters)
     fp[at + 112:at + 112 + n] = [1.0 / T if T > 0 else 0.0 for T in lags]
     pack_simulation(scenario, ip, fp)
+    fp = pack_path(scenario, ip, fp)
     return np.array(loop.initial_state(scenario.initial_pose), dtype=float), ip, fp
 
 

@@ -36,7 +36,7 @@ __all__ = ["available", "supports", "pack", "set_gain", "integrate_batch", "rhs"
            "METHOD_CODES", "SLOTS"]
 
 METHOD_CODES = {"RK45": 0, "DOP853": 1}
-PATH_CODES = {"Spiral": 0}
+PATH_CODES = {"Spiral": 0, "Waypoints": 1}
 ATTITUDE_CODES = {"LookAt": 0, "Tangent": 1, "Fixed": 2}
 #: Columns of the kernel's output per run.
 OUTPUTS = ("status", "t_end", "nfev", "steps", "pos_final", "pos_max", "phi_final", "phi_max", "theta_final",
@@ -65,6 +65,8 @@ def supports(scenario) -> str | None:
         return "dynamics"
     if scenario.as_printed or isinstance(scenario.reference, LectureProgramSpiral):
         return "as_printed"
+    if type(scenario.reference.path).__name__ != "Spiral":  # the vectorised law evaluates the spiral itself
+        return f"path {type(scenario.reference.path).__name__}"
     why = shared_support(scenario)
     if why:
         return why
@@ -77,7 +79,7 @@ def supports(scenario) -> str | None:
 
 
 def shared_support(scenario) -> str | None:
-    """What both kernels need: the spiral path, a covered attitude, a constant current, RK45 or DOP853."""
+    """What the kernels need: the spiral or a waypoint path, a covered attitude, a constant current, RK45 or DOP853."""
     from auvtrack.ocean.currents import ConstantCurrent
 
     if type(scenario.reference.path).__name__ not in PATH_CODES:
@@ -126,6 +128,32 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     velocities.pack(a, fp[0:k], fp)  # the law's gains, r_E and matrices (eq. 37)
     pack_simulation(scenario, ip, fp)
     return np.array(scenario.initial_pose, dtype=float), ip, fp
+
+
+def pack_path(scenario, ip: np.ndarray, fp: np.ndarray) -> np.ndarray:
+    """The path into the packed arrays: a spiral's numbers into fp[12:19], or a waypoint spline appended.
+
+    Returns ``fp``, longer by the spline's numbers (:attr:`auvtrack.references.waypoints.Waypoints.packed`)
+    for waypoints, whose start and number of pieces go into ip (``_kernel_numba.SPLINE_AT``, ``PIECES``).
+    """
+    from auvtrack.sweeps._kernel_numba import PIECES, SPLINE_AT
+
+    p = scenario.reference.path
+    ip[0] = PATH_CODES[type(p).__name__]
+    if ip[0] == 0:
+        fp[12:19] = (p.radius, p.omega, *p.center, p.climb_rate, 0.0)
+        return fp
+    ip[SPLINE_AT], ip[PIECES] = len(fp), p.pieces
+    return np.concatenate([fp, p.packed])
+
+
+def stack(packed: list[np.ndarray]) -> np.ndarray:
+    """Packed rows of runs as one array (n, width), the shorter ones (a spline of fewer pieces) padded with 0."""
+    width = max(len(row) for row in packed)
+    out = np.zeros((len(packed), width), dtype=packed[0].dtype)
+    for i, row in enumerate(packed):
+        out[i, :len(row)] = row
+    return out
 
 
 def pack_simulation(scenario, ip: np.ndarray, fp: np.ndarray) -> None:

@@ -255,7 +255,6 @@ def _heeding_signals(work: Callable[[], object], poll: float = 0.2) -> None:
 
 def _per_run(spec: SweepSpec, rows: list[dict[str, Any]], engine: str, threads: int | None) -> None:
     """Each run's scenario through the loader; the runs a kernel covers made there, together."""
-    import numpy as np
 
     from auvtrack.sweeps.bulk import kernel_for
 
@@ -272,8 +271,10 @@ def _per_run(spec: SweepSpec, rows: list[dict[str, Any]], engine: str, threads: 
             _simulated(row, scenario)
         else:
             batches.setdefault(module, []).append((row, scenario, module.pack(scenario)))
+    from auvtrack.sweeps.kernel import stack
+
     for module, batch in batches.items():
-        x0, ip, fp = (np.array([b[2][i] for b in batch]) for i in range(3))
+        x0, ip, fp = (stack([b[2][i] for b in batch]) for i in range(3))
         _kernel_rows(module, spec, [b[0] for b in batch], [b[1].actuation.he for b in batch], x0, ip, fp, threads)
 
 

@@ -24,6 +24,7 @@ proportional loop around each actuator's lag; ``lead = T`` is the plain command)
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -31,6 +32,7 @@ from numpy.typing import NDArray
 
 from auvtrack.dynamics.stages import VelocityCommand, VelocityStage
 from auvtrack.signals import Signal
+from auvtrack.vehicles import torpedo
 from auvtrack.vehicles.remus.allocation import allocate_floats
 
 __all__ = ["fin_force_basis", "FinVelocityStage", "FinAllocationStage", "FinCommands"]
@@ -75,7 +77,7 @@ class FinVelocityStage(VelocityStage):
     def __init__(self, law, model, velocity_gain, plant):
         super().__init__(law, model, velocity_gain, fin_force_basis(model))
         self._relative = plant.relative
-        self._propeller = model.propeller.forces
+        self._packed = model.packed
 
     def measured(self, t: float, x: Sequence[float]) -> tuple[Sequence[float], Sequence[float], list[float]]:
         """``(eta, nu_r, n)``: nu_r from nu over ground; n = -hull_forces minus the propeller's roll moment."""
@@ -83,7 +85,7 @@ class FinVelocityStage(VelocityStage):
         eta, nu_r = rel[:6], rel[6:12]
         bias = self._forces(eta, nu_r)
         u, v, w = x[6], x[7], x[8]
-        bias[3] -= self._propeller(x[14], (u * u + v * v + w * w) ** 0.5)[1]
+        bias[3] -= torpedo.propeller_forces(self._packed, 0, float(x[14]), math.sqrt(u * u + v * v + w * w))[1]
         return eta, nu_r, bias
 
 

@@ -1,0 +1,133 @@
+"""Compiled batch integration of a vehicle steered by fins (the REMUS 100's cascade), for sweeps.
+
+The closed loop of :class:`~auvtrack.simulation.loop.ClosedLoop` of a fin vehicle (15 states: pose,
+velocity over ground, the lagged rudder, stern planes and propeller), the computed-torque law through
+the fins and the allocation to fins and propeller, in :mod:`._fin_numba` on the library's statements
+(:mod:`auvtrack.vehicles.torpedo`), integrated by the stepping of :mod:`.kernel` (whose outputs and
+metrics it shares). Tests hold its right-hand side to ``ClosedLoop.__call__`` to 1e-10 on random states
+and whole runs to ``simulate`` (E's final position).
+
+Coverage (:func:`supports`): a continuous controller, E's position controlled (x, y, z), the spiral or
+a waypoint path, a constant current, RK45 or DOP853. A run whose allocation clips an actuator, or whose
+actuator passes a stop, stops here with status 4 and is re-made by
+:func:`~auvtrack.simulation.simulate.simulate`, as is every run not "ok" here.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from auvtrack.dynamics import velocity_law
+from auvtrack.sweeps import _fin_numba as layout
+from auvtrack.sweeps.kernel import (
+    ATTITUDE_CODES,
+    N_IP,
+    OUTPUTS,
+    available,
+    integrate_batch,
+    pack_path,
+    pack_simulation,
+    shared_support,
+)
+from auvtrack.sweeps.kernel import row_metrics as _row_metrics
+
+__all__ = ["supports", "pack", "set_gain", "finish", "rhs", "warm", "row_metrics", "SLOTS", "OUTPUTS", "available",
+           "integrate_batch"]
+
+#: Where :mod:`.bulk` writes a varied key's components: ``("x0" or "fp", first index)``; :func:`finish` then
+#: makes the initial velocity and actuators that follow from them.
+SLOTS = {"current.velocity": ("fp", 9), "initial.position": ("x0", 0), "initial.attitude": ("x0", 3)}
+KIND_FINS = 2
+
+
+def supports(scenario) -> str | None:
+    """Why the compiled fin path cannot make this scenario, or None when it can."""
+    from auvtrack.scenario.kinematic import Scenario
+    from auvtrack.vehicles import torpedo
+
+    if not isinstance(scenario, Scenario):
+        return f"{type(scenario).__name__}: not the kinematic law (an autopilot)"
+    if scenario.dynamics is None or not scenario.dynamics.fins:
+        return "not a vehicle steered by fins"
+    if scenario.dynamics.rate is not None:
+        return "sampled controller"
+    why = shared_support(scenario)
+    if why:
+        return why
+    if any(scenario.actuation.he[3:]) or not all(scenario.actuation.he[:3]):
+        return "controlled outputs other than x, y, z"
+    loop = scenario.closed_loop()
+    if loop.driver != "continuous" or len(loop.stages) != 2:
+        return f"loop of {type(loop.plant).__name__}, {loop.driver}"
+    model = getattr(loop.plant, "model", None)
+    packed = getattr(model, "packed", None)
+    if packed is None or len(packed) != torpedo.SIZE:
+        return f"model {type(model).__name__} without the torpedo statements' numbers"
+    return None
+
+
+def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(x0, ip, fp)`` of a run: float64 (15,), int64 (N_IP,), float64 (N_FP + the spline's numbers,)."""
+    loop = scenario.closed_loop()
+    velocity, allocation = loop.stages
+    plant: Any = loop.plant
+    ip = np.zeros(N_IP, np.int64)
+    fp = np.zeros(layout.N_FP)
+    velocity_law.pack(scenario.actuation, scenario.gain, velocity.velocity_gain, plant.model.mass_inverse,
+                      velocity.basis, ip, fp)
+    ip[1] = ATTITUDE_CODES[type(scenario.reference.attitude).__name__]
+    ip[4], ip[5] = 1, 0
+    ip[26] = KIND_FINS
+    fp[9:12] = scenario.current.velocity
+    fp[layout.MODEL:layout.MODEL + len(plant.model.packed)] = plant.model.packed
+    if allocation.lead is not None:
+        fp[layout.LEAD:layout.LEAD + 3] = allocation._boost
+        fp[layout.LEAD + 3] = 1.0
+    fp[layout.START:layout.START + 6] = scenario.dynamics.initial_velocity
+    if scenario.dynamics.initial_actuators is not None:
+        fp[layout.START + 6] = 1.0
+        fp[layout.START + 7:layout.START + 10] = scenario.dynamics.initial_actuators
+    pack_simulation(scenario, ip, fp)
+    fp = pack_path(scenario, ip, fp)
+    return np.array(loop.initial_state(scenario.initial_pose), dtype=float), ip, fp
+
+
+def set_gain(scenario, fp: np.ndarray, gain: np.ndarray) -> None:
+    """Write one gain per run (shape (n,), 1/s) into packed ``fp`` (n, width), with the max_step it implies."""
+    fp[:, 0:len(scenario.actuation.controlled)] = gain[:, None]
+    if scenario.simulation.max_step is None:
+        fp[:, 62] = 1.0 / np.maximum(gain, max(scenario.dynamics.velocity_gain))
+
+
+def finish(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> None:
+    """Each run's initial velocity over ground and actuators from its pose, current and law (in place, (n, 15))."""
+    from auvtrack.sweeps._integrator_numba import W_SIZE
+
+    w = np.zeros(W_SIZE)
+    for b in range(len(x0)):
+        layout.start(x0[b], ip[b], fp[b], w)
+
+
+def row_metrics(v: dict[str, float], he) -> dict[str, float]:
+    """A run's columns from its :data:`OUTPUTS`, as ``simulate``'s row: the errors of E and the actuators' use."""
+    return {key.replace("thrust.", "actuators.", 1): value for key, value in _row_metrics(v, he).items()}
+
+
+def rhs(t: float, x: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> tuple[np.ndarray, bool]:
+    """The compiled right-hand side at one state: (d/dt of the 15 states, within its cover)."""
+    from auvtrack.sweeps._integrator_numba import W_SIZE
+
+    out = np.empty((1, len(x)))
+    w = np.zeros(W_SIZE)
+    layout.fin_rhs(float(t), np.asarray(x, dtype=float), ip, fp, out, 0, w)
+    return out[0], w[-1] == 0.0
+
+
+def warm() -> None:
+    """Load the compiled kernel (from the disk cache, or compile it): one short run of remus100-survey."""
+    from auvtrack.scenario.reader import load
+
+    x0, ip, fp = pack(load("remus100-survey").with_simulation(t_final=0.2, method="RK45"))
+    integrate_batch(x0[None], ip[None], fp[None])

@@ -1,0 +1,112 @@
+"""The compiled closed loop of a vehicle steered by fins (the REMUS 100's cascade) against Python's and simulate."""
+
+from __future__ import annotations
+
+import tomllib
+
+import numpy as np
+import pytest
+
+import auvtrack
+from auvtrack.scenario.reader import builtin_text, from_document
+from auvtrack.sweeps import bulk, dynamic_kernel, fin_kernel
+from auvtrack.sweeps.runs import run_chunk
+from auvtrack.sweeps.spec import parse_sweep
+from kernel_helpers import assert_compiled_run_is_simulates
+
+# One xdist worker compiles (or loads) the Numba kernels once for all of these.
+pytestmark = pytest.mark.xdist_group("numba-kernel")
+
+SURVEY = builtin_text("remus100-survey")
+# the published current axes (the heading only), E off the axis, commanded through the lags: every branch counts
+VARIANT = (SURVEY.replace('model = "remus100"', 'model = "remus100"\ncurrent_axes = "yaw"')
+           .replace("velocity_gain = 1.0", "velocity_gain = [1.0, 1.5, 1.2]\nactuator_lead = [0.08, 0.05, 0.6]")
+           .replace("control_point = [1.0, 0.0, 0.0]", "control_point = [1.0, 0.05, -0.03]"))
+
+
+def scenario(text: str = SURVEY, **sim) -> auvtrack.Scenario:
+    return from_document(tomllib.loads(text), "fins").with_simulation(**sim)
+
+
+@pytest.mark.parametrize("text", [SURVEY, VARIANT], ids=["remus100-survey", "yaw-axes-lead"])
+def test_compiled_fin_right_hand_side_is_the_python_one_on_random_states(text):
+    sc = scenario(text)
+    assert fin_kernel.supports(sc) is None and dynamic_kernel.supports(sc) is not None
+    loop = sc.closed_loop()
+    x0, ip, fp = fin_kernel.pack(sc)
+    assert np.array_equal(x0, loop.initial_state(sc.initial_pose))
+    rng = np.random.default_rng(7)
+    spread = np.array([5, 5, 1, 0.05, 0.05, 0.5, 0.1, 0.05, 0.05, 0.02, 0.02, 0.05, 0.05, 0.05, 100])
+    for _ in range(50):
+        t = float(rng.uniform(0.0, 500.0))  # past the spline's end too
+        x = x0 + rng.normal(0.0, spread)
+        x[12:15] = np.clip(x[12:15], -loop.plant.model.limits, loop.plant.model.limits)
+        got, ok = fin_kernel.rhs(t, x, ip, fp)
+        np.testing.assert_allclose(got, loop(t, x), rtol=1e-12, atol=1e-12)
+
+
+def test_the_start_the_kernel_makes_from_varied_values_is_the_scenarios():
+    """Bulk packing writes the varied current and pose, then makes the velocity over ground and the actuators
+    from them as the scenario does (nu = nu_r + the current in body axes; the controller's first command)."""
+    for text in (SURVEY, VARIANT):
+        base = scenario(text)
+        x0, ip, fp = fin_kernel.pack(base)
+        other = text.replace("velocity = [0.0, 0.2, 0.0]", "velocity = [0.13, -0.07, 0.02]")
+        other = other.replace("attitude = [0.0, 0.0, -0.13255153229667402]", "attitude = [0.01, -0.02, 0.3]")
+        want, _, _ = fin_kernel.pack(scenario(other))
+        x, f = x0.copy()[None], fp.copy()[None]
+        f[0, 9:12] = (0.13, -0.07, 0.02)
+        x[0, 3:6] = (0.01, -0.02, 0.3)
+        fin_kernel.finish(x, ip[None], f)
+        np.testing.assert_array_equal(x[0], want)
+
+
+def test_a_whole_survey_run_takes_scipys_steps():
+    out = assert_compiled_run_is_simulates(scenario(t_final=100.0), fin_kernel.pack, atol=1e-9)
+    assert 0.5 < out["thrust_peak_fraction"] < 0.7  # the rudder's peak fraction of its limit, as Result's
+
+
+def test_a_survey_sweep_is_compiled_in_bulk_with_simulates_rows_and_clipped_runs_are_simulated():
+    text = SURVEY.replace("t_final = 470.0", "t_final = 60.0") + """
+[sweep]
+runs = 4
+seed = 2
+[sweep.vary]
+"current.velocity" = { uniform = [[-0.1, 0.1, 0.0], [0.1, 0.3, 0.0]] }
+"controller.gain" = [0.2, 3.0]
+"""
+    spec = parse_sweep(tomllib.loads(text), "fins")
+    assert bulk.plan(spec).kernel is fin_kernel
+    fast = run_chunk(spec, range(spec.total), engine="auto")
+    slow = run_chunk(spec, range(spec.total), engine="scipy")
+    engines = [r["engine"] for r in fast]
+    assert engines[:4] == ["compiled"] * 4  # gain 0.2: the published survey, within every limit
+    assert "scipy" in engines[4:]  # gain 3: the fins are asked for more than 15 deg, re-made by simulate
+    for a, b in zip(fast, slow):
+        assert (a["engine"] == "scipy") >= (b["actuators.time_saturated_s"] > 0)  # clipped at a sample: simulated
+        assert a["status"] == b["status"] == "ok"
+        assert (a["nfev"], a["steps"]) == (b["nfev"], b["steps"])
+        for c in ("xe_end", "ye_end", "ze_end"):
+            assert a[c] == pytest.approx(b[c], abs=1e-9), c
+        for c in ("position_error_m.final", "position_error_m.max_last_90pct", "actuators.peak_fraction",
+                  "actuators.time_saturated_s"):
+            assert a[c] == pytest.approx(b[c], rel=1e-6, abs=1e-9), c
+
+
+def test_a_thruster_vehicle_on_waypoints_is_compiled_too():
+    """The dynamic kernels read a waypoint spline (the statement Waypoints.jet calls): packed after the law's
+    numbers, in runs of different lengths padded side by side."""
+    text = builtin_text("exercise3-dynamic")
+    start = text.index("[reference]")
+    end = text.index("\n[", start + 1) + 1
+    waypoints = """[reference]
+path = "waypoints"
+points = [[0.0, -2.0, -3.0], [4.0, -2.0, -3.0], [4.0, 2.0, -3.0]]
+speed = 0.2
+turn_radius = 2.0
+attitude = "tangent"
+
+"""
+    sc = scenario(text[:start] + waypoints + text[end:], t_final=20.0)
+    assert dynamic_kernel.supports(sc) is None
+    assert_compiled_run_is_simulates(sc, dynamic_kernel.pack, atol=1e-9)
