@@ -176,6 +176,28 @@ def test_an_edited_statement_clears_the_caches_that_may_hold_its_code(tmp_path):
     assert freshen(tmp_path, force=True) == 2 and not any(p.exists() for p in stale)
 
 
+def test_a_cache_folder_numba_makes_during_the_run_is_kept_by_the_next_process(tmp_path, monkeypatch):
+    """A cold compile into an empty NUMBA_CACHE_DIR: the folder Numba makes gets the digest at exit, so the next
+    process loads what was compiled instead of clearing it (it did before: every cold compile ran twice)."""
+    from auvtrack.simulation import compiled_cache
+
+    for name in compiled_cache.SOURCES:
+        (tmp_path / "pkg" / name).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / "pkg" / name).write_text(f"# {name}\n")
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "numba"))
+    registered = []
+    monkeypatch.setattr(compiled_cache.atexit, "register", lambda f, *args: registered.append((f, args)))
+    assert compiled_cache.freshen(tmp_path / "pkg", force=True) == 0
+    folder = compiled_cache.cache_folders(tmp_path / "pkg" / "sweeps" / "_kernel_numba.py", existing=False)[1]
+    assert not folder.exists() and registered
+    folder.mkdir(parents=True)  # Numba compiles and writes its cache
+    compiled = folder / "_kernel_numba.reference-80.py311.nbi"
+    compiled.write_text("")
+    for function, args in registered:  # the process ends
+        function(*args)
+    assert compiled_cache.freshen(tmp_path / "pkg", force=True) == 0 and compiled.exists()
+
+
 def test_every_compiled_file_is_one_whose_edits_clear_the_caches():
     """A module that compiles with Numba (``statement``, ``called``, ``njit``) must be in SOURCES, or an edit of it
     would leave a kernel that holds its code stale."""

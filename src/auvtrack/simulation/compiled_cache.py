@@ -15,11 +15,12 @@ the first statement is made.
 
 from __future__ import annotations
 
+import atexit
 import hashlib
 import os
 from pathlib import Path
 
-__all__ = ["SOURCES", "freshen", "digest", "cache_folders"]
+__all__ = ["SOURCES", "freshen", "digest", "cache_folders", "mark_new"]
 
 #: Every module whose functions Numba compiles with cache=True, relative to the package: if any of
 #: them changes, the compiled code of all of them may hold a stale copy of it.
@@ -48,11 +49,11 @@ def digest(package: Path) -> str:
     return h.hexdigest()
 
 
-def cache_folders(source: Path) -> list[Path]:
+def cache_folders(source: Path, existing: bool = True) -> list[Path]:
     """Where Numba may keep the cache of functions defined in ``source``: as its locators choose them.
 
     ``NUMBA_CACHE_DIR`` (with Numba's sub-folder for the source's folder), the ``__pycache__`` beside
-    the source, and the user-wide cache; only those that exist.
+    the source, and the user-wide cache; only those that exist, unless ``existing`` is False.
     """
     folder = source.resolve().parent
     sub = f"{folder.name}_{hashlib.sha1(str(folder).encode()).hexdigest()}"  # Numba's get_suitable_cache_subpath
@@ -60,7 +61,7 @@ def cache_folders(source: Path) -> list[Path]:
     if os.environ.get("NUMBA_CACHE_DIR"):
         candidates.append(Path(os.environ["NUMBA_CACHE_DIR"]) / sub)
     candidates.append(Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "numba" / sub)
-    return [c for c in candidates if c.is_dir()]
+    return [c for c in candidates if c.is_dir() or not existing]
 
 
 PACKAGE = Path(__file__).resolve().parents[1]
@@ -69,7 +70,9 @@ PACKAGE = Path(__file__).resolve().parents[1]
 def freshen(package: Path = PACKAGE, force: bool = False) -> int:
     """Remove the cache files of :data:`SOURCES` wherever their digest is not today's; returns how many.
 
-    Once per process unless ``force``. A folder that cannot be written is left as it is.
+    Once per process unless ``force``. A folder that cannot be written is left as it is. A folder that does
+    not exist yet gets today's digest when the process ends, if Numba made it meanwhile: what it holds was
+    compiled from today's sources (without the mark, the next process would clear it and compile again).
     """
     global _done
     if _done and not force:
@@ -79,9 +82,14 @@ def freshen(package: Path = PACKAGE, force: bool = False) -> int:
     removed = 0
     folders: dict[Path, list[str]] = {}
     for name in SOURCES:
-        for folder in cache_folders(package / name):
+        for folder in cache_folders(package / name, existing=False):
             folders.setdefault(folder, []).append(Path(name).stem)
+    new = [folder for folder in folders if not folder.is_dir()]
+    if new:
+        atexit.register(mark_new, new, today)
     for folder, stems in folders.items():
+        if folder in new:
+            continue
         mark = folder / DIGEST_FILE
         try:
             if mark.is_file() and mark.read_text().strip() == today:
@@ -95,3 +103,14 @@ def freshen(package: Path = PACKAGE, force: bool = False) -> int:
         except OSError:
             continue
     return removed
+
+
+def mark_new(folders: list[Path], today: str) -> None:
+    """Write the digest ``today`` into each of ``folders`` that exists now and has none (made by this process)."""
+    for folder in folders:
+        mark = folder / DIGEST_FILE
+        try:
+            if folder.is_dir() and not mark.exists():
+                mark.write_text(today + "\n")
+        except OSError:
+            continue

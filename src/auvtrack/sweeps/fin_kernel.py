@@ -129,5 +129,5 @@ def warm() -> None:
     """Load the compiled kernel (from the disk cache, or compile it): one short run of remus100-survey."""
     from auvtrack.scenario.reader import load
 
-    x0, ip, fp = pack(load("remus100-survey").with_simulation(t_final=0.2, method="RK45"))
+    x0, ip, fp = pack(load("remus100-survey").with_simulation(t_final=0.5))
     integrate_batch(x0[None], ip[None], fp[None])
