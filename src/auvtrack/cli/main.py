@@ -18,6 +18,7 @@ import traceback
 
 from auvtrack import __version__
 from auvtrack.cli import check as check_command
+from auvtrack.cli import export as export_command
 from auvtrack.cli import run as run_command
 from auvtrack.cli.messages import EXIT_BAD_INPUT, EXIT_INTERNAL, error_line, one_line
 from auvtrack.errors import ConfigError
@@ -62,8 +63,8 @@ def build_parser() -> argparse.ArgumentParser:
                      "one auvtrack made; other folders are refused unless --force is given")
     run.add_argument("--force", action="store_true",
                      help="write into an existing folder that auvtrack did not make: only auvtrack's own files "
-                     "(trajectory.csv, transient.csv, summary.json, *.png, report.html, animation.*) are replaced "
-                     "there, nothing else is touched")
+                     "(trajectory.csv, transient.csv, summary.json, *.png, report.html, animation.*, run.mcap) are "
+                     "replaced there, nothing else is touched")
     run.add_argument("--t-final", type=_positive, metavar="S", help="end time, s")
     run.add_argument("--rtol", type=_positive, metavar="R", help="relative tolerance")
     run.add_argument("--atol", type=_positive, metavar="A", help="absolute tolerance")
@@ -73,6 +74,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--max-wall-time", type=_positive, metavar="S",
                      help="wall-clock budget of the integration and sampling, s (default 30; the run fails when "
                      "it is spent)")
+    run.add_argument("--mcap", action="store_true",
+                     help="also write run.mcap, a ROS 2 bag of the run (see 'auvtrack export --help')")
     _video_options(run)
 
     for name, text in (("plot", "re-make the PNG figures of a saved run"),
@@ -89,6 +92,8 @@ def build_parser() -> argparse.ArgumentParser:
     from auvtrack.sweeps.command import add_parser as add_sweep
 
     add_sweep(sub)
+
+    export_command.add_parser(sub)
 
     check = sub.add_parser("check", help="validate a scenario and print its actuation analysis, without simulating")
     check.add_argument("scenario", help="built-in name or FILE.toml")
@@ -151,6 +156,8 @@ def _main(argv: list[str] | None) -> int:
             return run_command.remake(args)
         if args.command == "check":
             return check_command.check(args)
+        if args.command == "export":
+            return export_command.export(args)
         if args.command == "sweep":
             from auvtrack.sweeps.command import main as sweep_main
 

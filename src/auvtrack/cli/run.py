@@ -48,6 +48,11 @@ def run(args) -> int:
             result.to_csv(table)
             result.to_json(summary)
             interrupts.checkpoint()
+        if getattr(args, "mcap", False) and result.t.size:  # the bag, read back from the files just written
+            from auvtrack.export.mcap_writer import FILE, export_mcap
+
+            with folder.file(FILE) as tmp:
+                export_mcap(folder.path, folder.path / FILE, target=tmp)
         with folder.file(FINE_FILE) as tmp:  # what the pictures draw beyond the samples, for `plot` later
             result.save_fine(tmp, picture_times(result))
         late = _write_views(result, folder, None if args.no_video else args.video)
