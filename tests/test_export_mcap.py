@@ -225,7 +225,8 @@ def test_the_frames_parents_are_map_then_map_ned(bags):
     _, _, _, read = bags["fins"]
     tf = read["rosbags"]["/tf"][0][1]
     assert [(t.header.frame_id, t.child_frame_id) for t in tf.transforms] == [
-        ("map", "map_ned"), ("map_ned", "base_link_frd"), ("base_link_frd", "base_link"), ("base_link", "control_point")]
+        ("map", "map_ned"), ("map_ned", "base_link_frd"), ("base_link_frd", "base_link"),
+        ("base_link", "control_point")]
     odom = read["rosbags"]["/odom"][0][1]
     assert (odom.header.frame_id, odom.child_frame_id) == ("map_ned", "base_link_frd")
 
@@ -342,3 +343,13 @@ def test_run_mcap_with_force_writes_only_its_own_files_and_a_later_run_removes_t
                                                                                           data["z"]]))
     assert cli("run", "exercise3", "--t-final", "1", "--no-video", "--out", out).returncode == 0
     assert not (out / "run.mcap").exists() and (out / "notes.txt").exists()
+
+
+def test_the_foxglove_layout_shows_topics_the_bags_have(bags):
+    layout = json.loads((Path(__file__).resolve().parents[1] / "docs" / "foxglove-layout.json").read_text())
+    written = set().union(*(set(read["mcap"]) for _, _, _, read in bags.values()))
+    panels = layout["configById"]
+    named = {p["value"].split(".")[0] for c in panels.values() for p in c.get("paths", [])}
+    named |= set(panels["3D!auvtrack"]["topics"]) | {panels["RawMessages!summary"]["topicPath"].split(".")[0]}
+    assert named <= written and {"/errors", "/thrusters", "/actuators", "/markers"} <= named
+    assert panels["3D!auvtrack"]["layers"]["grid"]["frameId"] == "map"
