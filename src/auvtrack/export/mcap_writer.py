@@ -84,15 +84,14 @@ def check_target(path: str | Path) -> Path:
         Naming ``path`` and what is wrong with it.
     """
     path = Path(path)
-    parent = path.parent if str(path.parent) else Path(".")
+    parent = path.parent
     if path.is_dir():
         raise ConfigError("", f"{path}: is a folder; give a file name, e.g. {path / FILE}")
     if not parent.is_dir():
-        raise ConfigError("", f"{path}: cannot write: folder {parent} does not exist")
+        what = f"{parent} is not a folder" if parent.exists() else f"folder {parent} does not exist"
+        raise ConfigError("", f"{path}: cannot write: {what}")
     if not os.access(parent, os.W_OK | os.X_OK):
         raise ConfigError("", f"{path}: cannot write: folder {parent} is not writable")
-    if path.exists() and not os.access(path, os.W_OK):
-        raise ConfigError("", f"{path}: cannot write: the file exists and is read-only")
     return path
 
 
