@@ -9,8 +9,8 @@ hold its right-hand side to ``ClosedLoop.__call__`` of the dynamic cascade to 1e
 and whole runs to :func:`~auvtrack.simulation.simulate.simulate` to 1e-6 (E's final position).
 
 Coverage (:func:`supports`): a continuous controller (no ``controller.rate``),
-thrusters without lag (at most 8), E's position controlled (x, y, z: the angles'
-reference would need its second derivative), the spiral path, a constant
+at most 8 thrusters, with or without lags, E's position controlled (x, y, z: the angles'
+reference would need its second derivative), the spiral or a waypoint path, a constant
 current, RK45 or DOP853. A run whose allocation leaves the thrust limits (the
 allocator would solve a QP there) stops with status 4 and is re-made by
 :func:`~auvtrack.simulation.simulate.simulate`, as is every run not "ok" here.
