@@ -110,3 +110,20 @@ attitude = "tangent"
     sc = scenario(text[:start] + waypoints + text[end:], t_final=20.0)
     assert dynamic_kernel.supports(sc) is None
     assert_compiled_run_is_simulates(sc, dynamic_kernel.pack, atol=1e-9)
+
+
+@pytest.mark.parametrize("name, rate, t_final", [("exercise3-dynamic", 20.0, 12.0), ("exercise3-dynamic", 7.0, 12.0),
+                                                 ("remus100-survey", 20.0, 20.0)])
+def test_a_sampled_controller_is_compiled_interval_by_interval_as_solve_sampled(name, rate, t_final):
+    """controller.rate: the commands held from each sample, a fresh solver each interval (SciPy's initial step
+    over it), the next interval from the dense output at the last one's end, the values at a sample instant
+    those held from it: the kernel takes solve_sampled's steps and gives its rows."""
+    text = builtin_text(name).replace("[controller]\n", f"[controller]\nrate = {rate}\n", 1)
+    sc = scenario(text, t_final=t_final)
+    module = fin_kernel if name.startswith("remus") else dynamic_kernel
+    assert sc.closed_loop().driver == "sampled" and module.supports(sc) is None
+    out = assert_compiled_run_is_simulates(sc, module.pack, atol=1e-12)
+    alone = auvtrack.simulate(sc).summary()
+    table = "actuators" if module is fin_kernel else "thrust"
+    assert out["thrust_peak_fraction"] == pytest.approx(max(alone[table]["peak_fraction_of_limit"].values()),
+                                                        rel=1e-12)

@@ -30,7 +30,7 @@ SOURCES = (
     "references/paths.py", "references/attitudes.py", "references/waypoints.py", "dynamics/plant.py",
     "dynamics/velocity_law.py", "simulation/compiled.py", "simulation/compiled_cache.py",
     "sweeps/_trig_numba.py", "sweeps/_kernel_numba.py", "sweeps/_dynamic_numba.py", "sweeps/_fin_numba.py",
-    "sweeps/_steps_numba.py",
+    "sweeps/_run_numba.py", "sweeps/_steps_numba.py",
     "sweeps/_integrator_numba.py",
 )
 DIGEST_FILE = "auvtrack-compiled.sha256"

@@ -39,8 +39,12 @@ stopped = statement(plant.stopped)
 PLANT, CONTROL, BASIS, ALLOC = 64, 212, 360, 396
 N_FP = 516  #: ALLOC + 120: pseudo-inverse, B, the limits and the inverse time constants
 MAX_THRUSTERS = 8
-#: Scratch space: reference [0:15], bias [20:26], tau [26:32], f [32:40], tau applied [40:46], plant forces
-#: [46:52], current [52:58]; the law's own (:mod:`auvtrack.dynamics.velocity_law`) from 58 on.
+#: Scratch space: reference [0:15], bias [20:26], tau [26:32], f applied [32:40], tau applied [40:46], plant forces
+#: [46:52], current [52:58]; the law's own (:mod:`auvtrack.dynamics.velocity_law`) from 58 to 480; the thrust
+#: commands [COMMANDS:COMMANDS + 8].
+COMMANDS = 496
+#: fp[HOLD]: the rate of a sampled controller (Hz, ``controller.rate``), 0 for a continuous one.
+HOLD = 19
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
@@ -73,28 +77,43 @@ def law(t, x, ip, fp, w):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
+def control(t, x, ip, fp, w):
+    """The cascade's thrust commands (N) into w[COMMANDS:COMMANDS + n]: the law's tau, then the pseudo-inverse
+    step of the allocation (``VelocityStage``, ``AllocationStage``). Returns False when the law is singular or a
+    command leaves its limits (the allocator would then solve a QP): the run leaves what the kernel covers."""
+    ok = law(t, x, ip, fp, w)
+    a = ALLOC
+    for j in range(ip[27]):
+        f = 0.0
+        for i in range(6):
+            f += fp[a + 6 * j + i] * w[26 + i]
+        if not (fp[a + 96 + j] <= f <= fp[a + 104 + j]):
+            ok = False
+        w[COMMANDS + j] = f
+    return ok
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def dynamic_rhs(t, x, ip, fp, out, row, w):
     """``ClosedLoop.__call__`` of the dynamic cascade: d/dt of (eta, nu_r, the lagged thrusters' forces) into out[row].
 
-    Thrust commands are the pseudo-inverse allocation of the law's tau; when one leaves
-    its limits (the allocator would then solve a QP) or the law is singular,
+    The thrust commands are :func:`control`'s now, or, for a sampled controller (fp[HOLD] > 0: its rate,
+    Hz), those it gave at the last sample, held in w. When one leaves its limits or the law is singular,
     w[-1] is set and the run must be re-made by ``simulate``. A thruster with a time
     constant applies its state (the force it has reached), the others their command.
     """
-    if not law(t, x, ip, fp, w):
+    if fp[HOLD] == 0.0 and not control(t, x, ip, fp, w):
         w[w.shape[0] - 1] = 1.0
     nt = ip[27]
     a = ALLOC
     lagged = 0
     for j in range(nt):
-        f = 0.0
-        for i in range(6):
-            f += fp[a + 6 * j + i] * w[26 + i]
-        if not (fp[a + 96 + j] <= f <= fp[a + 104 + j]):
-            w[w.shape[0] - 1] = 1.0
+        f = w[COMMANDS + j]
         inv = fp[a + 112 + j]  # 1 / its time constant, or 0: no lag
         if inv > 0.0:  # a lagged thruster: its force is a state that follows the command (DynamicPlant.rhs)
             s = x[12 + lagged]  # held at its stops: no rate out of the range (plant.stopped)
+            if not fp[a + 96 + j] <= s <= fp[a + 104 + j]:
+                w[w.shape[0] - 1] = 1.0  # past a stop: the single run projects it there and restarts
             out[row, 12 + lagged] = stopped(s, (f - s) * inv, fp[a + 96 + j], fp[a + 104 + j])
             f = min(fp[a + 104 + j], max(fp[a + 96 + j], x[12 + lagged]))  # its state, within its stops
             lagged += 1

@@ -25,6 +25,7 @@ from numba import njit
 from auvtrack.dynamics import plant
 from auvtrack.dynamics.velocity_law import dynamic_law
 from auvtrack.simulation.compiled import statement
+from auvtrack.sweeps._dynamic_numba import HOLD
 from auvtrack.sweeps._kernel_numba import euler_rates, j1_entries, reference, rotate
 from auvtrack.vehicles import torpedo
 
@@ -80,13 +81,16 @@ def control(t, x, ip, fp, w):
 def fin_rhs(t, x, ip, fp, out, row, w):
     """``ClosedLoop.__call__`` of the fin cascade: d/dt of the 15 states into out[row].
 
+    The commands are :func:`control`'s now, or, for a sampled controller (fp[HOLD] > 0), those of the last
+    sample, held in w.
+
     ``Remus100Plant.rhs``: eq. (10) with the velocity over ground, the model's acceleration at the actual
     (clipped) actuators, the lags towards the clipped commands held at their stops. When the law is
     singular, an actuator's command is clipped or its state is past its stop, w[-1] is set: the run is
     re-made by ``simulate``.
     """
     o = MODEL
-    if not control(t, x, ip, fp, w):
+    if fp[HOLD] == 0.0 and not control(t, x, ip, fp, w):  # a sampled controller's commands are held in w
         w[w.shape[0] - 1] = 1.0
     lim = o + torpedo.LIMITS
     a0 = min(fp[lim], max(-fp[lim], x[12]))

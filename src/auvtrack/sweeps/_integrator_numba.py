@@ -21,37 +21,34 @@ import math
 import numpy as np
 from numba import njit
 
-from auvtrack.sweeps._dynamic_numba import dynamic_rhs, thrust_fraction
-from auvtrack.sweeps._fin_numba import actuator_fraction, fin_rhs
-from auvtrack.sweeps._kernel_numba import BLOCK, _sample, kinematic_block
+from auvtrack.sweeps._dynamic_numba import HOLD
+from auvtrack.sweeps._kernel_numba import BLOCK, kinematic_block
+from auvtrack.sweeps._run_numba import (
+    _ACC,
+    _NEXT,
+    _NFEV,
+    _NSAMP,
+    _REJ,
+    _SEG,
+    _STATUS,
+    _STEPS,
+    _TB,
+    FLAG,
+    KIND,
+    W_SIZE,
+    _eval,
+    _held_time,
+    _hold,
+    _next_interval,
+    _take_sample,
+)
 from auvtrack.sweeps._steps_numba import _ERR, _H, _HABS, _MIN, _T, _TNEW, _TS, _combine, _dense, _error_norms
 
-#: ip[KIND]: 0 kinematic, 1 dynamic (thrusters), 2 a vehicle steered by fins.
-KIND = 26
-#: Scratch space per run; w[FLAG] != 0 once the right-hand side has left what the kernel covers.
-W_SIZE = 512
-FLAG = W_SIZE - 1
-# per-run integers, si[., b]: status (-1 running), rejected, nfev, steps, next sample, samples, accepted
-_STATUS, _REJ, _NFEV, _STEPS, _NEXT, _NSAMP, _ACC = range(7)
+__all__ = ["integrate_batch", "integrate_block", "W_SIZE", "FLAG", "KIND"]
+
 # which runs a dynamic stage evaluates: those running, or those whose step was accepted (typed int64, not
 # literals: a literal argument makes Numba compile a function once per value)
 _LIVE, _ACCEPTED = np.int64(-1), np.int64(-2)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _eval(t, Z, b, ip, fp, w, K, s, xb, kb):
-    """K[s, :, b] = f(t, Z[:, b]) for the dynamic run b of the block (thrusters or fins: ip[KIND])."""
-    nx = Z.shape[0]
-    for i in range(nx):
-        xb[i] = Z[i, b]
-    if ip[KIND] == 1:
-        dynamic_rhs(t, xb, ip, fp, kb, 0, w)
-    else:
-        fin_rhs(t, xb, ip, fp, kb, 0, w)
-    for i in range(nx):
-        K[s, i, b] = kb[0, i]
-
-
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
@@ -88,6 +85,11 @@ def _initial(x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P):
         sf[_T, b] = 0.0
         sf[_H, b] = 0.0
         si[_STATUS, b] = -1
+        rate = fp[b, HOLD]  # a sampled controller (Hz): its first interval, its first sample held
+        sf[_TB, b] = fp[b, 59] if rate == 0.0 else min(1.0 / rate, fp[b, 59])
+        si[_SEG, b] = 0
+        if rate != 0.0:
+            _hold(0.0, Y, b, ip[b], fp[b], w[b], xb, xb[:0])
     _stage(0.0, Y, K, np.int64(0), ip, fp, P, sf, si, _LIVE, w, xb, kb)  # f(t0, y0)
     for b in range(nb):
         rtol, atol = fp[b, 60], fp[b, 61]
@@ -98,7 +100,7 @@ def _initial(x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P):
             d1 += (K[0, i, b] / scale) ** 2
         d0, d1 = math.sqrt(d0 / nx), math.sqrt(d1 / nx)
         h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
-        h0 = min(h0, fp[b, 59])
+        h0 = min(h0, sf[_TB, b])  # the interval's length (from t0 = 0)
         sf[_H, b] = h0
         sf[_ERR, b] = d1
         for i in range(nx):
@@ -115,10 +117,10 @@ def _initial(x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P):
             h1 = max(1e-6, h0 * 1e-3)
         else:
             h1 = (0.01 / max(d1, d2)) ** (1.0 / (err_order + 1))
-        sf[_HABS, b] = min(100 * h0, h1, t_final, max_step)
+        sf[_HABS, b] = min(100 * h0, h1, sf[_TB, b], max_step)
         sf[_H, b] = 0.0
         si[_REJ, b] = 0
-        si[_NFEV, b] = 2
+        si[_NFEV, b] = 2 if fp[b, HOLD] == 0.0 else 3  # and the controller's sample (solve_sampled's count)
         si[_STEPS, b] = 0
         si[_NEXT, b] = 0
         si[_NSAMP, b] = int(math.floor(t_final / dt * (1.0 + 1e-12) + 1e-9)) + 1
@@ -175,7 +177,7 @@ def integrate_block(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, d
                 sf[_H, b] = 0.0
                 live -= 1
                 continue
-            t_new = min(t + sf[_HABS, b], fp[b, 59])
+            t_new = min(t + sf[_HABS, b], sf[_TB, b])
             sf[_TNEW, b] = t_new
             sf[_H, b] = t_new - t
             sf[_HABS, b] = abs(t_new - t)
@@ -246,8 +248,8 @@ def integrate_block(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, d
                         F[3 + r, i, b] *= sf[_H, b]
         for b in range(nb):
             if si[_ACC, b]:
-                live -= _advance(b, method, ns, ip[b], fp[b], pitch_limit, K, Y, YN, Q, F, sf, si, w[b], acc[b], ys,
-                                 hist[b], kb)
+                live -= _advance(b, method, ns, ip[b], fp[b], pitch_limit, K, Y, YN, Z, Q, F, sf, si, w[b], acc[b],
+                                 ys, hist[b], xb, kb)
     for b in range(nb):
         out[b, 0] = si[_STATUS, b]
         out[b, 1] = sf[_T, b]
@@ -260,7 +262,7 @@ def integrate_block(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, d
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
-def _advance(b, method, ns, ip, fp, pitch_limit, K, Y, YN, Q, F, sf, si, w, acc, ys, hist, kb):
+def _advance(b, method, ns, ip, fp, pitch_limit, K, Y, YN, Z, Q, F, sf, si, w, acc, ys, hist, xb, kb):
     """Run b's accepted step: its samples, then t, y, f <- the step's end; 1 when the run ends there.
 
     At gimbal lock (|theta| >= pitch_limit at the step's end) the run stops where theta reaches the
@@ -290,25 +292,29 @@ def _advance(b, method, ns, ip, fp, pitch_limit, K, Y, YN, Q, F, sf, si, w, acc,
                 lo = mid
         t_stop = hi
         acc[12], acc[13] = hi, limit
+    rate = fp[HOLD]
+    restart = rate != 0.0 and t_new >= sf[_TB, b] and t_new < t_final and not locked
     while si[_NEXT, b] < n_samples:
         k = si[_NEXT, b]
         ts = min(k * dt, t_final)
         if ts > t_stop:
             break
+        if restart and ts >= t_new:  # a sample at the interval's end reports the next sample's values: later
+            break
         _dense(method, (ts - t) / h_dense, Y, b, h_dense, Q, F, ys)
-        _sample(ts, ys, ip, fp, thr, acc, w, hist, k)
-        if ip[KIND] != 0:  # the thrust or the actuators the run's row reports: their peak fraction of the limits
-            f = thrust_fraction(ts, ys, ip, fp, w, kb) if ip[KIND] == 1 else actuator_fraction(ys, fp)
-            if not f <= acc[14]:
-                acc[14] = f
+        if rate != 0.0 and ts >= t_final and _held_time(ts, rate) >= ts:  # the values held from t_final itself
+            _hold(ts, Y, b, ip, fp, w, xb, ys)
+        _take_sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb)
         si[_NEXT, b] = k + 1
     if method == 1:
         si[_NFEV, b] += 3
     si[_STEPS, b] += 1
     si[_REJ, b] = 0
+    if restart:  # solve_sampled starts the next interval from solution(t_end): the dense output at the step's end
+        _dense(method, (t_new - t) / h_dense, Y, b, h_dense, Q, F, ys)
     sf[_T, b] = t_new
     for i in range(nx):
-        Y[i, b] = YN[i, b]
+        Y[i, b] = ys[i] if restart else YN[i, b]
         K[0, i, b] = K[ns, i, b]
     if locked:
         si[_STATUS, b] = 1
@@ -319,6 +325,15 @@ def _advance(b, method, ns, ip, fp, pitch_limit, K, Y, YN, Q, F, sf, si, w, acc,
         si[_STATUS, b] = 0
     elif si[_STEPS, b] >= ip[25]:
         si[_STATUS, b] = 2
+    elif restart:  # the end of a sampled controller's interval: a new sample, a fresh solver
+        _next_interval(b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb)
+        while si[_NEXT, b] < n_samples:  # a sample at t_k, with what is held from t_k
+            k = si[_NEXT, b]
+            ts = min(k * dt, t_final)
+            if ts > t_new:
+                break
+            _take_sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb)
+            si[_NEXT, b] = k + 1
     return 0 if si[_STATUS, b] == -1 else 1
 
 

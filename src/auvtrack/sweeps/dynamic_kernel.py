@@ -8,9 +8,10 @@ kinematic kernel (:mod:`.kernel`, whose outputs and metrics it shares). Tests
 hold its right-hand side to ``ClosedLoop.__call__`` of the dynamic cascade to 1e-10 on random states
 and whole runs to :func:`~auvtrack.simulation.simulate.simulate` to 1e-6 (E's final position).
 
-Coverage (:func:`supports`): a continuous controller (no ``controller.rate``),
-at most 8 thrusters, with or without lags, E's position controlled (x, y, z: the angles'
-reference would need its second derivative), the spiral or a waypoint path, a constant
+Coverage (:func:`supports`): a continuous controller, or one sampled at ``controller.rate`` (its commands
+held, each interval a fresh solver, as :func:`~auvtrack.simulation.sampled.solve_sampled`), at most 8
+thrusters, with or without lags, E's position controlled (x, y, z: the angles' reference would need its
+second derivative), the spiral or a waypoint path, a constant
 current, RK45 or DOP853. A run whose allocation leaves the thrust limits (the
 allocator would solve a QP there) stops with status 4 and is re-made by
 :func:`~auvtrack.simulation.simulate.simulate`, as is every run not "ok" here.
@@ -52,15 +53,13 @@ def supports(scenario) -> str | None:
         return f"{type(scenario).__name__}: not the kinematic law (an autopilot)"
     if scenario.dynamics is None:
         return "no dynamics"
-    if scenario.dynamics.rate is not None:
-        return "sampled controller"
     why = shared_support(scenario)
     if why:
         return why
     if any(scenario.actuation.he[3:]) or not all(scenario.actuation.he[:3]):
         return "controlled outputs other than x, y, z"
     loop = scenario.closed_loop()
-    if loop.driver != "continuous" or not isinstance(loop.plant, DynamicPlant):
+    if loop.driver not in ("continuous", "sampled") or not isinstance(loop.plant, DynamicPlant):
         return f"loop of {type(loop.plant).__name__}, {loop.driver}"
     if [type(s) for s in loop.stages] != [VelocityStage, AllocationStage]:
         return "stages other than velocity law and allocation"
@@ -114,6 +113,7 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     lags = time_constants(plant.thrusters)
     fp[at + 112:at + 112 + n] = [1.0 / T if T > 0 else 0.0 for T in lags]
     pack_simulation(scenario, ip, fp)
+    fp[layout.HOLD] = loop.rate or 0.0  # a sampled controller's rate, Hz
     fp = pack_path(scenario, ip, fp)
     return np.array(loop.initial_state(scenario.initial_pose), dtype=float), ip, fp
 

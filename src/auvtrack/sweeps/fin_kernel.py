@@ -7,9 +7,9 @@ the fins and the allocation to fins and propeller, in :mod:`._fin_numba` on the 
 metrics it shares). Tests hold its right-hand side to ``ClosedLoop.__call__`` to 1e-10 on random states
 and whole runs to ``simulate`` (E's final position).
 
-Coverage (:func:`supports`): a continuous controller, E's position controlled (x, y, z), the spiral or
-a waypoint path, a constant current, RK45 or DOP853. A run whose allocation clips an actuator, or whose
-actuator passes a stop, stops here with status 4 and is re-made by
+Coverage (:func:`supports`): a continuous controller or one sampled at ``controller.rate``, E's position
+controlled (x, y, z), the spiral or a waypoint path, a constant current, RK45 or DOP853. A run whose
+allocation clips an actuator, or whose actuator passes a stop, stops here with status 4 and is re-made by
 :func:`~auvtrack.simulation.simulate.simulate`, as is every run not "ok" here.
 """
 
@@ -21,6 +21,7 @@ import numpy as np
 
 from auvtrack.dynamics import velocity_law
 from auvtrack.sweeps import _fin_numba as layout
+from auvtrack.sweeps._dynamic_numba import HOLD
 from auvtrack.sweeps.kernel import (
     ATTITUDE_CODES,
     N_IP,
@@ -51,15 +52,13 @@ def supports(scenario) -> str | None:
         return f"{type(scenario).__name__}: not the kinematic law (an autopilot)"
     if scenario.dynamics is None or not scenario.dynamics.fins:
         return "not a vehicle steered by fins"
-    if scenario.dynamics.rate is not None:
-        return "sampled controller"
     why = shared_support(scenario)
     if why:
         return why
     if any(scenario.actuation.he[3:]) or not all(scenario.actuation.he[:3]):
         return "controlled outputs other than x, y, z"
     loop = scenario.closed_loop()
-    if loop.driver != "continuous" or len(loop.stages) != 2:
+    if loop.driver not in ("continuous", "sampled") or len(loop.stages) != 2:
         return f"loop of {type(loop.plant).__name__}, {loop.driver}"
     model = getattr(loop.plant, "model", None)
     packed = getattr(model, "packed", None)
@@ -90,6 +89,7 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         fp[layout.START + 6] = 1.0
         fp[layout.START + 7:layout.START + 10] = scenario.dynamics.initial_actuators
     pack_simulation(scenario, ip, fp)
+    fp[HOLD] = loop.rate or 0.0  # a sampled controller's rate, Hz
     fp = pack_path(scenario, ip, fp)
     return np.array(loop.initial_state(scenario.initial_pose), dtype=float), ip, fp
 
