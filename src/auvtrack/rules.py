@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -17,7 +18,9 @@ import numpy as np
 from auvtrack.errors import ConfigError
 
 __all__ = ["is_number", "number", "vector", "finite_floats", "check_magnitude", "check_dissipative",
-           "check_dissipative_quadratic", "MAX_MAGNITUDE", "MIN_MAGNITUDE"]
+           "check_dissipative_quadratic", "MAX_MAGNITUDE", "MIN_MAGNITUDE", "Bound", "within", "within_norm",
+           "MASS", "GYRATION", "OFFSET", "GRAVITY", "DENSITY", "BUOYANCY_RATIO", "GAIN", "MODEL_FACTOR",
+           "T_FINAL", "RTOL", "ATOL", "SPEED", "TURN_RATE", "LOOK_AHEAD", "SWITCH_RADIUS", "velocity6"]
 
 _DOF = ("u", "v", "w", "p", "q", "r")
 
@@ -35,6 +38,104 @@ def check_magnitude(key: str, v: float) -> float:
     if abs(v) > MAX_MAGNITUDE or (v != 0 and abs(v) < MIN_MAGNITUDE):
         raise ConfigError(key, f"{v:g} is out of range (0, or 1e-15 <= |x| <= 1e9)")
     return v
+
+
+@dataclass(frozen=True)
+class Bound:
+    """The physical range of one kind of scalar input, with the reason for it (shown in the refusal).
+
+    Attributes
+    ----------
+    low, high : float
+        Inclusive limits, in ``unit``.
+    unit : str
+        For the message (``"kg"``).
+    why : str
+        The physics behind the limits, in a few words (``"from a 1 g micro-robot to ..."``).
+    """
+
+    low: float
+    high: float
+    unit: str
+    why: str
+
+
+# The physical bounds (each refusal names the key, the range and this reason). They leave every real vehicle
+# and run alone, and refuse only numbers no sea, hull or controller has: values that used to run "ok" into
+# nonsense (a 1e-9 kg vehicle, rtol = 1e9) or into a stiff integration spending the whole wall budget.
+MASS = Bound(1e-3, 1e8, "kg", "from a 1 g micro-robot to 100,000 t (the largest submarine displaces 48,000 t)")
+#: sqrt(I / m): about a third of a body's size; a vehicle is between a millimetre and a kilometre across.
+GYRATION = Bound(1e-4, 1e3, "m", "sqrt(I/m) is about a third of the body's size, and no vehicle is a kilometre "
+                 "long")
+#: |r_g|, |r_b|, |r_E| from the body origin: points on or near the vehicle.
+OFFSET = Bound(0.0, 1e3, "m", "a point on or near the vehicle (no vessel is 500 m long)")
+GRAVITY = Bound(0.1, 30.0, "m/s^2", "from Enceladus (0.11) to beyond Jupiter (24.8); Earth's is 9.78-9.83")
+DENSITY = Bound(400.0, 2000.0, "kg/m^3", "from Titan's methane seas (about 450) to the densest brines (about 1,300); "
+                "sea water is 1,020-1,030")
+#: B / W = rho_water / rho_vehicle: mean densities of a hull between 50 and 20,000 kg/m^3 (foam to tungsten).
+BUOYANCY_RATIO = Bound(0.05, 20.0, "(B/W)", "a hull's mean density lies between foam's and tungsten's: "
+                       "B/W = rho_water/rho_vehicle within 0.05-20 (a submerged vehicle is within a few % of 1)")
+#: Lambda, K_v: a convergence rate. 1e6 1/s is a microsecond, far beyond any thruster or fin (lags of 10 ms
+#: and more); 1e-6 1/s is 12 days, longer than any run. Beyond, the loop is only stiffness or nothing.
+GAIN = Bound(1e-6, 1e6, "1/s", "a convergence time between a microsecond and 12 days")
+#: A controller model's factor on the plant's numbers: off by more than 1e4 it is not a model of this vehicle.
+MODEL_FACTOR = Bound(1e-4, 1e4, "", "the controller's model within four orders of magnitude of the plant's")
+T_FINAL = Bound(1e-3, 1e8, "s", "from a millisecond to 3 years (a glider's year-long mission is 3.2e7 s)")
+#: SciPy raises an rtol below 100 eps (2.2e-14) itself, with a warning; 10 % or more is no error control.
+RTOL = Bound(100 * np.finfo(float).eps, 0.1, "", "below 100 eps SciPy overrides it; at 10 % or more the solver "
+             "controls no error")
+ATOL = Bound(MIN_MAGNITUDE, 0.1, "", "in m, rad and m/s: 0.1 already lets each step err by 10 cm or 6 deg")
+#: |u|, |v|, |w| of a vehicle: the fastest underwater vehicles (supercavitating torpedoes) reach about 100 m/s.
+SPEED = Bound(0.0, 100.0, "m/s", "the fastest underwater vehicles (supercavitating torpedoes) reach about 100 m/s")
+#: |p|, |q|, |r|: 10 rad/s is 1.6 turns a second, beyond any vehicle's rate of turn.
+TURN_RATE = Bound(0.0, 10.0, "rad/s", "1.6 turns a second, beyond any vehicle's rate of turn")
+#: LOS look-ahead: Fossen recommends 1.5-2.5 vehicle lengths (MSS: 20 m for the 1.6 m REMUS 100).
+LOOK_AHEAD = Bound(0.1, 1e4, "m", "below 10 cm the law is bang-bang on centimetres, beyond 10 km it no longer "
+                   "steers towards the path")
+SWITCH_RADIUS = Bound(0.01, 1e4, "m", "a circle of acceptance between 1 cm and 10 km")
+
+
+def within(value: float, key: str, bound: Bound) -> float:
+    """``value`` (a finite float) if it lies within ``bound``, else a ConfigError naming ``key`` and the reason.
+
+    Parameters
+    ----------
+    value : float
+        Already a finite number (:func:`number`).
+    key : str
+        The dotted key (``"vehicle.dynamics.mass"``).
+    bound : Bound
+        Its physical range.
+    """
+    if not bound.low <= value <= bound.high:
+        unit = f" {bound.unit}" if bound.unit else ""
+        raise ConfigError(key, f"{value:g}{unit} is outside {bound.low:g} to {bound.high:g}{unit}: {bound.why}")
+    return value
+
+
+def within_norm(values: Any, key: str, bound: Bound) -> None:
+    """Refuse a vector whose length exceeds ``bound.high`` (``values`` finite), naming ``key``."""
+    length = math.sqrt(sum(float(v) ** 2 for v in values))
+    if length > bound.high:
+        raise ConfigError(key, f"|{key.rsplit('.', 1)[-1]}| = {length:g} {bound.unit} is beyond {bound.high:g} "
+                          f"{bound.unit}: {bound.why}")
+
+
+def velocity6(value: Any, key: str) -> tuple[float, ...]:
+    """A 6-DOF velocity ``(u, v, w, p, q, r)``, m/s and rad/s, within what a vehicle moves at.
+
+    Parameters
+    ----------
+    value : sequence of 6 numbers
+        As :func:`vector`.
+    key : str
+        Its dotted key (``"initial.velocity"``); an entry beyond :data:`SPEED` or :data:`TURN_RATE` is
+        refused as ``key[i]``.
+    """
+    nu = vector(value, 6, key)
+    for i, v in enumerate(nu):
+        within(abs(v), f"{key}[{i}]", SPEED if i < 3 else TURN_RATE)
+    return nu
 
 
 def is_number(value: Any) -> bool:

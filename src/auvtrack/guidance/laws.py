@@ -44,6 +44,7 @@ from dataclasses import dataclass
 from auvtrack.errors import ConfigError
 from auvtrack.guidance._checks import number
 from auvtrack.guidance.track import SWITCHING_RULES, Waypoints
+from auvtrack.rules import LOOK_AHEAD, SWITCH_RADIUS, within
 
 __all__ = ["LAWS", "LAW_STATES", "los", "ilos", "alos", "alos3d", "projection", "GuidanceSettings"]
 
@@ -210,7 +211,8 @@ class GuidanceSettings:
         ``look_ahead_v`` (not both forms). Default 20 m in each plane (MSS's
         ``SIMremus100.m`` ALOS case).
     look_ahead_h, look_ahead_v : float or None
-        Horizontal and vertical look-ahead distances, m, > 0.
+        Horizontal and vertical look-ahead distances, m, within 0.1 m and 10 km
+        (:data:`auvtrack.rules.LOOK_AHEAD`).
     kappa : float
         ILOS integral gain, m/s, >= 0. Default 0.25 m/s: linearised about the
         leg, the ILOS loop of a vehicle at speed U is ``y_e'' + (U/Delta) y_e' +
@@ -221,7 +223,7 @@ class GuidanceSettings:
     gamma_h, gamma_v : float
         ALOS adaptation gains, rad/(m s), >= 0; default 0.001 (MSS's REMUS case).
     switch_radius : float
-        Switch radius, m, > 0; default 5 m. Checked against the legs by :class:`Waypoints`.
+        Switch radius, m, within 1 cm and 10 km; default 5 m. Checked against the legs by :class:`Waypoints`.
     switching : {"circle", "along-track"} or None
         Switching rule; None picks MSS's: ``along-track`` for the 2-D laws (the
         depth held elsewhere does not stop a switch), ``circle`` for ``alos3d``.
@@ -257,15 +259,18 @@ class GuidanceSettings:
             if self.look_ahead_h is not None or self.look_ahead_v is not None:
                 raise ConfigError("guidance.look_ahead", "give look_ahead, or look_ahead_h and look_ahead_v, "
                                                          "not both")
-            default = number("guidance.look_ahead", self.look_ahead, "metres", positive=True)
+            default = within(number("guidance.look_ahead", self.look_ahead, "metres", positive=True),
+                             "guidance.look_ahead", LOOK_AHEAD)
         for key in ("look_ahead_h", "look_ahead_v"):
             value = getattr(self, key)
-            value = default if value is None else number(f"guidance.{key}", value, "metres", positive=True)
-            object.__setattr__(self, key, value)
+            if value is not None:
+                value = within(number(f"guidance.{key}", value, "metres", positive=True), f"guidance.{key}",
+                               LOOK_AHEAD)
+            object.__setattr__(self, key, default if value is None else value)
         for key, unit in (("kappa", "m/s"), ("gamma_h", "rad/(m s)"), ("gamma_v", "rad/(m s)")):
             object.__setattr__(self, key, number(f"guidance.{key}", getattr(self, key), unit, nonnegative=True))
-        object.__setattr__(self, "switch_radius",
-                           number("guidance.switch_radius", self.switch_radius, "metres", positive=True))
+        radius = number("guidance.switch_radius", self.switch_radius, "metres", positive=True)
+        object.__setattr__(self, "switch_radius", within(radius, "guidance.switch_radius", SWITCH_RADIUS))
         if self.switching is None:
             object.__setattr__(self, "switching", "circle" if self.law == "alos3d" else "along-track")
         elif self.switching not in SWITCHING_RULES:

@@ -35,6 +35,7 @@ from auvtrack.kinematics.products import point, rotate_back
 from auvtrack.kinematics.rotations import j1, j1_entries, jacobian
 from auvtrack.ocean.currents import ConstantCurrent
 from auvtrack.references import Reference
+from auvtrack.rules import GAIN, within
 from auvtrack.signals import signals_for
 from auvtrack.simulation.blocks import Current
 
@@ -97,7 +98,7 @@ def _gains(gain: float | Sequence[float], k: int) -> tuple[float, ...]:
         )
     if not np.all(np.isfinite(values)) or np.any(values <= 0):
         raise ConfigError("controller.gain", f"each gain must be a finite number > 0, got {values.tolist()}")
-    return tuple(float(v) for v in values)
+    return tuple(within(float(v), "controller.gain", GAIN) for v in values)
 
 
 class KinematicController:

@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 
 from auvtrack.errors import ConfigError
-from auvtrack.rules import is_number, number, vector
+from auvtrack.rules import BUOYANCY_RATIO, GAIN, MODEL_FACTOR, is_number, number, vector, velocity6, within
 from auvtrack.scenario.schema import Table, suggest
 
 __all__ = ["Dynamics", "read_dynamics", "dynamic_loop", "actuator_limits", "check_rate", "lowest_stable_rate",
@@ -127,7 +127,9 @@ class Dynamics:
         object.__setattr__(self, "velocity_gain", _gains(self.velocity_gain))
         object.__setattr__(self, "model_factors", _factors(self.model_factors, fins))
         object.__setattr__(self, "rate", _rate(self.rate, max(self.velocity_gain), "K_v"))
-        object.__setattr__(self, "initial_velocity", vector(self.initial_velocity, 6, "initial.velocity"))
+        object.__setattr__(self, "initial_velocity", velocity6(self.initial_velocity, "initial.velocity"))
+        if not fins:
+            _check_buoyancy(self.model)
         for key, value in (("initial.actuators", self.initial_actuators), ("controller.actuator_lead", self.lead)):
             if value is not None and not fins:
                 raise ConfigError(key, "only for a vehicle steered by fins (such as model = 'remus100')")
@@ -220,6 +222,18 @@ class Dynamics:
         return out
 
 
+def _check_buoyancy(model) -> None:
+    """Refuse a plant whose buoyancy is no hull's: B/W outside :data:`auvtrack.rules.BUOYANCY_RATIO`.
+
+    Checked on the plant, not in :class:`~auvtrack.vehicles.model.VehicleModel`: a controller's model
+    scaled by ``[controller.model] mass`` is wrong on purpose, its W far from B.
+    """
+    try:
+        within(model.buoyancy / model.weight, "vehicle.dynamics.buoyancy", BUOYANCY_RATIO)
+    except ConfigError as err:
+        raise ConfigError(err.key, f"B = {model.buoyancy:g} N against W = {model.weight:g} N: {err.message}") from None
+
+
 def lowest_stable_rate(gain: float) -> float:
     """The rate, Hz, at and below which a loop held between samples diverges: ``gain / 2``.
 
@@ -270,7 +284,7 @@ def _rate(rate, gain: float, what: str) -> float | None:
 def _gains(value) -> tuple[float, ...]:
     """K_v: one number or one per actuated velocity, each finite and > 0."""
     if is_number(value):
-        return (number(value, "controller.velocity_gain", positive=True),)
+        return (within(number(value, "controller.velocity_gain", positive=True), "controller.velocity_gain", GAIN),)
     items = list(value) if isinstance(value, (list, tuple)) else None
     if not items:
         raise ConfigError("controller.velocity_gain", f"expected a number or a list of numbers (1/s), got {value!r}")
@@ -278,7 +292,7 @@ def _gains(value) -> tuple[float, ...]:
         raise ConfigError("controller.velocity_gain", f"expected one number or one per actuated velocity (at most "
                           f"6), got {len(items)}")
     key = "controller.velocity_gain" if len(items) == 1 else "controller.velocity_gain[{}]"
-    return tuple(number(g, key.format(i), positive=True) for i, g in enumerate(items))
+    return tuple(within(number(g, key.format(i), positive=True), key.format(i), GAIN) for i, g in enumerate(items))
 
 
 def _factors(value, fins: bool) -> dict[str, float]:
@@ -293,7 +307,8 @@ def _factors(value, fins: bool) -> dict[str, float]:
         if name not in MODEL_FACTORS:
             raise ConfigError(f"controller.model.{name}", f"unknown key{suggest(name, MODEL_FACTORS)} (valid: "
                               f"{', '.join(MODEL_FACTORS)})")
-        out[name] = number(factor, f"controller.model.{name}", positive=True)
+        key = f"controller.model.{name}"
+        out[name] = within(number(factor, key, positive=True), key, MODEL_FACTOR)
     return out
 
 

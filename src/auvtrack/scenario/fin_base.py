@@ -18,7 +18,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar
 
 from auvtrack.errors import ConfigError
-from auvtrack.rules import vector
+from auvtrack.rules import vector, velocity6
 from auvtrack.scenario.schema import Table
 from auvtrack.scenario.sections import read_current, run_length
 from auvtrack.scenario.settings import TOP_KEYS, SimulationSettings, read_simulation
@@ -100,7 +100,8 @@ class FinScenario:
         if abs(pose[4]) >= math.radians(89.9):
             raise ConfigError("initial.attitude[1]", "theta must be within +-89.9 deg (J2 is singular at +-90 deg)")
         object.__setattr__(self, "initial_pose", pose)
-        object.__setattr__(self, "initial_velocity", vector(self.initial_velocity, 6, "initial.velocity"))
+        velocity_key = "initial.ground_velocity" if self.velocity_over_ground else "initial.velocity"
+        object.__setattr__(self, "initial_velocity", velocity6(self.initial_velocity, velocity_key))
         actuators = vector(self.initial_actuators, 3, "initial.actuators")
         if self.vehicle not in VEHICLES:
             raise ConfigError("vehicle.dynamics.model", f"controller.type = {self.CONTROLLER_TYPE!r} flies "

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from auvtrack.errors import ConfigError
-from auvtrack.rules import is_number, number
+from auvtrack.rules import ATOL, RTOL, T_FINAL, is_number, number, within
 from auvtrack.scenario.schema import Table
 from auvtrack.simulation.integrate import METHODS
 
@@ -22,9 +22,10 @@ class SimulationSettings:
     Attributes
     ----------
     t_final : float
-        End time, s (start is 0).
+        End time, s (start is 0), within 1 ms and 1e8 s (:data:`auvtrack.rules.T_FINAL`).
     rtol, atol : float
-        Solver tolerances.
+        Solver tolerances: rtol within 100 eps (SciPy's floor) and 0.1, atol within 1e-15 and 0.1
+        (:data:`auvtrack.rules.RTOL`, :data:`auvtrack.rules.ATOL`).
     sample : float
         Output interval DT, s: rows at 0, DT, 2 DT, ... up to t_final.
     method : str
@@ -60,6 +61,8 @@ class SimulationSettings:
     def __post_init__(self):
         for name in ("t_final", "rtol", "atol", "sample", "max_wall_time"):
             object.__setattr__(self, name, number(getattr(self, name), f"simulation.{name}", positive=True))
+        for name, bound in (("t_final", T_FINAL), ("rtol", RTOL), ("atol", ATOL)):  # physical and numerical sense
+            within(getattr(self, name), f"simulation.{name}", bound)
         if self.sample > self.t_final:
             raise ConfigError("simulation.sample", f"must not exceed t_final = {self.t_final:g}, got {self.sample:g}")
         if not isinstance(self.method, str) or self.method not in METHODS:

@@ -42,7 +42,7 @@ from numpy.typing import ArrayLike, NDArray
 from auvtrack.errors import ConfigError
 from auvtrack.kinematics.products import body_current_rate, rotate_back
 from auvtrack.kinematics.rotations import j1_entries
-from auvtrack.rules import finite_floats
+from auvtrack.rules import DENSITY, GRAVITY, GYRATION, MASS, OFFSET, finite_floats, within, within_norm
 from auvtrack.vehicles import forces
 from auvtrack.vehicles.rigid_body import coriolis_from_mass, restoring_forces, rigid_body_mass
 
@@ -67,7 +67,26 @@ def _vector3(value, name: str) -> NDArray:
     a = np.asarray(value, dtype=float)
     if a.shape != (3,) or not np.all(np.isfinite(a)):
         raise ConfigError(name, f"expected 3 finite numbers, got {value!r}")
+    within_norm(a.tolist(), name, OFFSET)  # r_g, r_b: points of this vehicle, not kilometres away
     return a
+
+
+def _check_inertia(inertia: NDArray, mass: float) -> None:
+    """Refuse an inertia no body has: principal moments breaking the triangle rule, or a size out of range.
+
+    For any distribution of mass the principal moments obey ``I_1 + I_2 >= I_3`` (``I_x + I_y = integral of
+    (x^2 + y^2 + 2 z^2) dm >= I_z``; equal for a flat body), and ``sqrt(I / m)``, the radius of gyration,
+    is about a third of the body's size (:data:`auvtrack.rules.GYRATION`).
+    """
+    moments = np.linalg.eigvalsh(inertia)
+    if moments[0] + moments[1] < moments[2] * (1 - 1e-9):
+        raise ConfigError("inertia", f"principal moments {', '.join(f'{v:.4g}' for v in moments)} kg m^2 break "
+                          f"the triangle rule I_1 + I_2 >= I_3 that every body obeys")
+    for value in (moments[0], moments[2]):
+        try:
+            within(math.sqrt(value / mass), "inertia", GYRATION)
+        except ConfigError as err:
+            raise ConfigError("inertia", f"radius of gyration sqrt(I/m) = {err.message}") from None
 
 
 def _positive(value, name: str) -> float:
@@ -120,7 +139,12 @@ class VehicleModel:
         Naming the argument when a value is invalid: ``mass`` not > 0,
         ``inertia`` or ``added_mass`` making M not symmetric positive
         definite, a negative damping diagonal, both ``buoyancy`` and
-        ``volume``.
+        ``volume``; or a number no vehicle has (:mod:`auvtrack.rules`'
+        physical bounds): ``mass`` outside 1 g to 100,000 t, an ``inertia``
+        whose principal moments break ``I_1 + I_2 >= I_3`` or whose radius of
+        gyration is outside 0.1 mm to 1 km, ``r_g`` or ``r_b`` more than 1 km
+        from O, ``gravity`` outside 0.1-30 m/s^2, ``rho`` outside
+        400-2,000 kg/m^3.
 
     Notes
     -----
@@ -135,9 +159,9 @@ class VehicleModel:
                  origin: str = "unspecified", name: str = ""):
         self.name = name
         self.origin = origin
-        self.mass = _positive(mass, "mass")
-        self.gravity = _positive(gravity, "gravity")
-        self.rho = _positive(rho, "rho")
+        self.mass = within(_positive(mass, "mass"), "mass", MASS)
+        self.gravity = within(_positive(gravity, "gravity"), "gravity", GRAVITY)
+        self.rho = within(_positive(rho, "rho"), "rho", DENSITY)
         inertia = np.asarray(inertia, dtype=float)
         if inertia.shape == (3,):
             inertia = np.diag(inertia)
@@ -145,6 +169,7 @@ class VehicleModel:
             raise ConfigError("inertia", f"expected 3 numbers (a diagonal) or a 3x3 matrix, got shape {inertia.shape}")
         if not np.allclose(inertia, inertia.T, rtol=1e-9, atol=1e-12) or np.any(np.linalg.eigvalsh(inertia) <= 0):
             raise ConfigError("inertia", "must be symmetric positive definite")
+        _check_inertia(inertia, self.mass)
         self.inertia = inertia
         self.r_g = _vector3(r_g, "r_g")
         self.r_b = _vector3(r_b, "r_b")
