@@ -73,7 +73,7 @@ GRAVITY = Bound(0.1, 30.0, "m/s^2", "from Enceladus (0.11) to beyond Jupiter (24
 DENSITY = Bound(400.0, 2000.0, "kg/m^3", "from Titan's methane seas (about 450) to the densest brines (about 1,300); "
                 "sea water is 1,020-1,030")
 #: B / W = rho_water / rho_vehicle: mean densities of a hull between 50 and 20,000 kg/m^3 (foam to tungsten).
-BUOYANCY_RATIO = Bound(0.05, 20.0, "(B/W)", "a hull's mean density lies between foam's and tungsten's: "
+BUOYANCY_RATIO = Bound(0.05, 20.0, "", "a hull's mean density lies between foam's and tungsten's: "
                        "B/W = rho_water/rho_vehicle within 0.05-20 (a submerged vehicle is within a few % of 1)")
 #: Lambda, K_v: a convergence rate. 1e6 1/s is a microsecond, far beyond any thruster or fin (lags of 10 ms
 #: and more); 1e-6 1/s is 12 days, longer than any run. Beyond, the loop is only stiffness or nothing.
@@ -134,7 +134,9 @@ def velocity6(value: Any, key: str) -> tuple[float, ...]:
     """
     nu = vector(value, 6, key)
     for i, v in enumerate(nu):
-        within(abs(v), f"{key}[{i}]", SPEED if i < 3 else TURN_RATE)
+        bound = SPEED if i < 3 else TURN_RATE
+        if abs(v) > bound.high:
+            raise ConfigError(f"{key}[{i}]", f"{v:g} {bound.unit} is beyond +-{bound.high:g} {bound.unit}: {bound.why}")
     return nu
 
 

@@ -228,10 +228,11 @@ def _check_buoyancy(model) -> None:
     Checked on the plant, not in :class:`~auvtrack.vehicles.model.VehicleModel`: a controller's model
     scaled by ``[controller.model] mass`` is wrong on purpose, its W far from B.
     """
-    try:
-        within(model.buoyancy / model.weight, "vehicle.dynamics.buoyancy", BUOYANCY_RATIO)
-    except ConfigError as err:
-        raise ConfigError(err.key, f"B = {model.buoyancy:g} N against W = {model.weight:g} N: {err.message}") from None
+    ratio, bound = model.buoyancy / model.weight, BUOYANCY_RATIO
+    if not bound.low <= ratio <= bound.high:
+        key = "vehicle.dynamics." + ("volume" if getattr(model, "volume", None) is not None else "buoyancy")
+        raise ConfigError(key, f"B/W = {ratio:.4g} (B = {model.buoyancy:.4g} N, W = {model.weight:.4g} N) is outside "
+                          f"{bound.low:g} to {bound.high:g}: {bound.why}")
 
 
 def lowest_stable_rate(gain: float) -> float:

@@ -169,7 +169,7 @@ class Scenario:
             except ConfigError:
                 raise
             except (ArithmeticError, ValueError) as exc:
-                raise ConfigError("reference", f"cannot be evaluated at t = {t:g} s: {exc}") from None
+                raise _unevaluable(self.reference, t, exc) from None
             for i, v in enumerate(eta + deta):
                 if not math.isfinite(v):
                     what = ("value of " if i < 6 else "rate of ") + OUTPUT_NAMES[i % 6]
@@ -304,3 +304,26 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
     if dynamics is not None:
         scenario.closed_loop()  # checks K_v counts and that the thrusters can steer the actuated velocities
     return scenario
+
+
+def _unevaluable(reference: Any, t: float, exc: Exception) -> ConfigError:
+    """The refusal of a reference that cannot be evaluated at ``t``, naming the key that causes it.
+
+    The path is evaluated alone: when it is sound, the attitude failed, and a look-at attitude fails only
+    where the path passes over (or under) its point (the horizontal distance rho = 0: ``phi = atan2(rho,
+    z - z_pa)`` and its rate are undefined there).
+    """
+    from auvtrack.references import LookAt
+
+    path = getattr(reference, "path", None)
+    if path is None:
+        return ConfigError("reference", f"cannot be evaluated at t = {t:g} s: {exc}")
+    try:
+        path(t)
+    except (ArithmeticError, ValueError):
+        return ConfigError("reference.path", f"cannot be evaluated at t = {t:g} s: {exc}")
+    attitude = getattr(reference, "attitude", None)
+    if isinstance(attitude, LookAt):
+        return ConfigError("reference.look_at", f"the path passes over this point at t = {t:g} s (horizontal "
+                           "distance 0: the look-at roll and its rate are undefined there); move it off the path")
+    return ConfigError("reference.attitude", f"cannot be evaluated at t = {t:g} s: {exc}")

@@ -176,8 +176,9 @@ class VehicleModel:
         self.weight = self.mass * self.gravity
         if buoyancy is not None and volume is not None:
             raise ConfigError("buoyancy", "give buoyancy or volume, not both")
-        if volume is not None:
-            self.buoyancy = self.rho * self.gravity * _positive(volume, "volume")
+        self.volume = None if volume is None else _positive(volume, "volume")  #: m^3, or None: B given
+        if self.volume is not None:
+            self.buoyancy = self.rho * self.gravity * self.volume
         elif buoyancy is not None:
             self.buoyancy = _positive(buoyancy, "buoyancy")
         else:

@@ -1,0 +1,145 @@
+"""Physical bounds on scalar inputs (issue 18, accepted nonsense): refused alike from a file, a constructor and
+:func:`dataclasses.replace`, in one line naming the full dotted key (the bounds: :mod:`auvtrack.rules`).
+
+Before: a 1e-9 kg vehicle, an inertia of [0.2, 0.2, 3] (no body has it), a CG 1,000 km from O, g = 1e-12,
+rtol = 1e9, t_final = 1e-15 s, E 1,000 km ahead, a velocity gain of 1e-12 and look-ahead and switch radii of
+1e-12 m ran "ok"; a gain of 1e9 was refused as ``simulation`` (its step count), B = 1e9 N for a 31 kg hull and
+an initial speed of 1e6 m/s ran into the wall budget or gimbal lock; a look-at point on the path was refused
+as ``reference: ... float division by zero``. Validation only: no simulation runs here.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+
+import auvtrack
+from auvtrack.errors import ConfigError
+from auvtrack.guidance.laws import GuidanceSettings
+from auvtrack.kinematics.actuation import Actuation
+from auvtrack.scenario.reader import from_document
+from auvtrack.scenario.settings import SimulationSettings
+from auvtrack.vehicles import VehicleModel, get, names
+from clitools import cli
+from scenario_docs import document
+
+HULL = {"mass": 31.0, "inertia": [0.2, 3.0, 3.0], "r_g": [0.0, 0.0, 0.02]}
+
+
+def refused(build) -> ConfigError:
+    with pytest.raises(ConfigError) as err:
+        build()
+    assert "\n" not in str(err.value)
+    return err.value
+
+
+def hull_document(**numbers) -> dict:
+    doc = document("exercise3-dynamic", vehicle={"thrusters": "four-thruster"})
+    doc["vehicle"]["dynamics"] = HULL | numbers
+    return doc
+
+
+# ---------------------------------------------------------------- the vehicle's numbers
+@pytest.mark.parametrize("numbers, key, words", [
+    ({"mass": 1e-9}, "mass", "1 g"),
+    ({"mass": 1e9}, "mass", "100,000 t"),
+    ({"inertia": [0.2, 0.2, 3.0]}, "inertia", "I_1 + I_2 >= I_3"),
+    ({"inertia": [1e9, 1e9, 1e9]}, "inertia", "radius of gyration"),
+    ({"inertia": [1e-12, 1e-12, 1e-12]}, "inertia", "radius of gyration"),
+    ({"r_g": [1e6, 0.0, 0.0]}, "r_g", "1000 m"),
+    ({"r_b": [0.0, 0.0, -1e5]}, "r_b", "1000 m"),
+    ({"gravity": 1e-12}, "gravity", "Enceladus"),
+    ({"gravity": 1e9}, "gravity", "Jupiter"),
+    ({"rho": 1e-10, "volume": 0.03}, "rho", "sea water"),
+])
+def test_numbers_no_vehicle_has_are_refused_by_the_model_and_the_file(numbers, key, words):
+    err = refused(lambda: VehicleModel(**HULL | numbers))
+    assert err.key == key and words in err.message
+    err = refused(lambda: from_document(hull_document(**numbers), "x"))
+    assert err.key == f"vehicle.dynamics.{key}" and words in err.message
+
+
+@pytest.mark.parametrize("numbers, key", [({"buoyancy": 1e9}, "buoyancy"), ({"buoyancy": 1e-12}, "buoyancy"),
+                                          ({"volume": 1e-12}, "volume"), ({"volume": 1e3}, "volume")])
+def test_a_buoyancy_no_hull_has_is_refused_on_the_plant(numbers, key):
+    err = refused(lambda: from_document(hull_document(**numbers), "x"))
+    assert err.key == f"vehicle.dynamics.{key}" and "B/W" in err.message
+    spec = auvtrack.load("exercise3-dynamic").dynamics
+    err = refused(lambda: dataclasses.replace(spec, model=VehicleModel(**HULL | numbers)))
+    assert err.key == f"vehicle.dynamics.{key}"
+
+
+def test_real_vehicles_pass_the_bounds():
+    """Every built-in vehicle, a 100-tonne one, a flat one (I_1 + I_2 = I_3), Europa's sea, a lead-heavy hull."""
+    for name in names():
+        assert get(name).model is not None
+    VehicleModel(1e5, [1e4, 1e5, 1e5], [0.0, 0.0, 0.02])
+    VehicleModel(2.0, [1.0, 1.0, 2.0])
+    VehicleModel(31.0, [0.2, 3.0, 3.0], gravity=1.31, rho=1020.0, volume=0.03)
+    from_document(hull_document(buoyancy=31.0 * 9.81 * 0.1), "heavy")  # B/W = 0.1: sinks, within bounds
+
+
+# ---------------------------------------------------------------- the controller, the run, the start
+@pytest.mark.parametrize("changes, key", [
+    ({"controller": {"gain": 1e9}}, "controller.gain"),
+    ({"controller": {"gain": 1e-12}}, "controller.gain"),
+    ({"controller": {"velocity_gain": 1e9}}, "controller.velocity_gain"),
+    ({"controller": {"velocity_gain": [1.0, 1e-12, 1.0]}}, "controller.velocity_gain[1]"),
+    ({"controller": {"model": {"mass": 1e9}}}, "controller.model.mass"),
+    ({"controller": {"model": {"damping": 1e-9}}}, "controller.model.damping"),
+    ({"simulation": {"rtol": 1.0}}, "simulation.rtol"),
+    ({"simulation": {"rtol": 1e-15}}, "simulation.rtol"),
+    ({"simulation": {"atol": 1.0}}, "simulation.atol"),
+    ({"simulation": {"t_final": 1e-9, "sample": 1e-9}}, "simulation.t_final"),
+    ({"simulation": {"t_final": 1e9, "sample": 1e5}}, "simulation.t_final"),
+    ({"vehicle": {"control_point": [1e6, 0.0, 0.0]}}, "vehicle.control_point"),
+    ({"initial": {"velocity": [-1e6, 0.0, 0.0, 0.0, 0.0, 0.0]}}, "initial.velocity[0]"),
+    ({"initial": {"velocity": [0.1, 0.0, 0.0, 0.0, 0.0, 100.0]}}, "initial.velocity[5]"),
+])
+def test_controller_run_and_start_beyond_their_physics_are_refused_naming_the_key(changes, key):
+    assert refused(lambda: from_document(document("exercise3-dynamic", **changes), "x")).key == key
+
+
+def test_replace_refuses_what_the_file_refuses():
+    spec = auvtrack.load("exercise3-dynamic").dynamics
+    assert refused(lambda: dataclasses.replace(spec, velocity_gain=1e9)).key == "controller.velocity_gain"
+    assert refused(lambda: dataclasses.replace(spec, model_factors={"mass": 1e-9})).key == "controller.model.mass"
+    assert refused(lambda: dataclasses.replace(spec, initial_velocity=(1e6,) + (0.0,) * 5)).key == \
+        "initial.velocity[0]"
+    sim = SimulationSettings()
+    for field, value in (("rtol", 1e9), ("atol", 1.0), ("t_final", 1e-15)):
+        assert refused(lambda: dataclasses.replace(sim, **{field: value})).key == f"simulation.{field}"
+    actuation = auvtrack.load("exercise1").actuation
+    assert refused(lambda: dataclasses.replace(actuation, control_point=(1e6, 0.0, 0.0))).key == \
+        "vehicle.control_point"
+    with pytest.raises(ConfigError):
+        Actuation(actuation.ha, actuation.he, (0.0, 2e3, 0.0))
+    guidance = GuidanceSettings()
+    assert refused(lambda: dataclasses.replace(guidance, look_ahead_h=1e-12)).key == "guidance.look_ahead_h"
+    assert refused(lambda: GuidanceSettings(look_ahead=1e5)).key == "guidance.look_ahead"
+    assert refused(lambda: dataclasses.replace(guidance, switch_radius=1e-12)).key == "guidance.switch_radius"
+
+
+def test_a_fin_vehicle_started_at_an_absurd_speed_is_refused():
+    doc = document("remus100-autopilot", initial={"ground_velocity": [1e6, 0.0, 0.0, 0.0, 0.0, 0.0]})
+    assert refused(lambda: from_document(doc, "x")).key == "initial.ground_velocity[0]"
+    doc = document("remus100-helix", initial={"velocity": [1e3, 0.0, 0.0, 0.0, 0.0, 0.0]})
+    assert refused(lambda: from_document(doc, "x")).key == "initial.velocity[0]"
+
+
+def test_a_look_at_point_on_the_path_is_blamed_on_look_at():
+    """The spiral passes over (0, -2, -3) at t = 0: rho = 0, the roll's rate is 0/0."""
+    doc = document("exercise1", reference={"look_at": [0.0, -2.0, -3.0]})
+    err = refused(lambda: from_document(doc, "x"))
+    assert err.key == "reference.look_at" and "passes over" in err.message
+
+
+def test_the_command_line_gives_one_line_and_status_2(tmp_path):
+    text = (tmp_path / "s.toml")
+    text.write_text(auvtrack.scenario.reader.builtin_text("exercise1").replace("gain = 10.0", "gain = 1e9"))
+    out = cli("check", text)
+    assert out.returncode == 2 and out.stderr.count("\n") == 1
+    assert out.stderr.startswith(f"error: {text}: controller.gain: 1e+09 1/s is outside")
+    out = cli("run", "exercise1", "--rtol", "5", "--out", tmp_path / "o", "--no-video")
+    assert out.returncode == 2 and "simulation.rtol" in out.stderr and not (tmp_path / "o").exists()
