@@ -109,7 +109,8 @@ def test_replace_refuses_what_the_file_refuses():
         "initial.velocity[0]"
     sim = SimulationSettings()
     for field, value in (("rtol", 1e9), ("atol", 1.0), ("t_final", 1e-15)):
-        assert refused(lambda: dataclasses.replace(sim, **{field: value})).key == f"simulation.{field}"
+        changes = {field: value}
+        assert refused(lambda: dataclasses.replace(sim, **changes)).key == f"simulation.{field}"  # noqa: B023
     actuation = auvtrack.load("exercise1").actuation
     assert refused(lambda: dataclasses.replace(actuation, control_point=(1e6, 0.0, 0.0))).key == \
         "vehicle.control_point"
