@@ -144,3 +144,29 @@ def test_the_command_line_gives_one_line_and_status_2(tmp_path):
     assert out.stderr.startswith(f"error: {text}: controller.gain: 1e+09 1/s is outside")
     out = cli("run", "exercise1", "--rtol", "5", "--out", tmp_path / "o", "--no-video")
     assert out.returncode == 2 and "simulation.rtol" in out.stderr and not (tmp_path / "o").exists()
+
+
+# ---------------------------------------------------------------- actuators
+@pytest.mark.parametrize("changes, key", [
+    ({"max_thrust": 1e9}, "max_thrust"), ({"min_thrust": -1e9}, "min_thrust"),
+    ({"position": (1e6, 0.0, 0.0)}, "position"), ({"time_constant": 1e-12}, "time_constant"),
+])
+def test_a_thruster_no_vehicle_carries_is_refused(changes, key):
+    """Before: 1e9 N, a thruster 1,000 km from O and a lag of 1e-12 s (stiff: the wall budget) were accepted."""
+    from auvtrack.kinematics.thrusters import PRESETS
+
+    good = PRESETS["four-thruster"][0]
+    assert refused(lambda: dataclasses.replace(good, **changes)).key == key
+    table = {"position": list(good.position), "direction": list(good.direction), "max_thrust": 25.0} | {
+        k: list(v) if isinstance(v, tuple) else v for k, v in changes.items()}
+    doc = document("exercise3-dynamic")
+    doc["vehicle"]["thruster"] = [table] * 4
+    assert refused(lambda: from_document(doc, "x")).key == f"vehicle.thruster[0].{key}"
+
+
+def test_a_fin_lead_shorter_than_a_millisecond_is_refused():
+    """Before: a lead of 1e-12 s was accepted and spent the whole wall budget on a stiff integration."""
+    spec = auvtrack.load("remus100-helix").dynamics
+    err = refused(lambda: dataclasses.replace(spec, lead=(1e-12, 0.1, 0.3)))
+    assert err.key == "controller.actuator_lead" and "0.001 s" in err.message
+    assert dataclasses.replace(spec, lead=(0.05, 0.1, 0.3)).lead == (0.05, 0.1, 0.3)

@@ -20,7 +20,8 @@ from auvtrack.errors import ConfigError
 __all__ = ["is_number", "number", "vector", "finite_floats", "check_magnitude", "check_dissipative",
            "check_dissipative_quadratic", "MAX_MAGNITUDE", "MIN_MAGNITUDE", "Bound", "within", "within_norm",
            "MASS", "GYRATION", "OFFSET", "GRAVITY", "DENSITY", "BUOYANCY_RATIO", "GAIN", "MODEL_FACTOR",
-           "T_FINAL", "RTOL", "ATOL", "SPEED", "TURN_RATE", "LOOK_AHEAD", "SWITCH_RADIUS", "velocity6"]
+           "T_FINAL", "RTOL", "ATOL", "SPEED", "TURN_RATE", "LOOK_AHEAD", "SWITCH_RADIUS", "THRUST", "SHORTEST_LAG",
+           "velocity6"]
 
 _DOF = ("u", "v", "w", "p", "q", "r")
 
@@ -93,6 +94,11 @@ TURN_RATE = Bound(0.0, 10.0, "rad/s", "1.6 turns a second, beyond any vehicle's 
 LOOK_AHEAD = Bound(0.1, 1e4, "m", "below 10 cm the law is bang-bang on centimetres, beyond 10 km it no longer "
                    "steers towards the path")
 SWITCH_RADIUS = Bound(0.01, 1e4, "m", "a circle of acceptance between 1 cm and 10 km")
+#: |thrust| of one thruster: the largest ship propellers push about 5e6 N.
+THRUST = Bound(0.0, 1e7, "N", "the largest ship propellers push about 5e6 N")
+#: An actuator's lag or lead other than 0: a millisecond is already faster than any thruster (0.05-0.2 s)
+#: or fin (0.1 s); shorter ones only make the integration stiff.
+SHORTEST_LAG = 1e-3
 
 
 def within(value: float, key: str, bound: Bound) -> float:

@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 
 from auvtrack.errors import ConfigError
 from auvtrack.kinematics.actuation import VELOCITY_NAMES
-from auvtrack.rules import number, vector
+from auvtrack.rules import OFFSET, SHORTEST_LAG, THRUST, number, vector, within_norm
 
 __all__ = ["Thruster", "PRESETS", "configuration_matrix", "thrust_limits", "time_constants", "ThrustAnalysis",
            "analyse"]
@@ -45,8 +45,8 @@ class Thruster:
         Smallest (most negative: reverse) thrust, N, below ``max_thrust``;
         defaults to ``-max_thrust``. Given only together with ``max_thrust``.
     time_constant : float
-        T of the first-order lag ``T f_dot = f_cmd - f``, s, >= 0; 0 (the
-        default): the thrust follows its command at once.
+        T of the first-order lag ``T f_dot = f_cmd - f``, s: 0 (the default:
+        the thrust follows its command at once) or within 1 ms and 100 s.
 
     Raises
     ------
@@ -66,6 +66,7 @@ class Thruster:
             if not (hasattr(value, "__len__") and len(value) == 3) or isinstance(value, (str, bytes)):
                 raise ConfigError(name, f"expected 3 finite numbers, got {value!r}")
             object.__setattr__(self, name, vector(value, 3, name))
+        within_norm(self.position, "position", OFFSET)  # on the vehicle
         if not any(self.direction):
             raise ConfigError("direction", "must not be the zero vector")
         if self.max_thrust is None:
@@ -80,6 +81,9 @@ class Thruster:
             if lower > 0:  # the allocation could then never leave tau at zero: a thruster that cannot stop
                 raise ConfigError("min_thrust", f"must be at most 0 N (a thruster that cannot stop pushes for ever; "
                                   f"0 for one that cannot reverse), got {lower:g}")
+            for name, value in (("max_thrust", upper), ("min_thrust", lower)):
+                if abs(value) > THRUST.high:
+                    raise ConfigError(name, f"{value:g} N is beyond +-{THRUST.high:g} N: {THRUST.why}")
             object.__setattr__(self, "max_thrust", upper)
             object.__setattr__(self, "min_thrust", lower)
         lag = number(self.time_constant, "time_constant", minimum=0.0)
@@ -87,6 +91,10 @@ class Thruster:
             raise ConfigError("time_constant", f"{lag:g} s is no thruster's lag (at most {MAX_TIME_CONSTANT:g} s: "
                               "an electric thruster reaches its thrust in about 0.1 s, a ship's propulsion in "
                               "seconds to tens of seconds)")
+        if 0 < lag < SHORTEST_LAG:
+            raise ConfigError("time_constant", f"{lag:g} s is shorter than any thruster's lag ({SHORTEST_LAG:g} s "
+                              "and more; an electric thruster takes about 0.1 s): give 0 for a thrust that follows "
+                              "its command at once")
         object.__setattr__(self, "time_constant", lag)
 
 

@@ -34,7 +34,17 @@ from typing import Any
 import numpy as np
 
 from auvtrack.errors import ConfigError
-from auvtrack.rules import BUOYANCY_RATIO, GAIN, MODEL_FACTOR, is_number, number, vector, velocity6, within
+from auvtrack.rules import (
+    BUOYANCY_RATIO,
+    GAIN,
+    MODEL_FACTOR,
+    SHORTEST_LAG,
+    is_number,
+    number,
+    vector,
+    velocity6,
+    within,
+)
 from auvtrack.scenario.schema import Table, suggest
 
 __all__ = ["Dynamics", "read_dynamics", "dynamic_loop", "actuator_limits", "check_rate", "lowest_stable_rate",
@@ -143,8 +153,9 @@ class Dynamics:
         if self.lead is not None:
             lead = vector(self.lead, 3, "controller.actuator_lead")
             lags = [float(v) for v in self.model.time_constants]
-            if not all(0 < value <= lag * (1 + 1e-12) for value, lag in zip(lead, lags)):
-                raise ConfigError("controller.actuator_lead", f"expected 3 time constants, each > 0 and at most the "
+            if not all(min(SHORTEST_LAG, lag) <= value <= lag * (1 + 1e-12) for value, lag in zip(lead, lags)):
+                raise ConfigError("controller.actuator_lead", f"expected 3 time constants, each > 0 (at "
+                                  f"least {SHORTEST_LAG:g} s: a shorter one only makes the run stiff) and at most the "
                                   f"actuator's own ({', '.join(f'{v:g}' for v in lags)} s: lead = T is the plain "
                                   f"command, a longer one only slows the actuator), got {list(lead)}")
             object.__setattr__(self, "lead", lead)
