@@ -170,3 +170,23 @@ def test_a_fin_lead_shorter_than_a_millisecond_is_refused():
     err = refused(lambda: dataclasses.replace(spec, lead=(1e-12, 0.1, 0.3)))
     assert err.key == "controller.actuator_lead" and "0.001 s" in err.message
     assert dataclasses.replace(spec, lead=(0.05, 0.1, 0.3)).lead == (0.05, 0.1, 0.3)
+
+
+# ---------------------------------------------------------------- every kind of current
+@pytest.mark.parametrize("current, key", [
+    ({"kind": "changes", "speed": 1e6, "direction": 10.0}, "current.speed"),
+    ({"kind": "changes", "speed": 0.5, "direction": 10.0, "speed_target": 1e6, "speed_rate": 0.1,
+      "speed_time": 10.0}, "current.speed_target"),
+    ({"kind": "gauss-markov", "mean": [1e6, 0.0, 0.0], "sigma": 0.1, "time_constant": 10.0}, "current.mean"),
+    ({"kind": "gauss-markov", "mean": [0.1, 0.0, 0.0], "sigma": [0.1, 1e6, 0.1], "time_constant": 10.0},
+     "current.sigma[1]"),
+    ({"kind": "sum", "parts": [{"kind": "constant", "velocity": [1e3, 0.0, 0.0]}]}, "current.parts[0].velocity"),
+    ({"kind": "sum", "parts": [{"kind": "constant", "velocity": [10.0, 0.0, 0.0]}] * 2}, "current"),
+    ({"velocity": ["1000*sin(t)", 0.0, 0.0]}, "current.velocity"),
+])
+def test_every_kind_of_current_is_held_to_the_sea_s_speed(current, key):
+    """Before: only a constant [current] velocity was bounded (15 m/s); these ran, up to 1e6 m/s."""
+    doc = document("exercise3")
+    doc["current"] = current
+    err = refused(lambda: from_document(doc, "x"))
+    assert err.key == key and "beyond any in the sea" in err.message

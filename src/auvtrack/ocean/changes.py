@@ -31,6 +31,7 @@ import math
 from collections.abc import Sequence
 
 from auvtrack.errors import ConfigError
+from auvtrack.ocean.currents import check_sea_speed
 from auvtrack.ocean.field import Mat3, Vec3, finite
 
 __all__ = ["ChangingCurrent", "approach"]
@@ -112,6 +113,9 @@ class ChangingCurrent:
         self.direction_change = self._change(
             "direction", direction_target, direction_rate, direction_time, self.direction, nonnegative_target=False
         )
+        for name, value in (("speed", self.speed), ("speed_target", self.speed_change[0]),
+                            ("vertical", self.vertical)):
+            check_sea_speed(abs(value), f"{key}.{name}")
         self._v = (self.speed, self.speed_change[0], self.speed_change[1], self.speed_change[2])
         d2r = math.pi / 180.0
         self._b = (

@@ -16,13 +16,30 @@ import numpy as np
 
 from auvtrack.errors import ConfigError
 
-__all__ = ["ConstantCurrent", "ExpressionCurrent"]
+__all__ = ["ConstantCurrent", "ExpressionCurrent", "MAX_CURRENT", "check_sea_speed"]
 
 
 #: Fastest current accepted, m/s. The fastest tidal currents on record run at about 11 m/s (Saltstraumen,
 #: Norway, up to 40 km/h); ocean currents such as the Gulf Stream at 2.5 m/s; a steady current beyond this
 #: is a typing error (1e8 m/s was accepted and run), not a sea.
 MAX_CURRENT = 15.0
+
+
+def check_sea_speed(speed: float, key: str, when: str = "") -> None:
+    """Refuse a water speed beyond :data:`MAX_CURRENT`, naming ``key`` (every kind of current checks its speeds).
+
+    Parameters
+    ----------
+    speed : float
+        The speed, m/s (finite, >= 0).
+    key : str
+        The dotted key (``"current.velocity"``, ``"current.speed_target"``).
+    when : str
+        Where it was found, for the message (``" at t = 3 s"``).
+    """
+    if speed > MAX_CURRENT:
+        raise ConfigError(key, f"a current of {speed:g} m/s{when} is beyond any in the sea (at most "
+                          f"{MAX_CURRENT:g} m/s: the fastest tidal races run at about 11 m/s)")
 
 
 @dataclass(frozen=True)
@@ -49,10 +66,7 @@ class ConstantCurrent:
             v = np.array([math.nan])
         if v.shape != (3,) or not np.all(np.isfinite(v)):
             raise ConfigError("current.velocity", f"expected 3 finite numbers (m/s), got {self.velocity!r}")
-        speed = float(np.linalg.norm(v))
-        if speed > MAX_CURRENT:
-            raise ConfigError("current.velocity", f"a current of {speed:g} m/s is beyond any in the sea (at most "
-                              f"{MAX_CURRENT:g} m/s: the fastest tidal races run at about 11 m/s)")
+        check_sea_speed(float(np.linalg.norm(v)), "current.velocity")
         object.__setattr__(self, "velocity", tuple(float(c) for c in v))
 
     def __call__(self, t) -> tuple:

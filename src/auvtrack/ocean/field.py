@@ -32,6 +32,7 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 
 from auvtrack.errors import ConfigError
+from auvtrack.ocean.currents import check_sea_speed
 
 __all__ = ["WaterField", "Sum", "Uniform", "TimeCurrent", "Vec3", "Mat3", "ZERO3", "ZERO33", "vector3", "finite"]
 
@@ -125,6 +126,7 @@ class Uniform:
 
     def __init__(self, velocity: Sequence[float] = ZERO3, key: str = "current.velocity"):
         self.value = vector3(velocity, key)
+        check_sea_speed(math.sqrt(sum(c * c for c in self.value)), key)
 
     @property
     def mean(self) -> Uniform:

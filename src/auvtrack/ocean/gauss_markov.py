@@ -41,6 +41,7 @@ from scipy.signal import lfilter
 
 from auvtrack.errors import ConfigError
 from auvtrack.ocean._ppoly import PiecewiseCubic
+from auvtrack.ocean.currents import check_sea_speed
 from auvtrack.ocean.field import Mat3, Uniform, Vec3, finite, vector3
 
 __all__ = ["GaussMarkovCurrent", "STEPS_PER_TIME_CONSTANT", "MAX_NODES", "realise_gauss_markov"]
@@ -150,6 +151,9 @@ class GaussMarkovCurrent:
         self.key = key
         self.mean_velocity = vector3(mean, f"{key}.mean")
         self.sigma = _per_component(sigma, f"{key}.sigma", positive=False, unit="m/s")
+        check_sea_speed(float(np.linalg.norm(self.mean_velocity)), f"{key}.mean")
+        for i, value in enumerate(self.sigma):  # a stationary spread beyond the fastest sea is no sea either
+            check_sea_speed(float(value), f"{key}.sigma" if len(set(self.sigma)) == 1 else f"{key}.sigma[{i}]")
         self.time_constant = _per_component(time_constant, f"{key}.time_constant", positive=True, unit="s")
         self.duration = finite(duration, f"{key}.duration", positive=True)
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:

@@ -18,6 +18,7 @@ from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES, Actuatio
 from auvtrack.kinematics.law import KinematicController, _gains
 from auvtrack.kinematics.plant import KinematicPlant
 from auvtrack.kinematics.thrusters import ThrustAnalysis
+from auvtrack.ocean.currents import ExpressionCurrent, check_sea_speed
 from auvtrack.references import LectureProgramSpiral, Reference
 from auvtrack.rules import check_magnitude, vector
 from auvtrack.scenario.autopilot import DEPTH_HEADING_KEYS
@@ -176,6 +177,9 @@ class Scenario:
                     raise ConfigError("reference", f"{what} is not finite at t = {t:g} s")
             if not all(math.isfinite(c) for c in current):
                 raise ConfigError("current.velocity", f"not finite at t = {t:g} s")
+            speed = math.sqrt(sum(c * c for c in current))  # expressions and sums are bounded where sampled
+            check_sea_speed(speed, "current.velocity" if isinstance(self.current, ExpressionCurrent) else "current",
+                            f" at t = {t:g} s")
 
     @property
     def controlled(self) -> tuple[str, ...]:
