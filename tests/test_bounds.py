@@ -190,3 +190,11 @@ def test_every_kind_of_current_is_held_to_the_sea_s_speed(current, key):
     doc["current"] = current
     err = refused(lambda: from_document(doc, "x"))
     assert err.key == key and "beyond any in the sea" in err.message
+
+
+def test_the_path_refuses_a_switch_radius_as_the_settings_do():
+    from auvtrack.guidance.track import Waypoints
+
+    points = [[0.0, 0.0, 10.0], [200.0, 0.0, 10.0]]
+    assert refused(lambda: Waypoints(points, 1e-12)).key == "guidance.switch_radius"
+    assert Waypoints(points, 5.0).switch_radius == 5.0

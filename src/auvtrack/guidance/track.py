@@ -40,6 +40,7 @@ from numpy.typing import NDArray
 
 from auvtrack.errors import ConfigError
 from auvtrack.guidance._checks import number
+from auvtrack.rules import SWITCH_RADIUS, within
 
 __all__ = ["SWITCHING_RULES", "Waypoints", "path_angles", "leg_errors", "leg_errors_array", "advance_leg"]
 
@@ -239,7 +240,8 @@ class Waypoints:
             if length_h[k] == 0.0:
                 raise ConfigError("guidance.waypoints", f"leg {k} (waypoints {k} to {k + 1}) is vertical: "
                                                         "it has no bearing to follow")
-        r = number("guidance.switch_radius", self.switch_radius, "metres", positive=True)
+        r = within(number("guidance.switch_radius", self.switch_radius, "metres", positive=True),
+                   "guidance.switch_radius", SWITCH_RADIUS)
         limit = length if self.switching == "circle" else length_h
         k = int(np.argmin(limit))
         if r > limit[k]:
