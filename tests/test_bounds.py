@@ -198,3 +198,19 @@ def test_the_path_refuses_a_switch_radius_as_the_settings_do():
     points = [[0.0, 0.0, 10.0], [200.0, 0.0, 10.0]]
     assert refused(lambda: Waypoints(points, 1e-12)).key == "guidance.switch_radius"
     assert Waypoints(points, 5.0).switch_radius == 5.0
+
+
+def test_a_turn_radius_that_would_sample_the_path_at_billions_of_points_is_refused_before_any_is_made():
+    """R sets the spacing of the rounded path's points along all of it: 1e-9 m on a 480 m path would be 1.8e12
+    points (14 GB before it was killed); refused at once, naming the key and the least radius that fits."""
+    import time
+
+    from auvtrack.references.waypoints import Waypoints
+
+    points = [[0.0, 0.0, 10.0], [200.0, 0.0, 10.0], [200.0, 80.0, 10.0], [0.0, 80.0, 10.0]]
+    start = time.perf_counter()
+    refused = r"reference.turn_radius: 1e-09 m would sample the path at 1.8.e\+12 points.*least 0.018. m"
+    with pytest.raises(ConfigError, match=refused):
+        Waypoints(points, 1.5, 1e-9)
+    assert time.perf_counter() - start < 1.0
+    assert Waypoints(points, 1.5, 0.0185).pieces > 90_000  # just above the least radius: accepted

@@ -55,6 +55,9 @@ def _cubic(c3, c2, c1, c0, h):
             6.0 * c3)
 
 
+#: The most points a path with rounded corners is sampled at (a spline of 100,000 pieces: 10 MB of numbers).
+MAX_POINTS = 100_000
+
 _cubic = statement(_cubic)
 #: :func:`spline_jet` compiled (Waypoints.jet and the sweep kernels call it).
 jet_at = statement(spline_jet)
@@ -171,10 +174,18 @@ def rounded_corners(points: np.ndarray, radius: float, max_angle: float = math.r
     Raises
     ------
     ConfigError
-        Key ``reference.turn_radius`` when two arcs would overlap on a leg (R too large for it).
+        Key ``reference.turn_radius`` when two arcs would overlap on a leg (R too large for it), or when R is
+        so small against the path that it would take more than :data:`MAX_POINTS` points.
     """
     legs = np.diff(points, axis=0)
     lengths = np.linalg.norm(legs, axis=1)
+    spacing = radius * max_angle  # as the points of the arcs: the spline then rings little where a turn starts
+    count = float(lengths.sum()) / spacing + len(points) * (math.pi / max_angle + 2)
+    least = float(lengths.sum()) / max_angle / (MAX_POINTS - len(points) * (math.pi / max_angle + 2))
+    if not count <= MAX_POINTS:  # before any is made: R sets the density of the points along the whole path
+        raise ConfigError("reference.turn_radius", f"{radius:g} m would sample the path at {count:.3g} points (every "
+                          f"{spacing:.3g} m), more than {MAX_POINTS:,}: give a turn radius of at least "
+                          f"{least:.3g} m, or 0")
     units = legs / lengths[:, None]
     arcs = []  # per interior point: (tangent length d, sampled arc points)
     for i in range(1, len(points) - 1):
@@ -191,7 +202,6 @@ def rounded_corners(points: np.ndarray, radius: float, max_angle: float = math.r
         n = max(2, math.ceil(theta / max_angle))
         arcs.append((d, [centre + radius * (math.sin((1 - s) * theta) * u0 + math.sin(s * theta) * u1)
                          / math.sin(theta) for s in np.linspace(0.0, 1.0, n + 1)]))
-    spacing = radius * max_angle  # as the points of the arcs: the spline then rings little where a turn starts
     out = [points[0]]
     for i in range(len(legs)):
         d_in = arcs[i - 1][0] if i > 0 else 0.0
