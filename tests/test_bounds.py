@@ -214,3 +214,15 @@ def test_a_turn_radius_that_would_sample_the_path_at_billions_of_points_is_refus
         Waypoints(points, 1.5, 1e-9)
     assert time.perf_counter() - start < 1.0
     assert Waypoints(points, 1.5, 0.0185).pieces > 90_000  # just above the least radius: accepted
+
+
+def test_a_reference_faster_than_any_vehicle_is_refused_before_the_run():
+    """A spiral at omega = 1e6 rad/s moves E's reference at 2e6 m/s: it ran until the 30-s budget ended "failed";
+    refused now with the speed, the time and the bound (the fastest underwater vehicles reach about 100 m/s)."""
+    import tomllib
+
+    from auvtrack.scenario.reader import builtin_text
+
+    text = builtin_text("exercise3-dynamic").replace("omega = 0.1", "omega = 1e6")
+    with pytest.raises(ConfigError, match=r"reference: moves at 2e\+06 m/s at t = 0 s, beyond 100 m/s"):
+        from_document(tomllib.loads(text), "fast")

@@ -20,7 +20,7 @@ from auvtrack.kinematics.plant import KinematicPlant
 from auvtrack.kinematics.thrusters import ThrustAnalysis
 from auvtrack.ocean.currents import ExpressionCurrent, check_sea_speed
 from auvtrack.references import LectureProgramSpiral, Reference
-from auvtrack.rules import check_magnitude, vector
+from auvtrack.rules import SPEED, check_magnitude, vector
 from auvtrack.scenario.autopilot import DEPTH_HEADING_KEYS
 from auvtrack.scenario.dynamics import Dynamics, check_rate, read_dynamics
 from auvtrack.scenario.schema import Table
@@ -175,6 +175,10 @@ class Scenario:
                 if not math.isfinite(v):
                     what = ("value of " if i < 6 else "rate of ") + OUTPUT_NAMES[i % 6]
                     raise ConfigError("reference", f"{what} is not finite at t = {t:g} s")
+            pace = math.sqrt(deta[0] ** 2 + deta[1] ** 2 + deta[2] ** 2)
+            if pace > SPEED.high:  # a reference no vehicle follows: refused, not run until the budget ends
+                raise ConfigError("reference", f"moves at {pace:.3g} m/s at t = {t:g} s, beyond {SPEED.high:g} m/s "
+                                  f"(the fastest underwater vehicles reach about that): a slower path")
             if not all(math.isfinite(c) for c in current):
                 raise ConfigError("current.velocity", f"not finite at t = {t:g} s")
             speed = math.sqrt(sum(c * c for c in current))  # expressions and sums are bounded where sampled
