@@ -22,6 +22,8 @@ __all__ = [
     "Signal",
     "GUIDANCE_SIGNALS",
     "GUIDANCE_NAMES",
+    "OCEAN_SIGNALS",
+    "OCEAN_NAMES",
     "KNOWN",
     "KINEMATIC_COLUMNS",
     "OUTPUT_NAMES",
@@ -174,3 +176,17 @@ GUIDANCE_SIGNALS = (
 
 #: Their names, in column order.
 GUIDANCE_NAMES = tuple(s.name for s in GUIDANCE_SIGNALS)
+
+
+#: The columns a run in a non-constant ocean adds (:mod:`auvtrack.ocean`): the water at O in NED, then, with
+#: waves, the elevation of the sea surface above O.
+OCEAN_SIGNALS = (
+    Signal("vc_n", "m/s", "inertial", "water velocity at O (current plus wave orbital velocity), north", "v_c north"),
+    Signal("vc_e", "m/s", "inertial", "water velocity at O (current plus wave orbital velocity), east", "v_c east"),
+    Signal("vc_d", "m/s", "inertial", "water velocity at O (current plus wave orbital velocity), down", "v_c down"),
+    Signal("eta_w", "m", "inertial", "wave elevation of the sea surface above O (positive up; only with waves)",
+           "η_w"),
+)
+
+#: Their names, in column order.
+OCEAN_NAMES = tuple(s.name for s in OCEAN_SIGNALS)

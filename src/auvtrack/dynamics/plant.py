@@ -14,7 +14,13 @@ thruster with a time constant T > 0, its thrust f (N)::
 Integrating ``nu_r`` rather than ``nu = nu_r + nu_c`` is the same model
 (Fossen's relative-velocity form; ``nu_c_dot`` is then implicit), and makes the
 columns ``u ... r`` of a run the vehicle's velocities relative to the water
-directly. The input ``u`` is the thrust command f_cmd (n,), N; for a vehicle
+directly. The water may vary in time and space (a depth profile, waves:
+:class:`~auvtrack.ocean.at_vehicle.WaterAtVehicle`): v_c is then the water at O,
+and the water's acceleration along the motion, ``dv_c/dt = dv/dt + (dv/dp) p'``,
+enters through the relative form itself (for a neutrally buoyant body the
+Froude-Krylov force of the accelerating water, rho V a_w, balances the rigid-body
+part m a_w, so that nu_r obeys the equation above; a body heavier or lighter
+than the water it displaces would feel (rho V - m) a_w more, left out). The input ``u`` is the thrust command f_cmd (n,), N; for a vehicle
 without thrusters it is tau itself (6,), N and N m.
 """
 
@@ -30,6 +36,7 @@ from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES
 from auvtrack.kinematics.products import euler_rates, rotate
 from auvtrack.kinematics.rotations import j1_entries
 from auvtrack.kinematics.thrusters import configuration_matrix, thrust_limits, time_constants
+from auvtrack.ocean.at_vehicle import is_ocean, ocean_columns, ocean_signals
 from auvtrack.signals import Signal, signals_for
 
 __all__ = ["DynamicPlant", "FORCE_NAMES", "stopped"]
@@ -61,7 +68,9 @@ class DynamicPlant:
     model : auvtrack.vehicles.model.VehicleModel
         M, C, D, g of the vehicle (the plant's truth), about its body origin O.
     current : Current
-        Sea current over ground, inertial NED, m/s.
+        Sea current over ground, inertial NED, m/s. One that varies in space
+        (:class:`~auvtrack.ocean.at_vehicle.WaterAtVehicle`: a profile, waves) is evaluated at O; its
+        rate along the motion is implicit in the relative-velocity form (module notes).
     thrusters : sequence of Thruster, optional
         Thrusters (positions from O); None: the input is tau itself.
     initial_velocity : sequence of 6 float
@@ -92,6 +101,8 @@ class DynamicPlant:
                                             + force_signals() + thrust)
         self._accel = model.relative_acceleration_list
         self._steady = getattr(current, "velocity", None)
+        self._at = getattr(current, "at", None)  # a current that varies in space: at O
+        self.signals += ocean_signals(current)
 
     # ------------------------------------------------------------ protocol
     def initial_state(self, pose: Sequence[float]) -> list[float]:
@@ -132,7 +143,10 @@ class DynamicPlant:
         phi, th, psi = eta[3], eta[4], eta[5]
         cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th)
         R = j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi))
-        cx, cy, cz = self._steady or self.current(t)
+        if self._at is not None:
+            cx, cy, cz = self._at(t, eta)
+        else:
+            cx, cy, cz = self._steady or self.current(t)
         uu, v, w, p, q, r = nu_r
         vx, vy, vz = rotate(R, uu, v, w)  # velocity over ground in inertial axes: J1 nu_r1 + v_c (eq. 10)
         out = [vx + cx, vy + cy, vz + cz, *euler_rates(cf, sf, ct, st, p, q, r)]
@@ -150,7 +164,11 @@ class DynamicPlant:
     def outputs(self, t: NDArray, states: NDArray, inputs: NDArray) -> dict[str, NDArray]:
         """Pose, nu_r (states), current in body axes, tau applied and thrusts, shape (n,) each."""
         data = {name: states[:, i] for i, name in enumerate(OUTPUT_NAMES + VELOCITY_NAMES)}
-        vc = np.array([self._steady or self.current(tk) for tk in t.tolist()], dtype=float).reshape(-1, 3)
+        if self._at is not None:
+            vc = np.array([self.current.sample(tk, xk) for tk, xk in zip(t.tolist(), states[:, :3].tolist())],
+                          dtype=float).reshape(-1, 3)
+        else:
+            vc = np.array([self._steady or self.current(tk) for tk in t.tolist()], dtype=float).reshape(-1, 3)
         from auvtrack.kinematics.rotations import j1
 
         vcb = np.einsum("nji,nj->ni", j1(states[:, 3:6]), vc)
@@ -160,4 +178,6 @@ class DynamicPlant:
         if self.thrusters:
             f = np.array([self.thrust(xk, uk) for xk, uk in zip(states.tolist(), inputs.tolist())])
             data.update({name: f[:, i] for i, name in enumerate(self.thrust_names)})
+        if is_ocean(self.current):
+            data.update(ocean_columns(self.current, t, states))
         return data

@@ -26,6 +26,7 @@ from auvtrack.dynamics import velocity_law
 from auvtrack.dynamics.basis import check_basis, force_basis, velocity_gains
 from auvtrack.errors import ConfigError, NotRealizableError
 from auvtrack.kinematics.actuation import VELOCITY_NAMES
+from auvtrack.kinematics.law import water_along
 from auvtrack.signals import Signal
 
 __all__ = ["VelocityCommand", "VelocityStage", "ForceStage", "Thrusts", "AllocationStage"]
@@ -85,6 +86,7 @@ class VelocityStage:
         self._jet = law.reference.jet
         self._current = law.current
         self._steady = getattr(law.current, "velocity", None)
+        self._in_space = getattr(law.current, "varies_in_space", False)
         self.signals = tuple(
             Signal(f"{n}_cmd", "m/s" if i < 3 else "rad/s", "body",
                    f"{n} commanded relative to the water: V_adr (eq. 38) on the actuated entries, NaN elsewhere",
@@ -97,10 +99,19 @@ class VelocityStage:
         eta_d, deta_d, dd_eta_d = self._jet(t)
         if self._steady is not None:
             vc, dvc = self._steady, (0.0, 0.0, 0.0)
+        elif self._in_space:
+            vc, dvc = self.water(t, x, eta, nu_r)
         else:
             vc, dvc = self._current(t), self._current.rate(t)
         tau, v_adr, _ = self._law(eta, nu_r, eta_d, deta_d, dd_eta_d, vc, dvc, bias, t)
         return VelocityCommand(tau, v_adr)
+
+    def water(self, t: float, x: Sequence[float], eta: Sequence[float], nu_r: Sequence[float]) -> tuple:
+        """``(v_c, dv_c/dt)`` of a current that varies in space, as the law knows it, at O (inertial NED, m/s,
+        m/s^2): its value at ``eta[:3]`` and its rate along O's motion ``p' = J1 nu_r + v_c`` (a plant that
+        integrates nu_r; :func:`~auvtrack.kinematics.law.water_along`). Passed to the compiled law as its
+        current and current rate, as a current of time alone is."""
+        return water_along(self._current, t, eta, nu_r)
 
     def measured(self, t: float, x: Sequence[float]) -> tuple[Sequence[float], Sequence[float], list[float]]:
         """``(eta, nu_r, n)`` the law reads from the state: pose, velocity relative to the water and the bias

@@ -31,7 +31,7 @@ from numpy.typing import ArrayLike, NDArray
 from auvtrack.errors import ConfigError, SimulationFailed
 from auvtrack.kinematics import velocities
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, Actuation
-from auvtrack.kinematics.products import point, rotate_back
+from auvtrack.kinematics.products import point, rotate, rotate_back
 from auvtrack.kinematics.rotations import j1, j1_entries, jacobian
 from auvtrack.ocean.currents import ConstantCurrent
 from auvtrack.references import Reference
@@ -41,7 +41,7 @@ from auvtrack.simulation.blocks import Current
 if TYPE_CHECKING:
     from auvtrack.dynamics.velocity_law import LawRate
 
-__all__ = ["KinematicController", "Command"]
+__all__ = ["KinematicController", "Command", "water_along"]
 
 _TWO_PI = 2.0 * math.pi
 _ZERO6 = (0.0,) * 6
@@ -113,7 +113,10 @@ class KinematicController:
         eta_Ed(t) with exact derivatives (the feedforward, eq. 20).
     current : ConstantCurrent, optional
         The sea current, assumed known to the controller (its drift is
-        compensated through ``Shu V_u``).
+        compensated through ``Shu V_u``). One that varies in space
+        (:class:`~auvtrack.ocean.at_vehicle.WaterAtVehicle`) is read at O, the position of the
+        pose the law is given (the point where the plants read it: the feedforward is then exact),
+        and its rate along O's motion (:meth:`rate`).
     as_printed : bool, optional
         Reproduce the lecture program's ``J'`` in place of ``J^-1`` (errata,
         bug 1). Only for the ``lecture-program`` reproduction.
@@ -133,6 +136,7 @@ class KinematicController:
         self.current = current if current is not None else ConstantCurrent()
         self.as_printed = bool(as_printed)
         self._steady_current = self.current.velocity if isinstance(self.current, ConstantCurrent) else None
+        self._at = getattr(self.current, "at", None)  # a current that varies in space: read at O
         a = actuation
         self._ctrl = a.controlled
         self._act = a.actuated
@@ -175,7 +179,10 @@ class KinematicController:
         px, py, pz, phi, th, psi = pose  # floats: the loop's x.tolist(), command()'s conversion
         cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th)
         R = j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi))
-        cx, cy, cz = self._steady_current or self.current(t)
+        if self._at is not None:
+            cx, cy, cz = self._at(t, pose)
+        else:
+            cx, cy, cz = self._steady_current or self.current(t)
         vcb = rotate_back(R, float(cx), float(cy), float(cz))
         eta_d, deta_d = self.reference(t)
         if self._block:
@@ -245,7 +252,7 @@ class KinematicController:
         t = float(t)
         eta_d, deta_d, ddeta_d = self.reference.jet(t)
         eta, nu_r = np.asarray(eta, dtype=float).tolist(), np.asarray(nu_r, dtype=float).tolist()
-        return self._rate_law().rate(eta, nu_r, eta_d, deta_d, ddeta_d, self.current(t), self.current.rate(t), t)
+        return self._rate_law().rate(eta, nu_r, eta_d, deta_d, ddeta_d, *water_along(self.current, t, eta, nu_r), t)
 
     def _rate_law(self):
         """The compiled dynamic law for this law's masks and gains (its rate needs no model: M = I, K_v = 1)."""
@@ -317,3 +324,19 @@ class KinematicController:
             error=np.asarray(err),
             current_body=np.asarray(vcb),
         )
+
+
+def water_along(current: Current, t: float, eta: Sequence[float], nu_r: Sequence[float]) -> tuple[tuple, tuple]:
+    """``(v_c, dv_c/dt)`` (inertial NED, m/s and m/s^2) the law reads for a vehicle at ``(eta, nu_r)``.
+
+    A current of time alone gives ``(current(t), current.rate(t))``; one that varies in space gives its
+    value at O (``eta[:3]``) and its rate along O's motion ``p' = J1(eta) nu_r[:3] + v_c`` (the velocity
+    over ground of a plant integrating nu_r, eq. 10): local plus convective.
+    """
+    along = getattr(current, "along", None)
+    if along is None:
+        return current(t), current.rate(t)
+    cf, sf, ct, st = math.cos(eta[3]), math.sin(eta[3]), math.cos(eta[4]), math.sin(eta[4])
+    R = j1_entries(cf, sf, ct, st, math.cos(eta[5]), math.sin(eta[5]))
+    gx, gy, gz = rotate(R, float(nu_r[0]), float(nu_r[1]), float(nu_r[2]))
+    return current.along_relative(t, eta, (gx, gy, gz))

@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES, Actuation
 from auvtrack.kinematics.products import euler_rates, rotate, rotate_back
 from auvtrack.kinematics.rotations import j1_entries
+from auvtrack.ocean.at_vehicle import ocean_columns, ocean_signals
 from auvtrack.ocean.currents import ConstantCurrent
 from auvtrack.signals import Signal, signals_for
 from auvtrack.simulation.blocks import Current
@@ -42,7 +43,9 @@ class KinematicPlant:
     actuation : Actuation
         Which velocities are inputs (ha).
     current : Current
-        The sea current the vehicle drifts with, inertial, m/s.
+        The sea current the vehicle drifts with, inertial, m/s; one that varies in space
+        (:class:`~auvtrack.ocean.at_vehicle.WaterAtVehicle`) is evaluated at O, the pose's position
+        (as the law evaluates it, so that its feedforward is exact).
     """
 
     state_names: tuple[str, ...] = STATE_NAMES
@@ -54,8 +57,9 @@ class KinematicPlant:
         self._unact = actuation.unactuated
         self.input_names = tuple(f"{VELOCITY_NAMES[j]}_adt" for j in self._act)
         velocities = VELOCITY_NAMES + ("u_c", "v_c", "w_c")
-        self.signals: tuple[Signal, ...] = signals_for(STATE_NAMES + velocities)
+        self.signals: tuple[Signal, ...] = signals_for(STATE_NAMES + velocities) + ocean_signals(current)
         self._steady = current.velocity if isinstance(current, ConstantCurrent) else None
+        self._at = getattr(current, "at", None)  # a current that varies in space: at O
 
     def initial_state(self, pose: Sequence[float]) -> list[float]:
         """The state is the pose itself: shape (6,)."""
@@ -65,8 +69,12 @@ class KinematicPlant:
         """``(x, zeros)``: no velocity states, the unactuated ones are zero relative to the water."""
         return x, _ZERO6
 
-    def _nu_ground(self, t: float, u: Sequence[float], R) -> tuple[list[float], tuple[float, float, float]]:
-        cx, cy, cz = self._steady or self.current(t)
+    def _nu_ground(self, t: float, u: Sequence[float], R, x: Sequence[float]) \
+            -> tuple[list[float], tuple[float, float, float]]:
+        if self._at is not None:
+            cx, cy, cz = self._at(t, x)
+        else:
+            cx, cy, cz = self._steady or self.current(t)
         vcb = rotate_back(R, cx, cy, cz)
         nu = [0.0] * 6
         for j in self._unact:
@@ -81,7 +89,7 @@ class KinematicPlant:
         phi, th, psi = x[3], x[4], x[5]
         cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th)
         R = j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi))
-        (uu, v, w, p, q, r), _ = self._nu_ground(t, u, R)
+        (uu, v, w, p, q, r), _ = self._nu_ground(t, u, R, x)
         return [*rotate(R, uu, v, w), *euler_rates(cf, sf, ct, st, p, q, r)]  # eq. (10)
 
     def outputs(self, t: NDArray, states: NDArray, inputs: NDArray) -> dict[str, NDArray]:
@@ -96,10 +104,12 @@ class KinematicPlant:
         for k, (tk, xk, uk) in enumerate(zip(t.tolist(), states.tolist(), inputs.tolist())):
             cf, sf, ct, st = math.cos(xk[3]), math.sin(xk[3]), math.cos(xk[4]), math.sin(xk[4])
             R = j1_entries(cf, sf, ct, st, math.cos(xk[5]), math.sin(xk[5]))
-            nu, vc = self._nu_ground(tk, uk, R)
+            nu, vc = self._nu_ground(tk, uk, R, xk)
             vcb[k] = vc
             for j in self._act:
                 nu_r[k, j] = nu[j] - (vc[j] if j < 3 else 0.0)
         data.update({name: nu_r[:, i] for i, name in enumerate(VELOCITY_NAMES)})
         data.update({name: vcb[:, i] for i, name in enumerate(("u_c", "v_c", "w_c"))})
+        if len(self.signals) > len(STATE_NAMES) + 9:
+            data.update(ocean_columns(self.current, t, states))
         return data

@@ -21,7 +21,7 @@ from auvtrack.errors import ConfigError
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES
 from auvtrack.results.tables import COLUMNS, FINE_FILE, Interpolated
 from auvtrack.scenario.inputs import read_text
-from auvtrack.signals import ACTUATOR_NAMES, GUIDANCE_NAMES
+from auvtrack.signals import ACTUATOR_NAMES, GUIDANCE_NAMES, OCEAN_NAMES
 from auvtrack.simulation.budget import MAX_ROWS
 
 __all__ = ["read_saved"]
@@ -92,8 +92,10 @@ _SETTINGS = {
     "controlled": (lambda v: _names(v, OUTPUT_NAMES), f"a list of names among {', '.join(OUTPUT_NAMES)}"),
     "control_point": (lambda v: _numbers(v, 3), "a list of 3 numbers"),
     "gain": (lambda v: _numbers(v, positive=True) and len(v) > 0, "a list of numbers > 0"),
-    "current_inertial": (lambda v: isinstance(v, list) and len(v) == 3
-                         and all(_number(x) or isinstance(x, str) for x in v), "a list of 3 numbers or expressions"),
+    "current_inertial": (lambda v: (isinstance(v, list) and len(v) == 3 and all(_number(x) or isinstance(x, str)
+                                                                                  for x in v))
+                         or (isinstance(v, dict) and isinstance(v.get("kind"), str)),
+                         "a list of 3 numbers or expressions, or a table of an ocean's kind"),
     "initial_pose": (lambda v: _numbers(v, 6), "a list of 6 numbers"),
     "document": (lambda v: isinstance(v, dict), "a table"),
     "dynamics": (lambda v: isinstance(v, dict) and _limits_ok(v), "a table (thrust_limits: a list of [min, max] "
@@ -113,14 +115,15 @@ def _check_summary(path: Path, summary) -> None:
 
 
 #: Columns a dynamic run writes after the kinematic ones (NaN allowed there: commands of unactuated DOFs); the
-#: REMUS 100's: velocities over ground and its actuators, actual and commanded.
+#: REMUS 100's: velocities over ground and its actuators, actual and commanded; a run in an ocean's water: the
+#: water at O and the wave elevation.
 _DYNAMIC_COLUMN = re.compile(r"(u|v|w|p|q|r)_cmd|tau_[XYZKMN]|thrust_[1-9][0-9]{0,2}|saturated|[uvw]_g"
-                             r"|(delta_r|delta_s|n_rpm)(_cmd)?|" + "|".join(GUIDANCE_NAMES))
+                             r"|(delta_r|delta_s|n_rpm)(_cmd)?|" + "|".join(GUIDANCE_NAMES + OCEAN_NAMES))
 
 
 #: Groups of columns a run writes whole or not at all: a saved run that has one of them has them all.
 _GROUPS = (tuple(f"{n}_cmd" for n in VELOCITY_NAMES), tuple(f"tau_{n}" for n in "XYZKMN"), ACTUATOR_NAMES,
-           GUIDANCE_NAMES)
+           GUIDANCE_NAMES, OCEAN_NAMES[:3])
 
 
 def _check_groups(path: Path, header: list[str], settings: dict) -> None:
@@ -166,6 +169,12 @@ def _implied(header: list[str], settings: dict) -> list[tuple[tuple[str, ...], s
                          "summary.json: settings.dynamics.actuator_limits, a vehicle steered by fins"))
     if isinstance(controller, dict) and controller.get("type") == "depth-heading":
         need.append((_GROUND + _TAU + ACTUATOR_NAMES, "summary.json: a depth-heading autopilot run"))
+    current = settings.get("current_inertial") if isinstance(settings, dict) else None
+    if isinstance(current, dict):
+        need.append((OCEAN_NAMES[:3], f"summary.json: settings.current_inertial.kind = {current.get('kind')!r}, "
+                     "a run in an ocean's water"))
+    if "eta_w" in present:
+        need.append((OCEAN_NAMES[:3], "a run with eta_w (waves)"))
     thrusts = [c for c in header if c.startswith("thrust_")]
     if thrusts:
         need.append((_TAU + _CMD + ("saturated",), f"a run with {thrusts[0]}"))

@@ -34,6 +34,7 @@ from typing import Any
 import numpy as np
 
 from auvtrack.errors import ConfigError
+from auvtrack.ocean.at_vehicle import water_at
 from auvtrack.rules import is_number, number, vector
 from auvtrack.scenario.schema import Table, suggest
 
@@ -166,7 +167,7 @@ class Dynamics:
         if self.fins:
             from auvtrack.vehicles import fin_kit
 
-            nu_c1, _ = self.model.current_velocity(pose, self.initial_velocity, current(0.0))
+            nu_c1, _ = self.model.current_velocity(pose, self.initial_velocity, water_at(current, 0.0, pose))
             nu = [v + c for v, c in zip(self.initial_velocity, nu_c1.tolist() + [0.0] * 3)]
             return fin_kit(self.model).plant(self.model, current, nu, self.initial_actuators or (0.0, 0.0, 0.0))
         from auvtrack.dynamics.plant import DynamicPlant

@@ -18,9 +18,10 @@ from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar
 
 from auvtrack.errors import ConfigError
+from auvtrack.ocean.at_vehicle import check_below_surface, water_at
 from auvtrack.rules import vector
 from auvtrack.scenario.schema import Table
-from auvtrack.scenario.sections import read_current, run_length
+from auvtrack.scenario.sections import read_current, read_waves, run_length
 from auvtrack.scenario.settings import TOP_KEYS, SimulationSettings, read_simulation
 from auvtrack.simulation.blocks import Current
 from auvtrack.vehicles.config import NUMBER_KEYS
@@ -111,6 +112,7 @@ class FinScenario:
                 raise ConfigError(f"initial.actuators[{i}]", f"beyond the limit {limit:.6g} (rudder and stern planes "
                                   f"in rad, propeller in rpm), got {value:g}")
         object.__setattr__(self, "initial_actuators", actuators)
+        check_below_surface(self.current, pose[2], "initial.position[2]", "the vehicle starts")
 
     def _check_controller(self) -> None:
         """Refuse a controller of the wrong kind (each kind's own)."""
@@ -140,7 +142,7 @@ class FinScenario:
         model = self.model()
         nu = list(self.initial_velocity)
         if not self.velocity_over_ground:  # nu = nu_r + nu_c, the current in body axes at the initial pose
-            nu_c1, _ = model.current_velocity(self.initial_pose, nu, self.current(0.0))
+            nu_c1, _ = model.current_velocity(self.initial_pose, nu, water_at(self.current, 0.0, self.initial_pose))
             nu = [v + c for v, c in zip(nu, nu_c1.tolist() + [0.0] * 3)]
         return fin_kit(model).plant(model, self.current, nu, self.initial_actuators)
 
@@ -210,7 +212,7 @@ def read_fin_document(document: dict, kind: str, why_no_reference: str, tables: 
                 for k in ("control_point", "controlled", "actuated", "thrusters", "thruster")})
     controller = top.table("controller", required=True)
     cur = top.table("current")
-    current = read_current(cur, {}, run_length(document))
+    current = read_current(cur, {}, run_length(document), read_waves(top.table("waves")))
     cur.finish()
     ini = top.table("initial")
     pose = ini.vector("position", 3, [0.0, 0.0, 0.0]) + ini.vector("attitude", 3, [0.0, 0.0, 0.0])

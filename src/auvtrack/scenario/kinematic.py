@@ -18,6 +18,7 @@ from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES, Actuatio
 from auvtrack.kinematics.law import KinematicController, _gains
 from auvtrack.kinematics.plant import KinematicPlant
 from auvtrack.kinematics.thrusters import ThrustAnalysis
+from auvtrack.ocean.at_vehicle import WATER_KNOWLEDGE, check_below_surface, known_water
 from auvtrack.references import LectureProgramSpiral, Reference
 from auvtrack.rules import check_magnitude, vector
 from auvtrack.scenario.autopilot import DEPTH_HEADING_KEYS
@@ -29,6 +30,7 @@ from auvtrack.scenario.sections import (
     read_reference,
     read_thrusters,
     read_vehicle,
+    read_waves,
     run_length,
 )
 from auvtrack.scenario.settings import TOP_KEYS, SimulationSettings, read_simulation
@@ -66,6 +68,9 @@ class Scenario:
     simulation : SimulationSettings
     as_printed : bool
         Reproduce the lecture program's bugs (``lecture-program`` only).
+    water : {"true", "mean", "none"}
+        What the law's feedforward knows of the water (``controller.water``): the current itself (the
+        plant's, at O), its mean (:func:`~auvtrack.ocean.at_vehicle.known_water`), or nothing.
     document : dict
         The TOML document it was read from (for the summary).
 
@@ -90,6 +95,7 @@ class Scenario:
     document: dict = field(default_factory=dict, compare=False, repr=False)
     thrusters: ThrustAnalysis | None = field(default=None, compare=False, repr=False)
     dynamics: Dynamics | None = field(default=None, compare=False, repr=False)
+    water: str = "true"
 
     def __post_init__(self):
         for name, kind, what in (("actuation", Actuation, "an Actuation"), ("reference", Reference, "a Reference "
@@ -128,13 +134,16 @@ class Scenario:
         if self.dynamics is not None and self.dynamics.rate is not None:
             check_rate(self.dynamics.rate, max(self.gain) + max(self.dynamics.velocity_gain), "Lambda + K_v",
                        self.simulation.t_final)
+        if self.water not in WATER_KNOWLEDGE:
+            raise ConfigError("controller.water", f"expected one of {', '.join(WATER_KNOWLEDGE)}, got {self.water!r}")
         self.controller()  # the law's own preconditions
         self.check_signals()
+        check_below_surface(self.current, self.initial_pose[2], "initial.position[2]", "the vehicle starts")
 
     def controller(self) -> KinematicController:
         """The kinematic law of this scenario."""
         return KinematicController(
-            self.actuation, self.gain, self.reference, self.current, as_printed=self.as_printed
+            self.actuation, self.gain, self.reference, known_water(self.current, self.water), as_printed=self.as_printed
         )
 
     def plant(self):
@@ -176,6 +185,7 @@ class Scenario:
                     raise ConfigError("reference", f"{what} is not finite at t = {t:g} s")
             if not all(math.isfinite(c) for c in current):
                 raise ConfigError("current.velocity", f"not finite at t = {t:g} s")
+            check_below_surface(self.current, eta[2], "reference", f"E's reference at t = {t:g} s is")
 
     @property
     def controlled(self) -> tuple[str, ...]:
@@ -202,6 +212,7 @@ class Scenario:
             "control_point": list(act.control_point),
             "gain": list(self.gain),
             "current_inertial": self.current.describe(),
+            "controller_water": self.water,
             "initial_pose": list(self.initial_pose),
             "document": self.document,
             "simulation": {
@@ -269,8 +280,9 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
     reference = read_reference(ref, as_printed, parameters, any(he[3:]))
 
     cur = top.table("current")
-    current = read_current(cur, parameters, run_length(document))
+    current = read_current(cur, parameters, run_length(document), read_waves(top.table("waves")))
     cur.finish()
+    water = ctl.string("water", "true", choices=WATER_KNOWLEDGE)
 
     ini = top.table("initial")
     pose = ini.vector("position", 3, [0.0, 0.0, 0.0]) + ini.vector("attitude", 3, [0.0, 0.0, 0.0])
@@ -296,6 +308,7 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
             document=document,
             thrusters=thrust,
             dynamics=dynamics,
+            water=water,
         )
     except ConfigError as exc:
         if exc.key not in _FILE_KEYS:

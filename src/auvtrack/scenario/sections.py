@@ -12,11 +12,15 @@ from typing import Any
 from auvtrack.errors import ConfigError
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES, Actuation, parse_mask
 from auvtrack.kinematics.thrusters import PRESETS, ThrustAnalysis, Thruster, analyse
+from auvtrack.ocean.at_vehicle import WaterAtVehicle
 from auvtrack.ocean.changes import ChangingCurrent
 from auvtrack.ocean.currents import ConstantCurrent, ExpressionCurrent
-from auvtrack.ocean.field import Sum, Uniform, WaterField
+from auvtrack.ocean.field import Sum, TimeCurrent, Uniform, WaterField
 from auvtrack.ocean.gauss_markov import GaussMarkovCurrent
 from auvtrack.ocean.in_time import InTime
+from auvtrack.ocean.profile import DepthProfile
+from auvtrack.ocean.spectra import SPECTRA, make_spectrum
+from auvtrack.ocean.waves import SeaState
 from auvtrack.references import LectureProgramSpiral, Reference
 from auvtrack.references.catalog import ATTITUDES as ATTITUDE_KINDS
 from auvtrack.references.catalog import PATHS as PATH_KINDS
@@ -25,7 +29,7 @@ from auvtrack.references.expressions import CONSTANTS, FUNCTIONS, parse
 from auvtrack.scenario.schema import Table
 
 __all__ = ["vehicle_analysis", "read_vehicle", "read_thrusters", "read_parameters", "read_reference", "read_current",
-           "run_length", "CURRENT_KINDS",
+           "read_waves", "run_length", "CURRENT_KINDS",
            "PATHS", "ATTITUDES", "PATH_KEYS", "ATTITUDE_KEYS"]
 
 #: Names of the paths and attitudes a file can give (registered in references.py: see catalog.py).
@@ -179,8 +183,8 @@ def read_reference(ref: Table, as_printed: bool, parameters: dict, angles_contro
 
 
 #: Values of ``current.kind``: a constant or expressions of t (``velocity``, the default), MSS's changing
-#: current, a first-order Gauss-Markov process, or a sum of these (``[[current.parts]]``).
-CURRENT_KINDS = ("constant", "changes", "gauss-markov", "sum")
+#: current, a first-order Gauss-Markov process, a depth profile, or a sum of these (``[[current.parts]]``).
+CURRENT_KINDS = ("constant", "changes", "gauss-markov", "profile", "sum")
 _CHANGE_KEYS = ("speed_target", "speed_rate", "speed_time", "direction_target", "direction_rate", "direction_time")
 
 
@@ -194,19 +198,68 @@ def run_length(document: dict) -> float:
     return SimulationSettings.t_final
 
 
-def read_current(cur: Table, parameters: dict, duration: float = 200.0):
+def read_current(cur: Table, parameters: dict, duration: float = 200.0, waves: SeaState | None = None):
     """The ``[current]`` table: its ``kind`` (:data:`CURRENT_KINDS`) and keys; ``duration`` (s) is how long a
-    Gauss-Markov process is realised (the run's t_final)."""
+    Gauss-Markov process is realised (the run's t_final); ``waves`` (:func:`read_waves`) are added to it.
+
+    Returns today's :class:`ConstantCurrent` or :class:`ExpressionCurrent` for a current of ``velocity``
+    without waves, an :class:`InTime` for a field uniform in space, else (a profile, waves) a
+    :class:`WaterAtVehicle`, which the plants and the law evaluate at the vehicle's position O.
+    """
     kind = cur.string("kind", "constant", choices=CURRENT_KINDS)
+    field: WaterField
     if kind != "constant":
-        return InTime(_water(cur, kind, duration), cur.prefix)
-    raw = cur.raw("velocity", [0.0, 0.0, 0.0])
-    if not isinstance(raw, list) or len(raw) != 3:
-        raise ConfigError("current.velocity", f"expected a list of 3 numbers or expressions in t, got {raw!r}")
-    if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in raw):
-        return ConstantCurrent(cur.vector("velocity", 3, [0.0, 0.0, 0.0]))
-    exprs = [parse(v, f"current.velocity[{i}]", parameters) for i, v in enumerate(raw)]
-    return ExpressionCurrent(exprs, raw)
+        field = _water(cur, kind, duration)
+    else:
+        raw = cur.raw("velocity", [0.0, 0.0, 0.0])
+        if not isinstance(raw, list) or len(raw) != 3:
+            raise ConfigError("current.velocity", f"expected a list of 3 numbers or expressions in t, got {raw!r}")
+        if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in raw):
+            steady = ConstantCurrent(cur.vector("velocity", 3, [0.0, 0.0, 0.0]))
+            if waves is None:
+                return steady
+            field = Uniform(steady.velocity, key="current.velocity")
+        else:
+            exprs = [parse(v, f"current.velocity[{i}]", parameters) for i, v in enumerate(raw)]
+            if waves is None:
+                return ExpressionCurrent(exprs, raw)
+            field = TimeCurrent(ExpressionCurrent(exprs, raw))
+    if waves is not None:
+        return WaterAtVehicle(Sum([field, waves], key=cur.prefix), key=cur.prefix)
+    if _in_space(field):
+        return WaterAtVehicle(field, key=cur.prefix)
+    return InTime(field, cur.prefix)
+
+
+def _in_space(field: WaterField) -> bool:
+    """True when the field's velocity depends on the position (a profile somewhere in it)."""
+    if isinstance(field, Sum):
+        return any(_in_space(f) for f in field.parts)
+    return isinstance(field, (DepthProfile, SeaState))
+
+
+#: Keys of ``[waves]`` (:func:`read_waves`).
+WAVE_KEYS = ("spectrum", "hs", "tp", "gamma", "direction", "spreading", "components", "seed", "normalise", "tail")
+
+
+def read_waves(table: Table) -> SeaState | None:
+    """The ``[waves]`` table as a realised sea state (None when the table is absent or empty).
+
+    Keys: ``spectrum`` ("jonswap" or "pierson-moskowitz", default "jonswap"), ``hs`` (m) and ``tp`` (s)
+    (required), ``gamma`` (JONSWAP, default 3.3), ``direction`` (deg, from north clockwise, the direction
+    the waves travel towards; default 0), ``spreading`` (s of cos^2s, an integer; default none:
+    long-crested), ``components`` (default 150), ``seed`` (default 0), ``normalise`` ("exact" or "dnv"),
+    ``tail`` (fraction of m0 left above the highest component, default 0.001).
+    """
+    if not table.data:
+        return None
+    name = table.string("spectrum", "jonswap", choices=SPECTRA)
+    spectrum = make_spectrum(name, table.raw("hs"), table.raw("tp"), table.raw("gamma", None),
+                             table.string("normalise", "exact", choices=("exact", "dnv")), key=table.prefix)
+    sea = SeaState(spectrum, table.raw("components", 150), table.raw("direction", 0.0), table.raw("spreading", None),
+                   table.raw("seed", 0), tail=table.raw("tail", 1e-3), key=table.prefix)
+    table.finish()
+    return sea
 
 
 def _water(table: Table, kind: str, duration: float) -> WaterField:
@@ -222,12 +275,24 @@ def _water(table: Table, kind: str, duration: float) -> WaterField:
                                   bounds=table.raw("bounds", None), key=key)
     if kind == "constant":
         return Uniform(table.vector("velocity", 3), key=f"{key}.velocity")
+    if kind == "profile":
+        if table.has("file"):
+            return DepthProfile(file=_string(table, "file"), ends=table.string("ends", "pchip"), key=key)
+        return DepthProfile(table.raw("depths"), table.raw("velocities"), ends=table.string("ends", "pchip"), key=key)
     parts = table.raw("parts")
     if not isinstance(parts, list) or not parts:
         raise ConfigError(f"{key}.parts", f"expected one or more [[{key}.parts]] tables, got {parts!r}")
     fields = []
     for i, data in enumerate(parts):
         part = Table(data, f"{key}.parts[{i}]")
-        fields.append(_water(part, part.string("kind", choices=CURRENT_KINDS[:3]), duration))
+        fields.append(_water(part, part.string("kind", choices=CURRENT_KINDS[:4]), duration))
         part.finish()
     return Sum(fields, key=key)
+
+
+def _string(table: Table, name: str) -> str:
+    """A non-empty string entry (a file name: relative to the directory the command runs in)."""
+    value = table.raw(name)
+    if not isinstance(value, str) or not value.strip():
+        raise ConfigError(table.key(name), f"expected the name of a file, got {value!r}")
+    return value

@@ -12,7 +12,8 @@ from auvtrack.simulation.integrate import METHODS
 __all__ = ["SimulationSettings", "read_simulation", "TOP_KEYS"]
 
 #: Top-level tables; [sweep] is read by :mod:`auvtrack.sweeps` (a single run ignores it).
-TOP_KEYS = ("description", "vehicle", "controller", "reference", "current", "initial", "simulation", "sweep")
+TOP_KEYS = ("description", "vehicle", "controller", "reference", "current", "waves", "initial", "simulation",
+            "sweep")
 
 
 @dataclass(frozen=True)

@@ -31,6 +31,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from auvtrack.dynamics.stages import VelocityCommand, VelocityStage
+from auvtrack.kinematics.products import rotate
+from auvtrack.kinematics.rotations import j1_entries
 from auvtrack.signals import Signal
 from auvtrack.vehicles import torpedo
 from auvtrack.vehicles.remus.allocation import allocate_floats
@@ -78,6 +80,14 @@ class FinVelocityStage(VelocityStage):
         super().__init__(law, model, velocity_gain, fin_force_basis(model))
         self._relative = plant.relative
         self._packed = model.packed
+
+    def water(self, t: float, x: Sequence[float], eta: Sequence[float], nu_r: Sequence[float]) -> tuple:
+        """``(v_c, dv_c/dt)`` of a current that varies in space, as the law knows it, at O, its rate along O's
+        motion over ground ``J1 nu`` (the plant's state: what the plant itself takes, so that the law's water
+        is the plant's when it knows the true water)."""
+        cf, sf, ct, st = math.cos(x[3]), math.sin(x[3]), math.cos(x[4]), math.sin(x[4])
+        R = j1_entries(cf, sf, ct, st, math.cos(x[5]), math.sin(x[5]))
+        return self._current.along(t, x, rotate(R, x[6], x[7], x[8]))
 
     def measured(self, t: float, x: Sequence[float]) -> tuple[Sequence[float], Sequence[float], list[float]]:
         """``(eta, nu_r, n)``: nu_r from nu over ground; n = -hull_forces minus the propeller's roll moment."""

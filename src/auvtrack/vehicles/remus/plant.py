@@ -38,6 +38,7 @@ from auvtrack.dynamics.plant import FORCE_NAMES, stopped
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES
 from auvtrack.kinematics.products import euler_rates, rotate
 from auvtrack.kinematics.rotations import j1_entries
+from auvtrack.ocean.at_vehicle import is_ocean, ocean_columns, ocean_signals
 from auvtrack.signals import ACTUATOR_NAMES, Signal, signals_for
 
 __all__ = ["Remus100Plant"]
@@ -68,7 +69,10 @@ class Remus100Plant:
     model : Remus100
         The published model (its ``current_axes`` sets how the current enters).
     current : Current
-        Sea current over ground, inertial NED, m/s (with its ``rate``).
+        Sea current over ground, inertial NED, m/s (with its ``rate``). One that varies in space
+        (:class:`~auvtrack.ocean.at_vehicle.WaterAtVehicle`: a profile, waves) is evaluated at O with its
+        rate along O's motion, ``dv_c/dt = dv/dt + (dv/dp) J1(eta) nu`` (the water acceleration the
+        model's ``nu_c_dot`` takes).
     initial_velocity : sequence of 6 float
         nu at t = 0: velocity of O **over ground**, body axes, m/s and rad/s.
     initial_actuators : sequence of 3 float
@@ -86,8 +90,9 @@ class Remus100Plant:
         if len(self.initial_velocity) != 6 or len(self.initial_actuators) != 3:
             raise ValueError("initial_velocity needs 6 numbers and initial_actuators 3")
         self.state_names = OUTPUT_NAMES + VELOCITY_NAMES + ("delta_r", "delta_s", "n_rpm")
-        self.signals = _signals(model.current_axes)
+        self.signals = _signals(model.current_axes) + ocean_signals(current)
         self._steady = getattr(current, "velocity", None)
+        self._along = getattr(current, "along", None)  # a current that varies in space
         self._accel = model.acceleration_list
         self._current = model._current
         self._limits = tuple(float(v) for v in model.limits)
@@ -98,15 +103,22 @@ class Remus100Plant:
         """``(pose, initial_velocity, initial_actuators)``, 15 floats."""
         return [float(v) for v in pose] + list(self.initial_velocity) + list(self.initial_actuators)
 
-    def water(self, t: float) -> tuple[tuple[float, ...], tuple[float, ...] | None]:
-        """The inertial current at ``t`` and its rate (None for a steady current), m/s and m/s^2."""
+    def water(self, t: float, x: Sequence[float] | None = None) -> tuple[tuple[float, ...], tuple[float, ...] | None]:
+        """The inertial current at ``t`` (at O of the state ``x``) and its rate along O's motion (None for a
+        steady current), m/s and m/s^2. A current that varies in space needs ``x``."""
         if self._steady is not None:
             return self._steady, None
+        if self._along is not None:
+            if x is None:
+                raise ValueError("a current that varies in space is evaluated at a state x")
+            cf, sf, ct, st = math.cos(x[3]), math.sin(x[3]), math.cos(x[4]), math.sin(x[4])
+            R = j1_entries(cf, sf, ct, st, math.cos(x[5]), math.sin(x[5]))
+            return self._along(t, x, rotate(R, x[6], x[7], x[8]))
         return tuple(self.current(t)), tuple(self.current.rate(t))
 
     def relative(self, t: float, x: Sequence[float]) -> list[float]:
         """The state with nu replaced by ``nu_r = nu - nu_c`` (15 floats): what a velocity law reads."""
-        vc, _ = self.water(t)
+        vc, _ = self.water(t, x)
         (uc, vcb, wc), _ = self._current(x[:6], x[6:12], vc)
         out = list(x)
         out[6] -= uc
@@ -133,7 +145,7 @@ class Remus100Plant:
     def rhs(self, t: float, x: Sequence[float], u: Sequence[float]) -> list[float]:
         """dx/dt (15 floats) for the commands ``u = (delta_r, delta_s, n)`` (rad, rad, rpm)."""
         eta, nu = x[:6], x[6:12]
-        vc, dvc = self.water(t)
+        vc, dvc = self.water(t, x)
         acc = self._accel(eta, nu, self.actual(x), vc, dvc)
         cf, sf, ct, st = math.cos(eta[3]), math.sin(eta[3]), math.cos(eta[4]), math.sin(eta[4])
         R = j1_entries(cf, sf, ct, st, math.cos(eta[5]), math.sin(eta[5]))
@@ -173,4 +185,6 @@ class Remus100Plant:
         data.update({name: actual[:, i] for i, name in enumerate(ACTUATOR_NAMES[:3])})
         commanded = np.clip(inputs[:, :3], -limits, limits)
         data.update({name: commanded[:, i] for i, name in enumerate(ACTUATOR_NAMES[3:])})
+        if is_ocean(self.current):
+            data.update(ocean_columns(self.current, t, states))
         return data
