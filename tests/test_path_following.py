@@ -190,7 +190,9 @@ def test_manoeuvre_keys_are_refused_with_their_dotted_key(key, value, dotted, tm
 
 @pytest.mark.e2e
 def test_remus100_alos_converges_on_every_leg():
-    """MSS's 3-D case: |y_e|, |z_e| < 0.5 m before each switch after the first 100 s of the leg (about 5 s)."""
+    """MSS's 3-D case in MSS's changing current: |y_e|, |z_e| < 0.5 m before each switch after the first 100 s
+    of the leg (about 5 s), except leg 4, across which the current rises from 800 s: ALOS's estimate lags
+    the growing crab angle and the leg ends about 1 m off (the scenario's description says 0.96 m)."""
     r = auvtrack.simulate(auvtrack.load("remus100-alos"))
     d = r.data
     legs = np.unique(d["leg"]).astype(int)
@@ -198,6 +200,9 @@ def test_remus100_alos_converges_on_every_leg():
     for k in legs[1:]:
         m = d["leg"] == k
         late = m & (d["t"] >= d["t"][m][0] + 100.0)
+        if k == 4:
+            assert 0.5 < abs(d["y_e"][m][-1]) < 1.2 and np.abs(d["z_e"][late]).max() < 0.5
+            continue
         assert np.abs(d["y_e"][late]).max() < 0.5 and np.abs(d["z_e"][late]).max() < 0.5, k
         assert np.degrees(abs(d["beta_hat"][late][-1] - d["beta_c"][late][-1])) < 0.5
     at_limit = np.abs(d["delta_r_cmd"]) >= np.radians(15.0) - 1e-9

@@ -20,7 +20,8 @@ and the water's acceleration along the motion, ``dv_c/dt = dv/dt + (dv/dp) p'``,
 enters through the relative form itself (for a neutrally buoyant body the
 Froude-Krylov force of the accelerating water, rho V a_w, balances the rigid-body
 part m a_w, so that nu_r obeys the equation above; a body heavier or lighter
-than the water it displaces would feel (rho V - m) a_w more, left out). The input ``u`` is the thrust command f_cmd (n,), N; for a vehicle
+than the water it displaces would feel (rho V - m) a_w more, left out).
+The input ``u`` is the thrust command f_cmd (n,), N; for a vehicle
 without thrusters it is tau itself (6,), N and N m.
 """
 

@@ -170,7 +170,8 @@ class WaterAtVehicle:
 
 
 def water_at(current: Any, t: float, p: Sequence[float]) -> tuple:
-    """The current's velocity at time t and position p: ``current.at(t, p)`` if it varies in space, else ``current(t)``."""
+    """The current's velocity at time t and position p (m/s, NED): ``current.at(t, p)`` if it varies in space,
+    else ``current(t)``."""
     at = getattr(current, "at", None)
     return at(t, p) if at is not None else current(t)
 
