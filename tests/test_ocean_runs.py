@@ -162,3 +162,40 @@ def test_bad_ocean_settings_are_one_line_naming_the_key(change, key, tmp_path):
     assert done.returncode == 2, done.stdout
     assert done.stderr.strip().startswith(f"error: {path}: {key}"), done.stderr
     assert len(done.stderr.strip().splitlines()) == 1
+
+
+def test_a_saved_waves_run_reads_back_through_plot_and_report(tmp_path):
+    """A run with waves writes vc_*, eta_w and ocean.png; plot and report read it back (the picture inlined)."""
+    out = tmp_path / "run"
+    done = cli("run", "remus100-waves", "--out", out, "--t-final", "6", "--no-video")
+    assert done.returncode == 0, done.stderr
+    header = (out / "trajectory.csv").read_text().splitlines()[0].split(",")
+    assert {"vc_n", "vc_e", "vc_d", "eta_w"} <= set(header)
+    (out / "ocean.png").unlink()
+    assert cli("plot", out).returncode == 0 and (out / "ocean.png").is_file()
+    done = cli("report", out)
+    assert done.returncode == 0, done.stderr
+    assert "the ocean at the vehicle" in (out / "report.html").read_text()
+
+
+@pytest.mark.parametrize("name", ["exercise3-dynamic-profile", "remus100-alos"])
+def test_saved_runs_of_a_profile_and_of_mss_current_read_back(name, tmp_path):
+    """The summary describes the water as a table of its kind; the run reads back with its vc_* columns."""
+    from auvtrack.results.result import Result
+    from auvtrack.results.saved import read_saved
+    from auvtrack.results.tables import jsonable
+
+    result = auvtrack.simulate(auvtrack.load(name).with_simulation(t_final=3.0))
+    result.to_csv(tmp_path / "trajectory.csv")
+    import json
+
+    (tmp_path / "summary.json").write_text(json.dumps(jsonable(result.summary())))
+    back = Result(**read_saved(tmp_path))
+    assert back.settings["current_inertial"]["kind"] == ("profile" if "profile" in name else "changes")
+    np.testing.assert_array_equal(back["vc_n"], result["vc_n"])
+    header = (tmp_path / "trajectory.csv").read_text().splitlines()[0].split(",")
+    keep = [i for i, c in enumerate(header) if c != "vc_e"]
+    lines = (tmp_path / "trajectory.csv").read_text().splitlines()
+    (tmp_path / "trajectory.csv").write_text("\n".join(",".join(r.split(",")[i] for i in keep) for r in lines) + "\n")
+    with pytest.raises(ConfigError, match="column vc_e missing"):
+        read_saved(tmp_path)

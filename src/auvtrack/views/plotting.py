@@ -246,13 +246,16 @@ def figures_for(result: Result) -> dict:
     """``{file name: function Result -> Figure}`` of the PNGs of ``result`` (a dynamic run has more)."""
     from auvtrack.views.dynamic_plots import figures_of
     from auvtrack.views.guidance_plots import guided_kind, manoeuvre_figure, path_following_figure
+    from auvtrack.views.ocean_plots import has_ocean, ocean_figure
 
+    ocean = {"ocean.png": ocean_figure} if has_ocean(result) else {}  # a non-constant ocean: the water it met
     kind = guided_kind(result)
     if kind:  # path following, a manoeuvre: no reference models of setpoints, their own picture
         own = path_following_figure if kind == "path-following" else manoeuvre_figure
-        return {"trajectory.png": trajectory_figure, f"{kind.replace('-', '_')}.png": own, **figures_of(result)}
+        return {"trajectory.png": trajectory_figure, f"{kind.replace('-', '_')}.png": own, **figures_of(result),
+                **ocean}
     base = SETPOINT_FIGURES if is_setpoint(result) else FIGURES
-    return {**base, **figures_of(result)}
+    return {**base, **figures_of(result), **ocean}
 
 
 def has_data(fig: Figure) -> bool:

@@ -210,6 +210,22 @@ def _guided_figures(result: Result) -> list:
     return [_panels_figure(panels, "manoeuvre: heading, rudder and depth (ITTC measures in the table)")]
 
 
+def _ocean_html(result: Result) -> str:
+    """``ocean.png`` inlined (base64) for a run in a non-constant ocean, else nothing."""
+    from auvtrack.views.ocean_plots import has_ocean, ocean_figure
+
+    if not has_ocean(result):
+        return ""
+    import base64
+    import io
+
+    buffer = io.BytesIO()
+    ocean_figure(result).savefig(buffer, format="png")
+    data = base64.b64encode(buffer.getvalue()).decode("ascii")
+    return ('<h2>the ocean at the vehicle (ocean.png)</h2>'
+            f'<img alt="the water the vehicle met" src="data:image/png;base64,{data}">')
+
+
 def report_html(result: Result) -> str:
     """The whole report as one HTML string (Plotly's JavaScript inlined once)."""
     if guided_kind(result):
@@ -232,6 +248,7 @@ def report_html(result: Result) -> str:
         figures.append(_panels_figure(_dynamic_panels(result), f"{what}, and velocities commanded and achieved"))
     parts = [fig.to_html(full_html=False, include_plotlyjs=(i == 0), config={"displaylogo": False})
              for i, fig in enumerate(figures)]
+    parts.append(_ocean_html(result))
     title = html.escape(f"auvtrack: {result.scenario}")
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{title}</title>
