@@ -199,3 +199,19 @@ def test_saved_runs_of_a_profile_and_of_mss_current_read_back(name, tmp_path):
     (tmp_path / "trajectory.csv").write_text("\n".join(",".join(r.split(",")[i] for i in keep) for r in lines) + "\n")
     with pytest.raises(ConfigError, match="column vc_e missing"):
         read_saved(tmp_path)
+
+
+def test_a_sweep_over_wave_seeds_runs_through_simulate(tmp_path):
+    """The compiled kernels refuse a non-constant ocean; the sweep runs through SciPy, each seed its own sea."""
+    import csv
+
+    doc = document("remus100-waves", simulation={"t_final": 8.0})
+    doc["sweep"] = {"vary": {"waves.seed": [1, 2, 1]}}
+    path = tmp_path / "waves-sweep.toml"
+    path.write_text(dumps(doc))
+    done = cli("sweep", path, "--out", tmp_path / "out")
+    assert done.returncode == 0, done.stderr
+    with open(tmp_path / "out" / "runs.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert [r["engine"] for r in rows] == ["scipy"] * 3 and [r["status"] for r in rows] == ["ok"] * 3
+    assert rows[0]["ze_end"] == rows[2]["ze_end"] != rows[1]["ze_end"]  # same seed, same run; another, another
