@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -251,8 +251,9 @@ class KinematicController:
             raise ConfigError("controller.as_printed", "the lecture program's law (J' for J^-1) has no exact rate")
         t = float(t)
         eta_d, deta_d, ddeta_d = self.reference.jet(t)
-        eta, nu_r = np.asarray(eta, dtype=float).tolist(), np.asarray(nu_r, dtype=float).tolist()
-        return self._rate_law().rate(eta, nu_r, eta_d, deta_d, ddeta_d, *water_along(self.current, t, eta, nu_r), t)
+        pose: list[float] = np.asarray(eta, dtype=float).tolist()
+        water: list[float] = np.asarray(nu_r, dtype=float).tolist()
+        return self._rate_law().rate(pose, water, eta_d, deta_d, ddeta_d, *water_along(self.current, t, pose, water), t)
 
     def _rate_law(self):
         """The compiled dynamic law for this law's masks and gains (its rate needs no model: M = I, K_v = 1)."""
@@ -326,7 +327,7 @@ class KinematicController:
         )
 
 
-def water_along(current: Current, t: float, eta: Sequence[float], nu_r: Sequence[float]) -> tuple[tuple, tuple]:
+def water_along(current: Any, t: float, eta: Sequence[float], nu_r: Sequence[float]) -> tuple[tuple, tuple]:
     """``(v_c, dv_c/dt)`` (inertial NED, m/s and m/s^2) the law reads for a vehicle at ``(eta, nu_r)``.
 
     A current of time alone gives ``(current(t), current.rate(t))``; one that varies in space gives its

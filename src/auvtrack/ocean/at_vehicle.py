@@ -60,6 +60,13 @@ def _evaluate(field: Any, t: float, p: Sequence[float]) -> tuple[Vec3, Vec3, Mat
     return field.velocity(t, p), rate, jac
 
 
+def _met(r: Vec3, j: Mat3, a: float, b: float, c: float) -> Vec3:
+    """``r + j (a, b, c)``: the local rate plus the convective one at the velocity (a, b, c), m/s^2."""
+    return (r[0] + j[0][0] * a + j[0][1] * b + j[0][2] * c,
+            r[1] + j[1][0] * a + j[1][1] * b + j[1][2] * c,
+            r[2] + j[2][0] * a + j[2][1] * b + j[2][2] * c)
+
+
 def _seas(field: Any) -> list[SeaState]:
     if isinstance(field, SeaState):
         return [field]
@@ -123,20 +130,14 @@ class WaterAtVehicle:
         """
         self._surface(t, p)
         v, r, j = _evaluate(self.field, t, p)
-        a, b, c = float(p_dot[0]), float(p_dot[1]), float(p_dot[2])
-        return v, (r[0] + j[0][0] * a + j[0][1] * b + j[0][2] * c,
-                   r[1] + j[1][0] * a + j[1][1] * b + j[1][2] * c,
-                   r[2] + j[2][0] * a + j[2][1] * b + j[2][2] * c)
+        return v, _met(r, j, float(p_dot[0]), float(p_dot[1]), float(p_dot[2]))
 
     def along_relative(self, t: float, p: Sequence[float], g: Sequence[float]) -> tuple[Vec3, Vec3]:
         """:meth:`along` for a vehicle moving at ``g`` (m/s, inertial NED) relative to the water:
         ``p_dot = g + v_c`` (the water evaluated once)."""
         self._surface(t, p)
         v, r, j = _evaluate(self.field, t, p)
-        a, b, c = float(g[0]) + v[0], float(g[1]) + v[1], float(g[2]) + v[2]
-        return v, (r[0] + j[0][0] * a + j[0][1] * b + j[0][2] * c,
-                   r[1] + j[1][0] * a + j[1][1] * b + j[1][2] * c,
-                   r[2] + j[2][0] * a + j[2][1] * b + j[2][2] * c)
+        return v, _met(r, j, float(g[0]) + v[0], float(g[1]) + v[1], float(g[2]) + v[2])
 
     def sample(self, t: float, p: Sequence[float]) -> Vec3:
         """The water's velocity at (t, p) without the surface check (the columns of a run), m/s."""
