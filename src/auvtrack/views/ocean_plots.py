@@ -62,7 +62,7 @@ def _current_panel(ax, result: Result) -> None:
     ax.set_xlabel("t (s)")
     ax.set_ylabel("m/s")
     ax.set_title("water velocity at the vehicle (O), NED", fontsize=10, loc="left")
-    ax.legend(fontsize=8, ncol=4, loc="upper right")
+    ax.legend(fontsize=8, ncol=4, loc="lower right", bbox_to_anchor=(1.0, 1.0), frameon=False)  # above the axes
     ax.grid(alpha=0.3)
 
 
