@@ -127,3 +127,12 @@ def test_a_sampled_controller_is_compiled_interval_by_interval_as_solve_sampled(
     table = "actuators" if module is fin_kernel else "thrust"
     assert out["thrust_peak_fraction"] == pytest.approx(max(alone[table]["peak_fraction_of_limit"].values()),
                                                         rel=1e-12)
+
+
+def test_a_law_that_does_not_know_the_current_is_left_to_simulate():
+    """controller.water = "none": the law's feedforward ignores the current the plant is in; the kernels pack one
+    current for both, so they refuse it (the run is made by simulate)."""
+    for name, module in (("exercise3-dynamic", dynamic_kernel), ("remus100-survey", fin_kernel)):
+        text = builtin_text(name).replace("[controller]\n", '[controller]\nwater = "none"\n', 1)
+        assert "controller.water" in module.supports(scenario(text))
+        assert module.supports(scenario(builtin_text(name))) is None

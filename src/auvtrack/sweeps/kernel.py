@@ -80,6 +80,7 @@ def supports(scenario) -> str | None:
 
 def shared_support(scenario) -> str | None:
     """What the kernels need: the spiral or a waypoint path, a covered attitude, a constant current, RK45 or DOP853."""
+    from auvtrack.ocean.at_vehicle import known_water
     from auvtrack.ocean.currents import ConstantCurrent
 
     if type(scenario.reference.path).__name__ not in PATH_CODES:
@@ -88,6 +89,9 @@ def shared_support(scenario) -> str | None:
         return f"attitude {type(scenario.reference.attitude).__name__}"
     if not isinstance(scenario.current, ConstantCurrent):
         return "current not constant"
+    water = getattr(scenario, "water", "true")
+    if known_water(scenario.current, water) is not scenario.current:  # the kernels' law knows the plant's current
+        return f"controller.water = {water!r}"
     if scenario.simulation.method not in METHOD_CODES:
         return f"method {scenario.simulation.method}"
     return None
