@@ -177,9 +177,9 @@ def test_quaternions_equal_j1_of_the_euler_angles(bags, kind):
 
 
 def test_the_columns_of_every_kind_are_all_exported(bags):
-    # The water at O (vc_n, vc_e, vc_d, eta_w: issue 20, a run in a non-constant ocean, here remus100-alos in
-    # MSS's changing current) has no topic yet: export/ is another engineer's (docs/ocean.md, "Left").
-    not_yet = set(OCEAN_NAMES)
+    # the water at O of remus100-alos (MSS's changing current) on /water, as every other column on its topic
+    assert any(set(OCEAN_NAMES[:3]) <= set(data) for _, data, _, _ in bags.values())
+    not_yet: set[str] = set()
     for kind, (folder, data, _, _) in bags.items():
         summary = (folder / "summary.json").read_text()
         covered = {c for topic in topics(data, json.loads(summary)["settings"], summary) for c in topic.columns}

@@ -462,3 +462,17 @@ def test_a_sweeps_folder_holds_one_kind_of_thing_for_run_plot_report_and_animate
     assert "wrote" in capsys.readouterr().out
     assert main(["animate", str(folder)]) == 2
     one_error_line(capsys.readouterr().err, "a sweep's folder has no trajectory", "--sweep-run")
+
+
+def test_a_sweep_over_a_text_key_writes_its_tables_and_figure(tmp_path, capsys):
+    """controller.water = ["true", "none"]: its column is text, which no metric or axis may take (np.issubdtype
+    of pandas' string dtype raised while drawing sweep.png); the runs differ as they should."""
+    text = builtin_text("exercise3-dynamic").replace("t_final = 200.0", "t_final = 5.0")
+    text += '\n[sweep]\n[sweep.vary]\n"controller.water" = ["true", "none"]\n'
+    path = tmp_path / "water.toml"
+    path.write_text(text)
+    code, out, err = sweep_cli(capsys, path, "--out", tmp_path / "w")
+    assert code == 0, err
+    frame = pd.read_parquet(tmp_path / "w" / "runs.parquet").set_index("controller.water")
+    assert (tmp_path / "w" / "sweep.png").is_file()
+    assert frame.loc["true", "position_error_m.final"] < 1e-6 < 1e-2 < frame.loc["none", "position_error_m.final"]

@@ -19,6 +19,8 @@ topic                  type                                 columns of ``traject
 ``/wrench``            ``geometry_msgs/WrenchStamped``     tau_X .. tau_N (``base_link_frd``)
 ``/velocity_command``  ``geometry_msgs/TwistStamped``      u_cmd .. r_cmd (NaN: not actuated)
 ``/ground_velocity``   ``geometry_msgs/Vector3Stamped``    u_g, v_g, w_g
+``/water``             ``geometry_msgs/Vector3Stamped``    vc_n, vc_e, vc_d: the water at O (``map_ned``)
+``/waves``             ``std_msgs/Float64MultiArray``      eta_w: the sea surface's elevation above O, m (waves)
 ``/thrusters``         ``std_msgs/Float64MultiArray``      thrust_1 .. thrust_n
 ``/actuators``         ``std_msgs/Float64MultiArray``      delta_r, delta_s, n_rpm and their commands
 ``/guidance``          ``std_msgs/Float64MultiArray``      y_e, z_e, leg, psi_d, theta_d, beta_hat, ... alpha_c
@@ -121,7 +123,7 @@ def _arrays(data: dict[str, NDArray], ns: list[int]) -> list[Topic]:
     thrusts = tuple(sorted((c for c in data if c.startswith("thrust_")), key=lambda c: int(c[7:])))
     out = []
     for name, columns in (("/errors", ERROR_NAMES), ("/thrusters", thrusts), ("/actuators", ACTUATOR_NAMES),
-                          ("/guidance", GUIDANCE_NAMES)):
+                          ("/guidance", GUIDANCE_NAMES), ("/waves", ("eta_w",))):
         if columns and all(c in data for c in columns):
             label = ",".join(columns)
             out.append(Topic(name, "std_msgs/Float64MultiArray", ns,
@@ -196,6 +198,10 @@ def topics(data: dict[str, NDArray], settings: dict, summary: str) -> list[Topic
         if all(c in data for c in columns):
             out.append(Topic(name, kind, ns, [make(s, BASE_LINK_FRD, row) for s, row in zip(ns, _rows(data, columns))],
                              columns))
+    water = ("vc_n", "vc_e", "vc_d")  # the water at O, inertial: in map_ned, as the pose
+    if all(c in data for c in water):
+        out.append(Topic("/water", "geometry_msgs/Vector3Stamped", ns,
+                         [m.vector3_stamped(s, MAP_NED, row) for s, row in zip(ns, _rows(data, water))], water))
     if "saturated" in data:
         out.append(Topic("/saturated", "std_msgs/Bool", ns, [m.boolean(v != 0.0) for v in data["saturated"].tolist()],
                          ("saturated",)))

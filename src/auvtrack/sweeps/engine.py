@@ -15,7 +15,7 @@ from auvtrack.simulation import interrupts
 from auvtrack.sweeps.executors import InProcess
 from auvtrack.sweeps.runs import ENGINES, run_chunk
 from auvtrack.sweeps.spec import SweepSpec
-from auvtrack.sweeps.store import ChunkStore, fingerprint
+from auvtrack.sweeps.store import ChunkStore, fingerprint, numeric
 
 __all__ = ["SweepRun", "run_sweep", "chunks_of", "default_chunk_size", "check_options", "ok_metrics_only", "identity",
            "spec_from_identity"]
@@ -162,7 +162,7 @@ def ok_metrics_only(frame, spec: SweepSpec):
     keep = {"run", "grid", "sample", "status", "message", "engine", "t_end", "nfev", "steps", "wall_time_s", "xe_end",
             "ye_end", "ze_end",
             *spec.columns()}
-    metrics = [c for c in frame.columns if c not in keep and np.issubdtype(frame[c].dtype, np.number)]
+    metrics = [c for c in frame.columns if c not in keep and numeric(frame[c])]
     bad = frame["status"] != "ok"
     if metrics and bad.any():
         frame = frame.copy()

@@ -16,7 +16,7 @@ import numpy as np
 from auvtrack.simulation import interrupts
 from auvtrack.sweeps.figure import sweep_figure
 from auvtrack.sweeps.spec import SweepSpec
-from auvtrack.sweeps.store import atomic_write
+from auvtrack.sweeps.store import atomic_write, numeric
 
 __all__ = ["metric_columns", "parameter_columns", "sweep_summary", "sweep_figure", "write_outputs", "failure_reasons",
            "reason_counts", "failure_reason"]
@@ -32,13 +32,13 @@ def metric_columns(frame, spec: SweepSpec) -> list[str]:
     """Numeric result columns: the flattened metrics, then ``nfev``."""
     varied = set(spec.columns())
     names = [c for c in frame.columns if c not in _NOT_METRICS and c not in varied and c != "nfev"
-             and np.issubdtype(frame[c].dtype, np.number)]
+             and numeric(frame[c])]
     return names + (["nfev"] if "nfev" in frame.columns else [])
 
 
 def parameter_columns(frame, spec: SweepSpec) -> list[str]:
     """Varied-value columns that are numbers and take more than one value."""
-    return [c for c in spec.columns() if c in frame.columns and np.issubdtype(frame[c].dtype, np.number)
+    return [c for c in spec.columns() if c in frame.columns and numeric(frame[c])
             and frame[c].nunique() > 1]
 
 

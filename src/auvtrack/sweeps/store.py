@@ -30,7 +30,7 @@ from auvtrack.errors import ConfigError
 from auvtrack.results.folder import MARKER, OutputRefused
 from auvtrack.simulation import interrupts
 
-__all__ = ["ChunkStore", "fingerprint", "OWN_FILES", "sweep_folder", "FINGERPRINT_KEY", "REQUIRED_COLUMNS"]
+__all__ = ["ChunkStore", "fingerprint", "OWN_FILES", "sweep_folder", "FINGERPRINT_KEY", "REQUIRED_COLUMNS", "numeric"]
 
 #: Files of a sweep folder that auvtrack writes (and may replace).
 OWN_FILES = ("sweep.json", "chunks", "runs.parquet", "runs.csv", "sweep.png", "summary.json", "report.html")
@@ -265,3 +265,14 @@ class ChunkStore:
             return pd.DataFrame({"run": pd.Series([], dtype="int64")})
         frame = pd.concat(frames, ignore_index=True)
         return frame.drop_duplicates("run", keep="last").sort_values("run", ignore_index=True)
+
+
+def numeric(column) -> bool:
+    """Whether a frame's column holds numbers (not text, not booleans): one that metrics and axes may use.
+
+    pandas' string dtype is no NumPy dtype, so ``np.issubdtype`` cannot be asked of it (a varied string key,
+    ``controller.water``, failed there).
+    """
+    from pandas.api.types import is_bool_dtype, is_numeric_dtype
+
+    return bool(is_numeric_dtype(column.dtype) and not is_bool_dtype(column.dtype))
