@@ -40,7 +40,7 @@ EVERY_RUN = {"/tf", "/odom", "/control_point/pose", "/reference/pose", "/current
 ADDED = {"kinematic": set(), "thrusters": {"/thrusters", "/wrench", "/velocity_command", "/saturated"},
          "fins": {"/actuators", "/wrench", "/velocity_command", "/ground_velocity", "/saturated"},
          "autopilot": {"/actuators", "/wrench", "/ground_velocity"},
-         "path": {"/actuators", "/wrench", "/ground_velocity", "/guidance"}}
+         "path": {"/actuators", "/wrench", "/ground_velocity", "/guidance", "/water"}}  # remus100-alos: MSS's current
 ONCE = {"/reference/path", "/markers", "/summary"}
 HUMBLE = get_typestore(Stores.ROS2_HUMBLE)
 
@@ -104,6 +104,7 @@ VALUES = {
     "/velocity_command": (tuple(f"{n}_cmd" for n in "uvwpqr"),
                           lambda m: _vec(m.twist.linear) + _vec(m.twist.angular)),
     "/ground_velocity": (("u_g", "v_g", "w_g"), lambda m: _vec(m.vector)),
+    "/water": (("vc_n", "vc_e", "vc_d"), lambda m: _vec(m.vector)),
     "/actuators": (("delta_r", "delta_s", "n_rpm", "delta_r_cmd", "delta_s_cmd", "n_rpm_cmd"), lambda m: list(m.data)),
     "/guidance": (("y_e", "z_e", "leg", "psi_d", "theta_d", "beta_hat", "alpha_hat", "beta_c", "alpha_c"),
                   lambda m: list(m.data)),
