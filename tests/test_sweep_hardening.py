@@ -473,6 +473,16 @@ def test_a_sweep_over_a_text_key_writes_its_tables_and_figure(tmp_path, capsys):
     path.write_text(text)
     code, out, err = sweep_cli(capsys, path, "--out", tmp_path / "w")
     assert code == 0, err
-    frame = pd.read_parquet(tmp_path / "w" / "runs.parquet").set_index("controller.water")
+    frame = pd.read_parquet(tmp_path / "w" / "runs.parquet")
     assert (tmp_path / "w" / "sweep.png").is_file()
-    assert frame.loc["true", "position_error_m.final"] < 1e-6 < 1e-2 < frame.loc["none", "position_error_m.final"]
+    errors = frame.set_index("controller.water")["position_error_m.final"]
+    assert errors["true"] < 1e-6 < 1e-2 < errors["none"]
+    # sweep.png: every ok run in each histogram (its log bins span the extremes exactly), the words named
+    from auvtrack.sweeps.figure import sweep_figure
+    from auvtrack.sweeps.outputs import metric_columns, parameter_columns
+
+    spec = parse_sweep(tomllib.loads(text), "water")
+    fig = sweep_figure(frame, spec, metric_columns(frame, spec), parameter_columns(frame, spec))
+    histograms = [ax for ax in fig.get_axes() if ax.patches]
+    assert histograms and all(sum(p.get_height() for p in ax.patches) == 2 for ax in histograms)
+    assert any([t.get_text() for t in ax.get_xticklabels()] == ["true", "none"] for ax in fig.get_axes())

@@ -88,6 +88,18 @@ def chosen_metrics(frame, metrics: list[str], ok: np.ndarray) -> tuple[list[str]
     return chosen[:MAX_METRIC_ROWS], [m for m in constant if m != "nfev"]
 
 
+def _positions(column) -> tuple[np.ndarray, list[str] | None]:
+    """A varied column's values as x positions: the numbers, or for words the index of each distinct value
+    (in order of first appearance) with the words to name them."""
+    from auvtrack.sweeps.store import numeric
+
+    if numeric(column):
+        return column.to_numpy(dtype=float), None
+    words = column.astype(str)
+    names = list(dict.fromkeys(words.tolist()))
+    return words.map({n: float(k) for k, n in enumerate(names)}).to_numpy(dtype=float), names
+
+
 def _log_scale(values: np.ndarray) -> bool:
     v = values[np.isfinite(values) & (values > 0)]
     return v.size > 1 and v.max() / v.min() > 100
@@ -102,7 +114,7 @@ def sweep_figure(frame, spec, metrics: list[str], params: list[str]):
         The sweep's rows (metrics of runs not ok are NaN).
     spec : SweepSpec
     metrics, params : list of str
-        Metric columns and numeric varied columns that take more than one value.
+        Metric columns and varied columns that take more than one value (numbers, or words: categories).
 
     Returns
     -------
@@ -136,6 +148,7 @@ def sweep_figure(frame, spec, metrics: list[str], params: list[str]):
         if log:
             good = good[good > 0]
             bins = np.logspace(np.log10(good.min()), np.log10(good.max()), 30)
+            bins[0], bins[-1] = good.min(), good.max()  # 10**log10(v) may miss v by an ulp: the extremes drop out
             ax.set_xscale("log")
         if good.size:
             ax.hist(good, bins=bins, color="tab:blue")
@@ -144,8 +157,10 @@ def sweep_figure(frame, spec, metrics: list[str], params: list[str]):
         ax.set_title(textwrap.fill(f"{title} ({good.size:,} ok runs)", 40), fontsize=10, fontweight="bold")
         for j, p in enumerate(params):
             ax = fig.add_subplot(rows, cols, i * cols + 2 + j)
-            x = frame[p].to_numpy(dtype=float)
-            ax.scatter(x[drawn], y[drawn], s=8, alpha=0.6, color="tab:blue")
+            x, names = _positions(frame[p])
+            ax.scatter(x[drawn], y[drawn], s=8 if names is None else 30, alpha=0.6, color="tab:blue")
+            if names is not None:  # a key of words: one column of points per value, named
+                ax.set_xticks(range(len(names)), names)
             if log:
                 ax.set_yscale("log")
             trans = blended_transform_factory(ax.transData, ax.transAxes)

@@ -37,9 +37,8 @@ def metric_columns(frame, spec: SweepSpec) -> list[str]:
 
 
 def parameter_columns(frame, spec: SweepSpec) -> list[str]:
-    """Varied-value columns that are numbers and take more than one value."""
-    return [c for c in spec.columns() if c in frame.columns and numeric(frame[c])
-            and frame[c].nunique() > 1]
+    """Varied-value columns that take more than one value: numbers, or words (drawn as categories)."""
+    return [c for c in spec.columns() if c in frame.columns and frame[c].nunique() > 1]
 
 
 def sweep_summary(frame, spec: SweepSpec, *, wall_time: float, made: int, skipped: int, workers: int,
