@@ -226,3 +226,12 @@ def test_a_reference_faster_than_any_vehicle_is_refused_before_the_run():
     text = builtin_text("exercise3-dynamic").replace("omega = 0.1", "omega = 1e6")
     with pytest.raises(ConfigError, match=r"reference: moves at 2e\+06 m/s at t = 0 s, beyond 100 m/s"):
         from_document(tomllib.loads(text), "fast")
+
+
+def test_a_profile_faster_than_the_sea_is_refused_at_its_row():
+    """A profile is a current like the others: its velocities are held to the sea's speed (1e9 m/s at 10 m ran "ok")."""
+    from auvtrack.ocean.profile import DepthProfile
+
+    with pytest.raises(ConfigError, match=r"current.velocities\[1\]: a current of 1e\+09 m/s is beyond any in the sea"):
+        DepthProfile(depths=[0.0, 10.0], velocities=[[0.3, 0.0, 0.0], [0.0, 1e9, 0.0]])
+    assert DepthProfile(depths=[0.0, 10.0], velocities=[[0.3, 0.0, 0.0], [0.0, 0.05, 0.0]]) is not None

@@ -28,6 +28,7 @@ from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
 
 from auvtrack.errors import ConfigError
 from auvtrack.ocean._ppoly import PiecewiseCubic
+from auvtrack.ocean.currents import check_sea_speed
 from auvtrack.ocean.field import Mat3, Vec3
 
 __all__ = ["DepthProfile", "read_profile_csv"]
@@ -181,6 +182,8 @@ class DepthProfile:
             raise ConfigError(
                 vkey, f"velocity {v[rows[0], cols[0]]!r} (row {rows[0]}, column {cols[0]}){where} is not finite"
             )
+        for row, speed in enumerate(np.linalg.norm(v, axis=1).tolist()):  # the sea's speed, as every current kind
+            check_sea_speed(speed, f"{vkey}[{row}]", where)
         steps = np.diff(z)
         if np.any(steps <= 0.0):
             i = int(np.flatnonzero(steps <= 0.0)[0])
