@@ -131,8 +131,12 @@ def clip_to_steady(panel: Panel, t0: float, unit: str, fine: list[tuple[NDArray,
     panel.ylim = rng
     for s, (tf, yf) in zip(panel.series, fine):
         tt, yy = np.concatenate([s.t, tf]), np.concatenate([s.y, yf])
-        off = (yy > rng[1]) | (yy < rng[0])
-        if off.any():
-            i = int(np.argmax(np.where(off, np.abs(yy), -np.inf)))
+        # a curve may leave the range at both edges: mark the farthest point beyond each edge
+        above, below = yy > rng[1], yy < rng[0]
+        if above.any():
+            i = int(np.argmax(np.where(above, yy, -np.inf)))
+            panel.peaks.append(Peak(s.label, float(tt[i]), float(yy[i]), unit, s.color))
+        if below.any():
+            i = int(np.argmin(np.where(below, yy, np.inf)))
             panel.peaks.append(Peak(s.label, float(tt[i]), float(yy[i]), unit, s.color))
     return panel
