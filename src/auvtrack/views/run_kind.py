@@ -107,22 +107,36 @@ def tolerance_level(result: Result, label: str) -> float:
 
 
 def _period(t: NDArray, y: NDArray) -> float | None:
-    """The period of ``y`` (s) when it repeats (autocorrelation above 0.5 at a lag after its first dip)."""
+    """The period of ``y`` (s) when it repeats: the fundamental of its autocorrelation.
+
+    ``y`` is one signal, shape (n,), or several components, shape (n, k), whose
+    autocorrelations are summed (the components of an error, not its norm: the
+    norm of a turning error repeats every half turn). The period is the
+    shortest lag, after the first dip below zero, whose correlation (above 0.5)
+    is within 0.1 of the best there: a sub-period that correlates less than its
+    multiples is not the fundamental.
+    """
     if t.size < 16:
         return None
     dt = float(np.median(np.diff(t)))
-    y = y - y.mean()
+    y = np.asarray(y, dtype=float).reshape(t.size, -1)
+    y = y - y.mean(axis=0)
     if not np.any(y):
         return None
-    spectrum = np.fft.rfft(y, 2 * y.size)
-    corr = np.fft.irfft(spectrum * np.conj(spectrum))[: y.size]
-    corr = corr / corr[0] * y.size / (y.size - np.arange(y.size))
-    usable = corr[: int(0.6 * y.size)]
+    spectrum = np.fft.rfft(y, 2 * t.size, axis=0)
+    corr = np.fft.irfft(spectrum * np.conj(spectrum), axis=0)[: t.size].sum(axis=1)
+    corr = corr / corr[0] * t.size / (t.size - np.arange(t.size))
+    usable = corr[: int(0.6 * t.size)]
     below = np.nonzero(usable < 0)[0]
-    if not below.size:
+    if not below.size or below[0] + 2 >= usable.size:
         return None
-    lag = int(below[0] + np.argmax(usable[below[0]:]))
-    return lag * dt if usable[lag] > 0.5 else None
+    inner = usable[below[0]:]
+    peaks = below[0] + 1 + np.nonzero((inner[1:-1] >= inner[:-2]) & (inner[1:-1] >= inner[2:]))[0]
+    peaks = peaks[usable[peaks] > 0.5] if peaks.size else peaks
+    if not peaks.size:
+        return None
+    best = float(usable[peaks].max())
+    return float(peaks[np.nonzero(usable[peaks] >= best - 0.1)[0][0]] * dt)
 
 
 @dataclass(frozen=True)
@@ -219,7 +233,10 @@ def error_story(result: Result) -> ErrorStory | None:
     else:
         kind = "tolerance" if hi <= TOLERANCE_FACTOR * tol else "steady"
         convergence = end
-    period = _period(t[late], norm[late]) if kind == "steady" else None
+    # the period of the error components after the transient (at most half the run: enough turns to correlate)
+    after = t >= t[0] + min(transient, 0.5 * (end - t[0]))
+    components = np.column_stack([result.data[f"err_{n}"] for n in names])
+    period = _period(t[after], components[after]) if kind == "steady" else None
     others = []
     for other, names_o, unit_o in groups[1:]:
         norm_o = _norm(result, names_o)[late]
