@@ -91,7 +91,9 @@ def path_following_figure(result: Result) -> Figure:
         crab.plot(result.t, np.degrees(result["alpha_hat"]), color="saddlebrown", lw=1.1, ls="--",
                   label="α̂ ALOS estimate")
     steady = result.t > 0.1 * result.t[-1]
-    values = np.degrees(np.concatenate([result["beta_c"][steady], result["alpha_c"][steady]]))
+    drawn = ["beta_c", "alpha_c"] + (["beta_hat"] if ctl.get("law") in ("alos", "alos3d") else []) \
+        + (["alpha_hat"] if three_d else [])
+    values = np.degrees(np.concatenate([result[name][steady] for name in drawn]))  # the estimates too
     lo, hi = float(values.min()), float(values.max())
     pad = max(1.0, 0.15 * (hi - lo))
     crab.set_ylim(lo - pad, hi + pad)
