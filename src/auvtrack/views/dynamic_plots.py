@@ -60,6 +60,7 @@ def actuators_figure(result: Result) -> Figure:
     limits = result.actuator_limits()
     rows = [a for a in _ACTUATORS if a[0] in result.data]
     fig, axes = _stack(len(rows), 1.7)
+    shaded = False
     for ax, (name, cmd, label, unit, k) in zip(axes, rows):
         command = result[cmd] if cmd in result.data else None
         saturated = result.saturated(name)
@@ -71,11 +72,14 @@ def actuators_figure(result: Result) -> Figure:
         for value in (-limits[name], limits[name]):
             ax.axhline(k * value, color="tab:red", ls="--", lw=0.9, zorder=1)  # under a command at the limit
         _shade(ax, t, saturated)
+        shaded = shaded or bool(np.any(saturated))
         ax.set_ylabel(f"{label} ({unit})")
         ax.legend(loc="best", fontsize=8)
         ax.grid(alpha=0.3)
-    return _finish(fig, axes, "actual (wide, pale), command dashed on top; red dashed: limits; shaded: saturated "
-                   "(asked for more than a limit)", f"{result.scenario}: fins and propeller")
+    said = ("shaded: saturated (asked for more than a limit)" if shaded
+            else "never saturated")
+    return _finish(fig, axes, f"actual (wide, pale), command dashed on top; red dashed: limits; {said}",
+                   f"{result.scenario}: fins and propeller")
 
 
 def _no_magnified_noise(ax, *curves) -> None:
@@ -122,8 +126,9 @@ def thrusters_figure(result: Result) -> Figure:
         _shade(ax, t, None if saturated is None else saturated > 0)
         ax.set_ylabel(f"thruster {name[7:]} (N)")
         ax.grid(alpha=0.3)
-    return _finish(fig, axes, "thrust of each thruster; dashed: its limits; shaded: allocation saturated",
-                   f"{result.scenario}: thrusters")
+    shaded = saturated is not None and bool(np.any(saturated > 0))
+    said = "shaded: allocation saturated" if shaded else "the allocation never saturated"
+    return _finish(fig, axes, f"thrust of each thruster; dashed: its limits; {said}", f"{result.scenario}: thrusters")
 
 
 def velocity_tracking_figure(result: Result) -> Figure:
