@@ -129,9 +129,11 @@ def trajectory_figure(result: Result) -> Figure:
     scale = ("true proportions, one scale on all axes" if stretch == 1.0 else
              f"nearly flat motion: depth exaggerated ×{stretch:.2g}, the vertical axis fitted to its depths "
              f"({lo:g} to {hi:g} m)")
-    ax.set_title(f"{result.scenario}{status}: paths, inertial frame (NED, z down)\n" + textwrap.fill(scale, 80))
+    title = f"{result.scenario}{status}: paths, inertial frame (NED, z down)\n" + textwrap.fill(scale, 80)
+    ax.set_title(title)
     ax.legend(loc="upper left", fontsize=9)
-    fig.subplots_adjust(left=0.0, right=0.9, bottom=0.02, top=0.92)
+    # room for the title by its line count (two lines fit under 0.92; a flat run's wrapped scale takes three)
+    fig.subplots_adjust(left=0.0, right=0.9, bottom=0.02, top=min(0.92, 1.0 - 0.04 * (title.count("\n") + 1)))
     return fig
 
 
