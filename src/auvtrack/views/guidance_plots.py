@@ -140,7 +140,7 @@ def _turning_circle(fig: Figure, result: Result, m: dict) -> None:
     if m.get("steady_from_s") is not None:
         steady = result.t >= m["steady_from_s"]
         xc, yc, r = fit_circle(across[steady], along[steady])
-        ax.add_patch(Circle((xc, yc), r, fill=False, ls=":", color="black", lw=1.2))
+        ax.add_patch(Circle((xc, yc), r, fill=False, ls=":", color="black", lw=1.2, zorder=3))  # above the track
         ax.plot([], [], ":", color="black", label=f"steady circle, diameter {2 * r:.1f} m (fit)")
     if m.get("tactical_diameter_m") is not None:  # the turn, and the end of the approach into it
         d = abs(m["tactical_diameter_m"])
