@@ -395,7 +395,8 @@ def test_absurd_magnitudes_are_refused_up_front_and_check_refuses_what_run_refus
 
 def test_the_wall_budget_ends_runs_that_need_far_more_steps_than_planned(sandbox, sketches, capsys):
     cases = {
-        "fast": document(expression_reference("sin(1000000*t)"), "max_step = inf\n"),
+        # 50 m/s at 1000 rad/s: within what a vehicle reaches (a faster reference is refused before the run)
+        "fast": document(expression_reference("0.05*sin(1000*t)"), "max_step = inf\n"),
         "stiff": document(**{"gain = 5.0": "gain = 1e6"}) + "max_step = inf\n",
     }
     for name, text in cases.items():
@@ -405,6 +406,8 @@ def test_the_wall_budget_ends_runs_that_need_far_more_steps_than_planned(sandbox
         s = json.loads((sandbox / name / "summary.json").read_text())
         assert s["status"] == "failed" and "time budget" in s["message"], s["message"]
         assert s["t_end"] < 2.0 and (sandbox / name / "trajectory.csv").is_file()
+    (sandbox / "faster.toml").write_text(document(expression_reference("sin(1000000*t)"), "max_step = inf\n"))
+    run(sandbox, capsys, ["run", "faster.toml", "--out", "faster", "--no-video"], "faster", expect=2)
 
 
 # ------------------------------------------------------------------ 4. saved runs
