@@ -42,7 +42,20 @@ from auvtrack.sweeps._run_numba import (
     _next_interval,
     _take_sample,
 )
-from auvtrack.sweeps._steps_numba import _ERR, _H, _HABS, _MIN, _T, _TNEW, _TS, _combine, _dense, _error_norms
+from auvtrack.sweeps._steps_numba import (
+    _ERR,
+    _H,
+    _HABS,
+    _MIN,
+    _T,
+    _TNEW,
+    _TS,
+    _combine,
+    _dense,
+    _error_norms,
+    first_step,
+    second_step,
+)
 
 __all__ = ["integrate_batch", "integrate_block", "W_SIZE", "FLAG", "KIND"]
 
@@ -92,32 +105,16 @@ def _initial(x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P):
             _hold(0.0, Y, b, ip[b], fp[b], w[b], xb, xb[:0])
     _stage(0.0, Y, K, np.int64(0), ip, fp, P, sf, si, _LIVE, w, xb, kb)  # f(t0, y0)
     for b in range(nb):
-        rtol, atol = fp[b, 60], fp[b, 61]
-        d0 = d1 = 0.0
-        for i in range(nx):
-            scale = atol + abs(Y[i, b]) * rtol
-            d0 += (Y[i, b] / scale) ** 2
-            d1 += (K[0, i, b] / scale) ** 2
-        d0, d1 = math.sqrt(d0 / nx), math.sqrt(d1 / nx)
-        h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
-        h0 = min(h0, sf[_TB, b])  # the interval's length (from t0 = 0)
+        h0, d1 = first_step(Y, K, b, fp[b, 60], fp[b, 61], sf[_TB, b])  # the interval's length (from t0 = 0)
         sf[_H, b] = h0
         sf[_ERR, b] = d1
         for i in range(nx):
             Z[i, b] = Y[i, b] + h0 * K[0, i, b]
     _stage(1.0, Z, K, np.int64(1), ip, fp, P, sf, si, _LIVE, w, xb, kb)  # f(t0 + h0, y0 + h0 f0)
     for b in range(nb):
-        t_final, rtol, atol, max_step, dt = fp[b, 59], fp[b, 60], fp[b, 61], fp[b, 62], fp[b, 63]
-        h0, d1 = sf[_H, b], sf[_ERR, b]
-        d2 = 0.0
-        for i in range(nx):
-            d2 += ((K[1, i, b] - K[0, i, b]) / (atol + abs(Y[i, b]) * rtol)) ** 2
-        d2 = math.sqrt(d2 / nx) / h0
-        if d1 <= 1e-15 and d2 <= 1e-15:
-            h1 = max(1e-6, h0 * 1e-3)
-        else:
-            h1 = (0.01 / max(d1, d2)) ** (1.0 / (err_order + 1))
-        sf[_HABS, b] = min(100 * h0, h1, sf[_TB, b], max_step)
+        t_final, dt = fp[b, 59], fp[b, 63]
+        sf[_HABS, b] = second_step(Y, K, b, fp[b, 60], fp[b, 61], sf[_TB, b], fp[b, 62], sf[_H, b], sf[_ERR, b],
+                                   err_order)
         sf[_H, b] = 0.0
         si[_REJ, b] = 0
         si[_NFEV, b] = 2 if fp[b, HOLD] == 0.0 else 3  # and the controller's sample (solve_sampled's count)

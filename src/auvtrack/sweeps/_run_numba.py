@@ -20,7 +20,7 @@ from auvtrack.sweeps._dynamic_numba import control as dynamic_control
 from auvtrack.sweeps._fin_numba import actuator_fraction, fin_rhs
 from auvtrack.sweeps._fin_numba import control as fin_control
 from auvtrack.sweeps._kernel_numba import _sample
-from auvtrack.sweeps._steps_numba import _HABS, _T
+from auvtrack.sweeps._steps_numba import _HABS, _T, first_step, second_step
 
 #: ip[KIND]: 0 kinematic, 1 dynamic (thrusters), 2 a vehicle steered by fins.
 KIND = 26
@@ -93,25 +93,9 @@ def _next_interval(b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb):
     _hold(t, Y, b, ip, fp, w, xb, xb[:0])
     _eval(t, Y, b, ip, fp, w, K, 0, xb, kb)  # f0
     interval = abs(sf[_TB, b] - t)
-    d0 = d1 = 0.0
-    for i in range(nx):
-        scale = atol + abs(Y[i, b]) * rtol
-        d0 += (Y[i, b] / scale) ** 2
-        d1 += (K[0, i, b] / scale) ** 2
-    d0, d1 = math.sqrt(d0 / nx), math.sqrt(d1 / nx)
-    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
-    h0 = min(h0, interval)
+    h0, d1 = first_step(Y, K, b, rtol, atol, interval)
     for i in range(nx):
         Z[i, b] = Y[i, b] + h0 * K[0, i, b]
     _eval(t + h0, Z, b, ip, fp, w, K, 1, xb, kb)  # f1
-    d2 = 0.0
-    for i in range(nx):
-        d2 += ((K[1, i, b] - K[0, i, b]) / (atol + abs(Y[i, b]) * rtol)) ** 2
-    d2 = math.sqrt(d2 / nx) / h0
-    err_order = 4 if method == 0 else 7
-    if d1 <= 1e-15 and d2 <= 1e-15:
-        h1 = max(1e-6, h0 * 1e-3)
-    else:
-        h1 = (0.01 / max(d1, d2)) ** (1.0 / (err_order + 1))
-    sf[_HABS, b] = min(100 * h0, h1, interval, max_step)
+    sf[_HABS, b] = second_step(Y, K, b, rtol, atol, interval, max_step, h0, d1, 4 if method == 0 else 7)
     si[_NFEV, b] += 3  # f0, f1 and the controller's sample

@@ -81,3 +81,34 @@ def _error_norms(method, K, Y, YN, rkE, dE3, dE5, ns, fp, sf, Z):
             sf[_ERR, b] = 0.0
         else:
             sf[_ERR, b] = abs(sf[_H, b]) * e5s / math.sqrt((e5s + 0.01 * e3s) * nx)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def first_step(Y, K, b, rtol, atol, interval):
+    """SciPy's ``select_initial_step``, its first half, for run b: ``(h0, d1, Z state)`` from y0 = Y[:, b] and
+    f0 = K[0, :, b] over an interval of ``interval`` s; returns h0 and d1 (the norm of f0)."""
+    nx = Y.shape[0]
+    d0 = d1 = 0.0
+    for i in range(nx):
+        scale = atol + abs(Y[i, b]) * rtol
+        d0 += (Y[i, b] / scale) ** 2
+        d1 += (K[0, i, b] / scale) ** 2
+    d0, d1 = math.sqrt(d0 / nx), math.sqrt(d1 / nx)
+    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    return min(h0, interval), d1
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def second_step(Y, K, b, rtol, atol, interval, max_step, h0, d1, err_order):
+    """SciPy's ``select_initial_step``, its second half: |h| of the first step from f1 = K[1, :, b] at
+    y0 + h0 f0 (``min(100 h0, h1, interval, max_step)``)."""
+    nx = Y.shape[0]
+    d2 = 0.0
+    for i in range(nx):
+        d2 += ((K[1, i, b] - K[0, i, b]) / (atol + abs(Y[i, b]) * rtol)) ** 2
+    d2 = math.sqrt(d2 / nx) / h0
+    if d1 <= 1e-15 and d2 <= 1e-15:
+        h1 = max(1e-6, h0 * 1e-3)
+    else:
+        h1 = (0.01 / max(d1, d2)) ** (1.0 / (err_order + 1))
+    return min(100 * h0, h1, interval, max_step)
