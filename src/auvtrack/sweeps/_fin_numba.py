@@ -98,7 +98,7 @@ def fin_rhs(t, x, ip, fp, out, row, w):
     a2 = min(fp[lim + 2], max(-fp[lim + 2], x[14]))
     phi, theta, psi = x[3], x[4], x[5]
     u, v, ww, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
-    acc = torpedo.acceleration(fp, o, x[0], x[1], x[2], phi, theta, psi, u, v, ww, p, q, r, a0, a1, a2,
+    acc = torpedo.acceleration(fp, o, phi, theta, psi, u, v, ww, p, q, r, a0, a1, a2,
                                fp[9], fp[10], fp[11], 0.0, 0.0, 0.0)
     cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
     R = j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi))

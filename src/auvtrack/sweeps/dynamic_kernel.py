@@ -19,6 +19,8 @@ allocator would solve a QP there) stops with status 4 and is re-made by
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from auvtrack.kinematics.thrusters import time_constants
@@ -35,31 +37,47 @@ from auvtrack.sweeps.kernel import (
     shared_support,
 )
 
-__all__ = ["supports", "pack", "set_gain", "rhs", "warm", "SLOTS", "OUTPUTS", "available", "integrate_batch",
-           "row_metrics"]
+__all__ = ["supports", "cascade_loop", "pack", "set_gain", "rhs", "warm", "SLOTS", "OUTPUTS", "available",
+           "integrate_batch", "row_metrics"]
 
 #: Where :mod:`.bulk` writes a varied key's components: ``("x0" or "fp", first index)``.
 SLOTS = {"current.velocity": ("fp", 9), "initial.position": ("x0", 0), "initial.attitude": ("x0", 3)}
 KIND_DYNAMIC = 1
 
 
+def cascade_loop(scenario) -> tuple[str | None, Any]:
+    """``(why, loop)``: why no compiled dynamic kernel can make this scenario (None when one may), and its loop.
+
+    What the dynamic kernels (thrusters, and fins in :mod:`.fin_kernel`) share: the kinematic law with
+    dynamics, :func:`~auvtrack.sweeps.kernel.shared_support`, E's position controlled (x, y, z: the angles'
+    reference would need its second derivative), a continuous or sampled controller.
+    """
+    from auvtrack.scenario.kinematic import Scenario
+
+    if not isinstance(scenario, Scenario):
+        return f"{type(scenario).__name__}: not the kinematic law (an autopilot)", None
+    if scenario.dynamics is None:
+        return "no dynamics", None
+    why = shared_support(scenario)
+    if why:
+        return why, None
+    if any(scenario.actuation.he[3:]) or not all(scenario.actuation.he[:3]):
+        return "controlled outputs other than x, y, z", None
+    loop = scenario.closed_loop()
+    if loop.driver not in ("continuous", "sampled"):
+        return f"loop of {type(loop.plant).__name__}, {loop.driver}", None
+    return None, loop
+
+
 def supports(scenario) -> str | None:
     """Why the compiled dynamic path cannot make this scenario, or None when it can."""
     from auvtrack.dynamics.plant import DynamicPlant
     from auvtrack.dynamics.stages import AllocationStage, VelocityStage
-    from auvtrack.scenario.kinematic import Scenario
 
-    if not isinstance(scenario, Scenario):
-        return f"{type(scenario).__name__}: not the kinematic law (an autopilot)"
-    if scenario.dynamics is None:
-        return "no dynamics"
-    why = shared_support(scenario)
+    why, loop = cascade_loop(scenario)
     if why:
         return why
-    if any(scenario.actuation.he[3:]) or not all(scenario.actuation.he[:3]):
-        return "controlled outputs other than x, y, z"
-    loop = scenario.closed_loop()
-    if loop.driver not in ("continuous", "sampled") or not isinstance(loop.plant, DynamicPlant):
+    if not isinstance(loop.plant, DynamicPlant):
         return f"loop of {type(loop.plant).__name__}, {loop.driver}"
     if [type(s) for s in loop.stages] != [VelocityStage, AllocationStage]:
         return "stages other than velocity law and allocation"
@@ -119,7 +137,8 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def set_gain(scenario, fp: np.ndarray, gain: np.ndarray) -> None:
-    """Write one gain per run (shape (n,), 1/s) into packed ``fp`` (n, N_FP), with the max_step it implies."""
+    """Write one gain per run (shape (n,), 1/s) into packed ``fp`` (n, width) of either dynamic kernel, with the
+    max_step it implies (``1 / max(gain, K_v)``)."""
     fp[:, 0:len(scenario.actuation.controlled)] = gain[:, None]
     if scenario.simulation.max_step is None:
         fp[:, 62] = 1.0 / np.maximum(gain, max(scenario.dynamics.velocity_gain))

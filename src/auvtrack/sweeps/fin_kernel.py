@@ -22,6 +22,7 @@ import numpy as np
 from auvtrack.dynamics import velocity_law
 from auvtrack.sweeps import _fin_numba as layout
 from auvtrack.sweeps._dynamic_numba import HOLD
+from auvtrack.sweeps.dynamic_kernel import SLOTS, cascade_loop, set_gain
 from auvtrack.sweeps.kernel import (
     ATTITUDE_CODES,
     N_IP,
@@ -30,36 +31,24 @@ from auvtrack.sweeps.kernel import (
     integrate_batch,
     pack_path,
     pack_simulation,
-    shared_support,
 )
 from auvtrack.sweeps.kernel import row_metrics as _row_metrics
 
 __all__ = ["supports", "pack", "set_gain", "finish", "rhs", "warm", "row_metrics", "SLOTS", "OUTPUTS", "available",
            "integrate_batch"]
 
-#: Where :mod:`.bulk` writes a varied key's components: ``("x0" or "fp", first index)``; :func:`finish` then
-#: makes the initial velocity and actuators that follow from them.
-SLOTS = {"current.velocity": ("fp", 9), "initial.position": ("x0", 0), "initial.attitude": ("x0", 3)}
 KIND_FINS = 2
 
 
 def supports(scenario) -> str | None:
     """Why the compiled fin path cannot make this scenario, or None when it can."""
-    from auvtrack.scenario.kinematic import Scenario
     from auvtrack.vehicles import torpedo
 
-    if not isinstance(scenario, Scenario):
-        return f"{type(scenario).__name__}: not the kinematic law (an autopilot)"
-    if scenario.dynamics is None or not scenario.dynamics.fins:
-        return "not a vehicle steered by fins"
-    why = shared_support(scenario)
+    why, loop = cascade_loop(scenario)
     if why:
         return why
-    if any(scenario.actuation.he[3:]) or not all(scenario.actuation.he[:3]):
-        return "controlled outputs other than x, y, z"
-    loop = scenario.closed_loop()
-    if loop.driver not in ("continuous", "sampled") or len(loop.stages) != 2:
-        return f"loop of {type(loop.plant).__name__}, {loop.driver}"
+    if not scenario.dynamics.fins or len(loop.stages) != 2:
+        return "not a vehicle steered by fins"
     model = getattr(loop.plant, "model", None)
     packed = getattr(model, "packed", None)
     if packed is None or len(packed) != torpedo.SIZE:
@@ -94,15 +83,9 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return np.array(loop.initial_state(scenario.initial_pose), dtype=float), ip, fp
 
 
-def set_gain(scenario, fp: np.ndarray, gain: np.ndarray) -> None:
-    """Write one gain per run (shape (n,), 1/s) into packed ``fp`` (n, width), with the max_step it implies."""
-    fp[:, 0:len(scenario.actuation.controlled)] = gain[:, None]
-    if scenario.simulation.max_step is None:
-        fp[:, 62] = 1.0 / np.maximum(gain, max(scenario.dynamics.velocity_gain))
-
-
 def finish(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> None:
-    """Each run's initial velocity over ground and actuators from its pose, current and law (in place, (n, 15))."""
+    """After :mod:`.bulk` writes the varied values into :data:`SLOTS` (the dynamic kernel's): each run's initial
+    velocity over ground and actuators from its pose, current and law (in place, (n, 15))."""
     from auvtrack.sweeps._integrator_numba import W_SIZE
 
     w = np.zeros(W_SIZE)

@@ -16,7 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 from auvtrack.kinematics.rotations import skew
 from auvtrack.vehicles.forces import restoring
 
-__all__ = ["rigid_body_mass", "coriolis_from_mass", "restoring_forces", "restoring_entries"]
+__all__ = ["rigid_body_mass", "coriolis_from_mass", "restoring_forces", "restoring_entries", "restoring_numbers"]
 
 
 def rigid_body_mass(mass: float, inertia_cg: ArrayLike, r_g: ArrayLike) -> NDArray:
@@ -99,8 +99,13 @@ def restoring_entries(phi: float, theta: float, weight: float, buoyancy: float,
 
     The statement :func:`auvtrack.vehicles.forces.restoring` (compiled), on this body's numbers.
     """
-    xg, yg, zg = r_g
-    xb, yb, zb = r_b
+    return restoring(*restoring_numbers(weight, buoyancy, r_g, r_b), math.cos(phi), math.sin(phi), math.cos(theta),
+                     math.sin(theta))
+
+
+def restoring_numbers(weight: float, buoyancy: float, r_g: tuple[float, float, float],
+                      r_b: tuple[float, float, float]) -> tuple[float, float, float, float]:
+    """``(W - B, W r_g - B r_b)``: the numbers g(eta) is made of (:func:`auvtrack.vehicles.forces.restoring`)."""
+    (xg, yg, zg), (xb, yb, zb) = r_g, r_b
     w, b = weight, buoyancy
-    return restoring(w - b, xg * w - xb * b, yg * w - yb * b, zg * w - zb * b, math.cos(phi), math.sin(phi),
-                     math.cos(theta), math.sin(theta))
+    return w - b, xg * w - xb * b, yg * w - yb * b, zg * w - zb * b

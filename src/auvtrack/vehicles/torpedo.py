@@ -29,6 +29,7 @@ from auvtrack.kinematics import products, rotations
 from auvtrack.simulation.compiled import called, statement
 from auvtrack.vehicles import fins, hull, propeller
 from auvtrack.vehicles.forces import _times, quadratic, restoring
+from auvtrack.vehicles.rigid_body import restoring_numbers
 
 __all__ = ["pack", "water", "hull_forces", "propeller_forces", "actuator_forces", "acceleration", "allocate",
            "SIZE", "LIMITS", "INV_LAG", "RUDDER_X", "PLANES_X"]
@@ -63,9 +64,8 @@ def pack(model) -> NDArray:
     p[RHO:STRIPS + 1] = (model.rho, model.diameter, model.wing_area, model.cd0, cross._k, cross.half_length,
                          cross.dx, cross.strips)
     p[DAMPING:DAMPING + 6] = model.linear_damping
-    (xg, yg, zg), (xb, yb, zb) = model.r_g.tolist(), model.r_b.tolist()
-    w, b = model.weight, model.buoyancy
-    p[DW:DW + 4] = (w - b, xg * w - xb * b, yg * w - yb * b, zg * w - zb * b)  # restoring_entries' numbers
+    p[DW:DW + 4] = restoring_numbers(model.weight, model.buoyancy, tuple(model.r_g.tolist()),
+                                     tuple(model.r_b.tolist()))
     p[RUDDER_GAIN:PLANES_X + 1] = (model.rudder.gain, model.rudder.x, model.stern_planes.gain, model.stern_planes.x)
     p[LIMITS:LIMITS + 3] = model.limits
     pr = model.propeller
@@ -147,10 +147,10 @@ def actuator_forces(P, o, u, v, w, ur, vr, wr, c0, c1, c2):
 
 
 @called
-def acceleration(P, o, x, y, z, phi, theta, psi, u, v, w, p, q, r, c0, c1, c2, vx, vy, vz, ax, ay, az):
+def acceleration(P, o, phi, theta, psi, u, v, w, p, q, r, c0, c1, c2, vx, vy, vz, ax, ay, az):
     """``nu_dot = nu_c_dot + M^-1 (tau_act + hull_forces)`` of O over ground, a 6-tuple (m/s^2, rad/s^2).
 
-    Pose (m, rad) and velocity over ground (m/s, rad/s) of O; actual actuator positions (rad, rad, rpm,
+    Attitude (rad) and velocity over ground (m/s, rad/s) of O; actual actuator positions (rad, rad, rpm,
     clipped here); the inertial current (m/s) and its rate (m/s^2).
     """
     uc, vc, wc, a0, a1, a2 = water(P, o, phi, theta, psi, p, q, r, vx, vy, vz, ax, ay, az)

@@ -299,9 +299,9 @@ class Remus100:
         """:meth:`acceleration` on sequences of floats, returning a list of 6 floats: the fast path."""
         vx, vy, vz = (0.0, 0.0, 0.0) if current is None else (float(v) for v in current)
         ax, ay, az = (0.0, 0.0, 0.0) if current_rate is None else (float(v) for v in current_rate)
-        x, y, z, phi, theta, psi = (float(v) for v in eta)
+        phi, theta, psi = float(eta[3]), float(eta[4]), float(eta[5])
         u, v, w, p, q, r = (float(v) for v in nu)
-        return list(torpedo.acceleration(self.packed, 0, x, y, z, phi, theta, psi, u, v, w, p, q, r,
+        return list(torpedo.acceleration(self.packed, 0, phi, theta, psi, u, v, w, p, q, r,
                                          float(controls[0]), float(controls[1]), float(controls[2]),
                                          vx, vy, vz, ax, ay, az))
 
