@@ -30,3 +30,23 @@ class NotRealizableError(ConfigError):
 
 class SimulationFailed(AuvtrackError):
     """Raised inside the integration to stop it (gimbal lock, singular law)."""
+
+
+class EvaluationError(ValueError):
+    """An expression cannot be evaluated at some time: out of its domain, complex, or overflowing.
+
+    Attributes
+    ----------
+    key : str
+        The setting whose expression failed.
+    t : float
+        The time, s.
+    why : str
+        ``cannot be evaluated at t = ...: reason``.
+    """
+
+    def __init__(self, key: str, t: float, exc: Exception):
+        reason = "its value is complex" if isinstance(exc, TypeError) else str(exc)
+        self.key, self.t = key, t
+        self.why = f"cannot be evaluated at t = {t:g}: {reason}"
+        super().__init__(f"{key}: {self.why}")

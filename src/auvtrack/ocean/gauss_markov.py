@@ -37,7 +37,6 @@ from typing import Any
 
 import numpy as np
 from scipy.interpolate import CubicSpline, PchipInterpolator
-from scipy.signal import lfilter
 
 from auvtrack.errors import ConfigError
 from auvtrack.ocean._ppoly import PiecewiseCubic
@@ -77,6 +76,8 @@ def realise_gauss_markov(sigma: float, time_constant: float, h: float, n: int, r
     x0 = sigma * draws[0]
     if n == 1:
         return np.array([x0])
+    from scipy.signal import lfilter  # scipy.signal (and scipy.stats with it) only for a run that draws a gust
+
     # x_j = a x_{j-1} + b n_{j-1}, j >= 1: a first-order recursive filter whose state starts at a x_0.
     rest, _ = lfilter([1.0], [1.0, -a], b * draws[1:], zi=[a * x0])
     return np.concatenate(([x0], rest))

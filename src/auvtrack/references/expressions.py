@@ -20,7 +20,7 @@ from typing import Any, NoReturn
 import numpy as np
 import sympy as sp
 
-from auvtrack.errors import ConfigError
+from auvtrack.errors import ConfigError, EvaluationError
 
 __all__ = ["T", "FUNCTIONS", "parse", "CompiledVector", "EvaluationError", "MAX_LENGTH"]
 
@@ -287,23 +287,3 @@ class CompiledVector:
                     order = i // self.size
                     what = ("value", "first derivative", "second derivative")[order]
                     raise ConfigError(keys[i % self.size], f"{what} is not finite at t = {t:g}")
-
-
-class EvaluationError(ValueError):
-    """An expression cannot be evaluated at some time: out of its domain, complex, or overflowing.
-
-    Attributes
-    ----------
-    key : str
-        The setting whose expression failed.
-    t : float
-        The time, s.
-    why : str
-        ``cannot be evaluated at t = ...: reason``.
-    """
-
-    def __init__(self, key: str, t: float, exc: Exception):
-        reason = "its value is complex" if isinstance(exc, TypeError) else str(exc)
-        self.key, self.t = key, t
-        self.why = f"cannot be evaluated at t = {t:g}: {reason}"
-        super().__init__(f"{key}: {self.why}")

@@ -25,7 +25,6 @@ from auvtrack.references import LectureProgramSpiral, Reference
 from auvtrack.references.catalog import ATTITUDES as ATTITUDE_KINDS
 from auvtrack.references.catalog import PATHS as PATH_KINDS
 from auvtrack.references.catalog import REQUIRED, Kind
-from auvtrack.references.expressions import CONSTANTS, FUNCTIONS, parse
 from auvtrack.scenario.schema import Table
 
 __all__ = ["vehicle_analysis", "read_vehicle", "read_thrusters", "read_parameters", "read_reference", "read_current",
@@ -136,6 +135,8 @@ def read_parameters(ref: Table) -> dict[str, float]:
     table = ref.table("parameters")
     out = {}
     for key in list(table.data):
+        from auvtrack.references.expressions import CONSTANTS, FUNCTIONS  # SymPy, only for a file that uses it
+
         if not key.isidentifier() or key == "t" or key in FUNCTIONS or key in CONSTANTS:
             raise ConfigError(table.key(key), "a parameter name must be an identifier other than t, "
                               "the function names and pi, e")
@@ -155,6 +156,8 @@ def _build(kind: Kind, table: Table, parameters: dict):
         elif key.kind == "number":
             value = table.number(key.name, *fallback)
         elif key.kind == "expression":
+            from auvtrack.references.expressions import parse  # SymPy, only for a file that uses it
+
             value = parse(table.raw(key.name, *fallback), table.key(key.name), parameters)
         else:
             value = table.raw(key.name, *fallback)
@@ -220,6 +223,8 @@ def read_current(cur: Table, parameters: dict, duration: float = 200.0, waves: S
                 return steady
             field = Uniform(steady.velocity, key="current.velocity")
         else:
+            from auvtrack.references.expressions import parse  # SymPy, only for a file that uses it
+
             exprs = [parse(v, f"current.velocity[{i}]", parameters) for i, v in enumerate(raw)]
             if waves is None:
                 return ExpressionCurrent(exprs, raw)

@@ -13,9 +13,8 @@ from typing import Any
 
 import numpy as np
 
-from auvtrack.errors import SimulationFailed
+from auvtrack.errors import EvaluationError, SimulationFailed
 from auvtrack.kinematics.actuation import OUTPUT_NAMES
-from auvtrack.references.expressions import EvaluationError
 from auvtrack.results.result import Result
 from auvtrack.scenario.fin_base import FinScenario
 from auvtrack.scenario.reader import Scenario
