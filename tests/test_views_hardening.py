@@ -30,6 +30,9 @@ from auvtrack.views.plotting import errors_figure, figures_for, flat_box, has_da
 from auvtrack.views.run_kind import error_story
 from clitools import cli
 
+#: One worker makes the module's saved runs (its fixtures): xdist would otherwise make them on both.
+pytestmark = pytest.mark.xdist_group("views-hardening")
+
 
 def _document(name: str, **tables) -> dict:
     doc = tomllib.loads(builtin_text(name))
