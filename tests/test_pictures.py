@@ -106,6 +106,33 @@ def test_velocities_figure_scales_to_the_steady_motion_and_marks_the_peak(short_
     assert "no velocity or thrust limits" in fig.texts[0].get_text()
 
 
+@pytest.mark.parametrize("name", ["exercise2", "exercise3"])
+def test_the_off_scale_box_is_drawn_where_it_hides_no_curve(run_scenario, name):
+    """Its box, as rendered (not as its placement estimates it), holds at most 1 % of any curve's samples
+    (none where a free place exists: exercise2). Before, it held a quarter of exercise2's v line, 7 to 10 %
+    of exercise3's r and u (their first 20 s)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    fig = velocities_figure(run_scenario(name))
+    FigureCanvasAgg(fig).draw()
+    renderer = fig.canvas.get_renderer()
+    boxes = 0
+    for ax in fig.axes:
+        for text in ax.texts:
+            if "off scale" not in text.get_text():
+                continue
+            boxes += 1
+            box = text.get_bbox_patch().get_window_extent(renderer)
+            for line in ax.get_lines():
+                if line.get_marker() not in ("None", "", None):  # the peaks' triangles on the edge
+                    continue
+                xy = ax.transData.transform(np.column_stack([line.get_xdata(), line.get_ydata()]))
+                inside = ((xy[:, 0] > box.x0) & (xy[:, 0] < box.x1) & (xy[:, 1] > box.y0) & (xy[:, 1] < box.y1))
+                limit = 0 if name == "exercise2" else 0.01 * len(xy)
+                assert inside.sum() <= limit, f"{name}: the box over {line.get_label()!r}: {line.get_xdata()[inside]}"
+    assert boxes >= 2
+
+
 def test_free_angles_are_continuous_degrees(short_run):
     fig = velocities_figure(short_run)
     ax = [a for a in fig.axes if "uncontrolled angles" in a.get_title(loc="left")][0]

@@ -171,9 +171,48 @@ def _mark_peaks(ax, panel: Panel) -> None:
     lines = [f"{'▲' if p.y > hi else '▼'} {p.label} reaches {p.y:.3g} {p.unit} at t = {p.t:.2g} s"
              for p in panel.peaks]
     top = sum(p.y > hi for p in panel.peaks) >= len(panel.peaks) / 2
-    ax.text(0.08, 0.95 if top else 0.05, "off scale (the law has no limits):\n"
-            + "\n".join(lines), transform=ax.transAxes, fontsize=8, va="top" if top else "bottom", ha="left",
+    text = "off scale (the law has no limits):\n" + "\n".join(lines)
+    x, y, va = _free_place(ax, panel, text, top)
+    ax.text(x, y, text, transform=ax.transAxes, fontsize=8, va=va, ha="left",
             bbox=dict(boxstyle="round,pad=0.3", fc="white", ec="0.4", alpha=0.92), zorder=6)
+
+
+def _free_place(ax, panel: Panel, text: str, top: bool) -> tuple[float, float, str]:
+    """Where a text box of 8-point ``text`` covers the fewest of the panel's samples: ``(x, y, va)``, axes fraction.
+
+    Candidates: ten columns (left of the legend's upper-right corner) by top, middle and bottom;
+    on a tie the side of most peaks (``top``), then the left. The box's size is estimated from its
+    characters (0.55 em wide, 1.4 em a line, plus its padding) on the axes' present size.
+    """
+    fig = ax.figure
+    box = ax.get_position()
+    width_px, height_px = box.width * fig.get_figwidth() * fig.dpi, box.height * fig.get_figheight() * fig.dpi
+    em = 8.0 * fig.dpi / 72.0
+    rows = text.split("\n")
+    w = (0.55 * em * max(len(r) for r in rows) + 1.2 * em) / width_px
+    h = (1.4 * em * len(rows) + 1.6 * em) / height_px
+    ax.get_xlim()  # the autoscaled limits applied (Matplotlib defers them)
+    to_axes = ax.transData + ax.transAxes.inverted()
+    points = [to_axes.transform(np.column_stack([s.t, s.y])[:: max(1, len(s.t) // 2000)]) for s in panel.series]
+    cloud = np.concatenate(points) if points else np.empty((0, 2))
+    cloud = cloud[np.isfinite(cloud).all(axis=1)]
+    rows_y = [(0.95, "top", 0.95 - h), (0.5, "center", 0.5 - h / 2), (0.05, "bottom", 0.05)]
+    if not top:
+        rows_y = rows_y[::-1]
+    corner = 0.92 - 0.07 * min(len(panel.series), 5)  # where the legend's upper-right corner begins (ncol <= 5)
+    best: tuple[int, float, float, str] | None = None
+    for y, va, bottom in rows_y:
+        for x in (0.08, 0.14, 0.2, 0.26, 0.32, 0.38, 0.44, 0.5, 0.56, 0.62):
+            if va == "top" and x + w > corner:
+                continue
+            inside = ((cloud[:, 0] >= x) & (cloud[:, 0] <= x + w) & (cloud[:, 1] >= bottom)
+                      & (cloud[:, 1] <= bottom + h))
+            count = int(inside.sum())
+            if best is None or count < best[0]:
+                best = (count, x, y, va)
+    if best is None:
+        return 0.08, (0.95 if top else 0.05), ("top" if top else "bottom")
+    return best[1], best[2], best[3]
 
 
 def _panel_figure(panels: list[Panel], title: str, subtitle: str = "") -> Figure:
