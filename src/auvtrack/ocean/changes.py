@@ -34,7 +34,7 @@ from auvtrack.errors import ConfigError
 from auvtrack.ocean.currents import check_sea_speed
 from auvtrack.ocean.field import Mat3, Vec3, finite
 
-__all__ = ["ChangingCurrent", "approach"]
+__all__ = ["ChangingCurrent", "approach", "changing_at", "current_of"]
 
 _ZERO33: Mat3 = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
 
@@ -61,6 +61,22 @@ def approach(t: float, start: float, target: float, rate: float, t0: float) -> t
         return start, 0.0
     e = math.exp(-rate * (t - t0))
     return target + (start - target) * e, -rate * (start - target) * e
+
+
+def current_of(v: float, dv: float, b: float, db: float, vertical: float) -> tuple[float, ...]:
+    """The velocity (m/s) and its time derivative (m/s^2), inertial NED, of a current of speed V = ``v`` (m/s)
+    towards b (rad, from north, clockwise), with their rates ``dv``, ``db``, and a vertical part (m/s, down):
+    ``(V cos b, V sin b, v_down, V' cos b - V b' sin b, V' sin b + V b' cos b, 0)``."""
+    c, s = math.cos(b), math.sin(b)
+    return v * c, v * s, vertical, dv * c - v * db * s, dv * s + v * db * c, 0.0
+
+
+def changing_at(f, a: int, t: float) -> tuple[float, ...]:
+    """:func:`current_of` the change packed at ``f[a]``: ``f[a:a + 9]`` = speed, its target, rate and time;
+    direction (rad), its target, rate and time; the vertical part (:attr:`ChangingCurrent.packed`)."""
+    v, dv = approach(t, f[a], f[a + 1], f[a + 2], f[a + 3])
+    b, db = approach(t, f[a + 4], f[a + 5], f[a + 6], f[a + 7])
+    return current_of(v, dv, b, db, f[a + 8])
 
 
 class ChangingCurrent:
@@ -184,16 +200,20 @@ class ChangingCurrent:
         b, db = approach(t, self._b[0], self._b[1], self._b[2], self._b[3])
         return v, dv, b, db
 
+    @property
+    def packed(self) -> list[float]:
+        """The numbers :func:`changing_at` reads (9): speed and its change, direction (rad) and its, vertical."""
+        return [*self._v, *self._b, self.vertical]
+
     def velocity(self, t: float, p: Sequence[float]) -> Vec3:
         """(V cos beta, V sin beta, v_down), m/s, inertial NED; independent of position."""
-        v, _, b, _ = self.speed_direction(float(t))
-        return (v * math.cos(b), v * math.sin(b), self.vertical)
+        vx, vy, vz, _, _, _ = changing_at(self.packed, 0, float(t))
+        return (vx, vy, vz)
 
     def gradient(self, t: float, p: Sequence[float]) -> tuple[Vec3, Mat3]:
         """``(dv/dt, 0)``: dv/dt = (V' cos b - V b' sin b, V' sin b + V b' cos b, 0) m/s^2."""
-        v, dv, b, db = self.speed_direction(float(t))
-        c, s = math.cos(b), math.sin(b)
-        return (dv * c - v * db * s, dv * s + v * db * c, 0.0), _ZERO33
+        _, _, _, ax, ay, az = changing_at(self.packed, 0, float(t))
+        return (ax, ay, az), _ZERO33
 
     def describe(self) -> dict:
         """The settings and realisation facts a summary.json shows."""

@@ -230,6 +230,11 @@ class GaussMarkovCurrent:
             return np.empty(0), np.empty(0)
         return p[0], np.append(p[1][3], p[2])
 
+    @property
+    def cubic(self) -> PiecewiseCubic:
+        """The three piecewise cubics of t (s) it evaluates (their ``packed`` numbers: what a kernel reads)."""
+        return self._cubic
+
     def velocity(self, t: float, p: Sequence[float]) -> Vec3:
         """Water velocity at t (s), m/s, inertial NED; uniform in space."""
         return self._cubic(float(t))[0]

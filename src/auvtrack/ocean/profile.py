@@ -196,6 +196,11 @@ class DepthProfile:
         """Itself: a profile is deterministic."""
         return self
 
+    @property
+    def cubic(self) -> PiecewiseCubic:
+        """The three piecewise cubics of z (m) it evaluates (their ``packed`` numbers: what a kernel reads)."""
+        return self._cubic
+
     def velocity(self, t: float, p: Sequence[float]) -> Vec3:
         """Water velocity at depth ``p[2]`` (m), m/s, inertial NED; independent of t, x, y."""
         return self._cubic(float(p[2]))[0]

@@ -37,8 +37,9 @@ Realisation (once, with :func:`numpy.random.default_rng(seed)`, drawn in this or
   Fossen's cos^{2s} spreading function ``D(d) = 2^{2s-1} s! (s-1)! / (pi (2s-1)!) cos^{2s} d``,
   |d| < pi / 2 (stratified in N equal-probability strata, randomly permuted over the frequencies).
 
-Per-evaluation cost: vectorised over the components (one exp, cos and sin of N, two small matrix
-products); keep N moderate (default 150).
+Per-evaluation cost: one loop over the components (:func:`waves_at`, on the packed numbers
+:attr:`SeaState.packed`; compiled by Numba for the single run and the kernels alike: about 3 us for
+N = 150); keep N moderate (default 150).
 """
 
 from __future__ import annotations
@@ -54,10 +55,77 @@ from auvtrack.errors import ConfigError
 from auvtrack.ocean.field import Mat3, Vec3, finite
 from auvtrack.ocean.spectra import Spectrum
 
-__all__ = ["SeaState", "G", "encounter_frequency", "spreading_density"]
+__all__ = ["SeaState", "G", "encounter_frequency", "spreading_density", "waves_at", "COMPONENT"]
 
 G = 9.81
 """Acceleration of gravity, m/s^2 (MSS's value)."""
+
+COMPONENT = 8
+"""Floats a component takes in :attr:`SeaState.packed`: a w, w, k, k cos chi, k sin chi, eps, cos chi, sin chi."""
+
+
+def waves_at(f, a: int, t: float, x: float, y: float, z: float) -> tuple:
+    """The orbital velocity, its local time derivative and its Jacobian of the sea packed at ``f[a]``.
+
+    Parameters
+    ----------
+    f : ndarray
+        Packed numbers: at ``a`` the number of components N, then :data:`COMPONENT` floats each
+        (:attr:`SeaState.packed`).
+    a : int
+        Where the sea starts in ``f``.
+    t : float
+        Time, s.
+    x, y, z : float
+        Position, m, NED (z down, the mean surface at 0).
+
+    Returns
+    -------
+    tuple of 15 float
+        ``(vx, vy, vz)`` m/s, ``(dvx/dt, dvy/dt, dvz/dt)`` m/s^2, then the Jacobian ``dv_i / dp_j``
+        (1/s) row by row: the module's equations summed over the components, with the decay
+        ``e^{-k z}`` capped at 1 (and its z-derivative zero) at and above the mean surface.
+    """
+    n = int(f[a])
+    below = z > 0.0
+    vx = vy = vz = rx = ry = rz = 0.0
+    jxx = jxy = jyy = jzx = jzy = jzz = 0.0
+    for i in range(n):
+        b = a + 1 + COMPONENT * i
+        aw, w, k, kc, ks, eps, c, s = f[b], f[b + 1], f[b + 2], f[b + 3], f[b + 4], f[b + 5], f[b + 6], f[b + 7]
+        theta = w * t - (kc * x + ks * y) + eps
+        amp = aw * math.exp(-k * z) if below else aw
+        ac = amp * math.cos(theta)
+        as_ = amp * math.sin(theta)
+        vx += c * ac
+        vy += s * ac
+        vz += as_
+        rx -= w * c * as_
+        ry -= w * s * as_
+        rz += w * ac
+        jxx += kc * c * as_
+        jxy += kc * s * as_
+        jyy += ks * s * as_
+        jzx -= kc * ac
+        jzy -= ks * ac
+        jzz -= k * as_
+    if below:
+        jxz, jyz = jzx, jzy
+    else:
+        jxz = jyz = jzz = 0.0
+    return (vx, vy, vz, rx, ry, rz, jxx, jxy, jxz, jxy, jyy, jyz, jzx, jzy, jzz)
+
+
+_compiled: list = []
+
+
+def _waves_compiled():
+    """:func:`waves_at` compiled (once a process, from the disk cache after the first)."""
+    if not _compiled:
+        from auvtrack.simulation.compiled import called
+
+        _compiled.append(called(waves_at))
+    return _compiled[0]
 
 
 def encounter_frequency(w, speed: float, heading: float, direction: float, g: float = G):
@@ -113,6 +181,8 @@ class SeaState:
         Frequencies (rad/s), wave numbers (rad/m), amplitudes (m), directions (rad), phases (rad).
     m0 : float
         The realised zeroth moment sum a_i^2 / 2, m^2.
+    packed : ndarray, shape (1 + 8 N,)
+        N, then per component the numbers :func:`waves_at` reads (:data:`COMPONENT`).
     """
 
     def __init__(
@@ -175,13 +245,8 @@ class SeaState:
         self.m0 = float(np.sum(self.a**2) / 2.0)
         c, s = np.cos(self.chi), np.sin(self.chi)
         self._kc, self._ks = self.k * c, self.k * s
-        self._aw = self.a * self.w
-        # Rows weighting A cos(theta): vx, vy, dvz/dt, dvz/dx, dvz/dy (and dvx/dz, dvy/dz below the surface).
-        self._rows_c = np.ascontiguousarray(np.stack([c, s, self.w, -self._kc, -self._ks]))
-        # Rows weighting A sin(theta): vz, dvx/dt, dvy/dt, dvx/dx, dvx/dy, dvy/dy, dvz/dz.
-        self._rows_s = np.ascontiguousarray(
-            np.stack([np.ones(n), -self.w * c, -self.w * s, self._kc * c, self._kc * s, self._ks * s, -self.k])
-        )
+        per = np.stack([self.a * self.w, self.w, self.k, self._kc, self._ks, self.eps, c, s], axis=1)
+        self.packed = np.concatenate(([float(n)], per.ravel()))
 
     @property
     def mean(self) -> None:
@@ -209,13 +274,6 @@ class SeaState:
             out[lo : lo + chunk.size] = np.cos(np.outer(chunk, self.w) + base) @ self.a
         return out.reshape(t.shape)
 
-    def _amplitudes(self, t: float, p: Sequence[float]) -> tuple[np.ndarray, np.ndarray, bool]:
-        x, y, z = float(p[0]), float(p[1]), float(p[2])
-        theta = self.w * float(t) - (self._kc * x + self._ks * y) + self.eps
-        below = z > 0.0
-        amp = self._aw * np.exp(-self.k * z) if below else self._aw
-        return amp * np.cos(theta), amp * np.sin(theta), below
-
     def velocity(self, t: float, p: Sequence[float]) -> Vec3:
         """Orbital velocity (vx, vy, vz) at t (s) and p (m, NED), m/s, vz positive down.
 
@@ -228,19 +286,9 @@ class SeaState:
         return self.evaluate(t, p)[1:]
 
     def evaluate(self, t: float, p: Sequence[float]) -> tuple[Vec3, Vec3, Mat3]:
-        """Velocity, its local time derivative and its spatial Jacobian, from one set of phases."""
-        ac, as_, below = self._amplitudes(t, p)
-        c = self._rows_c @ ac
-        s = self._rows_s @ as_
-        vel = (float(c[0]), float(c[1]), float(s[0]))
-        rate = (float(s[1]), float(s[2]), float(c[2]))
-        jxx, jxy, jyy = float(s[3]), float(s[4]), float(s[5])
-        jzx, jzy = float(c[3]), float(c[4])
-        if below:
-            jxz, jyz, jzz = jzx, jzy, float(s[6])
-        else:
-            jxz = jyz = jzz = 0.0
-        return vel, rate, ((jxx, jxy, jxz), (jxy, jyy, jyz), (jzx, jzy, jzz))
+        """Velocity, its local time derivative and its spatial Jacobian, from one set of phases (:func:`waves_at`)."""
+        e = _waves_compiled()(self.packed, 0, float(t), float(p[0]), float(p[1]), float(p[2]))
+        return (e[0], e[1], e[2]), (e[3], e[4], e[5]), ((e[6], e[7], e[8]), (e[9], e[10], e[11]), (e[12], e[13], e[14]))
 
     def describe(self) -> dict:
         """The settings and realisation facts a summary.json shows."""
