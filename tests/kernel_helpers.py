@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -25,3 +27,16 @@ def assert_compiled_run_is_simulates(sc: auvtrack.Scenario, pack, atol: float = 
     assert out["pos_final"] == pytest.approx(m["position_error_m"]["final"], rel=1e-6, abs=1e-12)
     assert out["pos_max"] == pytest.approx(m["position_error_m"]["max_last_90pct"], rel=1e-6, abs=1e-12)
     return {**out, "metrics": m}
+
+
+def unlimited(sc):
+    """The scenario's Python loop and packed arrays with the thrust limits removed (both take B^+ tau)."""
+    from auvtrack.sweeps import dynamic_kernel
+    from auvtrack.sweeps._dynamic_numba import ALLOC
+
+    loop = sc.closed_loop()
+    alloc = loop.stages[1]
+    alloc._bounds = tuple((-math.inf, math.inf) for _ in alloc._bounds)
+    x0, ip, fp = dynamic_kernel.pack(sc)
+    fp[ALLOC + 96:ALLOC + 112] = np.repeat([-np.inf, np.inf], 8)
+    return loop, x0, ip, fp

@@ -202,7 +202,8 @@ def test_saved_runs_of_a_profile_and_of_mss_current_read_back(name, tmp_path):
 
 
 def test_a_sweep_over_wave_seeds_runs_through_simulate(tmp_path):
-    """The compiled kernels refuse a non-constant ocean; the sweep runs through SciPy, each seed its own sea."""
+    """remus100-waves is path following (LOS and the autopilots), which no compiled kernel covers: the sweep runs
+    through SciPy, each seed its own sea (a cascade in waves is compiled: tests/test_sweep_ocean_kernel.py)."""
     import csv
 
     doc = document("remus100-waves", simulation={"t_final": 8.0})

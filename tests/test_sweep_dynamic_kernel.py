@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import tomllib
 
 import numpy as np
@@ -11,10 +10,9 @@ import pytest
 import auvtrack
 from auvtrack.scenario.reader import builtin_text, from_document
 from auvtrack.sweeps import dynamic_kernel, kernel
-from auvtrack.sweeps._dynamic_numba import ALLOC
 from auvtrack.sweeps.runs import run_chunk
 from auvtrack.sweeps.spec import parse_sweep
-from kernel_helpers import assert_compiled_run_is_simulates
+from kernel_helpers import assert_compiled_run_is_simulates, unlimited
 
 # One xdist worker compiles (or loads) the Numba kernels once for all of these.
 pytestmark = pytest.mark.xdist_group("numba-kernel")
@@ -28,16 +26,6 @@ SCALED = TEXT.replace("velocity_gain = 2.0", "velocity_gain = [2.0, 3.0, 2.5]\n"
 
 def scenario(text: str = TEXT, **sim) -> auvtrack.Scenario:
     return from_document(tomllib.loads(text), "dyn").with_simulation(**sim)
-
-
-def unlimited(sc):
-    """The scenario's Python loop and packed arrays with the thrust limits removed (both take B^+ tau)."""
-    loop = sc.closed_loop()
-    alloc = loop.stages[1]
-    alloc._bounds = tuple((-math.inf, math.inf) for _ in alloc._bounds)
-    x0, ip, fp = dynamic_kernel.pack(sc)
-    fp[ALLOC + 96:ALLOC + 112] = np.repeat([-np.inf, np.inf], 8)
-    return loop, x0, ip, fp
 
 
 @pytest.mark.parametrize("text", [TEXT, SCALED], ids=["exercise3-dynamic", "scaled-model"])

@@ -12,7 +12,7 @@ from auvtrack.scenario.reader import builtin_text, from_document
 from auvtrack.sweeps import bulk, dynamic_kernel, fin_kernel
 from auvtrack.sweeps.runs import run_chunk
 from auvtrack.sweeps.spec import parse_sweep
-from kernel_helpers import assert_compiled_run_is_simulates
+from kernel_helpers import assert_compiled_run_is_simulates, unlimited
 
 # One xdist worker compiles (or loads) the Numba kernels once for all of these.
 pytestmark = pytest.mark.xdist_group("numba-kernel")
@@ -129,10 +129,20 @@ def test_a_sampled_controller_is_compiled_interval_by_interval_as_solve_sampled(
                                                         rel=1e-12)
 
 
-def test_a_law_that_does_not_know_the_current_is_left_to_simulate():
-    """controller.water = "none": the law's feedforward ignores the current the plant is in; the kernels pack one
-    current for both, so they refuse it (the run is made by simulate)."""
+def test_a_law_that_does_not_know_the_current_is_compiled_with_its_own_water():
+    """controller.water = "none": the law's feedforward ignores the current the plant is in; the kernels pack the
+    law's water apart from the plant's (``ip[LAW_WATER]``), so the run is compiled, and its right-hand side is
+    the Python loop's (the law's thrust or fins differ from those of the law that knows the current)."""
+    from auvtrack.sweeps._water_numba import LAW_WATER, PLANT_WATER
+
     for name, module in (("exercise3-dynamic", dynamic_kernel), ("remus100-survey", fin_kernel)):
         text = builtin_text(name).replace("[controller]\n", '[controller]\nwater = "none"\n', 1)
-        assert "controller.water" in module.supports(scenario(text))
-        assert module.supports(scenario(builtin_text(name))) is None
+        sc = scenario(text)
+        assert module.supports(sc) is None
+        loop, x0, ip, fp = unlimited(sc) if module is dynamic_kernel else (sc.closed_loop(), *module.pack(sc))
+        assert ip[PLANT_WATER] == 0 and ip[LAW_WATER] > 0  # the plant's current in fp[9:12], the law's none
+        knows = module.pack(scenario(builtin_text(name)))
+        t, x = 3.0, x0 + 0.01
+        got, _ = module.rhs(t, x, ip, fp)
+        np.testing.assert_allclose(got, loop(t, x), rtol=1e-12, atol=1e-12)
+        assert not np.allclose(got, module.rhs(t, x, knows[1], knows[2])[0], rtol=1e-6, atol=1e-9)

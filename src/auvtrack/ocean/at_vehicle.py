@@ -35,8 +35,8 @@ from auvtrack.errors import SimulationFailed
 from auvtrack.ocean.field import Mat3, Sum, Vec3, WaterField
 from auvtrack.ocean.waves import SeaState
 
-__all__ = ["WaterAtVehicle", "water_at", "sea_of", "ocean_columns", "is_ocean", "ocean_signals", "known_water",
-           "check_below_surface", "WATER_KNOWLEDGE"]
+__all__ = ["WaterAtVehicle", "rate_along", "water_at", "sea_of", "ocean_columns", "is_ocean", "ocean_signals",
+           "known_water", "check_below_surface", "WATER_KNOWLEDGE"]
 
 
 def _evaluate(field: Any, t: float, p: Sequence[float]) -> tuple[Vec3, Vec3, Mat3]:
@@ -60,7 +60,7 @@ def _evaluate(field: Any, t: float, p: Sequence[float]) -> tuple[Vec3, Vec3, Mat
     return field.velocity(t, p), rate, jac
 
 
-def _met(r: Vec3, j: Mat3, a: float, b: float, c: float) -> Vec3:
+def rate_along(r: Vec3, j: Mat3, a: float, b: float, c: float) -> Vec3:
     """``r + j (a, b, c)``: the local rate plus the convective one at the velocity (a, b, c), m/s^2."""
     return (r[0] + j[0][0] * a + j[0][1] * b + j[0][2] * c,
             r[1] + j[1][0] * a + j[1][1] * b + j[1][2] * c,
@@ -130,14 +130,14 @@ class WaterAtVehicle:
         """
         self._surface(t, p)
         v, r, j = _evaluate(self.field, t, p)
-        return v, _met(r, j, float(p_dot[0]), float(p_dot[1]), float(p_dot[2]))
+        return v, rate_along(r, j, float(p_dot[0]), float(p_dot[1]), float(p_dot[2]))
 
     def along_relative(self, t: float, p: Sequence[float], g: Sequence[float]) -> tuple[Vec3, Vec3]:
         """:meth:`along` for a vehicle moving at ``g`` (m/s, inertial NED) relative to the water:
         ``p_dot = g + v_c`` (the water evaluated once)."""
         self._surface(t, p)
         v, r, j = _evaluate(self.field, t, p)
-        return v, _met(r, j, float(g[0]) + v[0], float(g[1]) + v[1], float(g[2]) + v[2])
+        return v, rate_along(r, j, float(g[0]) + v[0], float(g[1]) + v[1], float(g[2]) + v[2])
 
     def sample(self, t: float, p: Sequence[float]) -> Vec3:
         """The water's velocity at (t, p) without the surface check (the columns of a run), m/s."""

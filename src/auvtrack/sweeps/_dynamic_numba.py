@@ -5,7 +5,8 @@ The equations of :class:`~auvtrack.simulation.loop.ClosedLoop` with a
 (:class:`~auvtrack.dynamics.stages.VelocityStage`, i.e.
 :func:`~auvtrack.dynamics.velocity_law.dynamic_law`) and the pseudo-inverse step
 of the allocation (:class:`~auvtrack.dynamics.stages.AllocationStage`), for
-E's position controlled (x, y, z) on a spiral in a constant current. The model
+E's position controlled (x, y, z) on a spiral or waypoints, in a constant current or the packed
+water (:mod:`auvtrack.sweeps._water_numba`). The model
 terms are the statements of :mod:`auvtrack.vehicles.forces`, compiled here with the
 matrices read from ``fp``. Tests hold it to the Python right-hand side to
 1e-10 on random states.
@@ -32,6 +33,7 @@ from auvtrack.dynamics.velocity_law import dynamic_law
 from auvtrack.simulation.compiled import statement
 from auvtrack.sweeps._kernel_numba import _rotation, euler_rates, reference, rotate
 from auvtrack.sweeps._trig_numba import sincos
+from auvtrack.sweeps._water_numba import LAW_WATER, PLANT_WATER, water
 from auvtrack.vehicles.forces import forces
 
 stopped = statement(plant.stopped)
@@ -40,8 +42,8 @@ PLANT, CONTROL, BASIS, ALLOC = 64, 212, 360, 396
 N_FP = 516  #: ALLOC + 120: pseudo-inverse, B, the limits and the inverse time constants
 MAX_THRUSTERS = 8
 #: Scratch space: reference [0:15], bias [20:26], tau [26:32], f applied [32:40], tau applied [40:46], plant forces
-#: [46:52], current [52:58]; the law's own (:mod:`auvtrack.dynamics.velocity_law`) from 58 to 480; the thrust
-#: commands [COMMANDS:COMMANDS + 8].
+#: [46:52], current [52:58]; the law's own (:mod:`auvtrack.dynamics.velocity_law`) from 58 to 480; the plant's
+#: water [COMMANDS - 6:COMMANDS]; the thrust commands [COMMANDS:COMMANDS + 8].
 COMMANDS = 496
 #: fp[HOLD]: the rate of a sampled controller (Hz, ``controller.rate``), 0 for a continuous one.
 HOLD = 19
@@ -65,15 +67,16 @@ def law(t, x, ip, fp, w):
     """``VelocityStage.__call__``: tau (body axes, N, N m) into w[26:32] for the state x (eta, nu_r).
 
     The library's statement :func:`auvtrack.dynamics.velocity_law.dynamic_law`, fed with the kernel's
-    spiral reference (E's position controlled), the constant current and the controller model's bias.
-    Returns False when A or L M^-1 G is singular.
+    reference, the water the law knows (at O, its rate along O's motion ``J1 nu_r + v_c``:
+    ``VelocityStage.water``) and the controller model's bias. Returns False when A or L M^-1 G is
+    singular, or O is above the surface in a run with waves.
     """
     R, cf, sf, ct, st = _rotation(x)
     reference(t, ip, fp, w, np.int64(0))  # eta_d [0:6], deta_d [6:12], path acceleration [12:15]
     model_forces(fp, np.int64(CONTROL), x, w, np.int64(20))  # bias of the controller's model (int64: one compilation)
-    w[52], w[53], w[54] = fp[9], fp[10], fp[11]
-    w[55] = w[56] = w[57] = 0.0
-    return dynamic_law(x, R, cf, sf, ct, st, ip, fp, w)
+    g0, g1, g2 = rotate(R, x[6], x[7], x[8])
+    wet = water(t, x, ip, fp, np.int64(LAW_WATER), w, np.int64(52), g0, g1, g2, True)  # v_c [52:55], rate [55:58]
+    return dynamic_law(x, R, cf, sf, ct, st, ip, fp, w) and wet
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
@@ -132,7 +135,13 @@ def dynamic_rhs(t, x, ip, fp, out, row, w):
     R, cf, sf, ct, st = _rotation(x)
     u, v, ww, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
     v0, v1, v2 = rotate(R, u, v, ww)  # eq. (10), over ground: J1 nu_r1 + v_c
-    out[row, 0], out[row, 1], out[row, 2] = v0 + fp[9], v1 + fp[10], v2 + fp[11]
+    if ip[PLANT_WATER] == 0:
+        out[row, 0], out[row, 1], out[row, 2] = v0 + fp[9], v1 + fp[10], v2 + fp[11]
+    else:  # the water at O (DynamicPlant.rhs: the current's value; its rate is not the plant's)
+        if not water(t, x, ip, fp, np.int64(PLANT_WATER), w, np.int64(COMMANDS - 6), v0, v1, v2, True):
+            w[w.shape[0] - 1] = 1.0  # above the surface: simulate stops the run with its message
+        c = COMMANDS - 6
+        out[row, 0], out[row, 1], out[row, 2] = v0 + w[c], v1 + w[c + 1], v2 + w[c + 2]
     out[row, 3], out[row, 4], out[row, 5] = euler_rates(cf, sf, ct, st, p, q, r)
 
 

@@ -27,6 +27,7 @@ from auvtrack.dynamics.velocity_law import dynamic_law
 from auvtrack.simulation.compiled import statement
 from auvtrack.sweeps._dynamic_numba import HOLD
 from auvtrack.sweeps._kernel_numba import euler_rates, j1_entries, reference, rotate
+from auvtrack.sweeps._water_numba import LAW_WATER, PLANT_WATER, water
 from auvtrack.vehicles import torpedo
 
 stopped = statement(plant.stopped)
@@ -38,6 +39,8 @@ N_FP = START + 10
 #: Scratch (beside the law's own, :mod:`auvtrack.dynamics.velocity_law`): the state relative to the water
 #: [480:492], the commands [492:495].
 REL, CMD = 480, 492
+#: Scratch of the plant's water at O and its rate along O's motion [WET:WET + 6] (the law's goes to [52:58]).
+WET = 496
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
@@ -52,7 +55,11 @@ def control(t, x, ip, fp, w):
     o = MODEL
     phi, theta, psi = x[3], x[4], x[5]
     u, v, ww, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
-    c = torpedo.water(fp, o, phi, theta, psi, p, q, r, fp[9], fp[10], fp[11], 0.0, 0.0, 0.0)
+    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
+    R = j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi))
+    g0, g1, g2 = rotate(R, u, v, ww)  # O's velocity over ground, where each water's rate is taken along
+    wet = water(t, x, ip, fp, PLANT_WATER, w, WET, g0, g1, g2, False)  # the plant's: nu_r (Remus100Plant.relative)
+    c = torpedo.water(fp, o, phi, theta, psi, p, q, r, w[WET], w[WET + 1], w[WET + 2], 0.0, 0.0, 0.0)
     ur, vr, wr = u - c[0], v - c[1], ww - c[2]
     for i in range(6):
         w[REL + i] = x[i]
@@ -62,11 +69,8 @@ def control(t, x, ip, fp, w):
         w[20 + i] = -h[i]
     w[23] -= torpedo.propeller_forces(fp, o, x[14], math.sqrt(u * u + v * v + ww * ww))[1]
     reference(t, ip, fp, w, 0)  # eta_d [0:6], deta_d [6:12], the path's acceleration [12:15]
-    w[52], w[53], w[54] = fp[9], fp[10], fp[11]
-    w[55] = w[56] = w[57] = 0.0
-    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
-    R = j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi))
-    if not dynamic_law(w[REL:REL + 12], R, cf, sf, ct, st, ip, fp, w):
+    wet = water(t, x, ip, fp, LAW_WATER, w, 52, g0, g1, g2, False) and wet  # FinVelocityStage.water
+    if not dynamic_law(w[REL:REL + 12], R, cf, sf, ct, st, ip, fp, w) or not wet:
         return False
     d_r, d_s, n, sat_r, sat_s, sat_n = torpedo.allocate(fp, o, u, v, ww, ur, vr, wr, w[26], w[30], w[31])
     w[CMD], w[CMD + 1], w[CMD + 2] = d_r, d_s, n
@@ -98,11 +102,14 @@ def fin_rhs(t, x, ip, fp, out, row, w):
     a2 = min(fp[lim + 2], max(-fp[lim + 2], x[14]))
     phi, theta, psi = x[3], x[4], x[5]
     u, v, ww, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
-    acc = torpedo.acceleration(fp, o, phi, theta, psi, u, v, ww, p, q, r, a0, a1, a2,
-                               fp[9], fp[10], fp[11], 0.0, 0.0, 0.0)
     cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
     R = j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi))
-    out[row, 0], out[row, 1], out[row, 2] = rotate(R, u, v, ww)  # eq. (10)
+    g0, g1, g2 = rotate(R, u, v, ww)  # eq. (10)
+    if not water(t, x, ip, fp, PLANT_WATER, w, WET, g0, g1, g2, False):  # Remus100Plant.water
+        w[w.shape[0] - 1] = 1.0  # above the surface: simulate stops the run with its message
+    acc = torpedo.acceleration(fp, o, phi, theta, psi, u, v, ww, p, q, r, a0, a1, a2,
+                               w[WET], w[WET + 1], w[WET + 2], w[WET + 3], w[WET + 4], w[WET + 5])
+    out[row, 0], out[row, 1], out[row, 2] = g0, g1, g2
     out[row, 3], out[row, 4], out[row, 5] = euler_rates(cf, sf, ct, st, p, q, r)
     for i in range(6):
         out[row, 6 + i] = acc[i]
@@ -122,8 +129,9 @@ def start(x0, ip, fp, w):
     actuators where the controller first commands them (from zero), unless given.
     """
     o = MODEL
-    c = torpedo.water(fp, o, x0[3], x0[4], x0[5], fp[START + 3], fp[START + 4], fp[START + 5], fp[9], fp[10], fp[11],
-                      0.0, 0.0, 0.0)
+    water(0.0, x0, ip, fp, PLANT_WATER, w, WET, 0.0, 0.0, 0.0, False)  # at t = 0, at O (no rate needed)
+    c = torpedo.water(fp, o, x0[3], x0[4], x0[5], fp[START + 3], fp[START + 4], fp[START + 5], w[WET], w[WET + 1],
+                      w[WET + 2], 0.0, 0.0, 0.0)
     for i in range(6):
         x0[6 + i] = fp[START + i] + (c[i] if i < 3 else 0.0)
     if fp[START + 6] != 0.0:

@@ -84,6 +84,10 @@ def plan(spec: SweepSpec) -> Plan | None:
     if module is None:
         return None
     x0, ip, fp = module.pack(scenario)
+    from auvtrack.sweeps._water_numba import PLANT_WATER
+
+    if ip[PLANT_WATER] != 0 and any(v.key == "current.velocity" for v in spec.vary):
+        return None  # its packed water holds the current with the rest: each run packed on its own
     return Plan(module, scenario, x0, ip, fp)
 
 

@@ -33,8 +33,10 @@ from auvtrack.sweeps.kernel import (
     integrate_batch,
     pack_path,
     pack_simulation,
+    pack_water,
     row_metrics,
     shared_support,
+    water_support,
 )
 
 __all__ = ["supports", "cascade_loop", "pack", "set_gain", "rhs", "warm", "SLOTS", "OUTPUTS", "available",
@@ -49,7 +51,8 @@ def cascade_loop(scenario) -> tuple[str | None, Any]:
     """``(why, loop)``: why no compiled dynamic kernel can make this scenario (None when one may), and its loop.
 
     What the dynamic kernels (thrusters, and fins in :mod:`.fin_kernel`) share: the kinematic law with
-    dynamics, :func:`~auvtrack.sweeps.kernel.shared_support`, E's position controlled (x, y, z: the angles'
+    dynamics, :func:`~auvtrack.sweeps.kernel.shared_support`, water they can pack
+    (:func:`~auvtrack.sweeps.kernel.water_support`), E's position controlled (x, y, z: the angles'
     reference would need its second derivative), a continuous or sampled controller.
     """
     from auvtrack.scenario.kinematic import Scenario
@@ -58,7 +61,7 @@ def cascade_loop(scenario) -> tuple[str | None, Any]:
         return f"{type(scenario).__name__}: not the kinematic law (an autopilot)", None
     if scenario.dynamics is None:
         return "no dynamics", None
-    why = shared_support(scenario)
+    why = shared_support(scenario) or water_support(scenario)
     if why:
         return why, None
     if any(scenario.actuation.he[3:]) or not all(scenario.actuation.he[:3]):
@@ -112,7 +115,6 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     ip[28:28 + len(act)] = act
     fp[0:k] = scenario.gain
     fp[6:9] = a.control_point
-    fp[9:12] = scenario.current.velocity
     fp[23:23 + len(act)] = velocity.velocity_gain
     _model(fp, layout.PLANT, plant.model)
     _model(fp, layout.CONTROL, velocity.model)
@@ -132,7 +134,7 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     fp[at + 112:at + 112 + n] = [1.0 / T if T > 0 else 0.0 for T in lags]
     pack_simulation(scenario, ip, fp)
     fp[layout.HOLD] = loop.rate or 0.0  # a sampled controller's rate, Hz
-    fp = pack_path(scenario, ip, fp)
+    fp = pack_water(scenario, ip, pack_path(scenario, ip, fp))
     return np.array(loop.initial_state(scenario.initial_pose), dtype=float), ip, fp
 
 

@@ -31,6 +31,7 @@ from auvtrack.sweeps.kernel import (
     integrate_batch,
     pack_path,
     pack_simulation,
+    pack_water,
 )
 from auvtrack.sweeps.kernel import row_metrics as _row_metrics
 
@@ -68,7 +69,6 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     ip[1] = ATTITUDE_CODES[type(scenario.reference.attitude).__name__]
     ip[4], ip[5] = 1, 0
     ip[26] = KIND_FINS
-    fp[9:12] = scenario.current.velocity
     fp[layout.MODEL:layout.MODEL + len(plant.model.packed)] = plant.model.packed
     if allocation.lead is not None:
         fp[layout.LEAD:layout.LEAD + 3] = allocation._boost
@@ -79,7 +79,7 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         fp[layout.START + 7:layout.START + 10] = scenario.dynamics.initial_actuators
     pack_simulation(scenario, ip, fp)
     fp[HOLD] = loop.rate or 0.0  # a sampled controller's rate, Hz
-    fp = pack_path(scenario, ip, fp)
+    fp = pack_water(scenario, ip, pack_path(scenario, ip, fp))
     return np.array(loop.initial_state(scenario.initial_pose), dtype=float), ip, fp
 
 

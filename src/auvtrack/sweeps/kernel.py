@@ -70,6 +70,13 @@ def supports(scenario) -> str | None:
     why = shared_support(scenario)
     if why:
         return why
+    from auvtrack.ocean.at_vehicle import known_water
+    from auvtrack.ocean.currents import ConstantCurrent
+
+    if not isinstance(scenario.current, ConstantCurrent):  # the vectorised law reads fp[9:12] only
+        return "current not constant"
+    if known_water(scenario.current, scenario.water) is not scenario.current:
+        return f"controller.water = {scenario.water!r}"
     if not scenario.actuation.block_complete:
         return "he splits a block"
     loop = scenario.closed_loop()
@@ -79,19 +86,11 @@ def supports(scenario) -> str | None:
 
 
 def shared_support(scenario) -> str | None:
-    """What the kernels need: the spiral or a waypoint path, a covered attitude, a constant current, RK45 or DOP853."""
-    from auvtrack.ocean.at_vehicle import known_water
-    from auvtrack.ocean.currents import ConstantCurrent
-
+    """What the kernels need: the spiral or a waypoint path, a covered attitude, RK45 or DOP853."""
     if type(scenario.reference.path).__name__ not in PATH_CODES:
         return f"path {type(scenario.reference.path).__name__}"
     if type(scenario.reference.attitude).__name__ not in ATTITUDE_CODES:
         return f"attitude {type(scenario.reference.attitude).__name__}"
-    if not isinstance(scenario.current, ConstantCurrent):
-        return "current not constant"
-    water = getattr(scenario, "water", "true")
-    if known_water(scenario.current, water) is not scenario.current:  # the kernels' law knows the plant's current
-        return f"controller.water = {water!r}"
     if scenario.simulation.method not in METHOD_CODES:
         return f"method {scenario.simulation.method}"
     return None
@@ -149,6 +148,58 @@ def pack_path(scenario, ip: np.ndarray, fp: np.ndarray) -> np.ndarray:
         return fp
     ip[SPLINE_AT], ip[PIECES] = len(fp), p.pieces
     return np.concatenate([fp, p.packed])
+
+
+def pack_water(scenario, ip: np.ndarray, fp: np.ndarray) -> np.ndarray:
+    """The plant's current and what the law knows of it (``controller.water``) into the packed arrays.
+
+    A constant current the plant drifts in goes to fp[9:12] (``ip[PLANT_WATER] = 0``), as the kinematic
+    kernel reads it and :data:`SLOTS` varies it; any other (MSS's change, a Gauss-Markov process, a depth
+    profile, waves, their sums) is appended (:func:`auvtrack.ocean.packed.pack_current`), its start in
+    ``ip[PLANT_WATER]``; the law's water likewise at ``ip[LAW_WATER]`` (the same start when the law knows
+    the true water). ``ip[SURFACE]``: 1 with waves. Returns ``fp``, longer by what was appended.
+
+    Raises
+    ------
+    auvtrack.ocean.packed.NotPacked
+        For an expression of t (:func:`water_support` says so first).
+    """
+    from auvtrack.ocean.at_vehicle import known_water
+    from auvtrack.ocean.currents import ConstantCurrent
+    from auvtrack.ocean.packed import has_waves, pack_current
+    from auvtrack.sweeps._water_numba import LAW_WATER, PLANT_WATER, SURFACE
+
+    plant = scenario.current
+    law = known_water(plant, getattr(scenario, "water", "true"))
+    rows = [fp]
+    size = len(fp)
+    if isinstance(plant, ConstantCurrent):
+        fp[9:12] = plant.velocity
+        ip[PLANT_WATER] = 0
+    else:
+        packed = pack_current(plant)
+        ip[PLANT_WATER], ip[SURFACE] = size, int(has_waves(packed))
+        rows.append(packed)
+        size += len(packed)
+    if law is plant:
+        ip[LAW_WATER] = ip[PLANT_WATER]
+    else:
+        ip[LAW_WATER] = size
+        rows.append(pack_current(law))
+    return np.concatenate(rows) if len(rows) > 1 else fp
+
+
+def water_support(scenario) -> str | None:
+    """Why the dynamic kernels cannot carry this scenario's water (an expression of t), or None."""
+    from auvtrack.ocean.at_vehicle import known_water
+    from auvtrack.ocean.packed import NotPacked, pack_current
+
+    try:
+        pack_current(scenario.current)
+        pack_current(known_water(scenario.current, getattr(scenario, "water", "true")))
+    except NotPacked as exc:
+        return f"{exc} (not packed)"
+    return None
 
 
 def stack(packed: list[np.ndarray]) -> np.ndarray:
