@@ -58,6 +58,12 @@ FIN_CHANGES = CHANGES.replace("speed = 0.14", "speed = 0.2").replace("direction 
     "direction_target = 40.0", "direction_target = 100.0").replace("speed_target = 0.18", "speed_target = 0.24")
 FIN_GUST = GUST.replace("velocity = [0.125, 0.063, 0.0]", "velocity = [0.0, 0.2, 0.0]")
 SURVEY = builtin_text("remus100-survey")
+EXERCISE3 = builtin_text("exercise3")
+KINEMATIC_PROFILE = """[current]
+kind = "profile"
+depths = [-4.0, -3.0, 0.0, 5.0]
+velocities = [[0.1, 0.2, 0.0], [0.05, 0.22, 0.01], [0.0, 0.1, 0.0], [-0.02, 0.05, 0.0]]
+"""
 SURVEY_CURRENT = "[current]\nvelocity = [0.0, 0.2, 0.0]                # across the lines\n"
 
 
@@ -81,6 +87,8 @@ CASES = {
     "fins-changes": (_current(SURVEY, FIN_CHANGES), fin_kernel),
     "fins-gust-waves": (_current(SURVEY, FIN_GUST) + WAVES, fin_kernel),
     "fins-constant-none": (_water(SURVEY, "none"), fin_kernel),
+    "kinematic-profile": (_current(EXERCISE3, KINEMATIC_PROFILE), kernel),
+    "kinematic-changes": (_current(EXERCISE3, CHANGES), kernel),
 }
 
 
@@ -96,6 +104,12 @@ def test_the_compiled_right_hand_side_in_moving_water_is_the_python_one(case):
     loop, x0, ip, fp = unlimited(sc) if module is dynamic_kernel else (sc.closed_loop(), *module.pack(sc))
     assert np.array_equal(x0, loop.initial_state(sc.initial_pose))
     rng = np.random.default_rng(11)
+    if module is kernel:  # the kinematic loop: the pose alone, the block's vectorised and exact paths alike
+        for _ in range(40):
+            t = float(rng.uniform(0.0, 60.0))
+            x = x0 + rng.normal(0.0, [2, 2, 2, 0.3, 0.3, 1.0])
+            np.testing.assert_allclose(kernel.rhs(t, x, ip, fp), loop(t, x), rtol=1e-12, atol=1e-12)
+        return
     n = len(x0)
     spread = np.array([3, 3, 0.5, 0.05, 0.05, 0.5, 0.1, 0.05, 0.05, 0.02, 0.02, 0.05] + [0.05, 0.05, 100][:n - 12])
     for _ in range(40):
@@ -109,7 +123,8 @@ def test_the_compiled_right_hand_side_in_moving_water_is_the_python_one(case):
 
 
 @pytest.mark.parametrize("case", ["thrusters-profile", "thrusters-profile-waves-mean", "thrusters-changes",
-                                  "fins-changes", "fins-gust-waves", "thrusters-gust-none"])
+                                  "fins-changes", "fins-gust-waves", "thrusters-gust-none", "kinematic-profile",
+                                  "kinematic-changes"])
 def test_a_whole_run_in_moving_water_takes_scipys_steps(case):
     """At rtol 1e-9 the kernel takes SciPy's steps and ends where simulate does, to 1e-12 m in E.
 
@@ -119,6 +134,8 @@ def test_a_whole_run_in_moving_water_takes_scipys_steps(case):
     """
     text, module = CASES[case]
     sc = scenario(text, t_final=40.0 if module is fin_kernel else 20.0, rtol=1e-9, atol=1e-9)
+    if module is kernel:
+        assert module.supports(sc) is None
     gust = "gust" in case
     if gust:
         alone = auvtrack.simulate(sc)
@@ -129,6 +146,11 @@ def test_a_whole_run_in_moving_water_takes_scipys_steps(case):
                                    [alone["xe"][-1], alone["ye"][-1], alone["ze"][-1]], rtol=0, atol=1e-7)
     else:
         assert_compiled_run_is_simulates(sc, module.pack, atol=1e-12)
+
+
+def test_the_kinematic_kernel_leaves_a_law_that_knows_less_to_simulate():
+    """Its block law takes one current for the plant's drift and the law's feedforward."""
+    assert "controller.water" in kernel.supports(scenario(_water(_current(EXERCISE3, KINEMATIC_PROFILE), "none")))
 
 
 def test_above_the_surface_with_waves_the_run_leaves_the_kernel():

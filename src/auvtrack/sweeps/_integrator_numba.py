@@ -77,7 +77,7 @@ def _stage(c, Z, K, s, ip, fp, P, sf, si, which, w, xb, kb):
         ts[b] = sf[_T, b] + c * sf[_H, b]
     if ip[0, KIND] == 0:
         top = P.shape[0]  # P's last 13 rows: the kinematic block's scratch
-        kinematic_block(ts, Z, ip[0], P, K, s, P[top - 13 * BLOCK:top - 6 * BLOCK], P[top - 6 * BLOCK:])
+        kinematic_block(ts, Z, ip[0], P, K, s, P[top - 13 * BLOCK:top - 6 * BLOCK], P[top - 6 * BLOCK:], fp)
         return
     for b in range(nb):
         if (si[_STATUS, b] == -1) if which == _LIVE else (si[_ACC, b] != 0):

@@ -22,6 +22,7 @@ from auvtrack.kinematics import products, rotations, velocities
 from auvtrack.references import attitudes, paths, waypoints
 from auvtrack.simulation.compiled import statement
 from auvtrack.sweeps._trig_numba import sincos, sincos_small
+from auvtrack.sweeps._water_numba import PLANT_WATER, water_at
 
 j1_entries = statement(rotations.j1_entries)
 rotate = statement(products.rotate)
@@ -115,12 +116,14 @@ def _rotation(x):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, exact):
-    """``ClosedLoop.__call__`` of the kinematic plant and ``KinematicController._law`` (block case, constant current).
+def _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, exact, v0, v1, v2):
+    """``ClosedLoop.__call__`` of the kinematic plant and ``KinematicController._law`` (block case).
 
     d/dt of the CG pose (a 6-tuple) at time t (s) and pose x (m, rad), for the run whose packed
     parameters are P[b + (:) * BLOCK]: the spiral reference and its attitude, then the library's
-    statement of eq. (37) (:func:`auvtrack.kinematics.velocities.block_law`) and eq. (10).
+    statement of eq. (37) (:func:`auvtrack.kinematics.velocities.block_law`) and eq. (10), in the
+    current (v0, v1, v2) (inertial NED, m/s: the constant one, or the water at O) that the plant drifts
+    in and the law knows.
     """
     R, cf, sf, ct, st = _j1(x3, x4, x5, exact)
     p, d, a = _spiral(t, P[b + 12 * BLOCK], P[b + 13 * BLOCK], P[b + 14 * BLOCK], P[b + 15 * BLOCK],
@@ -128,7 +131,7 @@ def _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, exact):
     ang, rate = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
     if has_ang:
         ang, rate = _attitude(kind, p, d, a, P[b + 20 * BLOCK], P[b + 21 * BLOCK], P[b + 22 * BLOCK])
-    c0, c1, c2 = rotate_back(R, P[b + 9 * BLOCK], P[b + 10 * BLOCK], P[b + 11 * BLOCK])  # the current, J1^T v_c
+    c0, c1, c2 = rotate_back(R, v0, v1, v2)  # the current, J1^T v_c
     n, _ = block_law(P, b, BLOCK, R, cf, sf, ct, st, x0, x1, x2, x3, x4, x5,
                      (p[0], p[1], p[2], ang[0], ang[1], ang[2]), (d[0], d[1], d[2], rate[0], rate[1], rate[2]),
                      c0, c1, c2, 0.0, 0.0, 0.0, has_pos, has_ang, False, False)
@@ -138,12 +141,13 @@ def _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, exact):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
-def kinematic_block(ts, Z, ip, P, K, s, S, D):
+def kinematic_block(ts, Z, ip, P, K, s, S, D, fp):
     """K[s, :, b] = the closed loop's d/dt of the pose at (ts[b], Z[:, b]) for every run b of a block.
 
     ts (nb,) s; Z (6, nb) CG poses (m, rad); ip the block's structure (N_IP,); P (N_FP * BLOCK,) the
     runs' packed parameters, transposed (row k, run b at k * BLOCK + b); K (16, 6, nb); nb <= BLOCK;
-    S (7 * BLOCK,), D (6 * BLOCK,) scratch.
+    S (7 * BLOCK,), D (6 * BLOCK,) scratch; fp (nb, width) the runs' packed rows, whose water
+    (``ip[PLANT_WATER]`` > 0: :mod:`._water_numba`) is evaluated at O run by run.
 
     The vectorised loop reads rows of S (pose, t) and P and writes rows of D (the derivatives): three
     arrays, rows a constant apart, so that the compiler's alias checks stay few.
@@ -155,10 +159,15 @@ def kinematic_block(ts, Z, ip, P, K, s, S, D):
         phase = P[b + 13 * BLOCK] * ts[b]  # the spiral's omega t
         if not (abs(Z[3, b]) < 1e5 and abs(Z[4, b]) < 1e5 and abs(Z[5, b]) < 1e5 and abs(phase) < 1e5):
             small = False
-    if not (small and has_pos and not has_ang):
+    wet = ip[PLANT_WATER]
+    if not (small and has_pos and not has_ang) or wet != 0:
         for b in range(nb):
+            v0, v1, v2 = P[b + 9 * BLOCK], P[b + 10 * BLOCK], P[b + 11 * BLOCK]
+            if wet != 0:
+                e = water_at(fp[b], wet, ts[b], Z[0, b], Z[1, b], Z[2, b])
+                v0, v1, v2 = e[0], e[1], e[2]
             K[s, 0, b], K[s, 1, b], K[s, 2, b], K[s, 3, b], K[s, 4, b], K[s, 5, b] = _law_exact(
-                ts[b], Z[0, b], Z[1, b], Z[2, b], Z[3, b], Z[4, b], Z[5, b], P, b, has_pos, has_ang, kind)
+                ts[b], Z[0, b], Z[1, b], Z[2, b], Z[3, b], Z[4, b], Z[5, b], P, b, has_pos, has_ang, kind, v0, v1, v2)
         return
     for i in range(6):
         for b in range(nb):
@@ -167,7 +176,7 @@ def kinematic_block(ts, Z, ip, P, K, s, S, D):
         S[b + 6 * BLOCK] = ts[b]
     for b in range(nb):  # branch-free: vectorised
         f = _law(S[b + 6 * BLOCK], S[b], S[b + BLOCK], S[b + 2 * BLOCK], S[b + 3 * BLOCK], S[b + 4 * BLOCK],
-                 S[b + 5 * BLOCK], P, b, True, False, 0, False)
+                 S[b + 5 * BLOCK], P, b, True, False, 0, False, P[b + 9 * BLOCK], P[b + 10 * BLOCK], P[b + 11 * BLOCK])
         for i in range(6):
             D[b + i * BLOCK] = f[i]
     for i in range(6):
@@ -176,9 +185,9 @@ def kinematic_block(ts, Z, ip, P, K, s, S, D):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart: one inlined copy
-def _law_exact(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind):
-    """:func:`_law` with any controlled outputs and angles (the C library's sine beyond 1e5 rad)."""
-    return _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, True)
+def _law_exact(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, v0, v1, v2):
+    """:func:`_law` with any controlled outputs and angles (the C library's sine beyond 1e5 rad), or moving water."""
+    return _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, True, v0, v1, v2)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array

@@ -70,13 +70,15 @@ def supports(scenario) -> str | None:
     why = shared_support(scenario)
     if why:
         return why
-    from auvtrack.ocean.at_vehicle import known_water
-    from auvtrack.ocean.currents import ConstantCurrent
+    from auvtrack.ocean.at_vehicle import known_water, sea_of
 
-    if not isinstance(scenario.current, ConstantCurrent):  # the vectorised law reads fp[9:12] only
-        return "current not constant"
-    if known_water(scenario.current, scenario.water) is not scenario.current:
+    if known_water(scenario.current, scenario.water) is not scenario.current:  # block_law: one current
         return f"controller.water = {scenario.water!r}"
+    why = water_support(scenario)
+    if why:
+        return why
+    if sea_of(scenario.current) is not None:
+        return "waves (a kinematic run's drift term)"
     if not scenario.actuation.block_complete:
         return "he splits a block"
     loop = scenario.closed_loop()
@@ -104,7 +106,7 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     ip: path, attitude, k, m, has_pos, has_ang, controlled[6], unactuated[6], scatter[6], method,
     max_steps, kind (0: this kinematic loop).
     fp: gains[6], r_E[3], current[3], path[8], attitude[3], sim [59:64], the law's matrices [64:136]
-    (:func:`auvtrack.kinematics.velocities.pack`).
+    (:func:`auvtrack.kinematics.velocities.pack`); moving water appended (:func:`pack_water`).
     """
     a = scenario.actuation
     ctrl, act, unact = a.controlled, a.actuated, a.unactuated
@@ -121,7 +123,6 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     ip[18:24] = [order.index(j) for j in range(6)]
     fp[0:k] = scenario.gain if len(scenario.gain) == k else np.repeat(scenario.gain, k)
     fp[6:9] = a.control_point
-    fp[9:12] = scenario.current.velocity
     p = scenario.reference.path
     fp[12:19] = (p.radius, p.omega, *p.center, p.climb_rate, 0.0)
     if ip[1] == 0:
@@ -130,6 +131,7 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         fp[20:23] = att.angles
     velocities.pack(a, fp[0:k], fp)  # the law's gains, r_E and matrices (eq. 37)
     pack_simulation(scenario, ip, fp)
+    fp = pack_water(scenario, ip, fp)  # a constant current into fp[9:12]; moving water appended
     return np.array(scenario.initial_pose, dtype=float), ip, fp
 
 
@@ -311,7 +313,7 @@ def rhs(t, x: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> np.ndarray:
     transposed[:, :n] = np.asarray(fp, dtype=float)[:, None]
     out = np.empty((1, 6, n))
     _kernel_numba.kinematic_block(times, np.ascontiguousarray(states.T), ip, transposed.ravel(), out, 0,
-                                  np.zeros(7 * block), np.zeros(6 * block))
+                                  np.zeros(7 * block), np.zeros(6 * block), np.repeat(fp[None], n, 0))
     return out[0].T.reshape(x.shape)
 
 
