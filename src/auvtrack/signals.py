@@ -24,6 +24,8 @@ __all__ = [
     "GUIDANCE_NAMES",
     "OCEAN_SIGNALS",
     "OCEAN_NAMES",
+    "QUATERNION_NAMES",
+    "QUATERNION_SIGNALS",
     "KNOWN",
     "KINEMATIC_COLUMNS",
     "OUTPUT_NAMES",
@@ -117,7 +119,15 @@ ACTUATORS: tuple[Signal, ...] = (
     Signal("delta_s_cmd", "rad", "body", "stern-plane angle commanded (within the limit)", "δ_s commanded"),
     Signal("n_rpm_cmd", "rpm", "", "propeller speed commanded (within the limit)", "n commanded"),
 )
-_BY_NAME = {s.name: s for s in KNOWN + ACTUATORS}
+#: The attitude of a run with ``simulation.attitude = "quaternion"`` (issue 21): q of the CG pose, scalar first
+#: (Fossen 2021, sec. 2.2.2; R(q) = J1), and the attitude error as one rotation angle.
+QUATERNION_NAMES = ("q0", "q1", "q2", "q3")
+QUATERNION_SIGNALS: tuple[Signal, ...] = tuple(
+    Signal(n, "", "inertial", f"{n} of the CG attitude's unit quaternion (scalar first; body to NED)", n)
+    for n in QUATERNION_NAMES) + (
+    Signal("err_rot", "rad", "", "rotation angle of the attitude error q_d^* (x) q, in [0, pi] (shortest rotation)",
+           "attitude error angle"),)
+_BY_NAME = {s.name: s for s in KNOWN + ACTUATORS + QUATERNION_SIGNALS}
 _RANK = {s.name: i for i, s in enumerate(KNOWN)}
 
 #: Column names of a kinematic run, in order.

@@ -260,10 +260,11 @@ def frame_of(attitude: Attitude) -> Frame:
     """The rotation frame of an Euler attitude rule: its own vector construction where there is one.
 
     :class:`~auvtrack.references.attitudes.LookAt` -> :class:`LookAtFrame` (same point),
-    :class:`~auvtrack.references.attitudes.Tangent` -> ``TangentFrame()``, any other -> :class:`EulerFrame`.
+    :class:`~auvtrack.references.attitudes.Tangent` -> ``TangentFrame(lateral)`` (its ``lateral`` axis, None by
+    default), any other -> :class:`EulerFrame`.
     """
     if isinstance(attitude, LookAt):
         return LookAtFrame(attitude.point)
     if isinstance(attitude, Tangent):
-        return TangentFrame()
+        return TangentFrame(attitude.lateral)
     return EulerFrame(attitude)

@@ -167,6 +167,9 @@ class KinematicController:
         self._r = a.control_point
         self._s = a.s
 
+    #: Entries of the plant's state that make the pose the law reads (x, y, z, phi, theta, psi).
+    pose_size = 6
+
     # ------------------------------------------------------------------ core
     def _law(self, t: float, pose: Sequence[float], nu_r: Sequence[float] = _ZERO6):
         """Scalar core shared by the integrator and :meth:`command`.

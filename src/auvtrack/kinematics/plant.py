@@ -58,6 +58,7 @@ class KinematicPlant:
         self.input_names = tuple(f"{VELOCITY_NAMES[j]}_adt" for j in self._act)
         velocities = VELOCITY_NAMES + ("u_c", "v_c", "w_c")
         self.signals: tuple[Signal, ...] = signals_for(STATE_NAMES + velocities) + ocean_signals(current)
+        self._ocean = bool(ocean_signals(current))
         self._steady = current.velocity if isinstance(current, ConstantCurrent) else None
         self._at = getattr(current, "at", None)  # a current that varies in space: at O
 
@@ -99,17 +100,27 @@ class KinematicPlant:
         and zero on the others.
         """
         data = {name: states[:, i] for i, name in enumerate(STATE_NAMES)}
+        rotations = []
+        for xk in states.tolist():
+            cf, sf, ct, st = math.cos(xk[3]), math.sin(xk[3]), math.cos(xk[4]), math.sin(xk[4])
+            rotations.append(j1_entries(cf, sf, ct, st, math.cos(xk[5]), math.sin(xk[5])))
+        data.update(self.velocity_columns(t, states, inputs, rotations))
+        return data
+
+    def velocity_columns(self, t: NDArray, states: NDArray, inputs: NDArray, rotations: Sequence) -> dict[str, NDArray]:
+        """``u ... r`` (V_adr on the actuated entries), ``u_c v_c w_c`` and the ocean's columns, shape (n,) each.
+
+        ``rotations`` holds J1 of each sample (entries as :func:`~auvtrack.kinematics.rotations.j1_entries`).
+        """
         nu_r = np.zeros((len(t), 6))
         vcb = np.zeros((len(t), 3))
-        for k, (tk, xk, uk) in enumerate(zip(t.tolist(), states.tolist(), inputs.tolist())):
-            cf, sf, ct, st = math.cos(xk[3]), math.sin(xk[3]), math.cos(xk[4]), math.sin(xk[4])
-            R = j1_entries(cf, sf, ct, st, math.cos(xk[5]), math.sin(xk[5]))
+        for k, (tk, xk, uk, R) in enumerate(zip(t.tolist(), states.tolist(), inputs.tolist(), rotations)):
             nu, vc = self._nu_ground(tk, uk, R, xk)
             vcb[k] = vc
             for j in self._act:
                 nu_r[k, j] = nu[j] - (vc[j] if j < 3 else 0.0)
-        data.update({name: nu_r[:, i] for i, name in enumerate(VELOCITY_NAMES)})
+        data = {name: nu_r[:, i] for i, name in enumerate(VELOCITY_NAMES)}
         data.update({name: vcb[:, i] for i, name in enumerate(("u_c", "v_c", "w_c"))})
-        if len(self.signals) > len(STATE_NAMES) + 9:
+        if self._ocean:
             data.update(ocean_columns(self.current, t, states))
         return data

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from auvtrack.errors import ConfigError
 from auvtrack.references.base import Attitude, _xp
 from auvtrack.references.catalog import ATTITUDES, Key, register
 from auvtrack.references.paths import _Compiled
@@ -104,7 +105,7 @@ def _heading_acceleration(dp, ddp, dddp):
     return (dnum * den - num * dden) / (den * den)
 
 
-@register(ATTITUDES, "tangent")
+@register(ATTITUDES, "tangent", Key("lateral", "raw"))
 @dataclass(frozen=True)
 class Tangent(Attitude):
     """Looking straight ahead (Exercise 2): body x axis along the path tangent.
@@ -112,7 +113,23 @@ class Tangent(Attitude):
     ``psi = atan2(dy, dx)``, ``theta = atan2(-dz, sqrt(dx^2 + dy^2))`` (NED: a
     descending path pitches the nose down), ``phi = 0``. The rates use the
     path's exact second derivative.
+
+    ``lateral`` (NED, optional; ``reference.lateral``): the axis body y is turned towards, normal to the
+    tangent, for a quaternion run (``simulation.attitude = "quaternion"``: the rotation
+    :class:`auvtrack.attitude.references.TangentFrame` with that axis, smooth through a vertical tangent, as a
+    loop is flown). The Euler angles above (phi = 0) are the same rotation wherever the axis's normal part
+    points to starboard, which a scenario checks at t = 0; an Euler run stops at gimbal lock where the
+    tangent turns vertical.
     """
+
+    lateral: tuple[float, float, float] | None = None
+
+    def __post_init__(self):
+        if self.lateral is not None:
+            a = vector(self.lateral, 3, "reference.lateral")
+            if not any(a):
+                raise ConfigError("reference.lateral", f"must not be zero, got {list(a)}")
+            object.__setattr__(self, "lateral", a)
 
     def __call__(self, t, p, dp, ddp):
         m = _xp(t)

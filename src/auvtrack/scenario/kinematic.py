@@ -17,6 +17,7 @@ from auvtrack.errors import ConfigError, NotRealizableError
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES, Actuation
 from auvtrack.kinematics.law import KinematicController, _gains
 from auvtrack.kinematics.plant import KinematicPlant
+from auvtrack.kinematics.quaternion_plant import QuaternionPlant
 from auvtrack.kinematics.thrusters import ThrustAnalysis
 from auvtrack.ocean.at_vehicle import WATER_KNOWLEDGE, check_below_surface, known_water
 from auvtrack.ocean.currents import ExpressionCurrent, check_sea_speed
@@ -34,6 +35,7 @@ from auvtrack.scenario.sections import (
     read_waves,
     run_length,
 )
+from auvtrack.scenario.quaternion import quaternion_controller
 from auvtrack.scenario.settings import TOP_KEYS, SimulationSettings, read_simulation
 from auvtrack.simulation.blocks import Current
 from auvtrack.simulation.loop import ClosedLoop
@@ -111,9 +113,9 @@ class Scenario:
         if pose is None:
             raise ConfigError("initial_pose", f"expected 6 finite numbers (x, y, z m; phi, theta, psi rad), got "
                               f"{self.initial_pose!r}")
-        if abs(pose[4]) >= math.radians(89.9):
+        if abs(pose[4]) >= math.radians(89.9) and self.simulation.attitude == "euler":
             raise ConfigError("initial_pose[4]", f"theta must be within +-89.9 deg (J2 is singular at +-90 deg), "
-                              f"got {math.degrees(pose[4]):.4g} deg")
+                              f"got {math.degrees(pose[4]):.4g} deg; simulation.attitude = \"quaternion\" has no such limit)")
         object.__setattr__(self, "initial_pose", pose)
         if not isinstance(self.as_printed, bool):
             raise ConfigError("controller.as_printed", f"expected true or false, got {self.as_printed!r}")
@@ -142,7 +144,9 @@ class Scenario:
         check_below_surface(self.current, self.initial_pose[2], "initial.position[2]", "the vehicle starts")
 
     def controller(self) -> KinematicController:
-        """The kinematic law of this scenario."""
+        """The kinematic law of this scenario (on a quaternion pose with ``simulation.attitude = "quaternion"``)."""
+        if self.simulation.attitude == "quaternion":
+            return quaternion_controller(self)
         return KinematicController(
             self.actuation, self.gain, self.reference, known_water(self.current, self.water), as_printed=self.as_printed
         )
@@ -151,6 +155,8 @@ class Scenario:
         """The vehicle model of this scenario in its current: kinematic (eq. 8-10), or Fossen's with dynamics."""
         if self.dynamics is not None:
             return self.dynamics.plant(self.current, self.initial_pose)
+        if self.simulation.attitude == "quaternion":
+            return QuaternionPlant(self.actuation, self.current, self.initial_pose[3:])
         return KinematicPlant(self.actuation, self.current)
 
     def closed_loop(self) -> ClosedLoop:

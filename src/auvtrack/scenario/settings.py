@@ -9,7 +9,10 @@ from auvtrack.rules import ATOL, RTOL, T_FINAL, is_number, number, within
 from auvtrack.scenario.schema import Table
 from auvtrack.simulation.integrate import METHODS
 
-__all__ = ["SimulationSettings", "read_simulation", "TOP_KEYS"]
+__all__ = ["SimulationSettings", "read_simulation", "TOP_KEYS", "ATTITUDES"]
+
+#: Values of ``simulation.attitude``: the lecture's zyx Euler angles, or unit quaternions (issue 21).
+ATTITUDES = ("euler", "quaternion")
 
 #: Top-level tables; [sweep] is read by :mod:`auvtrack.sweeps` (a single run ignores it).
 TOP_KEYS = ("description", "vehicle", "controller", "reference", "current", "waves", "initial", "simulation",
@@ -45,6 +48,10 @@ class SimulationSettings:
         the explicit methods, so that the tracking error decays to the
         tolerance instead of being amplified by steps too long for it. ``inf``
         lets the solver choose freely, as MATLAB's ode45 does (lecture-program).
+    attitude : {"euler", "quaternion"}
+        How the plant holds its attitude: the lecture's zyx Euler angles (the default; J2 is singular at
+        theta = +-90 deg, where the run stops) or a unit quaternion (Fossen 2021, sec. 2.2.2: no singularity;
+        :mod:`auvtrack.kinematics.quaternion_plant`, :mod:`auvtrack.kinematics.quaternion_law`).
 
     The defaults are accurate (DOP853, 1e-9): the kinematic model is cheap. The
     lecture's own settings (RK45, 1e-3, 1e-6) are those of ``lecture-program``.
@@ -58,8 +65,11 @@ class SimulationSettings:
     max_steps: int = 500_000
     max_step: float | None = None
     max_wall_time: float = 30.0
+    attitude: str = "euler"
 
     def __post_init__(self):
+        if not isinstance(self.attitude, str) or self.attitude not in ATTITUDES:
+            raise ConfigError("simulation.attitude", f'expected "euler" or "quaternion", got {self.attitude!r}')
         for name in ("t_final", "rtol", "atol", "sample", "max_wall_time"):
             object.__setattr__(self, name, number(getattr(self, name), f"simulation.{name}", positive=True))
         for name, bound in (("t_final", T_FINAL), ("rtol", RTOL), ("atol", ATOL)):  # physical and numerical sense
@@ -89,6 +99,7 @@ def read_simulation(sim: Table, d: SimulationSettings) -> SimulationSettings:
         max_steps=sim.raw("max_steps", d.max_steps),
         max_step=sim.raw("max_step", d.max_step),
         max_wall_time=sim.raw("max_wall_time", d.max_wall_time),
+        attitude=sim.raw("attitude", d.attitude),
     )
     sim.finish()
     return simulation

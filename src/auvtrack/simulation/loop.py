@@ -214,7 +214,7 @@ class ClosedLoop:
         data: dict[str, NDArray] = {"t": t}
         data.update(self.plant.outputs(t, states[:, :self.n], inputs))
         if self.controller is not None:
-            data.update(self.controller.outputs(t, states[:, :6]))
+            data.update(self.controller.outputs(t, states[:, :self.controller.pose_size]))
         for stage, vals in zip(self.stages, values[1:]):
             data.update(stage.outputs(t, states, vals))
         return {name: data[name] for name in ordered(data)}
@@ -222,4 +222,4 @@ class ClosedLoop:
     def head_position(self, x: ArrayLike) -> NDArray:
         """Position of the controlled point (E; O without a law), inertial, for states (..., nx): (..., 3)."""
         x = np.asarray(x, dtype=float)
-        return x[..., :3] if self.controller is None else self.controller.head_position(x[..., :6])
+        return x[..., :3] if self.controller is None else self.controller.head_position(x[..., :self.controller.pose_size])
