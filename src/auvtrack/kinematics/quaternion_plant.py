@@ -50,7 +50,7 @@ def unit_attitude(x: Sequence[float]) -> list[float]:
 
 
 class EulerTrack:
-    """Euler angles of sampled quaternions, continuous from sample to sample (:func:`~auvtrack.attitude.euler.euler_path`).
+    """Euler angles of sampled quaternions, continuous from sample to sample (:func:`~.euler_path`).
 
     The outputs are sampled in consecutive blocks of rows: a block that starts after the last one
     ended goes on from its last angles; any other (the first, or a resampling from t = 0) starts

@@ -1,14 +1,15 @@
-"""Paths of E (inertial NED, m) with exact derivatives: spiral, expressions, helix, circle, lemniscate, line."""
+"""Paths of E (inertial NED, m) with exact derivatives: spiral, expressions, helix, circle, loop, lemniscate, line."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from auvtrack.references.base import Path, _xp
 from auvtrack.references.catalog import PATHS, Key, register
 from auvtrack.rules import number, vector
 
-__all__ = ["Spiral", "ExpressionPath", "helix", "circle", "lemniscate", "line", "spiral_at"]
+__all__ = ["Spiral", "ExpressionPath", "helix", "circle", "loop", "lemniscate", "line", "spiral_at"]
 
 
 def spiral_at(s, co, t, r, w, cx, cy, cz, c):
@@ -138,6 +139,28 @@ def helix(radius: float, pitch: float, omega: float, center=(0.0, 0.0, 0.0), pha
 def circle(radius: float, omega: float, center=(0.0, 0.0, 0.0), phase: float = 0.0) -> ExpressionPath:
     """Horizontal circle at the depth of ``center``."""
     return helix(radius, 0.0, omega, center, phase)
+
+
+@register(PATHS, "loop", "radius", "speed", Key("center", "vector"), "heading")
+def loop(radius: float, speed: float, center=(0.0, 0.0, 0.0), heading: float = 0.0) -> ExpressionPath:
+    """A vertical circle (a loop) about ``center`` (m) in the vertical plane of ``heading`` (rad; 0: the x-z plane).
+
+    It starts at the lowest point (``center`` + radius down) moving along the heading at ``speed``
+    (m/s), pitches up through +90 deg, passes inverted over the top, and down through -90 deg:
+    ``s = R sin(a)``, ``z = z_c + R cos(a)``, ``a = (speed / R) t``, with s along the heading. Exact
+    derivatives (SymPy's, to the jerk). Flown looking along the tangent with ``lateral`` (body y towards
+    the plane's normal), its attitude is smooth only as a rotation: ``simulation.attitude = "quaternion"``.
+    """
+    import sympy as sp
+
+    from auvtrack.references.expressions import T
+
+    radius, speed = number(radius, "reference.radius", positive=True), number(speed, "reference.speed", positive=True)
+    center, heading = vector(center, 3, "reference.center"), number(heading, "reference.heading")
+    a = speed / radius * T
+    s = radius * sp.sin(a)
+    cx, cy, cz = center
+    return ExpressionPath(cx + math.cos(heading) * s, cy + math.sin(heading) * s, cz + radius * sp.cos(a))
 
 
 @register(PATHS, "lemniscate", "size", "omega", Key("center", "vector"), "phase")

@@ -25,6 +25,7 @@ from auvtrack.references import LectureProgramSpiral, Reference
 from auvtrack.rules import SPEED, check_magnitude, vector
 from auvtrack.scenario.autopilot import DEPTH_HEADING_KEYS
 from auvtrack.scenario.dynamics import Dynamics, check_rate, read_dynamics
+from auvtrack.scenario.quaternion import check_euler_lateral, quaternion_controller
 from auvtrack.scenario.schema import Table
 from auvtrack.scenario.sections import (
     read_current,
@@ -35,7 +36,6 @@ from auvtrack.scenario.sections import (
     read_waves,
     run_length,
 )
-from auvtrack.scenario.quaternion import quaternion_controller
 from auvtrack.scenario.settings import TOP_KEYS, SimulationSettings, read_simulation
 from auvtrack.simulation.blocks import Current
 from auvtrack.simulation.loop import ClosedLoop
@@ -115,7 +115,8 @@ class Scenario:
                               f"{self.initial_pose!r}")
         if abs(pose[4]) >= math.radians(89.9) and self.simulation.attitude == "euler":
             raise ConfigError("initial_pose[4]", f"theta must be within +-89.9 deg (J2 is singular at +-90 deg), "
-                              f"got {math.degrees(pose[4]):.4g} deg; simulation.attitude = \"quaternion\" has no such limit)")
+                              f"got {math.degrees(pose[4]):.4g} deg; simulation.attitude = \"quaternion\" has no "
+                              "such limit")
         object.__setattr__(self, "initial_pose", pose)
         if not isinstance(self.as_printed, bool):
             raise ConfigError("controller.as_printed", f"expected true or false, got {self.as_printed!r}")
@@ -140,6 +141,7 @@ class Scenario:
         if self.water not in WATER_KNOWLEDGE:
             raise ConfigError("controller.water", f"expected one of {', '.join(WATER_KNOWLEDGE)}, got {self.water!r}")
         self.controller()  # the law's own preconditions
+        check_euler_lateral(self)
         self.check_signals()
         check_below_surface(self.current, self.initial_pose[2], "initial.position[2]", "the vehicle starts")
 

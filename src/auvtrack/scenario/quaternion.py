@@ -14,7 +14,7 @@ from auvtrack.errors import ConfigError
 from auvtrack.kinematics.quaternion_law import QuaternionController
 from auvtrack.ocean.at_vehicle import known_water
 
-__all__ = ["quaternion_controller"]
+__all__ = ["quaternion_controller", "check_euler_lateral"]
 
 
 def quaternion_controller(scenario: Any) -> QuaternionController:
@@ -30,3 +30,32 @@ def quaternion_controller(scenario: Any) -> QuaternionController:
                           'simulation.attitude = "euler"')
     return QuaternionController(scenario.actuation, scenario.gain, scenario.reference,
                                 known_water(scenario.current, scenario.water), start=scenario.initial_pose[3:])
+
+
+def check_euler_lateral(scenario: Any) -> None:
+    """Refuse a tangent's ``lateral`` axis that an Euler run cannot follow from the start.
+
+    In Euler angles the tangent attitude is phi = 0 (body y horizontal, to starboard); with ``lateral``
+    the rotation of a quaternion run turns body y towards that axis instead. The two agree where the
+    axis's normal part points to starboard: at t = 0 they must (an Euler run then stops at gimbal lock
+    where the tangent turns vertical, as the loop does).
+
+    Raises
+    ------
+    ConfigError
+        ``reference.lateral`` when the two rotations differ at t = 0.
+    """
+    import numpy as np
+
+    from auvtrack.attitude.references import frame_of
+    from auvtrack.kinematics.rotations import j1
+    from auvtrack.references import Tangent
+
+    attitude = scenario.reference.attitude
+    if scenario.simulation.attitude != "euler" or not isinstance(attitude, Tangent) or attitude.lateral is None:
+        return
+    eta_d, _ = scenario.reference(0.0)
+    r_d = frame_of(attitude)(0.0, scenario.reference.path.jet(0.0, 3))[0]
+    if not np.allclose(r_d, j1(np.asarray(eta_d[3:], dtype=float)), atol=1e-9):
+        raise ConfigError("reference.lateral", "at t = 0 its normal part is not the starboard horizontal the Euler "
+                          "tangent (phi = 0) keeps body y on: use simulation.attitude = \"quaternion\"")

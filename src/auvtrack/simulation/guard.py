@@ -24,7 +24,7 @@ __all__ = ["Guard", "gimbal_lock_message"]
 def gimbal_lock_message(theta: float, t_end: float) -> str:
     """What a run stopped at gimbal lock says: the pitch limit reached, ``theta`` (rad), at ``t_end`` (s)."""
     return (f"gimbal lock: theta reached {math.degrees(theta):.4g} deg at t = {t_end:.6g} s "
-            "(J2 is singular at theta = +-90 deg)")
+            "(J2 is singular at theta = +-90 deg; [simulation] attitude = \"quaternion\" has no such singularity)")
 
 
 class Guard:

@@ -222,4 +222,6 @@ class ClosedLoop:
     def head_position(self, x: ArrayLike) -> NDArray:
         """Position of the controlled point (E; O without a law), inertial, for states (..., nx): (..., 3)."""
         x = np.asarray(x, dtype=float)
-        return x[..., :3] if self.controller is None else self.controller.head_position(x[..., :self.controller.pose_size])
+        if self.controller is None:
+            return x[..., :3]
+        return self.controller.head_position(x[..., :self.controller.pose_size])
