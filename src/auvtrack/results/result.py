@@ -158,7 +158,8 @@ class Result:
         """Error metrics of E: final value and maximum over the last 90 % of the run.
 
         Position: Euclidean norm over the controlled position components, m.
-        Angles: absolute error of each controlled angle, rad. Empty for a
+        Angles: absolute error of each controlled angle, rad; a quaternion run also the error's rotation
+        angle (``rotation_error_rad``, the ``err_rot`` column). Empty for a
         setpoint run, which has no E (its numbers: :meth:`manoeuvre`).
         """
         t = self.t
@@ -178,6 +179,9 @@ class Result:
             if n in ("phi", "theta", "psi"):
                 e = np.abs(self.data[f"err_{n}"])
                 out[f"{n}_error_rad"] = {"final": float(e[-1]), "max_last_90pct": float(e[tail].max())}
+        if "err_rot" in self.data and any(n in ("phi", "theta", "psi") for n in self.controlled):  # quaternion runs
+            e = self.data["err_rot"]
+            out["rotation_error_rad"] = {"final": float(e[-1]), "max_last_90pct": float(e[tail].max())}
         return out
 
     def summary(self) -> dict:

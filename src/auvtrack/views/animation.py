@@ -17,8 +17,10 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import to_rgb
 from matplotlib.figure import Figure
 
+from auvtrack.attitude.quaternion import rotation_matrix
 from auvtrack.kinematics.rotations import j1
 from auvtrack.results.result import Result
+from auvtrack.signals import QUATERNION_NAMES
 from auvtrack.views.panels import PATH_COLORS, path_labels
 from auvtrack.views.plotting import set_ned_axes, view_box
 
@@ -74,7 +76,10 @@ class Animation:
         self.size = size
         self._head = np.column_stack([self.signals[c] for c in ("xe", "ye", "ze")])
         self._cg = np.column_stack([self.signals[c] for c in ("x", "y", "z")])
-        self._rot = j1(np.column_stack([self.signals[c] for c in ("phi", "theta", "psi")]))
+        if "q0" in self.signals:  # a quaternion run: the body axes from the rotation R(q) itself (issue 21)
+            self._rot = rotation_matrix(np.column_stack([self.signals[c] for c in QUATERNION_NAMES]))
+        else:
+            self._rot = j1(np.column_stack([self.signals[c] for c in ("phi", "theta", "psi")]))
         body_current = np.column_stack([self.signals[c] for c in ("u_c", "v_c", "w_c")])
         self.current = np.einsum("nij,nj->ni", self._rot.reshape(-1, 3, 3), body_current)
         self._build()

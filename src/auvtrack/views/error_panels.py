@@ -60,6 +60,9 @@ def _components(label: str, names: list[str], samples: dict, factor: float = 1.0
 
 
 def _norm_series(label: str, names: list[str], unit: str, samples: dict) -> Series:
+    if label == "angle" and "err_rot" in samples:  # a quaternion run: the attitude error is one rotation angle
+        return Series(f"|angle error|: rotation angle of q_e ({unit})", samples["t"],
+                      np.maximum(samples["err_rot"], LOG_FLOOR), COLORS["phi"], 1.5)
     norm = np.linalg.norm(np.column_stack([samples[f"err_{n}"] for n in names]), axis=1)
     return Series(f"|{label} error| ({unit})", samples["t"], np.maximum(norm, LOG_FLOOR),
                   "black" if label == "position" else COLORS["phi"], 1.5)
