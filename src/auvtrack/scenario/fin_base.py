@@ -87,6 +87,8 @@ class FinScenario:
     def __post_init__(self):
         if not isinstance(self.simulation, SimulationSettings):
             raise ConfigError("simulation", f"expected SimulationSettings, got {type(self.simulation).__name__}")
+        if self.simulation.attitude != "euler":
+            raise ConfigError("simulation.attitude", 'the fin-steered vehicles run in Euler angles: "euler"')
         self._check_controller()
         if not isinstance(self.current, Current):
             raise ConfigError("current", f"expected a current (ConstantCurrent, ExpressionCurrent), got "

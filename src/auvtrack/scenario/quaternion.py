@@ -23,8 +23,12 @@ def quaternion_controller(scenario: Any) -> QuaternionController:
     Raises
     ------
     ConfigError
-        ``controller.as_printed`` with a quaternion attitude (the lecture program's bugs are Euler's).
+        ``simulation.attitude`` with dynamics (not yet covered), ``controller.as_printed`` with a quaternion
+        attitude (the lecture program's bugs are Euler's).
     """
+    if scenario.dynamics is not None:
+        raise ConfigError("simulation.attitude", 'quaternion is not yet wired into the plants with dynamics '
+                          '([vehicle.dynamics]): "euler"')
     if scenario.as_printed:
         raise ConfigError("controller.as_printed", 'the lecture program\'s law is written in Euler angles: '
                           'simulation.attitude = "euler"')
