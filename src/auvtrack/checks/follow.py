@@ -1,6 +1,7 @@
 """References a vehicle cannot follow, found before the run: for ``auvtrack check`` and for loading.
 
-Two kinds, both of the zyx Euler angles:
+Two kinds, both of the zyx Euler angles (a run with ``simulation.attitude = "quaternion"`` has neither
+problem with a tangent's ``lateral`` axis, nor gimbal lock):
 
 * an attitude whose pitch reaches +-90 deg (gimbal lock: J2 is singular
   there, and the run stops with "gimbal lock") while theta is controlled;
@@ -44,14 +45,18 @@ def _vertical(path, times: np.ndarray, flips: bool = False) -> np.ndarray:
 
 
 def vertical_tangent(reference, times) -> None:
-    """Refuse ``tangent`` on a path that is vertical at one of ``times`` (s).
+    """Refuse ``tangent`` on a path that is vertical at one of ``times`` (s), unless it has a ``lateral`` axis.
+
+    With ``lateral`` the tangent is a rotation that a quaternion run follows through the vertical, and an
+    Euler run stops at gimbal lock there, naming ``simulation.attitude = "quaternion"``.
 
     Raises
     ------
     ConfigError
         Naming ``reference.attitude`` and the first such time.
     """
-    if not isinstance(getattr(reference, "attitude", None), Tangent):
+    attitude = getattr(reference, "attitude", None)
+    if not isinstance(attitude, Tangent) or attitude.lateral is not None:
         return
     times = np.asarray(times, dtype=float)
     vertical = _vertical(reference.path, times)
@@ -78,14 +83,16 @@ def follow_warnings(scenario, n: int = 4001) -> list[str]:
     out = []
     times = np.linspace(0.0, scenario.simulation.t_final, n)
     reference = scenario.reference
-    if isinstance(reference.attitude, Tangent):
+    quaternion = getattr(scenario.simulation, "attitude", "euler") == "quaternion"  # no J2: no gimbal lock
+    lateral = isinstance(reference.attitude, Tangent) and reference.attitude.lateral is not None
+    if isinstance(reference.attitude, Tangent) and not lateral:  # with lateral: a rotation (or gimbal lock below)
         vertical = _vertical(reference.path, times, flips=True)
         if vertical.any():
             out.append(f"reference.attitude: 'tangent' is undefined where the path is vertical (no horizontal "
                        f"motion at t = {times[vertical][0]:.4g} s): the heading has no value there")
             return out
     theta_controlled = bool(scenario.actuation.he[4])
-    if theta_controlled:
+    if theta_controlled and not quaternion:
         eta, _ = reference.sample(times)
         theta = np.degrees(np.abs(eta[:, 4]))
         over = np.nonzero(~(theta < GIMBAL_LIMIT_DEG))[0]  # NaN counts as over
@@ -97,5 +104,6 @@ def follow_warnings(scenario, n: int = 4001) -> list[str]:
             value = eta[i, 4]
             shown = f"{math.degrees(value):.4g} deg" if math.isfinite(value) else "not finite"
             out.append(f"{key}: |theta| reaches 90 deg (theta = {shown} at t = {times[i]:.4g} s): the vehicle "
-                       "cannot follow it (gimbal lock: J2 is singular at theta = +-90 deg, the run stops there)")
+                       "cannot follow it (gimbal lock: J2 is singular at theta = +-90 deg, the run stops there; "
+                       'simulation.attitude = "quaternion" has no such singularity)')
     return out

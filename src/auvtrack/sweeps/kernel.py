@@ -79,10 +79,13 @@ def supports(scenario) -> str | None:
 
 
 def shared_support(scenario) -> str | None:
-    """What the kernels need: the spiral or a waypoint path, a covered attitude, a constant current, RK45 or DOP853."""
+    """What the kernels need: Euler angles, the spiral or a waypoint path, a covered attitude, a constant current,
+    RK45 or DOP853."""
     from auvtrack.ocean.at_vehicle import known_water
     from auvtrack.ocean.currents import ConstantCurrent
 
+    if getattr(scenario.simulation, "attitude", "euler") != "euler":  # the kernels integrate Euler angles
+        return f"attitude {scenario.simulation.attitude}"
     if type(scenario.reference.path).__name__ not in PATH_CODES:
         return f"path {type(scenario.reference.path).__name__}"
     if type(scenario.reference.attitude).__name__ not in ATTITUDE_CODES:
