@@ -39,10 +39,20 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from auvtrack.attitude.quaternion import Quat, Vec, conjugate, each, product, rotation_entries, to_rotation_vector
+from auvtrack.attitude.quaternion import (
+    SMALL_ANGLE,
+    Quat,
+    Vec,
+    conjugate,
+    each,
+    product,
+    rotation_entries,
+    to_rotation_vector,
+)
 from auvtrack.kinematics.products import rotate_back
 
 __all__ = ["error_angle", "sign_feedback", "attitude_law", "error_quaternion", "command", "LAW_FORMS",
+           "log_rate", "command_rate",
            "error_quaternion_array", "error_angle_array", "command_array"]
 
 #: The feedback forms of :func:`command`: the library's first.
@@ -117,6 +127,64 @@ def command(q_d: Sequence[float], q: Sequence[float], omega_d: Sequence[float], 
     else:
         raise ValueError(f"form must be one of {LAW_FORMS}, got {form!r}")
     return attitude_law(f1, f2, f3, v[0], v[1], v[2], k)
+
+
+def log_rate(v1: float, v2: float, v3: float, w1: float, w2: float, w3: float) -> Vec:
+    """The rate of a rotation vector, ``v' = J_r^-1(v) w``, for ``R' = R S(w)`` with ``R = exp(S(v))``, a 3-tuple.
+
+    ``J_r^-1(v) = I + S(v)/2 + c S(v)^2``, ``c = (1 - (theta/2) cot(theta/2)) / theta^2``, theta = |v| (the
+    inverse of the right Jacobian of SO(3); Sola, Deray & Atchuthan 2018, eq. 144). Below
+    :data:`~auvtrack.attitude.quaternion.SMALL_ANGLE` ``c = 1/12 + theta^2/720``. Singular at theta = 2 pi only
+    (the log map of :func:`~auvtrack.attitude.quaternion.to_rotation_vector` keeps theta in [0, pi]).
+
+    Parameters
+    ----------
+    v1, v2, v3 : float
+        The rotation vector, rad.
+    w1, w2, w3 : float
+        The angular velocity in the rotated (body) axes, rad/s.
+    """
+    theta2 = v1 * v1 + v2 * v2 + v3 * v3
+    if theta2 < SMALL_ANGLE * SMALL_ANGLE:
+        c = 1.0 / 12.0 + theta2 / 720.0
+    else:
+        theta = math.sqrt(theta2)
+        half = 0.5 * theta
+        c = (1.0 - half * math.cos(half) / math.sin(half)) / theta2
+    a1, a2, a3 = v2 * w3 - v3 * w2, v3 * w1 - v1 * w3, v1 * w2 - v2 * w1  # v x w
+    b1, b2, b3 = v2 * a3 - v3 * a2, v3 * a1 - v1 * a3, v1 * a2 - v2 * a1  # v x (v x w)
+    return (w1 + 0.5 * a1 + c * b1, w2 + 0.5 * a2 + c * b2, w3 + 0.5 * a3 + c * b3)
+
+
+def command_rate(q_d: Sequence[float], q: Sequence[float], omega_d: Sequence[float], domega_d: Sequence[float],
+                 omega: Sequence[float], k: float) -> Vec:
+    """The time derivative of :func:`command` (rotation-vector form) along the vehicle's motion, rad/s^2.
+
+    With ``omega_e = omega - R_e^T omega_d`` (``R_e' = R_e S(omega_e)``)::
+
+        omega_c' = -omega_e x (R_e^T omega_d) + R_e^T omega_d' - k J_r^-1(theta_e n_e) omega_e
+
+    the feedforward of a computed-torque law on the quaternion law (Fossen 2021, 2.2.2; spec quaternion.md).
+
+    Parameters
+    ----------
+    q_d, q : sequence of 4 float
+        Reference and vehicle attitude (unit quaternions).
+    omega_d, domega_d : sequence of 3 float
+        The reference's angular velocity and its rate in its own body axes, rad/s and rad/s^2.
+    omega : sequence of 3 float
+        The vehicle's angular velocity, body axes, rad/s.
+    k : float
+        Gain, 1/s.
+    """
+    e = error_quaternion(q_d, q)
+    re = rotation_entries(*e)
+    f1, f2, f3 = rotate_back(re, *omega_d)  # R_e^T omega_d
+    g1, g2, g3 = rotate_back(re, *domega_d)  # R_e^T omega_d'
+    o1, o2, o3 = omega[0] - f1, omega[1] - f2, omega[2] - f3  # omega_e
+    d1, d2, d3 = log_rate(*to_rotation_vector(*e), o1, o2, o3)
+    return (-(o2 * f3 - o3 * f2) + g1 - k * d1, -(o3 * f1 - o1 * f3) + g2 - k * d2,
+            -(o1 * f2 - o2 * f1) + g3 - k * d3)
 
 
 def error_quaternion_array(q_d: ArrayLike, q: ArrayLike) -> NDArray:

@@ -165,14 +165,23 @@ class DynamicPlant:
     def outputs(self, t: NDArray, states: NDArray, inputs: NDArray) -> dict[str, NDArray]:
         """Pose, nu_r (states), current in body axes, tau applied and thrusts, shape (n,) each."""
         data = {name: states[:, i] for i, name in enumerate(OUTPUT_NAMES + VELOCITY_NAMES)}
+        from auvtrack.kinematics.rotations import j1
+
+        data.update(self.force_columns(t, states, inputs, j1(states[:, 3:6])))
+        return data
+
+    def force_columns(self, t: NDArray, states: NDArray, inputs: NDArray, rotations: NDArray) -> dict[str, NDArray]:
+        """``u_c v_c w_c`` (the current in body axes), ``tau_*``, the thrusts and the ocean's columns, (n,) each.
+
+        ``rotations`` (n, 3, 3): J1 of each sample, body to NED.
+        """
+        data = {}
         if self._at is not None:
             vc = np.array([self.current.sample(tk, xk) for tk, xk in zip(t.tolist(), states[:, :3].tolist())],
                           dtype=float).reshape(-1, 3)
         else:
             vc = np.array([self._steady or self.current(tk) for tk in t.tolist()], dtype=float).reshape(-1, 3)
-        from auvtrack.kinematics.rotations import j1
-
-        vcb = np.einsum("nji,nj->ni", j1(states[:, 3:6]), vc)
+        vcb = np.einsum("nji,nj->ni", np.asarray(rotations).reshape(-1, 3, 3), vc)
         data.update({name: vcb[:, i] for i, name in enumerate(("u_c", "v_c", "w_c"))})
         taus = np.array([self.tau(xk, uk) for xk, uk in zip(states.tolist(), inputs.tolist())]).reshape(-1, 6)
         data.update({name: taus[:, i] for i, name in enumerate(FORCE_NAMES)})

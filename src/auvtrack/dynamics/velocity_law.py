@@ -282,20 +282,23 @@ class DynamicLaw:
 
     def __call__(self, eta: Sequence[float], nu_r: Sequence[float], eta_d: Sequence[float],
                  deta_d: Sequence[float], ddeta_d: Sequence[float], vc: Sequence[float], dvc: Sequence[float],
-                 bias: Sequence[float], t: float = math.nan) -> tuple[list[float], list[float], list[float]]:
+                 bias: Sequence[float], t: float = math.nan,
+                 rotation=None) -> tuple[list[float], list[float], list[float]]:
         """``(tau, v_adr, error)``: tau (6,) body axes, N and N m; V_adr (k,); eta_d - eta_E (k,).
 
         ``eta`` and ``nu_r`` (6 each): pose (NED, m, rad) and velocity relative to the water (body axes);
         the reference ``eta_d`` and its first two derivatives (6 each); the current ``vc`` and its rate
         ``dvc`` (inertial, 3 each); ``bias = C nu_r + D nu_r + g`` of the controller's model (6). ``t``
-        (s) only names the time in the error raised when the law is singular there.
+        (s) only names the time in the error raised when the law is singular there. ``rotation``: J1 given
+        as entries (a quaternion plant's R(q), :mod:`auvtrack.dynamics.quaternion`; valid when no angle is
+        controlled, the J2 rows being the angles'), else J1 of ``eta``'s angles.
         """
         w, xs = self._w, self._x
         w[0:6], w[6:12], w[12:18], w[20:26], w[52:55], w[55:58] = eta_d, deta_d, ddeta_d, bias, vc, dvc
         xs[0:6], xs[6:12] = eta[:6], nu_r[:6]
         phi, theta, psi = float(eta[3]), float(eta[4]), float(eta[5])
         cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
-        R = rotations.j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi))
+        R = rotations.j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi)) if rotation is None else rotation
         if not dynamic_law(xs, R, cf, sf, ct, st, self.ip, self.fp, w):
             raise SimulationFailed(f"the dynamic law is singular at t = {t:.6g} s: (J S)[he, ha] or L M^-1 G cannot "
                                    f"be inverted at (phi, theta) = ({phi:.4g}, {theta:.4g}) rad")

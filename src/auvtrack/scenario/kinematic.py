@@ -17,7 +17,6 @@ from auvtrack.errors import ConfigError, NotRealizableError
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES, Actuation
 from auvtrack.kinematics.law import KinematicController, _gains
 from auvtrack.kinematics.plant import KinematicPlant
-from auvtrack.kinematics.quaternion_plant import QuaternionPlant
 from auvtrack.kinematics.thrusters import ThrustAnalysis
 from auvtrack.ocean.at_vehicle import WATER_KNOWLEDGE, check_below_surface, known_water
 from auvtrack.ocean.currents import ExpressionCurrent, check_sea_speed
@@ -25,7 +24,7 @@ from auvtrack.references import LectureProgramSpiral, Reference
 from auvtrack.rules import SPEED, check_magnitude, vector
 from auvtrack.scenario.autopilot import DEPTH_HEADING_KEYS
 from auvtrack.scenario.dynamics import Dynamics, check_rate, read_dynamics
-from auvtrack.scenario.quaternion import check_euler_lateral, quaternion_controller
+from auvtrack.scenario.quaternion import check_euler_lateral, quaternion_controller, quaternion_loop, quaternion_plant
 from auvtrack.scenario.schema import Table
 from auvtrack.scenario.sections import (
     read_current,
@@ -155,15 +154,17 @@ class Scenario:
 
     def plant(self):
         """The vehicle model of this scenario in its current: kinematic (eq. 8-10), or Fossen's with dynamics."""
+        if self.simulation.attitude == "quaternion":
+            return quaternion_plant(self)
         if self.dynamics is not None:
             return self.dynamics.plant(self.current, self.initial_pose)
-        if self.simulation.attitude == "quaternion":
-            return QuaternionPlant(self.actuation, self.current, self.initial_pose[3:])
         return KinematicPlant(self.actuation, self.current)
 
     def closed_loop(self) -> ClosedLoop:
         """Plant, law and (with dynamics) the velocity and allocation stages: the ``f(t, x)`` the integrator sees."""
         law = self.controller()
+        if self.simulation.attitude == "quaternion":
+            return quaternion_loop(self, law)
         if self.dynamics is not None:
             return self.dynamics.loop(law, self.current, self.initial_pose)
         return ClosedLoop(law, self.plant())

@@ -14,7 +14,7 @@ from auvtrack.errors import ConfigError
 from auvtrack.kinematics.quaternion_law import QuaternionController
 from auvtrack.ocean.at_vehicle import known_water
 
-__all__ = ["quaternion_controller", "check_euler_lateral"]
+__all__ = ["quaternion_controller", "quaternion_plant", "quaternion_loop", "check_euler_lateral"]
 
 
 def quaternion_controller(scenario: Any) -> QuaternionController:
@@ -23,17 +23,47 @@ def quaternion_controller(scenario: Any) -> QuaternionController:
     Raises
     ------
     ConfigError
-        ``simulation.attitude`` with dynamics (not yet covered), ``controller.as_printed`` with a quaternion
+        ``simulation.attitude`` for a fin-steered vehicle, ``controller.as_printed`` with a quaternion
         attitude (the lecture program's bugs are Euler's).
     """
-    if scenario.dynamics is not None:
-        raise ConfigError("simulation.attitude", 'quaternion is not yet wired into the plants with dynamics '
-                          '([vehicle.dynamics]): "euler"')
+    if scenario.dynamics is not None and scenario.dynamics.fins:
+        raise ConfigError("simulation.attitude", 'the fin-steered vehicles run in Euler angles: "euler"')
     if scenario.as_printed:
         raise ConfigError("controller.as_printed", 'the lecture program\'s law is written in Euler angles: '
                           'simulation.attitude = "euler"')
     return QuaternionController(scenario.actuation, scenario.gain, scenario.reference,
                                 known_water(scenario.current, scenario.water), start=scenario.initial_pose[3:])
+
+
+def quaternion_plant(scenario: Any):
+    """The plant holding (x, y, z, q): kinematic (eq. 8-10), or Fossen's 6-DOF model with ``[vehicle.dynamics]``."""
+    from auvtrack.kinematics.quaternion_plant import QuaternionPlant
+
+    start = scenario.initial_pose[3:]
+    d = scenario.dynamics
+    if d is None:
+        return QuaternionPlant(scenario.actuation, scenario.current, start)
+    from auvtrack.dynamics.quaternion import QuaternionDynamicPlant
+
+    return QuaternionDynamicPlant(d.model, scenario.current, d.thrusters or None, d.initial_velocity, start)
+
+
+def quaternion_loop(scenario: Any, law: QuaternionController):
+    """The closed loop of a quaternion scenario: law and plant, or with dynamics the computed torque on the
+    quaternion law (:class:`~auvtrack.dynamics.quaternion.QuaternionVelocityStage`) and the allocation."""
+    from auvtrack.simulation.loop import ClosedLoop
+
+    plant = quaternion_plant(scenario)
+    d = scenario.dynamics
+    if d is None:
+        return ClosedLoop(law, plant)
+    from auvtrack.attitude.references import frame_of
+    from auvtrack.dynamics.quaternion import QuaternionVelocityStage
+    from auvtrack.scenario.dynamics import dynamic_loop
+
+    stages = d.stages(law, plant)
+    stages[0] = QuaternionVelocityStage(stages[0], frame_of(law.reference.attitude) if law._has_ang else None)
+    return dynamic_loop(law, plant, stages, d.rate)
 
 
 def check_euler_lateral(scenario: Any) -> None:
