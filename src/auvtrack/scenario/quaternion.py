@@ -48,7 +48,7 @@ def quaternion_plant(scenario: Any):
     return QuaternionDynamicPlant(d.model, scenario.current, d.thrusters or None, d.initial_velocity, start)
 
 
-def quaternion_loop(scenario: Any, law: QuaternionController):
+def quaternion_loop(scenario: Any, law: Any):
     """The closed loop of a quaternion scenario: law and plant, or with dynamics the computed torque on the
     quaternion law (:class:`~auvtrack.dynamics.quaternion.QuaternionVelocityStage`) and the allocation."""
     from auvtrack.simulation.loop import ClosedLoop
