@@ -89,10 +89,16 @@ def thrust_needed(scenario, samples: int = 401, notes: list[str] | None = None) 
     if dyn is None or not dyn.thrusters:
         return []
     law = scenario.controller()
-    velocity = dyn.stages(law)[0]
     pose = _start_on_reference(scenario)
-    plant = DynamicPlant(dyn.model, scenario.current, None, law.command(0.0, pose).nu_water.tolist())
-    loop = ClosedLoop(law, plant, [velocity, ForceStage()])
+    if scenario.simulation.attitude == "quaternion":
+        from auvtrack.scenario.quaternion import nominal_loop
+
+        loop = nominal_loop(scenario, law, pose)
+        velocity = loop.stages[0]
+    else:
+        velocity = dyn.stages(law)[0]
+        plant = DynamicPlant(dyn.model, scenario.current, None, law.command(0.0, pose).nu_water.tolist())
+        loop = ClosedLoop(law, plant, [velocity, ForceStage()])
     t_final = scenario.simulation.t_final
     nominal = solve(loop, loop.initial_state(pose), t_final, t_final / (samples - 1), method="RK45", rtol=1e-5,
                     atol=1e-7, max_step=1.0 / max(scenario.gain + dyn.velocity_gain),

@@ -71,7 +71,8 @@ def _print_simulation(scenario) -> None:
     else:  # the dynamic cascade under a hold: an adaptive solver per interval (simulation.sampled.solve_sampled)
         how = (f"{sim.method} rtol {sim.rtol:g} atol {sim.atol:g} on each controller interval, the command held "
                f"({scenario.sample_rate:g} Hz)")
-    print(f"simulation: t = 0 .. {sim.t_final:g} s, {how}, samples every {sim.sample:g} s")
+    attitude = ", attitude as a unit quaternion (no gimbal lock)" if sim.attitude == "quaternion" else ""
+    print(f"simulation: t = 0 .. {sim.t_final:g} s, {how}, samples every {sim.sample:g} s{attitude}")
 
 
 def _ideal_dynamics(scenario) -> str:

@@ -14,7 +14,7 @@ from auvtrack.errors import ConfigError
 from auvtrack.kinematics.quaternion_law import QuaternionController
 from auvtrack.ocean.at_vehicle import known_water
 
-__all__ = ["quaternion_controller", "quaternion_plant", "quaternion_loop", "check_euler_lateral"]
+__all__ = ["quaternion_controller", "quaternion_plant", "quaternion_loop", "nominal_loop", "check_euler_lateral"]
 
 
 def quaternion_controller(scenario: Any) -> QuaternionController:
@@ -57,13 +57,33 @@ def quaternion_loop(scenario: Any, law: Any):
     d = scenario.dynamics
     if d is None:
         return ClosedLoop(law, plant)
-    from auvtrack.attitude.references import frame_of
-    from auvtrack.dynamics.quaternion import QuaternionVelocityStage
     from auvtrack.scenario.dynamics import dynamic_loop
 
-    stages = d.stages(law, plant)
-    stages[0] = QuaternionVelocityStage(stages[0], frame_of(law.reference.attitude) if law._has_ang else None)
-    return dynamic_loop(law, plant, stages, d.rate)
+    stage, stages = _velocity_stage(scenario, law, plant)
+    return dynamic_loop(law, plant, [stage, *stages[1:]], d.rate)
+
+
+def _velocity_stage(scenario: Any, law: Any, plant: Any = None):
+    """The computed torque on the quaternion law, from the scenario's Euler stage (model, K_v, thrusters)."""
+    from auvtrack.attitude.references import frame_of
+    from auvtrack.dynamics.quaternion import QuaternionVelocityStage
+
+    stages = scenario.dynamics.stages(law, plant)
+    return QuaternionVelocityStage(stages[0], frame_of(law.reference.attitude) if law._has_ang else None), stages
+
+
+def nominal_loop(scenario: Any, law: Any, pose: Any):
+    """The nominal motion ``check`` computes the thrust needs on (:func:`auvtrack.checks.thrust.thrust_needed`),
+    with a quaternion: from ``pose`` (6,) moving with the law's V_adr, tau applied as asked (no thrusters)."""
+    from auvtrack.attitude.euler import from_euler
+    from auvtrack.dynamics.quaternion import QuaternionDynamicPlant
+    from auvtrack.dynamics.stages import ForceStage
+    from auvtrack.simulation.loop import ClosedLoop
+
+    start = [float(v) for v in pose[:3]] + list(from_euler(*(float(a) for a in pose[3:6])))
+    velocity = law.command(0.0, start).nu_water.tolist()
+    plant = QuaternionDynamicPlant(scenario.dynamics.model, scenario.current, None, velocity, pose[3:6])
+    return ClosedLoop(law, plant, [_velocity_stage(scenario, law)[0], ForceStage()])
 
 
 def check_euler_lateral(scenario: Any) -> None:
