@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from attitude.helpers import Loop, angular_velocity_errors
+from attitude.helpers import Loop, angular_velocity_errors, assert_angular_velocity
 from auvtrack.attitude.quaternion import rotation_matrix
 from auvtrack.kinematics.actuation import Actuation
 from auvtrack.kinematics.quaternion_law import QuaternionController
@@ -55,6 +55,21 @@ def test_the_laws_omega_d_is_the_angular_velocity_of_its_q_d_at_random_times(nam
     rotation = _as_rotation(law)
     for t in times.tolist():
         assert angular_velocity_errors(rotation, t, h=1e-4)[0] < 1e-8, (name, t)
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_the_computed_torques_omega_d_and_its_rate_match_finite_differences(name):
+    path, attitude = CASES[name]
+    law = QuaternionController(FULL, 1.0, Reference(path, attitude))
+
+    def rotation(t):
+        q_d, omega_d, domega_d = law.attitude_jet(t)
+        return rotation_matrix(q_d), np.asarray(omega_d), np.asarray(domega_d)
+
+    times = RNG.uniform(0.5, 37.0, 8).tolist() + ([3 * math.pi, 9 * math.pi] if name.endswith("loop") else [])
+    assert_angular_velocity(rotation, times)
+    q_d, omega_d = law.attitude_reference(times[0])  # the kinematic law's own: the same numbers
+    assert np.abs(rotation(times[0])[1] - omega_d).max() < 1e-14
 
 
 class _EulerRatesAsOmega(QuaternionController):

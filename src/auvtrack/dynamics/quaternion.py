@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 
 from auvtrack.attitude.error import command_rate
 from auvtrack.attitude.euler import to_euler
-from auvtrack.attitude.quaternion import from_matrix, norm_correction, rate, rotation_entries, rotation_matrix
+from auvtrack.attitude.quaternion import norm_correction, rate, rotation_entries, rotation_matrix
 from auvtrack.dynamics.plant import DynamicPlant, stopped
 from auvtrack.dynamics.stages import VelocityCommand
 from auvtrack.errors import ConfigError, SimulationFailed
@@ -126,14 +126,14 @@ class QuaternionVelocityStage:
     ----------
     inner : VelocityStage
         The Euler stage of the same law, model, K_v and thrusters (its compiled law, model and signals).
-    frame : Frame or None
-        The reference attitude as a rotation (:func:`auvtrack.attitude.references.frame_of`): R_d, omega_d and
-        omega_d' exact; None when the attitude is not controlled.
+
+    The reference attitude, its angular velocity and acceleration come from the law
+    (:meth:`~auvtrack.kinematics.quaternion_law.QuaternionController.attitude_jet`), exact.
     """
 
     reads_command = False
 
-    def __init__(self, inner: Any, frame: Any = None):
+    def __init__(self, inner: Any):
         self.inner = inner
         self.law = inner.law
         self.signals = inner.signals
@@ -143,7 +143,6 @@ class QuaternionVelocityStage:
         if not (self._position_only or self._full):
             raise ConfigError("simulation.attitude", "quaternion with dynamics needs he = x, y, z (any actuation) "
                               "or all six outputs on a fully actuated vehicle")
-        self._frame = frame
         law = self.law
         packed = law._packed
         from auvtrack.kinematics.velocities import LAW
@@ -202,7 +201,7 @@ class QuaternionVelocityStage:
         omega = nu_r[3:6]
         vcb = rotate_back(R, *(float(c) for c in vc))
         v_ground = [nu_r[i] + vcb[i] for i in range(3)]
-        p, dp, ddp, dddp = law.reference.path.jet(t, 3)
+        p, dp, ddp = law.reference.path.jet(t, 2)
         ex, ey, ez = law.actuation.control_point
         p_e = point(R, pose[0], pose[1], pose[2], ex, ey, ez)
         lam = self._lam
@@ -213,9 +212,7 @@ class QuaternionVelocityStage:
         z_p = rotate_back(R, *u_p)
         turn = _cross(omega, z_p)
         dz_p = [b - a for a, b in zip(turn, rotate_back(R, *du_p))]
-        r_d, w_d, dw_d = self._frame(t, (p, dp, ddp, dddp))
-        q_d = from_matrix(*r_d.ravel().tolist())
-        w_d, dw_d = tuple(w_d.tolist()), tuple(dw_d.tolist())
+        q_d, w_d, dw_d = law.attitude_jet(t)
         from auvtrack.attitude.error import command
 
         w_c = command(q_d, q, w_d, self._k)

@@ -33,8 +33,9 @@ from auvtrack.errors import ConfigError
 from auvtrack.kinematics import velocities
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, Actuation
 from auvtrack.kinematics.law import _ZERO6, KinematicController
-from auvtrack.kinematics.products import body_rates, rotate_back
+from auvtrack.kinematics.products import body_rates, rotate, rotate_back
 from auvtrack.kinematics.quaternion_plant import EulerTrack
+from auvtrack.kinematics.rotations import j2_rate_entries
 from auvtrack.references import Reference, Tangent
 from auvtrack.signals import signals_for
 from auvtrack.simulation.blocks import Current
@@ -86,6 +87,27 @@ class QuaternionController(KinematicController):
     def attitude_reference(self, t: float) -> tuple[tuple[float, ...], tuple[float, ...]]:
         """``(q_d, omega_d)`` at time t: the reference rotation and its angular velocity, rad/s, in its own axes."""
         return self._reference(t)[2:]
+
+    def attitude_jet(self, t: float) -> tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]]:
+        """``(q_d, omega_d, omega_d')`` at time t: the reference rotation, its angular velocity (rad/s) and
+        acceleration (rad/s^2) in its own axes, exact; the feedforward of the computed torque (D2).
+
+        As :meth:`_reference`: a regular Euler rule through ``omega_d = J2^-1 eta'`` and
+        ``omega_d' = J2^-1 (eta'' - J2' omega_d)`` (from ``J2 omega_d = eta'``; the reference's exact jet), a
+        tangent with ``lateral`` through its frame (:class:`~auvtrack.attitude.references.TangentFrame`).
+        """
+        assert self._frame is not None
+        if not self._euler_rule:
+            r, w, dw = self._frame(t, self.reference.path.jet(t, 3))
+            return from_matrix(*r.ravel().tolist()), tuple(w.tolist()), tuple(dw.tolist())
+        eta_d, deta_d, ddeta_d = self.reference.jet(t)
+        phi, th, psi = (float(a) for a in eta_d[3:])
+        trig = (math.cos(phi), math.sin(phi), math.cos(th), math.sin(th))
+        rates = tuple(float(v) for v in deta_d[3:])
+        omega_d = body_rates(*trig, *rates)
+        turn = rotate(j2_rate_entries(*trig, rates[0], rates[1]), *omega_d)  # J2' omega_d
+        domega_d = body_rates(*trig, *(float(a) - b for a, b in zip(ddeta_d[3:], turn)))
+        return from_euler(phi, th, psi), omega_d, domega_d
 
     def _reference(self, t: float):
         """``(p_d, dp_d, q_d, omega_d)``: E's reference position (m) and velocity (m/s), then its attitude.

@@ -65,11 +65,10 @@ def quaternion_loop(scenario: Any, law: Any):
 
 def _velocity_stage(scenario: Any, law: Any, plant: Any = None):
     """The computed torque on the quaternion law, from the scenario's Euler stage (model, K_v, thrusters)."""
-    from auvtrack.attitude.references import frame_of
     from auvtrack.dynamics.quaternion import QuaternionVelocityStage
 
     stages = scenario.dynamics.stages(law, plant)
-    return QuaternionVelocityStage(stages[0], frame_of(law.reference.attitude) if law._has_ang else None), stages
+    return QuaternionVelocityStage(stages[0]), stages
 
 
 def nominal_loop(scenario: Any, law: Any, pose: Any):

@@ -77,7 +77,8 @@ class Animation:
         self._head = np.column_stack([self.signals[c] for c in ("xe", "ye", "ze")])
         self._cg = np.column_stack([self.signals[c] for c in ("x", "y", "z")])
         if "q0" in self.signals:  # a quaternion run: the body axes from the rotation R(q) itself (issue 21)
-            self._rot = rotation_matrix(np.column_stack([self.signals[c] for c in QUATERNION_NAMES]))
+            q = np.column_stack([self.signals[c] for c in QUATERNION_NAMES])  # unit (a saved run's: interpolated)
+            self._rot = rotation_matrix(q / np.linalg.norm(q, axis=1, keepdims=True))
         else:
             self._rot = j1(np.column_stack([self.signals[c] for c in ("phi", "theta", "psi")]))
         body_current = np.column_stack([self.signals[c] for c in ("u_c", "v_c", "w_c")])
