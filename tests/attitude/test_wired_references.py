@@ -66,7 +66,8 @@ def test_the_computed_torques_omega_d_and_its_rate_match_finite_differences(name
         q_d, omega_d, domega_d = law.attitude_jet(t)
         return rotation_matrix(q_d), np.asarray(omega_d), np.asarray(domega_d)
 
-    times = RNG.uniform(0.5, 37.0, 8).tolist() + ([3 * math.pi, 9 * math.pi] if name.endswith("loop") else [])
+    vertical = {"tangent-lateral-loop": [3 * math.pi, 9 * math.pi], "expression": [(1.0 + math.pi / 2) / 0.2]}
+    times = RNG.uniform(0.5, 37.0, 8).tolist() + vertical.get(name, [])  # also where theta_d = +-90 deg
     assert_angular_velocity(rotation, times)
     q_d, omega_d = law.attitude_reference(times[0])  # the kinematic law's own: the same numbers
     assert np.abs(rotation(times[0])[1] - omega_d).max() < 1e-14

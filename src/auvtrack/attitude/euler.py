@@ -28,7 +28,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from auvtrack.attitude.quaternion import Quat, Vec, each
 
-__all__ = ["from_euler", "to_euler", "to_euler_near", "from_euler_array", "to_euler_array", "euler_path", "GIMBAL"]
+__all__ = ["from_euler", "to_euler", "to_euler_near", "from_euler_array", "to_euler_array", "euler_path", "GIMBAL",
+           "body_rates_rate"]
 
 #: Below this |cos theta| the Euler angles are derived as at gimbal lock (psi kept from the previous sample).
 GIMBAL = 1e-7
@@ -138,6 +139,28 @@ def to_euler_near(q0: float, q1: float, q2: float, q3: float, phi_prev: float, t
     if d2 < d1:
         return (a2, b2, c2)
     return (a1, b1, c1)
+
+
+def body_rates_rate(cf: float, sf: float, ct: float, st: float, dphi: float, dtheta: float, a: float, b: float,
+                    c: float) -> Vec:
+    """``(d/dt J2^-1) (a, b, c)``: the rate of the Euler-rates-to-body-rates map (lecture eq. 7) applied to a vector.
+
+    ``J2^-1 = [[1, 0, -st], [0, cf, sf ct], [0, -sf, cf ct]]`` (:func:`auvtrack.kinematics.products.body_rates`)
+    has no singularity, nor has its rate: ``omega' = (d/dt J2^-1) eta' + J2^-1 eta''`` gives the angular
+    acceleration of an Euler attitude also at theta = +-90 deg.
+
+    Parameters
+    ----------
+    cf, sf, ct, st : float
+        cos and sin of phi and theta.
+    dphi, dtheta : float
+        Their rates, rad/s.
+    a, b, c : float
+        The vector, here the Euler rates (rad/s).
+    """
+    return (-ct * dtheta * c,
+            -sf * dphi * b + (cf * ct * dphi - sf * st * dtheta) * c,
+            -cf * dphi * b - (sf * ct * dphi + cf * st * dtheta) * c)
 
 
 def from_euler_array(angles: ArrayLike) -> NDArray:

@@ -26,16 +26,15 @@ from numpy.typing import NDArray
 
 from auvtrack.attitude.error import command as attitude_command
 from auvtrack.attitude.error import error_angle_array, error_quaternion, to_rotation_vector
-from auvtrack.attitude.euler import from_euler, to_euler_near
+from auvtrack.attitude.euler import body_rates_rate, from_euler, to_euler_near
 from auvtrack.attitude.quaternion import from_matrix, rotation_entries, rotation_matrix
 from auvtrack.attitude.references import frame_of
 from auvtrack.errors import ConfigError
 from auvtrack.kinematics import velocities
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, Actuation
 from auvtrack.kinematics.law import _ZERO6, KinematicController
-from auvtrack.kinematics.products import body_rates, rotate, rotate_back
+from auvtrack.kinematics.products import body_rates, rotate_back
 from auvtrack.kinematics.quaternion_plant import EulerTrack
-from auvtrack.kinematics.rotations import j2_rate_entries
 from auvtrack.references import Reference, Tangent
 from auvtrack.signals import signals_for
 from auvtrack.simulation.blocks import Current
@@ -92,9 +91,10 @@ class QuaternionController(KinematicController):
         """``(q_d, omega_d, omega_d')`` at time t: the reference rotation, its angular velocity (rad/s) and
         acceleration (rad/s^2) in its own axes, exact; the feedforward of the computed torque (D2).
 
-        As :meth:`_reference`: a regular Euler rule through ``omega_d = J2^-1 eta'`` and
-        ``omega_d' = J2^-1 (eta'' - J2' omega_d)`` (from ``J2 omega_d = eta'``; the reference's exact jet), a
-        tangent with ``lateral`` through its frame (:class:`~auvtrack.attitude.references.TangentFrame`).
+        As :meth:`_reference`: an Euler rule through ``omega_d = J2^-1 eta'`` and
+        ``omega_d' = (d/dt J2^-1) eta' + J2^-1 eta''`` (:func:`~auvtrack.attitude.euler.body_rates_rate`; the
+        reference's exact jet; neither singular at theta = +-90 deg), a tangent with ``lateral`` through its
+        frame (:class:`~auvtrack.attitude.references.TangentFrame`).
         """
         assert self._frame is not None
         if not self._euler_rule:
@@ -105,9 +105,9 @@ class QuaternionController(KinematicController):
         trig = (math.cos(phi), math.sin(phi), math.cos(th), math.sin(th))
         rates = tuple(float(v) for v in deta_d[3:])
         omega_d = body_rates(*trig, *rates)
-        turn = rotate(j2_rate_entries(*trig, rates[0], rates[1]), *omega_d)  # J2' omega_d
-        domega_d = body_rates(*trig, *(float(a) - b for a, b in zip(ddeta_d[3:], turn)))
-        return from_euler(phi, th, psi), omega_d, domega_d
+        turn = body_rates_rate(*trig, rates[0], rates[1], *rates)  # (d/dt J2^-1) eta'
+        accel = body_rates(*trig, *(float(a) for a in ddeta_d[3:]))  # J2^-1 eta''
+        return from_euler(phi, th, psi), omega_d, (turn[0] + accel[0], turn[1] + accel[1], turn[2] + accel[2])
 
     def _reference(self, t: float):
         """``(p_d, dp_d, q_d, omega_d)``: E's reference position (m) and velocity (m/s), then its attitude.
