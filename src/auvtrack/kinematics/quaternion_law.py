@@ -78,6 +78,7 @@ class QuaternionController(KinematicController):
         self._frame = frame_of(attitude) if self._has_ang else None
         self._euler_rule = not (isinstance(attitude, Tangent) and attitude.lateral is not None)
         self._track = EulerTrack(start)
+        self._prepared: dict[float, tuple] = {}  # the reference at the samples being output (:meth:`prepare`)
         m = self._packed[velocities.LAW + 18:velocities.LAW + 36] if self._packed is not None else np.zeros(18)
         self._from_rates = tuple(tuple(float(v) for v in m[3 * j:3 * j + 3]) for j in range(6))  # Sh^-1 columns
 
@@ -109,6 +110,28 @@ class QuaternionController(KinematicController):
         accel = body_rates(*trig, *(float(a) for a in ddeta_d[3:]))  # J2^-1 eta''
         return from_euler(phi, th, psi), omega_d, (turn[0] + accel[0], turn[1] + accel[1], turn[2] + accel[2])
 
+    def prepare(self, times: NDArray) -> None:
+        """Evaluate the reference at the sample times ``times`` (s) at once, for the commands that follow.
+
+        The outputs (:meth:`auvtrack.simulation.loop.ClosedLoop.outputs`) evaluate the law at every sample;
+        a frame (a tangent with ``lateral``) is then taken for all of them in one vectorised call instead
+        of one call per sample (about 0.8 ms each). The same numbers as :meth:`_reference` gives, kept
+        for those times only (the last block of samples).
+        """
+        self._prepared = {}
+        if self._frame is None or self._euler_rule or len(times) == 0:
+            return
+        t = np.asarray(times, dtype=float)
+        jet = self.reference.path.jet(t, 3)
+        r, w, _ = self._frame(t, jet)
+        r = np.broadcast_to(r, (len(t), 3, 3))
+        w = np.broadcast_to(w, (len(t), 3))
+        p = np.stack(np.broadcast_arrays(t, *jet[0])[1:], axis=-1)
+        dp = np.stack(np.broadcast_arrays(t, *jet[1])[1:], axis=-1)
+        for k, tk in enumerate(t.tolist()):
+            self._prepared[tk] = (tuple(p[k].tolist()), tuple(dp[k].tolist()), from_matrix(*r[k].ravel().tolist()),
+                                  tuple(w[k].tolist()))
+
     def _reference(self, t: float):
         """``(p_d, dp_d, q_d, omega_d)``: E's reference position (m) and velocity (m/s), then its attitude.
 
@@ -118,6 +141,8 @@ class QuaternionController(KinematicController):
         in a few microseconds. A tangent with ``lateral`` is the frame itself (its R_d and exact omega_d,
         NumPy, about 0.8 ms a call): smooth through the vertical, where the Euler angles are not.
         """
+        if t in self._prepared:
+            return self._prepared[t]
         if self._frame is None or not self._euler_rule:
             p, dp, _ = self.reference.path(t)
             if self._frame is None:

@@ -21,7 +21,7 @@ from auvtrack.errors import ConfigError
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES
 from auvtrack.results.tables import COLUMNS, FINE_FILE, Interpolated
 from auvtrack.scenario.inputs import read_text
-from auvtrack.signals import ACTUATOR_NAMES, GUIDANCE_NAMES, OCEAN_NAMES
+from auvtrack.signals import ACTUATOR_NAMES, GUIDANCE_NAMES, OCEAN_NAMES, QUATERNION_SIGNALS
 from auvtrack.simulation.budget import MAX_ROWS
 
 __all__ = ["read_saved"]
@@ -117,13 +117,15 @@ def _check_summary(path: Path, summary) -> None:
 #: Columns a dynamic run writes after the kinematic ones (NaN allowed there: commands of unactuated DOFs); the
 #: REMUS 100's: velocities over ground and its actuators, actual and commanded; a run in an ocean's water: the
 #: water at O and the wave elevation.
+#: The columns of a run with ``simulation.attitude = "quaternion"`` (q0 .. q3, err_rot).
+_QUATERNION = tuple(s.name for s in QUATERNION_SIGNALS)
 _DYNAMIC_COLUMN = re.compile(r"(u|v|w|p|q|r)_cmd|tau_[XYZKMN]|thrust_[1-9][0-9]{0,2}|saturated|[uvw]_g"
-                             r"|(delta_r|delta_s|n_rpm)(_cmd)?|" + "|".join(GUIDANCE_NAMES + OCEAN_NAMES))
+                             r"|(delta_r|delta_s|n_rpm)(_cmd)?|" + "|".join(GUIDANCE_NAMES + OCEAN_NAMES + _QUATERNION))
 
 
 #: Groups of columns a run writes whole or not at all: a saved run that has one of them has them all.
 _GROUPS = (tuple(f"{n}_cmd" for n in VELOCITY_NAMES), tuple(f"tau_{n}" for n in "XYZKMN"), ACTUATOR_NAMES,
-           GUIDANCE_NAMES, OCEAN_NAMES[:3])
+           GUIDANCE_NAMES, OCEAN_NAMES[:3], _QUATERNION)
 
 
 def _check_groups(path: Path, header: list[str], settings: dict) -> None:

@@ -198,6 +198,9 @@ class ClosedLoop:
         if self.controller is not None and (self._reads or not self.stages):  # only where something reads it
             # A plant in a current that changes in time measures nu_r at the sample's time (``measure_at``).
             measure_at = getattr(self.plant, "measure_at", None)
+            prepare = getattr(self.controller, "prepare", None)  # a law that evaluates its reference at once
+            if prepare is not None:
+                prepare(at)
             commands = []
             for tk, xk in zip(at.tolist(), on.tolist()):
                 eta, nu_r = measure_at(tk, xk) if measure_at else self._measure(xk)
