@@ -84,6 +84,13 @@ class QuaternionController(KinematicController):
 
     signals = KinematicController.signals + signals_for(("err_rot",))
 
+    def rate(self, t, eta, nu_r):
+        """Not the Euler law's: the rate of V_adr on a quaternion pose is
+        :meth:`auvtrack.dynamics.quaternion.QuaternionVelocityStage.rate` (fully actuated) or the compiled law
+        with J1 = R(q) (E's position alone)."""
+        raise ConfigError("simulation.attitude", "the quaternion law's rate is QuaternionVelocityStage.rate "
+                          "(auvtrack.dynamics.quaternion), not the Euler law's KinematicController.rate")
+
     def attitude_reference(self, t: float) -> tuple[tuple[float, ...], tuple[float, ...]]:
         """``(q_d, omega_d)`` at time t: the reference rotation and its angular velocity, rad/s, in its own axes."""
         return self._reference(t)[2:]
