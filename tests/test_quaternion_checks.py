@@ -20,3 +20,17 @@ def test_the_compiled_kernels_refuse_quaternion_runs_which_then_take_the_general
     assert dynamic_kernel.supports(auvtrack.load("exercise3-dynamic")) is None
     assert dynamic_kernel.supports(auvtrack.load("exercise3-dynamic").with_simulation(attitude="quaternion")) \
         == "attitude quaternion"
+
+
+def test_a_sweep_of_the_loop_over_the_attitude_runs_both_through_the_general_path():
+    import tomllib
+
+    from auvtrack.scenario.bundled import builtin_text
+
+    document = tomllib.loads(builtin_text("exercise1-loop"))
+    document["simulation"]["t_final"] = 10.0  # past the vertical at t = 9.42 s
+    rows = auvtrack.sweep(document, {"simulation.attitude": ["euler", "quaternion"]}).set_index("simulation.attitude")
+    assert rows.loc["euler", "status"] == "failed" and rows.loc["euler", "message"].startswith("gimbal lock")
+    assert rows.loc["quaternion", "status"] == "ok"
+    assert set(rows["engine"]) == {"scipy"}
+    assert rows.loc["quaternion", "rotation_error_rad.final"] < 1e-4  # 0.56 exp(-10) = 2.5e-5
