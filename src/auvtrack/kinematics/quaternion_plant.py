@@ -10,8 +10,8 @@ the unactuated linear ones, zero on the unactuated angular ones); the rates are
 with R and T of :mod:`auvtrack.attitude.quaternion` (the lecture's J1 is R(q)). The norm is held
 by Fossen's stabilising term (:func:`~auvtrack.attitude.quaternion.norm_correction`), ``k`` =
 :data:`NORM_GAIN`: a deviation of ``q^T q`` from 1 decays as ``exp(-k t)``, so the drift stays at
-the integrator's local error (measured in ``tests/test_quaternion_runs.py``: below 1e-11 on the
-built-ins). What the plant reports (:meth:`QuaternionPlant.measure`, the outputs) is the rotation
+the integrator's local error (measured: 1.4e-10 on ``exercise1-loop`` at rtol 1e-10, held to 1e-9 in
+``tests/test_quaternion_runs.py``; 5e-6 at rtol 1e-6). What the plant reports (:meth:`QuaternionPlant.measure`, the outputs) is the rotation
 of ``q / |q|``: a projection onto the unit sphere, never fed back into the state.
 
 Outputs: ``x y z`` and the Euler angles ``phi theta psi`` derived continuously through
