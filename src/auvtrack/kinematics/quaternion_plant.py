@@ -12,7 +12,8 @@ by Fossen's stabilising term (:func:`~auvtrack.attitude.quaternion.norm_correcti
 :data:`NORM_GAIN`: a deviation of ``q^T q`` from 1 decays as ``exp(-k t)``, so the drift stays at
 the integrator's local error (measured: 1.4e-10 on ``exercise1-loop`` at rtol 1e-10, held to 1e-9 in
 ``tests/test_quaternion_runs.py``; 5e-6 at rtol 1e-6). What the plant reports
-(:meth:`QuaternionPlant.measure`, the outputs) is the rotation of ``q / |q|``: a projection onto the unit sphere, never fed back into the state.
+(:meth:`QuaternionPlant.measure`, the outputs) is the rotation of ``q / |q|``: a projection onto the
+unit sphere, never fed back into the state.
 
 Outputs: ``x y z`` and the Euler angles ``phi theta psi`` derived continuously through
 theta = +-90 deg (:class:`EulerTrack`, :func:`auvtrack.attitude.euler.to_euler_near`), then
