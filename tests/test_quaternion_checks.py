@@ -34,3 +34,23 @@ def test_a_sweep_of_the_loop_over_the_attitude_runs_both_through_the_general_pat
     assert rows.loc["quaternion", "status"] == "ok"
     assert set(rows["engine"]) == {"scipy"}
     assert rows.loc["quaternion", "rotation_error_rad.final"] < 1e-4  # 0.56 exp(-10) = 2.5e-5
+
+
+def test_a_lateral_axis_an_euler_run_cannot_follow_from_the_start_is_refused_by_its_key():
+    import tomllib
+
+    import pytest
+
+    from auvtrack.errors import ConfigError
+    from auvtrack.scenario.bundled import builtin_text
+    from auvtrack.scenario.reader import from_document
+
+    text = builtin_text("exercise1-loop")
+    inverted = text.replace("lateral = [0.0, 1.0, 0.0]", "lateral = [0.0, -1.0, 0.0]")  # flown inverted from t = 0
+    assert from_document(tomllib.loads(inverted), "q").simulation.attitude == "quaternion"  # a rotation: fine
+    with pytest.raises(ConfigError, match=r"^reference\.lateral: .*quaternion"):
+        from_document(tomllib.loads(inverted.replace('attitude = "quaternion"', 'attitude = "euler"')), "e")
+    with pytest.raises(ConfigError, match=r"^reference\.lateral: must not be zero"):
+        from_document(tomllib.loads(text.replace("lateral = [0.0, 1.0, 0.0]", "lateral = [0, 0, 0]")), "z")
+    with pytest.raises(ConfigError, match=r"^reference\.lateral"):
+        from_document(tomllib.loads(text.replace("lateral = [0.0, 1.0, 0.0]", 'lateral = "up"')), "s")
