@@ -24,6 +24,7 @@ from auvtrack.references import LectureProgramSpiral, Reference
 from auvtrack.rules import SPEED, check_magnitude, vector
 from auvtrack.scenario.autopilot import DEPTH_HEADING_KEYS
 from auvtrack.scenario.dynamics import Dynamics, check_rate, read_dynamics
+from auvtrack.scenario.quaternion import check_euler_lateral, quaternion_controller, quaternion_loop, quaternion_plant
 from auvtrack.scenario.schema import Table
 from auvtrack.scenario.sections import (
     read_current,
@@ -111,9 +112,10 @@ class Scenario:
         if pose is None:
             raise ConfigError("initial_pose", f"expected 6 finite numbers (x, y, z m; phi, theta, psi rad), got "
                               f"{self.initial_pose!r}")
-        if abs(pose[4]) >= math.radians(89.9):
+        if abs(pose[4]) >= math.radians(89.9) and self.simulation.attitude == "euler":
             raise ConfigError("initial_pose[4]", f"theta must be within +-89.9 deg (J2 is singular at +-90 deg), "
-                              f"got {math.degrees(pose[4]):.4g} deg")
+                              f"got {math.degrees(pose[4]):.4g} deg; simulation.attitude = \"quaternion\" has no "
+                              "such limit")
         object.__setattr__(self, "initial_pose", pose)
         if not isinstance(self.as_printed, bool):
             raise ConfigError("controller.as_printed", f"expected true or false, got {self.as_printed!r}")
@@ -138,17 +140,22 @@ class Scenario:
         if self.water not in WATER_KNOWLEDGE:
             raise ConfigError("controller.water", f"expected one of {', '.join(WATER_KNOWLEDGE)}, got {self.water!r}")
         self.controller()  # the law's own preconditions
+        check_euler_lateral(self)
         self.check_signals()
         check_below_surface(self.current, self.initial_pose[2], "initial.position[2]", "the vehicle starts")
 
     def controller(self) -> KinematicController:
-        """The kinematic law of this scenario."""
+        """The kinematic law of this scenario (on a quaternion pose with ``simulation.attitude = "quaternion"``)."""
+        if self.simulation.attitude == "quaternion":
+            return quaternion_controller(self)
         return KinematicController(
             self.actuation, self.gain, self.reference, known_water(self.current, self.water), as_printed=self.as_printed
         )
 
     def plant(self):
         """The vehicle model of this scenario in its current: kinematic (eq. 8-10), or Fossen's with dynamics."""
+        if self.simulation.attitude == "quaternion":
+            return quaternion_plant(self)
         if self.dynamics is not None:
             return self.dynamics.plant(self.current, self.initial_pose)
         return KinematicPlant(self.actuation, self.current)
@@ -156,6 +163,8 @@ class Scenario:
     def closed_loop(self) -> ClosedLoop:
         """Plant, law and (with dynamics) the velocity and allocation stages: the ``f(t, x)`` the integrator sees."""
         law = self.controller()
+        if self.simulation.attitude == "quaternion":
+            return quaternion_loop(self, law)
         if self.dynamics is not None:
             return self.dynamics.loop(law, self.current, self.initial_pose)
         return ClosedLoop(law, self.plant())

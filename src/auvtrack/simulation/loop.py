@@ -198,6 +198,9 @@ class ClosedLoop:
         if self.controller is not None and (self._reads or not self.stages):  # only where something reads it
             # A plant in a current that changes in time measures nu_r at the sample's time (``measure_at``).
             measure_at = getattr(self.plant, "measure_at", None)
+            prepare = getattr(self.controller, "prepare", None)  # a law that evaluates its reference at once
+            if prepare is not None:
+                prepare(at)
             commands = []
             for tk, xk in zip(at.tolist(), on.tolist()):
                 eta, nu_r = measure_at(tk, xk) if measure_at else self._measure(xk)
@@ -214,7 +217,7 @@ class ClosedLoop:
         data: dict[str, NDArray] = {"t": t}
         data.update(self.plant.outputs(t, states[:, :self.n], inputs))
         if self.controller is not None:
-            data.update(self.controller.outputs(t, states[:, :6]))
+            data.update(self.controller.outputs(t, states[:, :self.controller.pose_size]))
         for stage, vals in zip(self.stages, values[1:]):
             data.update(stage.outputs(t, states, vals))
         return {name: data[name] for name in ordered(data)}
@@ -222,4 +225,6 @@ class ClosedLoop:
     def head_position(self, x: ArrayLike) -> NDArray:
         """Position of the controlled point (E; O without a law), inertial, for states (..., nx): (..., 3)."""
         x = np.asarray(x, dtype=float)
-        return x[..., :3] if self.controller is None else self.controller.head_position(x[..., :6])
+        if self.controller is None:
+            return x[..., :3]
+        return self.controller.head_position(x[..., :self.controller.pose_size])
