@@ -171,6 +171,11 @@ class Eskf:
         return NavState(self._p.copy(), self._v.copy(), np.array(self._q), self._ba.copy(), self._bg.copy())
 
     @property
+    def angular_rate(self) -> NDArray:
+        """The estimated body rates ``w_m - b_g`` of the last IMU sample, rad/s, body axes, shape (3,)."""
+        return self._w_m - self._bg
+
+    @property
     def covariance(self) -> NDArray:
         """P of the error state, shape (15, 15) (a copy)."""
         return self._P.copy()

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -28,7 +29,8 @@ from auvtrack.navigation.models import dvl, heading, specific_force, wrap_array
 from auvtrack.navigation.sensors import SENSOR_INDEX, ImuSpec, SensorSuite
 from auvtrack.navigation.truth import Trajectory
 
-__all__ = ["Measurement", "ImuRecord", "SensorData", "stream", "imu_record", "aiding_measurements", "measure"]
+__all__ = ["Measurement", "ImuRecord", "SensorData", "stream", "count", "imu_noise", "imu_truth", "imu_record",
+           "aiding_values", "noisy", "aiding_measurements", "measure", "DIMENSION"]
 
 
 @dataclass(frozen=True)
@@ -78,67 +80,106 @@ def stream(seed: int, name: str) -> np.random.Generator:
     return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(SENSOR_INDEX[name],)))
 
 
-def _count(t0: float, t_final: float, rate: float) -> int:
+def count(t0: float, t_final: float, rate: float) -> int:
+    """The samples of a sensor at ``rate`` Hz on ``(t0, t_final]`` (its intervals on ``[t0, t_final]``)."""
     return int(math.floor((t_final - t0) * rate + 1e-9))
+
+
+def imu_noise(spec: ImuSpec, n: int, seed: int) -> tuple[NDArray, NDArray]:
+    """The IMU's noise and true biases over n intervals, drawn from its stream (see the module's timing).
+
+    Returns
+    -------
+    noise : ndarray, shape (n, 6)
+        White noise of each sample (accelerometer m/s^2, gyro rad/s), sd ``density sqrt(rate)``.
+    bias : ndarray, shape (n + 1, 6)
+        ``(b_a, b_g)`` over interval k (row k; the last row is the bias after the last interval).
+    """
+    dt = 1.0 / spec.rate
+    draws = stream(seed, "imu").standard_normal((n, 12))
+    walk = np.sqrt(dt) * draws[:, 6:12] * np.concatenate([spec.accel_bias_walk, spec.gyro_bias_walk])
+    bias = np.concatenate([spec.accel_bias, spec.gyro_bias]) + np.vstack([np.zeros((1, 6)), np.cumsum(walk, axis=0)])
+    noise = draws[:, :6] * (math.sqrt(spec.rate) * np.concatenate([spec.accel_noise, spec.gyro_noise]))
+    return noise, bias
+
+
+def imu_truth(spec: ImuSpec, R: NDArray, a_n: NDArray, omega: NDArray, omega_dot: NDArray) -> NDArray:
+    """The noise-free, bias-free IMU samples ``(f, omega)``, shape (n, 6), of the truth at the intervals' midpoints:
+    R (n, 3, 3) body to NED, a_n (n, 3) NED m/s^2, omega and omega' (n, 3) body rad/s and rad/s^2."""
+    f = specific_force(R, a_n, omega, omega_dot, spec.lever_arm)
+    return np.hstack([f, np.asarray(omega, dtype=float)])
 
 
 def imu_record(spec: ImuSpec, truth: Trajectory, t0: float, t_final: float, seed: int) -> ImuRecord:
     """The IMU's samples on ``[t0, t_final]`` (see the module's timing): ``f = R^T (a - g) + lever terms``
     (:func:`auvtrack.navigation.models.specific_force`) ``+ b_a + w_a`` and ``w_m = omega + b_g + w_g``."""
     dt = 1.0 / spec.rate
-    n = _count(t0, t_final, spec.rate)
+    n = count(t0, t_final, spec.rate)
     times = t0 + dt * np.arange(n)
     mid = times + 0.5 * dt
-    draws = stream(seed, "imu").standard_normal((n, 12))
-    walk = np.sqrt(dt) * draws[:, 6:12] * np.concatenate([spec.accel_bias_walk, spec.gyro_bias_walk])
-    bias = np.concatenate([spec.accel_bias, spec.gyro_bias]) + np.vstack([np.zeros((1, 6)), np.cumsum(walk, axis=0)])
+    noise, bias = imu_noise(spec, n, seed)
     R = rotation_matrix(truth.attitude(mid))
-    f = specific_force(R, truth.acceleration(mid), truth.angular_rate(mid), truth.angular_rate_rate(mid),
-                       spec.lever_arm)
-    w = np.asarray(truth.angular_rate(mid), dtype=float)
-    noise = draws[:, :6] * (math.sqrt(spec.rate) * np.concatenate([spec.accel_noise, spec.gyro_noise]))
-    samples = np.hstack([f, w]) + bias[:-1] + noise
+    exact = imu_truth(spec, R, truth.acceleration(mid), truth.angular_rate(mid), truth.angular_rate_rate(mid))
+    samples = exact + bias[:-1] + noise
     return ImuRecord(times, dt, samples, bias[:, :3], bias[:, 3:])
 
 
-def aiding_measurements(suite: SensorSuite, truth: Trajectory, t0: float, t_final: float) -> list[Measurement]:
-    """Every aiding sensor's measurements on ``(t0, t_final]`` that arrive by t_final, sorted by arrival.
+def aiding_values(name: str, spec: Any, p: NDArray, v: NDArray, R: NDArray | None, omega: NDArray
+                  ) -> tuple[NDArray, NDArray, NDArray]:
+    """``(value, sd, valid)`` of aiding sensor ``name`` for n true samples, before noise.
 
-    DVL: ``R^T v + omega x r`` (:func:`auvtrack.navigation.models.dvl`) plus noise, kept only while
-    ``seabed_depth - z <= max_altitude``; depth: z; compass: psi (:func:`~auvtrack.navigation.models.heading`);
-    USBL: p with per-axis sd ``sigma_0 + k_r |p - p_t|``, arriving ``delay`` later; GNSS: p while z < max_depth.
+    p, v (n, 3) NED m and m/s, R (n, 3, 3) body to NED (read by the DVL and the compass only), omega (n, 3)
+    body rad/s. ``value`` (n, m), ``sd`` broadcastable to it, ``valid`` (n,) bool. DVL: ``R^T v + omega x r``
+    (:func:`auvtrack.navigation.models.dvl`), valid while ``seabed_depth - z <= max_altitude``; depth: z;
+    compass: psi (:func:`~auvtrack.navigation.models.heading`); USBL: p with per-axis sd
+    ``sigma_0 + k_r |p - p_t|``; GNSS: p while z < max_depth.
     """
+    n = p.shape[0]
+    if name in ("dvl", "compass") and R is None:
+        raise ValueError(f"the {name} needs the attitude R")
+    if name == "dvl":
+        value = dvl(R, v, omega, spec.lever_arm)  # type: ignore[arg-type]
+        return value, np.asarray(spec.noise), spec.seabed_depth - p[:, 2] <= spec.max_altitude
+    if name == "depth":
+        return p[:, 2:3], np.array([spec.noise]), np.ones(n, bool)
+    if name == "compass":
+        return heading(R)[:, None], np.array([spec.noise]), np.ones(n, bool)  # type: ignore[arg-type]
+    if name == "usbl":
+        sd = (spec.sigma_0 + spec.k_r * np.linalg.norm(p - np.asarray(spec.transceiver), axis=1))[:, None]
+        return p, sd, np.ones(n, bool)
+    return p, np.asarray(spec.noise), p[:, 2] < spec.max_depth  # gnss
+
+
+#: The dimension of each aiding sensor's measurement.
+DIMENSION = {"dvl": 3, "depth": 1, "compass": 1, "usbl": 3, "gnss": 3}
+
+
+def noisy(name: str, value: NDArray, sd: NDArray, draws: NDArray) -> NDArray:
+    """The measurement ``value + sd * draws`` (standard normal draws of the sensor's stream), a heading wrapped."""
+    out = value + sd * draws
+    return wrap_array(out) if name == "compass" else out
+
+
+def aiding_measurements(suite: SensorSuite, truth: Trajectory, t0: float, t_final: float) -> list[Measurement]:
+    """Every aiding sensor's measurements on ``(t0, t_final]`` that arrive by t_final, sorted by arrival
+    (:func:`aiding_values` plus each sensor's noise; the USBL's fix arrives ``delay`` after it is measured)."""
     out: list[Measurement] = []
     for name, spec in suite.aiding.items():
-        n = _count(t0, t_final, spec.rate)
+        n = count(t0, t_final, spec.rate)
         if n == 0:
             continue
         times = t0 + np.arange(1, n + 1) / spec.rate
         p = np.asarray(truth.position(times), dtype=float)
-        if name in ("dvl", "compass"):
-            R = rotation_matrix(truth.attitude(times))
-        if name == "dvl":
-            value = dvl(R, truth.velocity(times), truth.angular_rate(times), spec.lever_arm)
-            sd = np.asarray(spec.noise)
-            valid = spec.seabed_depth - p[:, 2] <= spec.max_altitude
-        elif name == "depth":
-            value, sd, valid = p[:, 2:3], np.array([spec.noise]), np.ones(n, bool)
-        elif name == "compass":
-            value, sd, valid = heading(R)[:, None], np.array([spec.noise]), np.ones(n, bool)
-        elif name == "usbl":
-            value = p
-            sd = (spec.sigma_0 + spec.k_r * np.linalg.norm(p - np.asarray(spec.transceiver), axis=1))[:, None]
-            valid = np.ones(n, bool)
-        else:  # gnss
-            value, sd, valid = p, np.asarray(spec.noise), p[:, 2] < spec.max_depth
-        noisy = value + sd * stream(suite.seed, name).standard_normal(value.shape)
-        if name == "compass":
-            noisy = wrap_array(noisy)
+        R = rotation_matrix(truth.attitude(times)) if name in ("dvl", "compass") else None
+        v = np.asarray(truth.velocity(times), dtype=float) if name == "dvl" else p
+        w = np.asarray(truth.angular_rate(times), dtype=float) if name == "dvl" else p
+        value, sd, valid = aiding_values(name, spec, p, v, R, w)
+        measured = noisy(name, value, sd, stream(suite.seed, name).standard_normal(value.shape))
         delay = spec.delay if name == "usbl" else 0.0
         for j in np.flatnonzero(valid):
             arrival = float(times[j]) + delay
             if arrival <= t_final + 1e-9:
-                out.append(Measurement(name, float(times[j]), noisy[j].copy(), arrival))
+                out.append(Measurement(name, float(times[j]), measured[j].copy(), arrival))
     order_of = {name: i for i, name in enumerate(suite.aiding)}
     out.sort(key=lambda m: (m.arrival, order_of[m.sensor]))
     return out

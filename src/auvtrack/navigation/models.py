@@ -40,6 +40,8 @@ def lever_acceleration(omega: ArrayLike, omega_dot: ArrayLike, r: ArrayLike) -> 
     omega, omega' the body rates (rad/s) and their rate (rad/s^2) in body axes; r in m.
     """
     w = np.asarray(omega, dtype=float)
+    if not np.any(r):  # at the body origin (the common case, called once per IMU sample in the loop)
+        return np.zeros(w.shape)
     rr = np.broadcast_to(np.asarray(r, dtype=float), w.shape)
     return np.cross(np.asarray(omega_dot, dtype=float), rr) + np.cross(w, np.cross(w, rr))
 
@@ -68,6 +70,8 @@ def specific_force(R: ArrayLike, a_n: ArrayLike, omega: ArrayLike, omega_dot: Ar
 def dvl(R: ArrayLike, v: ArrayLike, omega: ArrayLike, r: ArrayLike) -> NDArray:
     """``R^T v + omega x r``: velocity over ground of the body point r in body axes, m/s, shape (..., 3)."""
     w = np.asarray(omega, dtype=float)
+    if not np.any(r):
+        return rotate_back(R, v)
     return rotate_back(R, v) + np.cross(w, np.broadcast_to(np.asarray(r, dtype=float), w.shape))
 
 

@@ -10,6 +10,7 @@ The closed loop will call the same ``propagate`` / ``update`` in the same order.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -18,11 +19,11 @@ from numpy.typing import ArrayLike, NDArray
 from auvtrack.navigation.consistency import nees
 from auvtrack.navigation.error_state import NavState, difference, inject
 from auvtrack.navigation.eskf import TIME_TOLERANCE, Eskf, Innovation
-from auvtrack.navigation.measure import ImuRecord, SensorData, measure
+from auvtrack.navigation.measure import ImuRecord, Measurement, SensorData, measure
 from auvtrack.navigation.sensors import SensorSuite
 from auvtrack.navigation.truth import Trajectory
 
-__all__ = ["Replay", "replay", "true_state", "perturbed"]
+__all__ = ["Replay", "replay", "advance", "true_state", "perturbed"]
 
 
 @dataclass(frozen=True)
@@ -66,6 +67,27 @@ class Replay:
     def sd(self) -> NDArray:
         """The filter's standard deviations, shape (n, 15)."""
         return np.sqrt(np.einsum("kii->ki", self.covariance))
+
+
+def advance(f: Eskf, sample: NDArray, end: float, queue: Sequence[Measurement], j: int,
+            innovations: dict[str, list[Innovation]]) -> int:
+    """One IMU interval of the filter: the aiding measurements that arrive by ``end`` (s), then the rest.
+
+    ``queue`` is sorted by arrival and ``queue[j:]`` not yet applied; a measurement arriving inside the
+    interval splits it there (the same IMU ``sample`` (6,) on both parts). Each innovation is appended to
+    ``innovations[sensor]``. Returns the index of the first measurement left for a later interval.
+    """
+    while j < len(queue) and queue[j].arrival <= end + TIME_TOLERANCE:
+        m = queue[j]
+        j += 1
+        if m.arrival > f.time + TIME_TOLERANCE:
+            f.propagate(sample, m.arrival - f.time)
+        innovation = f.update(m)
+        if innovation is not None:
+            innovations.setdefault(m.sensor, []).append(innovation)
+    if end - f.time > TIME_TOLERANCE:
+        f.propagate(sample, end - f.time)
+    return j
 
 
 def true_state(truth: Trajectory, record: ImuRecord, t: float, k: int = 0) -> NavState:
@@ -130,17 +152,7 @@ def replay(truth: Trajectory, sensors: SensorSuite, t_final: float, *, t0: float
     queue, j = data.aiding, 0
     for k in range(n):
         end = rec.times[k] + rec.dt
-        sample = rec.samples[k]
-        while j < len(queue) and queue[j].arrival <= end + TIME_TOLERANCE:
-            m = queue[j]
-            j += 1
-            if m.arrival > f.time + TIME_TOLERANCE:
-                f.propagate(sample, m.arrival - f.time)
-            innovation = f.update(m)
-            if innovation is not None:
-                innovations[m.sensor].append(innovation)
-        if end - f.time > TIME_TOLERANCE:
-            f.propagate(sample, end - f.time)
+        j = advance(f, rec.samples[k], end, queue, j, innovations)
         if (k + 1) % every == 0:
             keep()
     times = np.array([r[0] for r in rows])

@@ -198,8 +198,16 @@ class Result:
             **({"manoeuvre": self.manoeuvre()} if self.manoeuvre() else {}),
             **({"path_following": self.path_following()} if self.path_following() else {}),
             **({"actuators": self.actuators()} if self.actuators() else {}),
+            **({"navigation": self.navigation()} if "x_hat" in self.data else {}),
             "settings": self.settings,
         }
+
+    def navigation(self) -> dict:
+        """Navigation error, biases, NEES and NIS of a run whose controller read an estimate
+        (:func:`auvtrack.navigation.outcomes.navigation_summary`); empty otherwise."""
+        from auvtrack.navigation.outcomes import navigation_summary
+
+        return navigation_summary(self.t, self.data)
 
     def thrust(self) -> dict:
         """Thruster use of a dynamic run (:func:`auvtrack.results.usage.thrust_use`); empty for a kinematic run.

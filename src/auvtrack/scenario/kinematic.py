@@ -18,6 +18,7 @@ from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES, Actuatio
 from auvtrack.kinematics.law import KinematicController, _gains
 from auvtrack.kinematics.plant import KinematicPlant
 from auvtrack.kinematics.thrusters import ThrustAnalysis
+from auvtrack.navigation.config import Navigation, check_navigation
 from auvtrack.ocean.at_vehicle import WATER_KNOWLEDGE, check_below_surface, known_water
 from auvtrack.ocean.currents import ExpressionCurrent, check_sea_speed
 from auvtrack.references import LectureProgramSpiral, Reference
@@ -97,6 +98,7 @@ class Scenario:
     thrusters: ThrustAnalysis | None = field(default=None, compare=False, repr=False)
     dynamics: Dynamics | None = field(default=None, compare=False, repr=False)
     water: str = "true"
+    navigation: Navigation | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self):
         for name, kind, what in (("actuation", Actuation, "an Actuation"), ("reference", Reference, "a Reference "
@@ -137,6 +139,8 @@ class Scenario:
                        self.simulation.t_final)
         if self.water not in WATER_KNOWLEDGE:
             raise ConfigError("controller.water", f"expected one of {', '.join(WATER_KNOWLEDGE)}, got {self.water!r}")
+        if self.navigation is not None:
+            check_navigation(self.navigation, self.dynamics)
         self.controller()  # the law's own preconditions
         self.check_signals()
         check_below_surface(self.current, self.initial_pose[2], "initial.position[2]", "the vehicle starts")
@@ -157,7 +161,12 @@ class Scenario:
         """Plant, law and (with dynamics) the velocity and allocation stages: the ``f(t, x)`` the integrator sees."""
         law = self.controller()
         if self.dynamics is not None:
-            return self.dynamics.loop(law, self.current, self.initial_pose)
+            loop = self.dynamics.loop(law, self.current, self.initial_pose)
+            if self.navigation is not None and self.navigation.estimated:  # the controller reads the estimate
+                from auvtrack.navigation.in_loop import NavigatedLoop
+
+                return NavigatedLoop(loop, self.navigation, self.simulation.sample)
+            return loop
         return ClosedLoop(law, self.plant())
 
     def check_signals(self, n: int = 11) -> None:
@@ -240,6 +249,8 @@ class Scenario:
             settings["dynamics"] = self.dynamics.describe()
             lower, upper = thrust_limits(self.dynamics.thrusters)
             settings["dynamics"]["thrust_limits"] = [[float(lo), float(hi)] for lo, hi in zip(lower, upper)]
+        if self.navigation is not None:
+            settings["navigation"] = self.navigation.describe()
         return settings
 
     def with_simulation(self, **overrides: Any) -> Scenario:
@@ -317,6 +328,7 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
             thrusters=thrust,
             dynamics=dynamics,
             water=water,
+            navigation=Navigation.from_document(document),
         )
     except ConfigError as exc:
         if exc.key not in _FILE_KEYS:

@@ -13,7 +13,7 @@ __all__ = ["SimulationSettings", "read_simulation", "TOP_KEYS"]
 
 #: Top-level tables; [sweep] is read by :mod:`auvtrack.sweeps` (a single run ignores it).
 TOP_KEYS = ("description", "vehicle", "controller", "reference", "current", "waves", "initial", "simulation",
-            "sweep")
+            "sweep", "sensors", "navigation")
 
 
 @dataclass(frozen=True)

@@ -60,6 +60,10 @@ def simulate(scenario: Scenario | FinScenario, *, progress: Callable[[float], No
         from auvtrack.simulation.sampled import solve_sampled
 
         trajectory = solve_sampled(loop, x0, sim.t_final, sim.sample, max_wall_time=sim.max_wall_time, **options)
+    elif loop.driver == "navigated":  # the controller on the navigation filter's estimate, at the IMU's samples
+        from auvtrack.navigation.in_loop import solve_navigated
+
+        trajectory = solve_navigated(loop, x0, sim.t_final, sim.sample, max_wall_time=sim.max_wall_time, **options)
     else:
         trajectory = solve(f, x0, sim.t_final, sim.sample, max_wall_time=sim.max_wall_time, **options)
     if trajectory.status == "interrupted":

@@ -251,6 +251,7 @@ def figures_for(result: Result) -> dict:
     from auvtrack.views.ocean_plots import has_ocean, ocean_figure
 
     ocean = {"ocean.png": ocean_figure} if has_ocean(result) else {}  # a non-constant ocean: the water it met
+    ocean.update(navigation_figures(result))  # a controller on the navigation filter's estimate
     kind = guided_kind(result)
     if kind:  # path following, a manoeuvre: no reference models of setpoints, their own picture
         own = path_following_figure if kind == "path-following" else manoeuvre_figure
@@ -258,6 +259,13 @@ def figures_for(result: Result) -> dict:
                 **ocean}
     base = SETPOINT_FIGURES if is_setpoint(result) else FIGURES
     return {**base, **figures_of(result), **ocean}
+
+
+def navigation_figures(result: Result) -> dict:
+    """``{"navigation.png": ...}`` for a run whose controller read an estimate, else empty."""
+    from auvtrack.views.navigation_plots import has_navigation, navigation_figure
+
+    return {"navigation.png": navigation_figure} if has_navigation(result) else {}
 
 
 def has_data(fig: Figure) -> bool:

@@ -210,20 +210,34 @@ def _guided_figures(result: Result) -> list:
     return [_panels_figure(panels, "manoeuvre: heading, rudder and depth (ITTC measures in the table)")]
 
 
+def _png_html(fig, title: str, alt: str) -> str:
+    """A Matplotlib figure inlined (base64 PNG) under a heading."""
+    import base64
+    import io
+
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png")
+    data = base64.b64encode(buffer.getvalue()).decode("ascii")
+    return f'<h2>{title}</h2><img alt="{alt}" src="data:image/png;base64,{data}">'
+
+
 def _ocean_html(result: Result) -> str:
     """``ocean.png`` inlined (base64) for a run in a non-constant ocean, else nothing."""
     from auvtrack.views.ocean_plots import has_ocean, ocean_figure
 
     if not has_ocean(result):
         return ""
-    import base64
-    import io
+    return _png_html(ocean_figure(result), "the ocean at the vehicle (ocean.png)", "the water the vehicle met")
 
-    buffer = io.BytesIO()
-    ocean_figure(result).savefig(buffer, format="png")
-    data = base64.b64encode(buffer.getvalue()).decode("ascii")
-    return ('<h2>the ocean at the vehicle (ocean.png)</h2>'
-            f'<img alt="the water the vehicle met" src="data:image/png;base64,{data}">')
+
+def _navigation_html(result: Result) -> str:
+    """``navigation.png`` inlined for a run whose controller read the navigation filter's estimate, else nothing."""
+    from auvtrack.views.navigation_plots import has_navigation, navigation_figure
+
+    if not has_navigation(result):
+        return ""
+    return _png_html(navigation_figure(result), "navigation: errors, biases, NEES, aids (navigation.png)",
+                     "the navigation filter's errors and consistency")
 
 
 def report_html(result: Result) -> str:
@@ -249,6 +263,7 @@ def report_html(result: Result) -> str:
     parts = [fig.to_html(full_html=False, include_plotlyjs=(i == 0), config={"displaylogo": False})
              for i, fig in enumerate(figures)]
     parts.append(_ocean_html(result))
+    parts.append(_navigation_html(result))
     title = html.escape(f"auvtrack: {result.scenario}")
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{title}</title>
