@@ -20,10 +20,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from auvtrack.navigation.sensors import SensorSuite
+from auvtrack.navigation.sensors import AIDING, SensorSuite
 from auvtrack.signals import ANGLES, OUTPUT_NAMES, VELOCITY_NAMES, Signal
 
-__all__ = ["signals", "columns", "ERROR_NAMES", "BIAS_NAMES", "ESTIMATE_NAMES"]
+__all__ = ["signals", "columns", "ERROR_NAMES", "BIAS_NAMES", "ESTIMATE_NAMES", "NAMES", "NIS_NAMES"]
 
 _AXES = ("x", "y", "z")
 #: The 15 error-state components' short names, in :mod:`~auvtrack.navigation.error_state` order.
@@ -32,6 +32,10 @@ ERROR_NAMES = (*_AXES, *(f"v{a}" for a in _AXES), *(f"r{a}" for a in _AXES),
 BIAS_NAMES = ERROR_NAMES[9:]
 #: The estimated pose and velocity the controller reads.
 ESTIMATE_NAMES = tuple(f"{n}_hat" for n in OUTPUT_NAMES + VELOCITY_NAMES)
+#: Every navigation column of fixed name (a run with navigation in the loop writes them all), then the NIS columns.
+NAMES = (ESTIMATE_NAMES + tuple(f"nav_err_{n}" for n in ERROR_NAMES[:9]) + tuple(f"sd_{n}" for n in ERROR_NAMES[:9])
+         + BIAS_NAMES + tuple(f"{n}_hat" for n in BIAS_NAMES) + tuple(f"sd_{n}" for n in BIAS_NAMES) + ("nees",))
+NIS_NAMES = tuple(f"nis_{name}" for name in AIDING)
 _UNITS = ("m",) * 3 + ("m/s",) * 3 + ("rad",) * 3 + ("m/s^2",) * 3 + ("rad/s",) * 3
 _WHAT = ("position, NED",) * 3 + ("velocity over ground, NED",) * 3 + \
     ("attitude error (rotation vector, estimated body axes)",) * 3 + ("accelerometer bias, body",) * 3 + \

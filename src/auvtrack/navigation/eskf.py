@@ -196,6 +196,12 @@ class Eskf:
         while self._log and self._log[0].t < self._t - self.history:
             self._log.pop(0)
 
+    def read_rate(self, w_m: ArrayLike) -> None:
+        """Take a gyro reading ``w_m`` (3,), rad/s, body axes, before the first interval: the rate
+        :attr:`angular_rate` gives until the first :meth:`propagate` (zero otherwise)."""
+        self._w_m = np.array(w_m, dtype=float)
+        self._w_prev = self._w_m.copy()
+
     # ----- propagation -----
     def propagate(self, imu_sample: ArrayLike, dt: float) -> None:
         """Advance the estimate and P by dt (s) with one IMU sample ``(f_m, w_m)``, shape (6,), body axes, SI."""

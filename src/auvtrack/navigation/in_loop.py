@@ -259,6 +259,7 @@ def solve_navigated(loop: ClosedLoop, x0: Any, t_final: float, sample: float, *,
     x = [float(v) for v in np.asarray(x0, dtype=float)]
     f = Eskf(suite, _start(nav, x, rhs(0.0, x, [0.0] * len(loop.plant.input_names))[:3], bias[0]), 0.0,
              nav.covariance(), nav.process_scale)
+    f.read_rate(np.array(x[9:12]) + bias[0, 3:])  # the gyro at t = 0 (its bias, no white noise): the first rates
     view = controller_view(f, current, 0.0, x, x)
     u = loop.control(0.0, view)
     ts, xs, views, view_times = [0.0], [x], [view], [0.0]

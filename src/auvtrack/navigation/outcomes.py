@@ -34,8 +34,9 @@ def navigation_summary(t: NDArray, data: Mapping[str, NDArray]) -> dict:
     -------
     dict
         ``position_rms_m`` (3-D, over the run), ``horizontal_rms_m``, ``depth_rms_m``, ``position_final_m``,
-        ``position_max_m``; ``distance_m`` travelled by the true body origin and ``horizontal_drift_pct`` (the
-        final horizontal error per distance travelled, %); ``velocity_rms_m_s``, ``attitude_rms_deg``;
+        ``position_max_m``; ``distance_m`` travelled by the true body origin, ``horizontal_drift_m`` (the
+        horizontal error accumulated: its final value minus its initial one, as vectors) and
+        ``horizontal_drift_pct`` (that per distance travelled, %); ``velocity_rms_m_s``, ``attitude_rms_deg``;
         ``biases``: per bias its true and estimated final values, the filter's sd and ``sigmas`` (the error
         in sd); ``nees``: its mean, the 95 % interval of one run and the fraction of samples inside;
         ``nis``: the same per aiding sensor, with its updates counted.
@@ -53,7 +54,9 @@ def navigation_summary(t: NDArray, data: Mapping[str, NDArray]) -> dict:
         "position_rms_m": _rms(norm), "horizontal_rms_m": _rms(horizontal), "depth_rms_m": _rms(pos[:, 2]),
         "position_final_m": float(norm[-1]), "position_max_m": float(norm.max()),
         "distance_m": distance,
-        "horizontal_drift_pct": float(100.0 * horizontal[-1] / distance) if distance > 0 else None,
+        "horizontal_drift_m": float(np.linalg.norm(pos[-1, :2] - pos[0, :2])),
+        "horizontal_drift_pct": float(100.0 * np.linalg.norm(pos[-1, :2] - pos[0, :2]) / distance)
+        if distance > 0 else None,
         "velocity_rms_m_s": _rms(vel), "attitude_rms_deg": float(np.degrees(_rms(att))),
     }
     biases = {}

@@ -34,7 +34,7 @@ __all__ = ["RunFolder", "OutputRefused", "OWN_FILES", "MARKER", "replaced_file"]
 #: The files a run may write; nothing else is ever written, replaced or removed.
 OWN_FILES = ("trajectory.csv", "summary.json", "transient.csv", "trajectory.png", "errors.png", "velocities.png",
              "thrusters.png", "velocity_tracking.png", "actuators.png", "depth_heading.png", "path_following.png",
-             "manoeuvre.png", "ocean.png", "report.html",
+             "manoeuvre.png", "ocean.png", "navigation.png", "report.html",
              "animation.mp4", "run.mcap",
              "animation.gif")
 #: The marker of a folder auvtrack made: JSON ``{"written_by": "auvtrack", "files": [...]}``.

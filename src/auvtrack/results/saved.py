@@ -21,6 +21,8 @@ from auvtrack.errors import ConfigError
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES
 from auvtrack.results.tables import COLUMNS, FINE_FILE, Interpolated
 from auvtrack.scenario.inputs import read_text
+from auvtrack.navigation.columns import NAMES as NAVIGATION_NAMES
+from auvtrack.navigation.columns import NIS_NAMES
 from auvtrack.signals import ACTUATOR_NAMES, GUIDANCE_NAMES, OCEAN_NAMES
 from auvtrack.simulation.budget import MAX_ROWS
 
@@ -118,12 +120,13 @@ def _check_summary(path: Path, summary) -> None:
 #: REMUS 100's: velocities over ground and its actuators, actual and commanded; a run in an ocean's water: the
 #: water at O and the wave elevation.
 _DYNAMIC_COLUMN = re.compile(r"(u|v|w|p|q|r)_cmd|tau_[XYZKMN]|thrust_[1-9][0-9]{0,2}|saturated|[uvw]_g"
-                             r"|(delta_r|delta_s|n_rpm)(_cmd)?|" + "|".join(GUIDANCE_NAMES + OCEAN_NAMES))
+                             r"|(delta_r|delta_s|n_rpm)(_cmd)?|"
+                             + "|".join(GUIDANCE_NAMES + OCEAN_NAMES + NAVIGATION_NAMES + NIS_NAMES))
 
 
 #: Groups of columns a run writes whole or not at all: a saved run that has one of them has them all.
 _GROUPS = (tuple(f"{n}_cmd" for n in VELOCITY_NAMES), tuple(f"tau_{n}" for n in "XYZKMN"), ACTUATOR_NAMES,
-           GUIDANCE_NAMES, OCEAN_NAMES[:3])
+           GUIDANCE_NAMES, OCEAN_NAMES[:3], NAVIGATION_NAMES)
 
 
 def _check_groups(path: Path, header: list[str], settings: dict) -> None:
@@ -216,7 +219,8 @@ def _nan_allowed(header: list[str], settings: dict) -> set[str]:
     ``settings.actuated``); NaN anywhere else is refused."""
     actuated = settings.get("actuated") if isinstance(settings, dict) else None
     actuated = actuated if isinstance(actuated, list) else []
-    return {f"{n}_cmd" for n in VELOCITY_NAMES if n not in actuated and f"{n}_cmd" in header}
+    nis = {c for c in NIS_NAMES if c in header}  # a navigation run's NIS: NaN in rows without that sensor's update
+    return {f"{n}_cmd" for n in VELOCITY_NAMES if n not in actuated and f"{n}_cmd" in header} | nis
 
 
 def _check_csv(path: Path, text: str, settings: dict | None = None) -> dict[str, np.ndarray]:

@@ -1,0 +1,184 @@
+"""Navigation in the closed loop (issue 22): the lecture's AUV with dynamics, its controller on the ESKF's estimate.
+
+Against independent truth: the plant's own states (the sensors never change them), the truth
+estimator against a run without any navigation table, noise-free sensors against the plant, the
+true biases the sensors were given, chi-square intervals of scipy.stats.
+"""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import pytest
+from scipy.stats import chi2
+
+from auvtrack.errors import ConfigError
+from auvtrack.scenario.reader import from_document, read_document
+from auvtrack.simulation.simulate import simulate
+
+#: The run's true pose and the estimate the controller read (columns).
+POSE = ("x", "y", "z", "phi", "theta", "psi")
+
+
+def document(t_final: float, sensors: dict | None = None, navigation: dict | None = None,
+             base: str = "exercise3-dynamic") -> dict:
+    """A built-in scenario's document, shortened to t_final s, with [sensors] and [navigation] tables."""
+    doc = copy.deepcopy(read_document(base)[0])
+    doc["simulation"]["t_final"] = t_final
+    doc["simulation"]["max_wall_time"] = 300.0
+    if sensors is not None:
+        doc["sensors"] = copy.deepcopy(sensors)
+    if navigation is not None:
+        doc["navigation"] = dict(navigation)
+    return doc
+
+
+def run(doc: dict):
+    return simulate(from_document(doc, "nav-test"))
+
+
+SUITE = {"seed": 3, "imu": {"rate": 50.0}, "dvl": {"seabed_depth": 20.0}, "depth": {}, "compass": {},
+         "usbl": {"sigma_0": 0.5, "k_r": 0.01, "delay": 0.5}}
+
+
+def test_truth_estimator_is_the_run_without_navigation():
+    """estimator = "truth" with a full [sensors] table gives the same columns and the same numbers, bit for bit,
+    as the scenario without either table; and no navigation column."""
+    plain = run(document(4.0))
+    truth = run(document(4.0, SUITE, {"estimator": "truth"}))
+    assert plain.names == truth.names
+    for name in plain.names:
+        assert np.array_equal(plain[name], truth[name], equal_nan=True), name
+    assert "x_hat" not in truth.data and "navigation" not in truth.summary()
+
+
+def quiet(rate: float) -> dict:
+    """Every noise and bias walk zero, the IMU at ``rate`` Hz."""
+    return {"seed": 0, "imu": {"rate": rate, "accel_noise": 0.0, "gyro_noise": 0.0, "accel_bias_walk": 0.0,
+                               "gyro_bias_walk": 0.0},
+            "dvl": {"noise": 0.0, "seabed_depth": 20.0}, "depth": {"noise": 0.0}, "compass": {"noise": 0.0}}
+
+
+def largest_error(result, names) -> float:
+    """The largest |truth - estimate| of the columns ``names`` the controller read."""
+    return float(max(np.abs(result[n] - result[f"{n}_hat"]).max() for n in names))
+
+
+def test_noise_free_sensors_and_exact_start_keep_the_estimate_on_the_truth():
+    """Noise-free sensors, the filter started on the true state (biases included): over 3 s of the closed loop
+    the estimate the controller read stays on the plant's state, the pose and u, v, w within 1e-5 (m, rad,
+    m/s) at 100 Hz, and the pose error falls about 4 times when the IMU's step halves (the strapdown
+    mechanisation is second order in it; the truth's RK4 is fourth order). The body rates are the last gyro
+    sample, the mean over the last interval: half a step (5 ms) behind, within 1e-3 rad/s. The vehicle follows
+    its reference as with the truth (E within 1e-3 m of the truth run's, its command held 10 ms)."""
+    coarse, fine = (run(document(3.0, quiet(rate), {"estimator": "eskf", "initial": "exact"})) for rate in (50, 100))
+    assert coarse.status == fine.status == "ok"
+    pose_50, pose_100 = largest_error(coarse, POSE), largest_error(fine, POSE)
+    assert pose_100 < 1e-5 and largest_error(fine, ("u", "v", "w")) < 1e-5
+    assert largest_error(fine, ("p", "q", "r")) < 1e-3
+    assert 3.0 < pose_50 / pose_100 < 5.5, (pose_50, pose_100)
+    reference = run(document(3.0))
+    for n in ("x", "y", "z"):
+        assert np.abs(fine[f"err_{n}"] - reference[f"err_{n}"]).max() < 1e-3
+
+
+def test_large_accelerometer_biases_converge_within_three_sigma():
+    """MSS's example biases (0.1, 0.3, -0.1) m/s^2, the filter told 0.5 m/s^2 of prior sd and started at zero
+    biases: after 40 s of the spiral (4 rad of heading change) each estimate is within 3 sigma of the true bias
+    and its sigma has fallen below a tenth of the prior."""
+    sensors = {"seed": 5, "imu": {"rate": 50.0, "accel_bias": [0.1, 0.3, -0.1], "accel_bias_sd": 0.5},
+               "dvl": {"seabed_depth": 20.0}, "depth": {}, "compass": {}}
+    result = run(document(40.0, sensors, {"estimator": "eskf", "initial": "truth"}))
+    assert result.status == "ok"
+    biases = result.summary()["navigation"]["biases"]
+    for axis, true in zip("xyz", (0.1, 0.3, -0.1)):
+        b = biases[f"ba_{axis}"]
+        assert b["true"] == pytest.approx(true, abs=1e-3)  # the walk moves it little
+        assert abs(b["estimated"] - b["true"]) < 3 * b["sd"], (axis, b)
+        assert b["sd"] < 0.05, (axis, b)
+
+
+@pytest.fixture(scope="module")
+def seeds():
+    """4 seeded 8-s runs with every underwater aid (the USBL's fixes 0.5 s late), the initial estimates drawn
+    from P0 (``navigation.initial = "drawn"``, the default)."""
+    return [run(document(8.0, dict(SUITE, seed=seed), {"estimator": "eskf"})) for seed in range(4)]
+
+
+def test_nees_over_seeds_lies_in_its_chi_square_interval(seeds):
+    """The NEES (15 dof) averaged over the 4 runs lies in its two-sided 95 % interval
+    [chi2.ppf(0.025, 60) / 4, chi2.ppf(0.975, 60) / 4] = [10.1, 20.8] for at least 80 % of the samples after
+    2 s (a consistent filter: about 95 %; 4 runs of correlated samples leave room), and its mean over the run
+    is within 20 % of 15: a filter too confident or too cautious fails."""
+    low, high = chi2.ppf(0.025, 60) / 4, chi2.ppf(0.975, 60) / 4
+    late = seeds[0].t >= 2.0
+    mean = np.mean([r["nees"] for r in seeds], axis=0)[late]
+    assert np.mean((mean >= low) & (mean <= high)) >= 0.8, (mean.min(), mean.mean(), mean.max())
+    assert 12.0 < mean.mean() < 18.0
+
+
+def test_nis_columns_hold_values_only_where_updates_came(seeds):
+    """nis_dvl every other 0.1-s row (5 Hz), nis_usbl every tenth (1 Hz, applied at its measurement time), NaN
+    between; NaN nowhere else; the averaged DVL NIS (3 dof) near 3."""
+    r = seeds[0]
+    assert r.status == "ok"
+    dvl, usbl = np.isfinite(r["nis_dvl"]), np.isfinite(r["nis_usbl"])
+    rows = np.round(r.t / 0.1).astype(int)
+    assert np.array_equal(dvl[1:], rows[1:] % 2 == 0)
+    early = r.t < 7.5  # the fix measured at 8 s arrives after the run
+    assert np.array_equal(usbl[1:][early[1:]], rows[1:][early[1:]] % 10 == 0)
+    for name in r.names:
+        if not name.startswith("nis_") and not name.endswith("_cmd"):
+            assert np.all(np.isfinite(r[name])), name
+    nis = np.concatenate([x["nis_dvl"][np.isfinite(x["nis_dvl"])] for x in seeds])
+    assert 2.0 < nis.mean() < 4.0
+
+
+def test_navigation_picture_and_summary(seeds):
+    from auvtrack.views.plotting import figures_for, has_data
+
+    r = seeds[1]
+    figures = figures_for(r)
+    assert "navigation.png" in figures and has_data(figures["navigation.png"](r))
+    nav = r.summary()["navigation"]
+    assert 0.0 <= nav["nees"]["fraction_inside"] <= 1.0 and nav["position_rms_m"] > 0.0
+
+
+@pytest.mark.parametrize("sensors, navigation, key", [
+    ({"imu": {"rate": 10.0}, "dvl": {"rate": 20.0}}, {"estimator": "eskf"}, "sensors.dvl.rate"),
+    ({"imu": {"accel_noise": -1.0}}, {}, "sensors.imu.accel_noise"),
+    ({"imu": {"gyro_noise": [0.1, -0.1, 0.1]}}, {}, "sensors.imu.gyro_noise[1]"),
+    ({"dvl": {"noise": -0.01}}, {}, "sensors.dvl.noise"),
+    ({"depth": {"noise": -0.01}}, {}, "sensors.depth.noise"),
+    ({"imu": {"rate": 0.0}}, {}, "sensors.imu.rate"),
+    ({"usbl": {"delay": -1.0}}, {}, "sensors.usbl.delay"),
+    ({"seed": -1}, {}, "sensors.seed"),
+    ({"dvl": {"max_altitud": 3.0}}, {}, "sensors.dvl.max_altitud"),
+    ({"sonar": {}}, {}, "sensors.sonar"),
+    (None, {"estimator": "kalman"}, "navigation.estimator"),
+    (None, {"estimatr": "eskf"}, "navigation.estimatr"),
+    (None, {"initial": "guess"}, "navigation.initial"),
+    (None, {"position_sd": -1.0}, "navigation.position_sd"),
+    (None, {"attitude_sd": [0.1, 0.0, 0.1]}, "navigation.attitude_sd[1]"),
+    (None, {"process_scale": 0.0}, "navigation.process_scale"),
+])
+def test_bad_keys_are_refused_naming_the_dotted_key(sensors, navigation, key):
+    with pytest.raises(ConfigError) as info:
+        from_document(document(4.0, sensors, navigation), "bad")
+    assert info.value.key == key
+    assert "\n" not in str(info.value)
+
+
+@pytest.mark.parametrize("base, extra, key", [
+    ("exercise3", {}, "navigation.estimator"),  # kinematic: no acceleration to measure
+    ("remus100-survey", {}, "navigation.estimator"),  # a fin vehicle: not wired yet
+    ("remus100-autopilot", {}, "navigation.estimator"),  # the autopilots' loop reads the truth
+    ("exercise3-dynamic", {"rate": 30.0}, "controller.rate"),  # 30 Hz does not divide the IMU's 100 Hz
+])
+def test_eskf_refused_where_its_loop_is_not_wired(base, extra, key):
+    doc = document(4.0, None, {"estimator": "eskf"}, base=base)
+    doc["controller"].update(extra)
+    with pytest.raises(ConfigError) as info:
+        from_document(doc, "bad")
+    assert info.value.key == key
