@@ -19,10 +19,10 @@ import numpy as np
 
 from auvtrack.errors import ConfigError
 from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES
-from auvtrack.results.tables import COLUMNS, FINE_FILE, Interpolated
-from auvtrack.scenario.inputs import read_text
 from auvtrack.navigation.columns import NAMES as NAVIGATION_NAMES
 from auvtrack.navigation.columns import NIS_NAMES
+from auvtrack.results.tables import COLUMNS, FINE_FILE, Interpolated
+from auvtrack.scenario.inputs import read_text
 from auvtrack.signals import ACTUATOR_NAMES, GUIDANCE_NAMES, OCEAN_NAMES
 from auvtrack.simulation.budget import MAX_ROWS
 
