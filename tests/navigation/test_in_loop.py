@@ -170,9 +170,27 @@ def test_bad_keys_are_refused_naming_the_dotted_key(sensors, navigation, key):
     assert "\n" not in str(info.value)
 
 
+def test_remus_on_the_estimate_usbl_bounds_what_dead_reckoning_lets_grow():
+    """The REMUS 100 survey (fins; its state holds the velocity over ground) for 40 s (60 m) on the estimate:
+    with USBL fixes every second the position sd ends below its start (the fixes bound it) and the error within
+    3 sigma; without them (DVL, depth, compass) the horizontal sd grows over the run."""
+    aids = {"seed": 4, "imu": {"rate": 50.0}, "dvl": {"seabed_depth": 50.0}, "depth": {}, "compass": {}}
+    fixed = dict(aids, usbl={"transceiver": [100.0, 80.0, 0.0]})
+    nav = {"estimator": "eskf", "position_sd": 1.0}
+    with_usbl = run(document(40.0, fixed, nav, base="remus100-survey"))
+    dead = run(document(40.0, aids, nav, base="remus100-survey"))
+    assert with_usbl.status == dead.status == "ok"
+    for axis in ("x", "y"):
+        sd = with_usbl[f"sd_{axis}"]
+        assert sd[-1] < 0.5 * sd[0]
+        assert abs(with_usbl[f"nav_err_{axis}"][-1]) < 3 * sd[-1]
+        grown = dead[f"sd_{axis}"]
+        assert grown[-1] > grown[0] and np.all(np.diff(grown) >= -1e-12)
+    assert np.array_equal(with_usbl["x"][:1], dead["x"][:1])  # the same start; sensors never change the truth
+
+
 @pytest.mark.parametrize("base, extra, key", [
     ("exercise3", {}, "navigation.estimator"),  # kinematic: no acceleration to measure
-    ("remus100-survey", {}, "navigation.estimator"),  # a fin vehicle: not wired yet
     ("remus100-autopilot", {}, "navigation.estimator"),  # the autopilots' loop reads the truth
     ("exercise3-dynamic", {"rate": 30.0}, "controller.rate"),  # 30 Hz does not divide the IMU's 100 Hz
 ])

@@ -131,16 +131,13 @@ class Navigation:
 
 def check_navigation(navigation: Navigation, dynamics: Any) -> None:
     """Refuse an estimator the scenario's loop cannot close: ``"eskf"`` needs the lecture's law with
-    ``[vehicle.dynamics]`` on thrusters (the dynamic plant gives the IMU its true acceleration), and a
+    ``[vehicle.dynamics]`` (a dynamic plant, thrusters or fins, gives the IMU its true acceleration), and a
     ``controller.rate`` that divides ``sensors.imu.rate`` (the controller acts on IMU samples)."""
     if not navigation.estimated:
         return
     if dynamics is None:
         raise ConfigError("navigation.estimator", "'eskf' needs [vehicle.dynamics]: the kinematic plant has no "
                           "acceleration for the IMU to measure (use estimator = 'truth')")
-    if dynamics.fins:
-        raise ConfigError("navigation.estimator", "'eskf' is not wired yet for a fin vehicle (the REMUS 100): only "
-                          "thruster vehicles under the lecture's law (use estimator = 'truth')")
     imu = navigation.sensors.imu.rate
     if dynamics.rate is not None:
         ratio = imu / dynamics.rate
@@ -155,4 +152,4 @@ def refuse_estimator(document: Mapping[str, Any], kind: str) -> None:
     navigation = Navigation.from_document(document)
     if navigation is not None and navigation.estimated:
         raise ConfigError("navigation.estimator", f"'eskf' is not wired yet for controller.type = {kind!r}: only the "
-                          "lecture's law with [vehicle.dynamics] on thrusters (use estimator = 'truth')")
+                          "lecture's law with [vehicle.dynamics] (use estimator = 'truth')")

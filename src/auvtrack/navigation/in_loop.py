@@ -66,7 +66,7 @@ from auvtrack.simulation.held import Nodes, fastest_rate, rk4_steps, substeps
 from auvtrack.simulation.loop import ClosedLoop
 
 __all__ = ["NavigatedLoop", "NavRecord", "solve_navigated", "controller_view", "true_acceleration",
-           "hermite"]
+           "hermite", "over_ground"]
 
 
 @dataclass
@@ -80,7 +80,8 @@ class NavRecord:
     estimate : ndarray, shape (m + 1, 16)
         ``(p, v, q, b_a, b_g)`` of the estimate (NED m, m/s; q scalar first; body m/s^2, rad/s).
     view : ndarray, shape (m + 1, 12)
-        ``(eta_hat, nu_r_hat)``: the pose and velocity relative to the water the controller reads.
+        ``(eta_hat, nu_r_hat)``: the pose and velocity relative to the water the controller reads (the plant's
+        ``measure`` of the state it was given).
     sd : ndarray, shape (m + 1, 15)
         The filter's standard deviations of the error state.
     error : ndarray, shape (m + 1, 15)
@@ -147,21 +148,51 @@ class NavigatedLoop(ClosedLoop):
         return data
 
 
-def true_acceleration(plant: Any, t: float, x: Sequence[float], rate: Sequence[float]) -> tuple[NDArray, NDArray]:
-    """``(a_n, omega')`` of the body origin for a plant integrating ``(eta, nu_r)``: NED m/s^2, body rad/s^2.
+def over_ground(plant: Any) -> bool:
+    """True when the plant's velocity states ``x[6:12]`` are over ground (the REMUS 100's published state, which
+    offers ``measure_at``: :mod:`auvtrack.simulation.blocks`), False when relative to the water (the
+    :class:`~auvtrack.dynamics.plant.DynamicPlant`)."""
+    return hasattr(plant, "measure_at")
 
-    ``rate`` is the plant's dx/dt at ``(t, x)``; ``p' = J1 nu_r1 + v_c`` gives
-    ``a_n = J1 (nu_r1' + omega x nu_r1) + dv_c/dt``, the water's rate along the motion from
-    :func:`auvtrack.kinematics.law.water_along` (zero for a steady current).
+
+def true_acceleration(plant: Any, t: float, x: Sequence[float], rate: Sequence[float]) -> tuple[NDArray, NDArray]:
+    """``(a_n, omega')`` of the body origin for a plant integrating ``(eta, nu)``: NED m/s^2, body rad/s^2.
+
+    ``rate`` is the plant's dx/dt at ``(t, x)``. With ``nu_1 = x[6:9]`` over ground, ``p' = J1 nu_1`` gives
+    ``a_n = J1 (nu_1' + omega x nu_1)``; relative to the water (``p' = J1 nu_r1 + v_c``) the water's rate along
+    the motion is added, ``dv_c/dt`` of :func:`auvtrack.kinematics.law.water_along` (zero for a steady current).
     """
-    eta, nu_r = x[:6], x[6:12]
+    eta, nu = x[:6], x[6:12]
     R = _rotation(eta)
-    u, v, w, p, q, r = nu_r
-    a = rotate(R, rate[6] + q * w - r * v, rate[7] + r * u - p * w, rate[8] + p * v - q * u)  # nu_r1' + omega x nu_r1
-    if getattr(plant.current, "velocity", None) is None:  # the water's rate along the motion
-        dvc = water_along(plant.current, t, eta, nu_r)[1]
+    u, v, w, p, q, r = nu
+    a = rotate(R, rate[6] + q * w - r * v, rate[7] + r * u - p * w, rate[8] + p * v - q * u)  # nu_1' + omega x nu_1
+    if not over_ground(plant) and getattr(plant.current, "velocity", None) is None:
+        dvc = water_along(plant.current, t, eta, nu)[1]
         a = (a[0] + dvc[0], a[1] + dvc[1], a[2] + dvc[2])
     return np.array(a), np.array(rate[9:12], dtype=float)
+
+
+def controller_view(filter_: Eskf, current: Any, t: float, previous: Sequence[float],
+                    x: Sequence[float]) -> list[float]:
+    """The plant state as the controller believes it: ``(eta_hat, nu_hat, the actuators' states x[12:])``.
+
+    ``eta_hat``: the estimated position and the zyx Euler angles of q_hat nearest ``previous`` (6,)
+    (:func:`auvtrack.attitude.euler.to_euler_near`: continuous along the run); ``nu_hat``: the body rates
+    ``w_m - b_g_hat`` of the last IMU sample and the linear velocity ``R_hat^T (v_hat - v_c)`` relative to the
+    water ``current`` as the controller knows it (at p_hat), or ``R_hat^T v_hat`` over ground when ``current``
+    is None (a plant whose state is over ground: :func:`over_ground`; its stages take the water off
+    themselves). The actuators' states are not estimated (x[12:] as is).
+    """
+    s = filter_.state
+    q = s.q.tolist()
+    angles = to_euler_near(*q, *previous[3:6])
+    vc: Any = (0.0, 0.0, 0.0)
+    if current is not None:
+        at = getattr(current, "at", None)
+        vc = at(t, s.p.tolist() + list(angles)) if at is not None else current(t)
+    R = rotation_entries(*q)
+    rel = rotate_back(R, *(float(a - b) for a, b in zip(s.v.tolist(), vc)))
+    return s.p.tolist() + list(angles) + list(rel) + filter_.angular_rate.tolist() + list(x[12:])
 
 
 def hermite(step: tuple, t: float) -> list[float]:
@@ -181,25 +212,6 @@ def _rotation(eta: Sequence[float]) -> tuple:
                       math.sin(eta[5]))
 
 
-
-
-def controller_view(filter_: Eskf, current: Any, t: float, previous: Sequence[float],
-                    x: Sequence[float]) -> list[float]:
-    """The plant state as the controller believes it: ``(eta_hat, nu_r_hat, the actuators' states x[12:])``.
-
-    ``eta_hat``: the estimated position and the zyx Euler angles of q_hat nearest ``previous`` (6,)
-    (:func:`auvtrack.attitude.euler.to_euler_near`: continuous along the run); ``nu_r_hat``:
-    ``R_hat^T (v_hat - v_c)`` with the water ``current`` as the controller knows it (at p_hat), and the body
-    rates ``w_m - b_g_hat`` of the last IMU sample. The actuators' states are not estimated (x[12:] as is).
-    """
-    s = filter_.state
-    q = s.q.tolist()
-    angles = to_euler_near(*q, *previous[3:6])
-    at = getattr(current, "at", None)
-    vc = at(t, s.p.tolist() + list(angles)) if at is not None else current(t)
-    R = rotation_entries(*q)
-    rel = rotate_back(R, *(float(a - b) for a, b in zip(s.v.tolist(), vc)))
-    return s.p.tolist() + list(angles) + list(rel) + filter_.angular_rate.tolist() + list(x[12:])
 
 
 def _start(navigation: Navigation, x0: Sequence[float], v0: Sequence[float], bias: NDArray) -> NavState:
@@ -255,7 +267,9 @@ def solve_navigated(loop: ClosedLoop, x0: Any, t_final: float, sample: float, *,
              for name, spec in aids.items()}
     nexts = dict.fromkeys(aids, 1)
     order = {name: i for i, name in enumerate(aids)}
-    rhs, current = loop.plant.rhs, loop.controller.current if loop.controller is not None else None
+    rhs = loop.plant.rhs
+    measure_at = getattr(loop.plant, "measure_at", None)
+    current = None if over_ground(loop.plant) or loop.controller is None else loop.controller.current
     x = [float(v) for v in np.asarray(x0, dtype=float)]
     f = Eskf(suite, _start(nav, x, rhs(0.0, x, [0.0] * len(loop.plant.input_names))[:3], bias[0]), 0.0,
              nav.covariance(), nav.process_scale)
@@ -269,7 +283,8 @@ def solve_navigated(loop: ClosedLoop, x0: Any, t_final: float, sample: float, *,
 
     def keep(t: float, xk: list[float], k: int) -> None:
         s = f.state
-        rows.append((t, np.concatenate([s.p, s.v, s.q, s.b_a, s.b_g]), view[:12], f.covariance,
+        eta, nu_r = measure_at(t, view) if measure_at is not None else loop.plant.measure(view)  # as the law reads it
+        rows.append((t, np.concatenate([s.p, s.v, s.q, s.b_a, s.b_g]), list(eta) + list(nu_r), f.covariance,
                      np.concatenate([xk[:3], rhs(t, xk, u)[:3], from_euler(*xk[3:6])]), bias[k]))
 
     ratio = sample / dt
