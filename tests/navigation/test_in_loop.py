@@ -189,9 +189,27 @@ def test_remus_on_the_estimate_usbl_bounds_what_dead_reckoning_lets_grow():
     assert np.array_equal(with_usbl["x"][:1], dead["x"][:1])  # the same start; sensors never change the truth
 
 
+def test_los_guidance_and_autopilots_take_their_samples_on_the_estimate():
+    """The REMUS 100's LOS survey (guidance and Fossen's autopilots sampled at 20 Hz) for 10 s on the estimate
+    with every aid: the heading the guidance held is the estimated one (psi_hat within 3 sigma of psi), the run
+    differs from the same run on the truth (the sensors' noise reaches the rudder) but not by more than the
+    navigation error; the truth estimator gives the plain run bit for bit."""
+    sensors = dict(SUITE, imu={"rate": 100.0}, dvl={"seabed_depth": 60.0})
+    est = run(document(10.0, sensors, {"estimator": "eskf"}, base="remus100-los-survey"))
+    plain = run(document(10.0, base="remus100-los-survey"))
+    truth = run(document(10.0, sensors, {"estimator": "truth"}, base="remus100-los-survey"))
+    assert est.status == "ok"
+    assert all(np.array_equal(plain[n], truth[n]) for n in plain.names)
+    assert np.all(np.abs(est["nav_err_rz"]) < 3 * est["sd_rz"] + 1e-9)
+    assert not np.array_equal(est["delta_r"], plain["delta_r"])
+    gap = np.hypot(est["x"] - plain["x"], est["y"] - plain["y"])
+    assert gap.max() < 3.0 * np.hypot(est["nav_err_x"], est["nav_err_y"]).max() + 0.05
+
+
 @pytest.mark.parametrize("base, extra, key", [
     ("exercise3", {}, "navigation.estimator"),  # kinematic: no acceleration to measure
-    ("remus100-autopilot", {}, "navigation.estimator"),  # the autopilots' loop reads the truth
+    ("remus100-autopilot", {}, "navigation.estimator"),  # the continuous autopilot: its own states not estimated
+    ("remus100-autopilot", {"rate": 30.0}, "controller.rate"),  # sampled, but 30 Hz does not divide 100 Hz
     ("exercise3-dynamic", {"rate": 30.0}, "controller.rate"),  # 30 Hz does not divide the IMU's 100 Hz
 ])
 def test_eskf_refused_where_its_loop_is_not_wired(base, extra, key):

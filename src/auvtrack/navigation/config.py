@@ -32,7 +32,8 @@ from auvtrack.errors import ConfigError
 from auvtrack.navigation.sensors import SensorSuite
 from auvtrack.rules import is_number, number, vector
 
-__all__ = ["Navigation", "check_navigation", "refuse_estimator", "ESTIMATORS", "INITIAL", "KEYS", "INITIAL_STREAM"]
+__all__ = ["Navigation", "check_navigation", "check_autopilot", "check_divides", "ESTIMATORS", "INITIAL", "KEYS",
+           "INITIAL_STREAM"]
 
 ESTIMATORS = ("truth", "eskf")
 INITIAL = ("drawn", "truth", "exact")
@@ -130,26 +131,35 @@ class Navigation:
 
 
 def check_navigation(navigation: Navigation, dynamics: Any) -> None:
-    """Refuse an estimator the scenario's loop cannot close: ``"eskf"`` needs the lecture's law with
-    ``[vehicle.dynamics]`` (a dynamic plant, thrusters or fins, gives the IMU its true acceleration), and a
-    ``controller.rate`` that divides ``sensors.imu.rate`` (the controller acts on IMU samples)."""
+    """Refuse an estimator the lecture's law cannot close its loop on: ``"eskf"`` needs ``[vehicle.dynamics]``
+    (a dynamic plant, thrusters or fins, gives the IMU its true acceleration), and a ``controller.rate`` that
+    divides ``sensors.imu.rate`` (the controller acts on IMU samples)."""
     if not navigation.estimated:
         return
     if dynamics is None:
         raise ConfigError("navigation.estimator", "'eskf' needs [vehicle.dynamics]: the kinematic plant has no "
                           "acceleration for the IMU to measure (use estimator = 'truth')")
-    imu = navigation.sensors.imu.rate
     if dynamics.rate is not None:
-        ratio = imu / dynamics.rate
-        if abs(ratio - round(ratio)) > 1e-9 * ratio or ratio < 1.0 - 1e-12:
-            raise ConfigError("controller.rate", f"with navigation.estimator = 'eskf' the controller acts on IMU "
-                              f"samples: its rate must divide sensors.imu.rate ({imu:g} Hz), got {dynamics.rate:g}")
+        check_divides(navigation, dynamics.rate)
 
 
-def refuse_estimator(document: Mapping[str, Any], kind: str) -> None:
-    """Validate the ``[sensors]`` and ``[navigation]`` of a scenario whose controller type is ``kind`` (not the
-    lecture's law) and refuse ``estimator = "eskf"`` there: its loop does not read an estimate yet."""
-    navigation = Navigation.from_document(document)
-    if navigation is not None and navigation.estimated:
-        raise ConfigError("navigation.estimator", f"'eskf' is not wired yet for controller.type = {kind!r}: only the "
-                          "lecture's law with [vehicle.dynamics] (use estimator = 'truth')")
+def check_autopilot(navigation: Navigation, rate: float | None) -> None:
+    """Refuse ``"eskf"`` for an autopilot (depth-heading, path following, manoeuvre) that is not sampled: its
+    continuous states would need estimating too; a sampled one (``controller.rate``, dividing the IMU's rate)
+    takes each sample on the estimate."""
+    if not navigation.estimated:
+        return
+    if rate is None:
+        raise ConfigError("navigation.estimator", "'eskf' with an autopilot needs controller.rate (sampled: each "
+                          "sample taken on the estimate); the continuous autopilot is not wired")
+    check_divides(navigation, rate)
+
+
+def check_divides(navigation: Navigation, rate: float) -> None:
+    """Refuse a ``controller.rate`` (Hz) that does not divide ``sensors.imu.rate`` (the controller acts on IMU
+    samples)."""
+    imu = navigation.sensors.imu.rate
+    ratio = imu / rate
+    if abs(ratio - round(ratio)) > 1e-9 * ratio or ratio < 1.0 - 1e-12:
+        raise ConfigError("controller.rate", f"with navigation.estimator = 'eskf' the controller acts on IMU "
+                          f"samples: its rate must divide sensors.imu.rate ({imu:g} Hz), got {rate:g}")

@@ -20,8 +20,9 @@ IMU interval ``[t_k, t_k + dt]`` (``dt = 1 / sensors.imu.rate``):
    delivered ``delay`` s after it is measured, is applied *at its measurement time* by the filter's
    history (:class:`auvtrack.navigation.eskf.Eskf`: back to the state then, the fix, the IMU samples replayed);
 4. at each controller instant (every IMU sample, or ``controller.rate`` when it divides the IMU's rate)
-   the chain (kinematic law, computed torque, allocation) is evaluated on the **estimate**
-   (:func:`controller_view`) and its command held until the next.
+   the chain (kinematic law, computed torque, allocation; or a sampled autopilot's stage: depth and
+   heading, LOS guidance, a manoeuvre) is evaluated on the **estimate** (:func:`controller_view`) and
+   its command held until the next.
 
 Sensors never change the truth; the plant's states, the tracking errors and the metrics are the truth's,
 so the tracking error is the control error (estimate to reference) plus the navigation error (truth to
@@ -105,7 +106,8 @@ class NavRecord:
 
 
 class NavigatedLoop(ClosedLoop):
-    """A dynamic closed loop whose controller reads the navigation filter's estimate (see the module).
+    """A dynamic closed loop whose controller (the law's chain, or a sampled stage) reads the navigation filter's
+    estimate (see the module).
 
     Parameters
     ----------
@@ -119,11 +121,11 @@ class NavigatedLoop(ClosedLoop):
 
     def __init__(self, loop: ClosedLoop, navigation: Navigation, sample: float):
         imu_rate = navigation.sensors.imu.rate
-        rate = loop.rate or imu_rate
-        super().__init__(loop.controller, loop.plant, loop.stages, rate)
+        held = loop.driver == "held"  # a stage holding its output keeps its own record of what it applied
+        super().__init__(loop.controller, loop.plant, loop.stages, None if held else (loop.rate or imu_rate))
         self.navigation = navigation
         self.sample = float(sample)
-        self.every = max(1, round(imu_rate / rate))
+        self.every = max(1, round(imu_rate / (loop.hold_rate or imu_rate)))
         self.record: NavRecord | None = None
 
     @property

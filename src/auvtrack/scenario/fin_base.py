@@ -18,6 +18,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar
 
 from auvtrack.errors import ConfigError
+from auvtrack.navigation.config import Navigation, check_autopilot
 from auvtrack.ocean.at_vehicle import check_below_surface, water_at
 from auvtrack.rules import vector, velocity6
 from auvtrack.scenario.schema import Table
@@ -76,6 +77,7 @@ class FinScenario:
     current_axes: str = "yaw"
     vehicle: str = "remus100"
     document: dict = field(default_factory=dict, compare=False, repr=False)
+    navigation: Navigation | None = field(default=None, compare=False, repr=False)
 
     #: Outputs the autopilots control (depth and heading of O).
     controlled = ("z", "psi")
@@ -114,6 +116,17 @@ class FinScenario:
                                   f"in rad, propeller in rpm), got {value:g}")
         object.__setattr__(self, "initial_actuators", actuators)
         check_below_surface(self.current, pose[2], "initial.position[2]", "the vehicle starts")
+        if self.navigation is not None:
+            check_autopilot(self.navigation, getattr(self.controller, "rate", None))
+
+    def estimated(self, loop: Any) -> Any:
+        """The loop ``loop`` itself, or with ``[navigation] estimator = "eskf"`` its sampled stage on the estimate
+        (:class:`auvtrack.navigation.in_loop.NavigatedLoop`)."""
+        if self.navigation is None or not self.navigation.estimated:
+            return loop
+        from auvtrack.navigation.in_loop import NavigatedLoop
+
+        return NavigatedLoop(loop, self.navigation, self.simulation.sample)
 
     def _check_controller(self) -> None:
         """Refuse a controller of the wrong kind (each kind's own)."""
@@ -227,4 +240,4 @@ def read_fin_document(document: dict, kind: str, why_no_reference: str, tables: 
     simulation = read_simulation(top.table("simulation"), SIMULATION_DEFAULTS)
     return controller, dict(description=description, current=current, initial_pose=pose, initial_velocity=velocity,
                             simulation=simulation, velocity_over_ground=over_ground, initial_actuators=actuators,
-                            current_axes=current_axes, vehicle=vehicle)
+                            current_axes=current_axes, vehicle=vehicle, navigation=Navigation.from_document(document))

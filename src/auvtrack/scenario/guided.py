@@ -218,7 +218,7 @@ class PathFollowingScenario(_Guided, FinScenario):
         plant = self.plant()
         stage = PathFollowingStage(c.autopilot(), c.guidance, c.waypoints(), c.observer_gain,
                                    float(self.model().limits[0]))
-        return ClosedLoop(None, plant, [stage])
+        return self.estimated(ClosedLoop(None, plant, [stage]))
 
     def describe_lines(self) -> list[str]:
         """What ``auvtrack check`` prints about the controller and the vehicle."""
@@ -261,9 +261,9 @@ class ManoeuvreScenario(_Guided, FinScenario):
         from auvtrack.simulation.loop import ClosedLoop
 
         c = self.controller
-        return ClosedLoop(None, self.plant(), [ManoeuvreStage(c.autopilot(self.initial_pose[5]), c.kind,
-                                                              math.radians(c.rudder_deg), math.radians(c.heading_deg),
-                                                              c.execute_s)])
+        stage = ManoeuvreStage(c.autopilot(self.initial_pose[5]), c.kind, math.radians(c.rudder_deg),
+                               math.radians(c.heading_deg), c.execute_s)
+        return self.estimated(ClosedLoop(None, self.plant(), [stage]))
 
     def describe_lines(self) -> list[str]:
         """What ``auvtrack check`` prints about the controller and the vehicle."""

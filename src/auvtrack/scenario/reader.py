@@ -8,7 +8,6 @@ The built-in scenarios are TOML files shipped in ``auvtrack/scenario/builtin/``;
 
 from __future__ import annotations
 
-from auvtrack.navigation.config import refuse_estimator
 from auvtrack.scenario import guided, kinematic, setpoint
 from auvtrack.scenario.autopilot import controller_type
 from auvtrack.scenario.bundled import builtin_names, builtin_text
@@ -53,7 +52,6 @@ def from_document(document: dict, name: str = "scenario") -> AnyScenario:
     kind = controller_type(document)
     if kind == "kinematic":
         return kinematic.from_document(document, name)
-    refuse_estimator(document, kind)  # the autopilots' loops read the truth
     if kind == "path-following":
         return guided.path_following_document(document, name)
     if kind == "manoeuvre":

@@ -119,7 +119,7 @@ class SetpointScenario(FinScenario):
         if key not in _OPERATING:
             from auvtrack.simulation.core import solve
 
-            loop = replace(self, controller=spec, simulation=SIMULATION_DEFAULTS).closed_loop()
+            loop = replace(self, controller=spec, simulation=SIMULATION_DEFAULTS, navigation=None).closed_loop()
             x0 = loop.initial_state(self.initial_pose)
             run = solve(loop, x0, self.simulation.t_final, self.simulation.t_final, method="LSODA", rtol=1e-3,
                         atol=1e-5, max_step=math.inf, max_wall_time=5.0)
@@ -135,7 +135,7 @@ class SetpointScenario(FinScenario):
 
         plant = self.plant()
         stage = DepthHeadingStage(self.controller.autopilot(), len(plant.state_names), self.controller.rate is not None)
-        return ClosedLoop(None, plant, [stage])
+        return self.estimated(ClosedLoop(None, plant, [stage]))
 
     @property
     def sample_rate(self) -> float | None:
