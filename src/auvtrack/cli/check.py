@@ -72,6 +72,9 @@ def _print_simulation(scenario) -> None:
         how = (f"{sim.method} rtol {sim.rtol:g} atol {sim.atol:g} on each controller interval, the command held "
                f"({scenario.sample_rate:g} Hz)")
     print(f"simulation: t = 0 .. {sim.t_final:g} s, {how}, samples every {sim.sample:g} s")
+    navigation = getattr(scenario, "navigation", None)
+    if navigation is not None:
+        print(navigation.describe_line())
 
 
 def _ideal_dynamics(scenario) -> str:

@@ -113,6 +113,15 @@ class Navigation:
         return {"estimator": self.estimator, "initial": self.initial, "seed": s.seed, "imu_rate_hz": s.imu.rate,
                 "aiding": {name: spec.rate for name, spec in s.aiding.items()}, "process_scale": self.process_scale}
 
+    def describe_line(self) -> str:
+        """What ``auvtrack check`` prints: the estimator, the sensors and their rates."""
+        s = self.sensors
+        aids = ", ".join(f"{name} {spec.rate:g} Hz" for name, spec in s.aiding.items()) or "no aiding sensor"
+        if not self.estimated:
+            return f"navigation: the controllers read the true state (estimator = 'truth'; sensors unused: {aids})"
+        return (f"navigation: the controllers read the ESKF's estimate (truth RK4-integrated per IMU sample): IMU "
+                f"{s.imu.rate:g} Hz, {aids}; seed {s.seed}, initial estimate {self.initial}")
+
     @classmethod
     def from_document(cls, document: Mapping[str, Any]) -> Navigation | None:
         """The settings of a document's ``[navigation]`` and ``[sensors]`` tables; None when it has neither."""

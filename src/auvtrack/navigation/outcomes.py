@@ -18,7 +18,7 @@ from auvtrack.navigation.columns import BIAS_NAMES
 from auvtrack.navigation.consistency import chi2_interval, fraction_inside
 from auvtrack.navigation.measure import DIMENSION
 
-__all__ = ["navigation_summary", "CONFIDENCE"]
+__all__ = ["navigation_summary", "sweep_columns", "CONFIDENCE"]
 
 CONFIDENCE = 0.95  #: of the chi-square intervals
 
@@ -79,4 +79,24 @@ def navigation_summary(t: NDArray, data: Mapping[str, NDArray]) -> dict:
                      "mean": float(finite.mean()) if finite.size else None, "interval_95": [lo, hi],
                      "fraction_inside": fraction_inside(finite, lo, hi) if finite.size else None}
     out["nis"] = nis
+    return out
+
+
+def sweep_columns(navigation: Mapping) -> dict[str, float]:
+    """The numbers a sweep's table keeps of a run's ``navigation`` summary, as ``navigation.*`` columns.
+
+    ``position_rms_m``, ``position_final_m``, ``horizontal_drift_pct``, ``nees_mean`` (the run's mean NEES:
+    its mean over the runs of a sweep is the NEES averaged over runs and time, 15 for a consistent filter),
+    ``nees_fraction_inside`` (of the run's own 95 % interval), ``nis_<sensor>_mean``; empty without navigation.
+    """
+    if not navigation:
+        return {}
+    out = {f"navigation.{k}": float(navigation[k]) for k in ("position_rms_m", "position_final_m",
+                                                             "horizontal_drift_pct")
+           if navigation.get(k) is not None}
+    out["navigation.nees_mean"] = float(navigation["nees"]["mean"])
+    out["navigation.nees_fraction_inside"] = float(navigation["nees"]["fraction_inside"])
+    for name, nis in (navigation.get("nis") or {}).items():
+        if nis.get("mean") is not None:
+            out[f"navigation.nis_{name}_mean"] = float(nis["mean"])
     return out

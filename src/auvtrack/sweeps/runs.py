@@ -74,7 +74,16 @@ def _simulated(row: dict[str, Any], scenario) -> dict[str, Any]:
     row.update(flatten_metrics(summary["metrics"]))
     row.update(limit_metrics(summary))
     row.update(guided_metrics(summary))
+    row.update(navigation_metrics(summary))
     return row
+
+
+def navigation_metrics(summary: dict) -> dict[str, float]:
+    """A run with navigation in the loop: its summary's ``navigation`` numbers as ``navigation.*`` columns
+    (:func:`auvtrack.navigation.outcomes.sweep_columns`); none otherwise."""
+    from auvtrack.navigation.outcomes import sweep_columns
+
+    return sweep_columns(summary.get("navigation") or {})
 
 
 def guided_metrics(summary: dict) -> dict[str, float]:
