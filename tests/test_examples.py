@@ -60,3 +60,14 @@ def test_example_scenario_files_check_and_track(path, tmp_path):
     assert out.returncode == 0, out.stderr
     summary = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert summary["metrics"]["position_error_m"]["final"] < 1e-6
+
+
+@pytest.mark.e2e
+def test_navigation_monte_carlo_script():
+    """Three short seeded runs with the controller on the estimate: the averaged NEES and NIS are reported."""
+    text = run("navigation_monte_carlo.py", "3", "12", "1")
+    assert "navigation Monte Carlo: 3 runs of 12 s, 3 ok" in text
+    mean = float(text.split("mean ")[1].split()[0])
+    assert 5.0 < mean < 40.0  # 15 for a consistent filter; 3 runs over 2 s leave a wide margin
+    for name in ("dvl", "depth", "compass", "usbl"):
+        assert f"NIS {name}" in text
