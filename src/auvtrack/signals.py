@@ -10,6 +10,11 @@ columns without editing a global list.
 column order; :func:`describe` finds the description of a name read back from a
 file (an unknown name gets a plain description, unit ``""``).
 
+A run with navigation in the loop adds the columns of :mod:`auvtrack.navigation.columns` (the
+estimate ``x_hat ... r_hat``, its errors and standard deviations, the biases, ``nees``); its
+``nis_<sensor>`` columns are NaN between that sensor's updates, by design: with the ``*_cmd`` of the
+velocities nobody actuates, the only NaN a run writes under status "ok".
+
 This module imports nothing heavy: the command line and the pictures read it.
 """
 

@@ -187,6 +187,7 @@ class FinScenario:
             "simulation": {"t_final": sim.t_final, "rtol": sim.rtol, "atol": sim.atol, "sample": sim.sample,
                            "method": method, "max_steps": sim.max_steps, "max_step": max_step,
                            "max_wall_time": sim.max_wall_time},
+            **({"navigation": self.navigation.describe()} if self.navigation is not None else {}),
         }
 
     def vehicle_line(self) -> str:
