@@ -218,3 +218,12 @@ def test_eskf_refused_where_its_loop_is_not_wired(base, extra, key):
     with pytest.raises(ConfigError) as info:
         from_document(doc, "bad")
     assert info.value.key == key
+
+
+def test_a_run_of_more_imu_samples_than_max_steps_is_refused_before_it_starts():
+    """t_final x sensors.imu.rate counts against simulation.max_steps (the IMU's noise is drawn up front)."""
+    doc = document(3600.0, {"imu": {"rate": 1000.0}}, {"estimator": "eskf"})
+    doc["simulation"]["sample"] = 1.0
+    with pytest.raises(ConfigError) as info:
+        simulate(from_document(doc, "long"))
+    assert info.value.key == "sensors.imu.rate"

@@ -6,7 +6,9 @@ Two limits are known before integrating, and are refused up front (a ConfigError
   not exceed ``simulation.max_steps`` (``max_step`` is ``1 / max(gain)`` unless
   set, so a huge gain or a tiny ``max_step`` is refused here);
 * samples of a sampled controller (``controller.rate``): each starts the
-  integrator again, so ``t_final * rate`` counts against ``max_steps`` too;
+  integrator again, so ``t_final * rate`` counts against ``max_steps`` too; so do the IMU's samples
+  of a run with navigation in the loop (``t_final * sensors.imu.rate``: an RK4 step and a filter
+  propagation each);
 * rows: ``trajectory.csv`` holds ``t_final / sample + 1`` rows, at most
   :data:`MAX_ROWS` (sampling and writing cost about 0.1-0.25 ms a row, so the cap
   keeps them within about 10-25 s and the CSV within about 60 MB).
@@ -59,6 +61,13 @@ def check_work(scenario) -> None:
         raise ConfigError("controller.rate", f"t_final x rate = {sim.t_final * rate:.3g} controller samples, each at "
                           f"least one integrator step, exceeds max_steps = {sim.max_steps}: lower the rate or "
                           "shorten the run")
+    navigation = getattr(scenario, "navigation", None)
+    if navigation is not None and navigation.estimated:  # navigation in the loop: a step per IMU sample
+        samples = sim.t_final * navigation.sensors.imu.rate
+        if samples > sim.max_steps:
+            raise ConfigError("sensors.imu.rate", f"t_final x rate = {samples:.3g} IMU samples, each an RK4 step of the "
+                              f"plant and a filter propagation, exceeds max_steps = {sim.max_steps}: lower the rate "
+                              "or shorten the run")
     rows = sim.t_final / sim.sample + 1
     if rows > MAX_ROWS:
         raise ConfigError("simulation.sample", f"t_final / sample = {rows - 1:.3g} rows for trajectory.csv, more than "
