@@ -65,9 +65,9 @@ def check_work(scenario) -> None:
     if navigation is not None and navigation.estimated:  # navigation in the loop: a step per IMU sample
         samples = sim.t_final * navigation.sensors.imu.rate
         if samples > sim.max_steps:
-            raise ConfigError("sensors.imu.rate", f"t_final x rate = {samples:.3g} IMU samples, each an RK4 step of the "
-                              f"plant and a filter propagation, exceeds max_steps = {sim.max_steps}: lower the rate "
-                              "or shorten the run")
+            raise ConfigError("sensors.imu.rate", f"t_final x rate = {samples:.3g} IMU samples, each an RK4 step of "
+                              f"the plant and a filter propagation, exceeds max_steps = {sim.max_steps}: lower the "
+                              "rate or shorten the run")
     rows = sim.t_final / sim.sample + 1
     if rows > MAX_ROWS:
         raise ConfigError("simulation.sample", f"t_final / sample = {rows - 1:.3g} rows for trajectory.csv, more than "
