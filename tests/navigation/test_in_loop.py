@@ -227,3 +227,27 @@ def test_a_run_of_more_imu_samples_than_max_steps_is_refused_before_it_starts():
     with pytest.raises(ConfigError) as info:
         simulate(from_document(doc, "long"))
     assert info.value.key == "sensors.imu.rate"
+
+
+@pytest.mark.e2e  # the whole command: pictures, report, then every picture again (about 10 s)
+def test_the_command_runs_checks_and_redraws_a_navigated_run(tmp_path):
+    """``auvtrack check``, ``run`` and ``plot`` on a 3-s exercise3-dynamic-ins: navigation.png written, the
+    saved run (NaN in its nis_ columns only) read back and redrawn; check names the estimator and the rates."""
+    from auvtrack.scenario.bundled import builtin_text
+    from clitools import cli
+
+    text = builtin_text("exercise3-dynamic-ins").replace("t_final = 200.0", "t_final = 3.0")
+    path = tmp_path / "ins.toml"
+    path.write_text(text)
+    checked = cli("check", path)
+    assert checked.returncode == 0 and "navigation: the controllers read the ESKF's estimate" in checked.stdout
+    out = tmp_path / "out"
+    ran = cli("run", path, "--out", out, "--no-video")
+    assert ran.returncode == 0, ran.stderr
+    assert (out / "navigation.png").stat().st_size > 10_000
+    header = (out / "trajectory.csv").read_text().splitlines()[0].split(",")
+    assert {"x_hat", "nav_err_x", "sd_ba_x", "nees", "nis_dvl", "nis_compass"} <= set(header)
+    (out / "navigation.png").unlink()
+    redrawn = cli("plot", out)
+    assert redrawn.returncode == 0, redrawn.stderr
+    assert (out / "navigation.png").exists()
