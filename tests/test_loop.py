@@ -177,7 +177,10 @@ def test_every_run_is_one_closed_loop_class_and_its_driver_follows_the_hold():
         assert type(loop) is ClosedLoop, name
         rate = getattr(getattr(scenario, "dynamics", None), "rate", None)
         own = [s for s in loop.stages if getattr(s, "sampled", False)]
+        navigation = getattr(scenario, "navigation", None)
         expected = "held" if own else ("sampled" if rate else "continuous")
+        if navigation is not None and navigation.estimated:  # the chain on the estimate, held at the IMU's samples
+            expected = "navigated"
         assert loop.driver == expected, name
         assert loop.sampled == (expected != "continuous"), name
         assert len(loop.initial_state(scenario.initial_pose)) == len(loop.state_names), name

@@ -2,12 +2,12 @@
 the estimate.
 
 With ``[navigation] estimator = "eskf"`` a dynamic scenario's :class:`~auvtrack.simulation.loop.ClosedLoop`
-becomes a :class:`NavigatedLoop` (driver ``"navigated"``), integrated by :func:`solve_navigated`. Over each
-IMU interval ``[t_k, t_k + dt]`` (``dt = 1 / sensors.imu.rate``):
+gets a :class:`Navigator` (:func:`navigated`; driver ``"navigated"``) and is integrated by
+:func:`solve_navigated`. Over each IMU interval ``[t_k, t_k + dt]`` (``dt = 1 / sensors.imu.rate``):
 
-1. the plant integrates the truth with the held command (classical RK4,
-   :func:`auvtrack.simulation.held.rk4_steps`, as a held loop; the interval is cut at its midpoint and at
-   every aiding measurement time inside it, where the true state is then known exactly);
+1. the plant integrates the truth with the held command: one classical RK4 step
+   (:func:`auvtrack.simulation.held.rk4_steps`, as a held loop), the state inside it (the midpoint, the
+   aids' measurement times) its cubic Hermite interpolant (:func:`hermite`);
 2. the IMU sample of the interval is the truth at its midpoint (:mod:`auvtrack.navigation.measure`'s
    timing): the true acceleration of the body origin from the plant's right-hand side,
    ``a_n = J1 (nu_r1' + omega x nu_r1) + dv_c/dt`` (the water's rate along the motion,
@@ -66,7 +66,7 @@ from auvtrack.simulation.guard import Guard
 from auvtrack.simulation.held import Nodes, fastest_rate, rk4_steps, substeps
 from auvtrack.simulation.loop import ClosedLoop
 
-__all__ = ["NavigatedLoop", "NavRecord", "solve_navigated", "controller_view", "true_acceleration",
+__all__ = ["Navigator", "navigated", "NavRecord", "solve_navigated", "controller_view", "true_acceleration",
            "hermite", "over_ground"]
 
 
@@ -105,49 +105,54 @@ class NavRecord:
     dropped: int = 0
 
 
-class NavigatedLoop(ClosedLoop):
-    """A dynamic closed loop whose controller (the law's chain, or a sampled stage) reads the navigation filter's
-    estimate (see the module).
+class Navigator:
+    """The navigation part of a closed loop whose controller reads the filter's estimate: what
+    :func:`solve_navigated` needs and leaves (the loop's ``navigator``: :class:`~auvtrack.simulation.loop.ClosedLoop`).
 
     Parameters
     ----------
-    loop : ClosedLoop
-        The loop of the scenario on the truth (law, plant, stages).
     navigation : Navigation
         Sensors, initial estimate and tuning.
     sample : float
         The output interval, s (a ``nis_<sensor>`` row holds the update measured in the interval before it).
+    every : int
+        IMU samples per controller sample.
+
+    Attributes
+    ----------
+    record : NavRecord or None
+        The filter's run, once :func:`solve_navigated` has made it.
     """
 
-    def __init__(self, loop: ClosedLoop, navigation: Navigation, sample: float):
-        imu_rate = navigation.sensors.imu.rate
-        held = loop.driver == "held"  # a stage holding its output keeps its own record of what it applied
-        super().__init__(loop.controller, loop.plant, loop.stages, None if held else (loop.rate or imu_rate))
-        self.navigation = navigation
-        self.sample = float(sample)
-        self.every = max(1, round(imu_rate / (loop.hold_rate or imu_rate)))
-        self.record: NavRecord | None = None
-
-    @property
-    def driver(self) -> str:
-        """``"navigated"``: :func:`solve_navigated`."""
-        return "navigated"
-
-    @property
-    def signals(self) -> tuple[Signal, ...]:
-        """The loop's signals, then the navigation columns (:func:`auvtrack.navigation.columns.signals`)."""
+    def __init__(self, navigation: Navigation, sample: float, every: int = 1):
         from auvtrack.navigation.columns import signals
 
-        return super().signals + signals(self.navigation.sensors)
+        self.navigation = navigation
+        self.sample = float(sample)
+        self.every = int(every)
+        self.record: NavRecord | None = None
+        self.signals: tuple[Signal, ...] = signals(navigation.sensors)
 
-    def outputs(self, t: NDArray, states: NDArray) -> dict[str, NDArray]:
-        """The loop's signals (commands computed on the estimate they were applied from), then the navigation's."""
+    def columns(self, t: NDArray) -> dict[str, NDArray]:
+        """The navigation columns at times t (n,), s (:func:`auvtrack.navigation.columns.columns`); none before the
+        run."""
         from auvtrack.navigation.columns import columns
 
-        data = super().outputs(t, states)
-        if self.record is not None:
-            data.update(columns(self.record, np.asarray(t, dtype=float), self.sample))
-        return data
+        return {} if self.record is None else columns(self.record, np.asarray(t, dtype=float), self.sample)
+
+
+def navigated(loop: ClosedLoop, navigation: Navigation, sample: float) -> ClosedLoop:
+    """The closed loop ``loop`` (law, plant, stages on the truth) with its controller on the filter's estimate.
+
+    The chain is evaluated every IMU sample, or at ``controller.rate`` (a divisor of the IMU's rate); a stage
+    holding its own output (the sampled autopilots) keeps its own record of what it applied. The loop's
+    driver is then ``"navigated"`` (:func:`solve_navigated`).
+    """
+    imu_rate = navigation.sensors.imu.rate
+    held = loop.driver == "held"
+    every = max(1, round(imu_rate / (loop.hold_rate or imu_rate)))
+    return ClosedLoop(loop.controller, loop.plant, loop.stages, None if held else (loop.rate or imu_rate),
+                      navigator=Navigator(navigation, sample, every))
 
 
 def over_ground(plant: Any) -> bool:
@@ -239,11 +244,12 @@ def _record(rows: list[tuple], innovations: dict[str, list[Innovation]], dropped
 def solve_navigated(loop: ClosedLoop, x0: Any, t_final: float, sample: float, *, max_wall_time: float = math.inf,
                     pitch_limit: float = math.radians(89.9), progress: Callable[[float], None] | None = None,
                     stops: Sequence[tuple[int, float, float]] = (), **_ignored: Any) -> Trajectory:
-    """Integrate a :class:`NavigatedLoop` IMU interval by IMU interval (see the module).
+    """Integrate a closed loop with a :class:`Navigator` IMU interval by IMU interval (see the module).
 
     Parameters
     ----------
-    loop : NavigatedLoop
+    loop : ClosedLoop
+        With a :class:`Navigator` (:func:`navigated`).
     x0 : array_like, shape (nx,)
         The true initial state.
     t_final, sample : float
@@ -254,12 +260,13 @@ def solve_navigated(loop: ClosedLoop, x0: Any, t_final: float, sample: float, *,
     Returns
     -------
     Trajectory
-        The truth (linear between IMU samples); ``loop.record`` holds the filter's run and ``loop.dense``
-        the states the controller read at its instants.
+        The truth (linear between IMU samples); ``loop.navigator.record`` holds the filter's run and
+        ``loop.dense`` the states the controller read at its instants.
     """
-    if not isinstance(loop, NavigatedLoop):
-        raise TypeError(f"solve_navigated integrates a NavigatedLoop, got {type(loop).__name__}")
-    nav = loop.navigation
+    navigator = loop.navigator
+    if not isinstance(navigator, Navigator):
+        raise TypeError("solve_navigated integrates a loop with a Navigator (auvtrack.navigation.in_loop.navigated)")
+    nav = navigator.navigation
     suite, imu = nav.sensors, nav.sensors.imu
     dt = 1.0 / imu.rate
     n = max(1, math.ceil(t_final / dt - 1e-9))
@@ -331,7 +338,7 @@ def solve_navigated(loop: ClosedLoop, x0: Any, t_final: float, sample: float, *,
             pending.sort(key=lambda e: (e.arrival, order[e.sensor]))
             used = advance(f, exact + bias[k] + noise[k], b, pending, 0, innovations)
             del pending[:used]
-            if (k + 1) % loop.every == 0:
+            if (k + 1) % navigator.every == 0:
                 view = controller_view(f, current, b, view, x)
                 views.append(view)
                 view_times.append(b)
@@ -342,7 +349,7 @@ def solve_navigated(loop: ClosedLoop, x0: Any, t_final: float, sample: float, *,
             xs.append(x)
             if guard.gimbal_lock(x[4], b) or not guard.go_on(b, k + 1, more=k + 1 < n, what="IMU samples"):
                 break
-    loop.record = _record(rows, innovations, f.dropped)
+    navigator.record = _record(rows, innovations, f.dropped)
     loop.dense = Nodes(np.array(view_times), np.array(views))
     dense = Nodes(np.array(ts), np.array(xs))
     t_end = ts[-1]

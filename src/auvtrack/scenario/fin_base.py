@@ -121,12 +121,12 @@ class FinScenario:
 
     def estimated(self, loop: Any) -> Any:
         """The loop ``loop`` itself, or with ``[navigation] estimator = "eskf"`` its sampled stage on the estimate
-        (:class:`auvtrack.navigation.in_loop.NavigatedLoop`)."""
+        (:func:`auvtrack.navigation.in_loop.navigated`)."""
         if self.navigation is None or not self.navigation.estimated:
             return loop
-        from auvtrack.navigation.in_loop import NavigatedLoop
+        from auvtrack.navigation.in_loop import navigated
 
-        return NavigatedLoop(loop, self.navigation, self.simulation.sample)
+        return navigated(loop, self.navigation, self.simulation.sample)
 
     def _check_controller(self) -> None:
         """Refuse a controller of the wrong kind (each kind's own)."""

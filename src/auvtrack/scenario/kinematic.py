@@ -163,9 +163,9 @@ class Scenario:
         if self.dynamics is not None:
             loop = self.dynamics.loop(law, self.current, self.initial_pose)
             if self.navigation is not None and self.navigation.estimated:  # the controller reads the estimate
-                from auvtrack.navigation.in_loop import NavigatedLoop
+                from auvtrack.navigation.in_loop import navigated
 
-                return NavigatedLoop(loop, self.navigation, self.simulation.sample)
+                return navigated(loop, self.navigation, self.simulation.sample)
             return loop
         return ClosedLoop(law, self.plant())
 

@@ -58,6 +58,9 @@ class ClosedLoop:
     rate : float, optional
         Controller rate, Hz: the chain is evaluated at ``t_k = k / rate`` and its output held until
         ``t_(k+1)`` (a zero-order hold). Default: continuous.
+    navigator : optional
+        Navigation in the loop (:class:`auvtrack.navigation.in_loop.Navigator`: its ``signals`` and
+        ``columns(t)``): the chain reads the navigation filter's estimate; the driver is ``"navigated"``.
 
     Attributes
     ----------
@@ -67,7 +70,7 @@ class ClosedLoop:
     """
 
     def __init__(self, controller: KinematicController | None, plant: Plant | None = None,
-                 stages: Sequence[Stage] = (), rate: float | None = None):
+                 stages: Sequence[Stage] = (), rate: float | None = None, navigator: Any = None):
         if plant is None:
             if controller is None:
                 raise ValueError("a closed loop needs a plant or a controller")
@@ -76,6 +79,7 @@ class ClosedLoop:
         self.plant: Plant = plant
         self.stages: tuple[Any, ...] = tuple(stages)  # Stage, with the optional parts of the module's docstring
         self.rate = None if rate is None else float(rate)
+        self.navigator = navigator
         self.dense: Callable[[NDArray], NDArray] | None = None
         self.n = len(plant.state_names)
         self._measure = plant.measure
@@ -112,7 +116,10 @@ class ClosedLoop:
         """How the loop is integrated: ``"continuous"`` (:func:`auvtrack.simulation.core.solve`),
         ``"held"`` (a stage holds its output: RK4 sub-steps, :func:`auvtrack.simulation.held.solve_held`)
         or ``"sampled"`` (the chain held at :attr:`rate`: a solver per interval,
-        :func:`auvtrack.simulation.sampled.solve_sampled`)."""
+        :func:`auvtrack.simulation.sampled.solve_sampled`), or ``"navigated"`` (the chain on the navigation
+        filter's estimate: :func:`auvtrack.navigation.in_loop.solve_navigated`)."""
+        if self.navigator is not None:  # the chain on the estimate: auvtrack.navigation.in_loop.solve_navigated
+            return "navigated"
         if self._held_stage is not None:
             return "held"
         return "continuous" if self.rate is None else "sampled"
@@ -124,6 +131,8 @@ class ClosedLoop:
         parts: list[Any] = [self.plant, *([self.controller] if self.controller is not None else []), *self.stages]
         for part in parts:
             given.update({s.name: s for s in part.signals})
+        if self.navigator is not None:
+            given.update({s.name: s for s in self.navigator.signals})
         return tuple(given[n] for n in ordered(given))
 
     def initial_state(self, pose: Sequence[float]) -> list[float]:
@@ -217,6 +226,8 @@ class ClosedLoop:
             data.update(self.controller.outputs(t, states[:, :6]))
         for stage, vals in zip(self.stages, values[1:]):
             data.update(stage.outputs(t, states, vals))
+        if self.navigator is not None:  # the estimate, its errors and consistency (navigation in the loop)
+            data.update(self.navigator.columns(t))
         return {name: data[name] for name in ordered(data)}
 
     def head_position(self, x: ArrayLike) -> NDArray:
