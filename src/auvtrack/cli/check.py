@@ -73,6 +73,9 @@ def _print_simulation(scenario) -> None:
                f"({scenario.sample_rate:g} Hz)")
     attitude = ", attitude as a unit quaternion (no gimbal lock)" if sim.attitude == "quaternion" else ""
     print(f"simulation: t = 0 .. {sim.t_final:g} s, {how}, samples every {sim.sample:g} s{attitude}")
+    navigation = getattr(scenario, "navigation", None)
+    if navigation is not None:
+        print(navigation.describe_line())
 
 
 def _ideal_dynamics(scenario) -> str:

@@ -171,6 +171,11 @@ class Eskf:
         return NavState(self._p.copy(), self._v.copy(), np.array(self._q), self._ba.copy(), self._bg.copy())
 
     @property
+    def angular_rate(self) -> NDArray:
+        """The estimated body rates ``w_m - b_g`` of the last IMU sample, rad/s, body axes, shape (3,)."""
+        return self._w_m - self._bg
+
+    @property
     def covariance(self) -> NDArray:
         """P of the error state, shape (15, 15) (a copy)."""
         return self._P.copy()
@@ -190,6 +195,12 @@ class Eskf:
         self._log.append(event)
         while self._log and self._log[0].t < self._t - self.history:
             self._log.pop(0)
+
+    def read_rate(self, w_m: ArrayLike) -> None:
+        """Take a gyro reading ``w_m`` (3,), rad/s, body axes, before the first interval: the rate
+        :attr:`angular_rate` gives until the first :meth:`propagate` (zero otherwise)."""
+        self._w_m = np.array(w_m, dtype=float)
+        self._w_prev = self._w_m.copy()
 
     # ----- propagation -----
     def propagate(self, imu_sample: ArrayLike, dt: float) -> None:

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar
 
 from auvtrack.errors import ConfigError
+from auvtrack.navigation.config import Navigation, check_autopilot
 from auvtrack.ocean.at_vehicle import check_below_surface, water_at
 from auvtrack.rules import vector, velocity6
 from auvtrack.scenario.schema import Table
@@ -76,6 +77,7 @@ class FinScenario:
     current_axes: str = "yaw"
     vehicle: str = "remus100"
     document: dict = field(default_factory=dict, compare=False, repr=False)
+    navigation: Navigation | None = field(default=None, compare=False, repr=False)
 
     #: Outputs the autopilots control (depth and heading of O).
     controlled = ("z", "psi")
@@ -116,6 +118,17 @@ class FinScenario:
                                   f"in rad, propeller in rpm), got {value:g}")
         object.__setattr__(self, "initial_actuators", actuators)
         check_below_surface(self.current, pose[2], "initial.position[2]", "the vehicle starts")
+        if self.navigation is not None:
+            check_autopilot(self.navigation, getattr(self.controller, "rate", None))
+
+    def estimated(self, loop: Any) -> Any:
+        """The loop ``loop`` itself, or with ``[navigation] estimator = "eskf"`` its sampled stage on the estimate
+        (:func:`auvtrack.navigation.in_loop.navigated`)."""
+        if self.navigation is None or not self.navigation.estimated:
+            return loop
+        from auvtrack.navigation.in_loop import navigated
+
+        return navigated(loop, self.navigation, self.simulation.sample)
 
     def _check_controller(self) -> None:
         """Refuse a controller of the wrong kind (each kind's own)."""
@@ -176,6 +189,7 @@ class FinScenario:
             "simulation": {"t_final": sim.t_final, "rtol": sim.rtol, "atol": sim.atol, "sample": sim.sample,
                            "method": method, "max_steps": sim.max_steps, "max_step": max_step,
                            "max_wall_time": sim.max_wall_time},
+            **({"navigation": self.navigation.describe()} if self.navigation is not None else {}),
         }
 
     def vehicle_line(self) -> str:
@@ -229,4 +243,4 @@ def read_fin_document(document: dict, kind: str, why_no_reference: str, tables: 
     simulation = read_simulation(top.table("simulation"), SIMULATION_DEFAULTS)
     return controller, dict(description=description, current=current, initial_pose=pose, initial_velocity=velocity,
                             simulation=simulation, velocity_over_ground=over_ground, initial_actuators=actuators,
-                            current_axes=current_axes, vehicle=vehicle)
+                            current_axes=current_axes, vehicle=vehicle, navigation=Navigation.from_document(document))

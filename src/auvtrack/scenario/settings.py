@@ -16,7 +16,7 @@ ATTITUDES = ("euler", "quaternion")
 
 #: Top-level tables; [sweep] is read by :mod:`auvtrack.sweeps` (a single run ignores it).
 TOP_KEYS = ("description", "vehicle", "controller", "reference", "current", "waves", "initial", "simulation",
-            "sweep")
+            "sweep", "sensors", "navigation")
 
 
 @dataclass(frozen=True)
