@@ -251,3 +251,16 @@ def test_the_command_runs_checks_and_redraws_a_navigated_run(tmp_path):
     redrawn = cli("plot", out)
     assert redrawn.returncode == 0, redrawn.stderr
     assert (out / "navigation.png").exists()
+
+
+def test_the_estimate_with_a_quaternion_plant_is_refused_not_dropped():
+    """Before, navigation.estimator = "eskf" with simulation.attitude = "quaternion" ran on the truth, silently."""
+    import tomllib
+
+    from auvtrack.errors import ConfigError
+    from auvtrack.scenario.bundled import builtin_text
+    from auvtrack.scenario.reader import from_document
+
+    text = builtin_text("exercise3-dynamic-ins").replace("[simulation]", '[simulation]\nattitude = "quaternion"', 1)
+    with pytest.raises(ConfigError, match=r"navigation\.estimator: .*quaternion"):
+        from_document(tomllib.loads(text), "ins-quaternion")

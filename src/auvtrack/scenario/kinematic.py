@@ -143,6 +143,10 @@ class Scenario:
             raise ConfigError("controller.water", f"expected one of {', '.join(WATER_KNOWLEDGE)}, got {self.water!r}")
         if self.navigation is not None:
             check_navigation(self.navigation, self.dynamics)
+            if self.navigation.estimated and self.simulation.attitude == "quaternion":
+                raise ConfigError("navigation.estimator", "'eskf' runs on the Euler-angle plants only: the controller "
+                                  "on the estimate is not wired for simulation.attitude = \"quaternion\" (use "
+                                  "attitude = \"euler\", or estimator = 'truth')")
         self.controller()  # the law's own preconditions
         check_euler_lateral(self)
         self.check_signals()
