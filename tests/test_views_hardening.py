@@ -274,6 +274,24 @@ def test_the_command_is_drawn_over_the_actual_line(run_scenario, figure, name):
         assert gap == pytest.approx(truth, rel=0.06, abs=1e-300)  # the gap too small to see is said
 
 
+def test_a_zero_command_is_drawn_flat_on_the_scale_of_the_others_not_magnified(run_scenario):
+    """exercise2-dynamic commands w = q = 0: its velocity loop leaves about 1e-7 of integrator noise there.
+    Before, those panels spanned the noise (+-4e-7 m/s), drawn as large as the real commands; now they span
+    a thousandth of the largest command of their unit, and the noise is flat at zero."""
+    result = run_scenario("exercise2-dynamic", t_final=20.0)
+    axes = {ax.get_ylabel().split()[0]: ax for ax in velocity_tracking_figure(result).axes}
+    linear = max(np.nanmax(np.abs(result[f"{n}_cmd"])) for n in "uvw")
+    angular = max(np.nanmax(np.abs(result[f"{n}_cmd"])) for n in "pqr")
+    for name, scale in (("w", linear), ("q", angular)):
+        assert np.nanmax(np.abs(result[f"{name}_cmd"])) < 1e-5 * scale  # zero but for noise
+        lo, hi = axes[name].get_ylim()
+        assert lo == pytest.approx(-1e-3 * scale) and hi == pytest.approx(1e-3 * scale)
+    for name in ("u", "v", "p", "r"):  # a real command keeps a range around its own value
+        lo, hi = axes[name].get_ylim()
+        values = result[f"{name}_cmd"][np.isfinite(result[f"{name}_cmd"])]
+        assert lo <= values.min() and values.max() <= hi and hi - lo < 0.2 * np.abs(values).max()
+
+
 def test_a_component_equal_to_the_norm_is_drawn_over_it(run_scenario):
     result = run_scenario("lecture-program", t_final=2.0)
     angle = [p for p in error_panels(result) if p.key == "transient-angle"][0]

@@ -82,23 +82,28 @@ def actuators_figure(result: Result) -> Figure:
                    f"{result.scenario}: fins and propeller")
 
 
-def _no_magnified_noise(ax, *curves) -> None:
-    """A curve that is constant but for noise keeps a range around its value (5 %), not one that magnifies it."""
+def _no_magnified_noise(ax, *curves, floor: float = 0.0) -> None:
+    """A curve that is constant but for noise keeps a range around its value (5 %), not one that magnifies it;
+    one that stays within ``floor`` of zero (the integrator's noise about a zero command, on the scale of the
+    figure's other panels) is drawn on +-floor, flat at zero."""
     values = np.concatenate([np.asarray(c, dtype=float).ravel() for c in curves if c is not None])
     values = values[np.isfinite(values)]
     if not values.size:
         return
     size = float(np.abs(values).max())
-    if np.ptp(values) < 1e-4 * size:
+    if size < floor:
+        ax.set_ylim(-floor, floor)
+    elif np.ptp(values) < 1e-4 * size:
         centre, half = float(values.mean()), 0.05 * size
         ax.set_ylim(centre - half, centre + half)
     ax.ticklabel_format(axis="y", useOffset=False)
 
 
-def _pair(ax, t, actual, command, actual_label: str, command_label: str, unit: str) -> None:
+def _pair(ax, t, actual, command, actual_label: str, command_label: str, unit: str, floor: float = 0.0) -> None:
     """An actual signal wide and pale, its command dashed and dark on top: both visible where they coincide.
 
-    The legend gives their largest difference, so that a gap too small to see is still said.
+    The legend gives their largest difference, so that a gap too small to see is still said; ``floor``: as
+    :func:`_no_magnified_noise`.
     """
     if command is not None and np.isfinite(command).any():
         gap = float(np.nanmax(np.abs(actual - command)))
@@ -107,7 +112,7 @@ def _pair(ax, t, actual, command, actual_label: str, command_label: str, unit: s
         ax.plot(t, command, ls="--", color="black", lw=1.0, dashes=(4, 2), label=command_label)
     else:
         ax.plot(t, actual, color="tab:blue", lw=1.3, label=actual_label)
-    _no_magnified_noise(ax, actual, command)
+    _no_magnified_noise(ax, actual, command, floor=floor)
 
 
 def thrusters_figure(result: Result) -> Figure:
@@ -136,9 +141,14 @@ def velocity_tracking_figure(result: Result) -> Figure:
     t = result.t
     act = [n for n in _NAMES if np.isfinite(result[f"{n}_cmd"]).any()]
     fig, axes = _stack(len(act), 1.6)
+    scale = {}  # per unit, the largest command: a panel a thousand times below it is zero but for noise
+    for n in act:
+        unit = "m/s" if n in "uvw" else "rad/s"
+        scale[unit] = max(scale.get(unit, 0.0), float(np.nanmax(np.abs(result[f"{n}_cmd"]))))
     for ax, n in zip(axes, act):
         unit = "m/s" if n in "uvw" else "rad/s"
-        _pair(ax, t, result[n], result[f"{n}_cmd"], f"{n} achieved", f"{n} commanded (V_adr)", unit)
+        _pair(ax, t, result[n], result[f"{n}_cmd"], f"{n} achieved", f"{n} commanded (V_adr)", unit,
+              floor=1e-3 * scale[unit])
         ax.set_ylabel(f"{n} ({unit})")
         ax.legend(loc="best", fontsize=8)
         ax.grid(alpha=0.3)
