@@ -141,7 +141,7 @@ def velocity_tracking_figure(result: Result) -> Figure:
     t = result.t
     act = [n for n in _NAMES if np.isfinite(result[f"{n}_cmd"]).any()]
     fig, axes = _stack(len(act), 1.6)
-    scale: dict[str, float] = {}  # per unit, the largest command: a panel a thousand times below it is zero but for noise
+    scale: dict[str, float] = {}  # per unit, the largest command: a thousandth of it is zero but for noise
     for n in act:
         unit = "m/s" if n in "uvw" else "rad/s"
         scale[unit] = max(scale.get(unit, 0.0), float(np.nanmax(np.abs(result[f"{n}_cmd"]))))
