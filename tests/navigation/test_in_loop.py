@@ -264,3 +264,19 @@ def test_the_estimate_with_a_quaternion_plant_is_refused_not_dropped():
     text = builtin_text("exercise3-dynamic-ins").replace("[simulation]", '[simulation]\nattitude = "quaternion"', 1)
     with pytest.raises(ConfigError, match=r"navigation\.estimator: .*quaternion"):
         from_document(tomllib.loads(text), "ins-quaternion")
+
+
+def test_a_gnss_that_is_worse_than_the_usbl_does_not_widen_the_start():
+    """The initial position uncertainty is the most accurate position aid's: before, any GNSS set it (its
+    default 2 m where the USBL's 0.1 m applied), so adding a GNSS that never fixes on a 10 m deep survey
+    changed the run."""
+    import math
+
+    from auvtrack.navigation.eskf import initial_covariance
+    from auvtrack.navigation.sensors import GnssSpec, SensorSuite, UsblSpec
+
+    usbl, gnss = UsblSpec(), GnssSpec()
+    suites = {"usbl": SensorSuite(usbl=usbl), "gnss": SensorSuite(gnss=gnss), "both": SensorSuite(usbl=usbl, gnss=gnss)}
+    sd = {name: math.sqrt(initial_covariance(suite)[0, 0]) for name, suite in suites.items()}
+    assert sd["usbl"] == usbl.sigma_0 and sd["gnss"] == max(gnss.noise)
+    assert sd["both"] == min(usbl.sigma_0, max(gnss.noise))

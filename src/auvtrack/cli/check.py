@@ -63,7 +63,11 @@ def check(args) -> int:
 
 def _print_simulation(scenario) -> None:
     sim = scenario.simulation
-    if not scenario.sample_rate:
+    navigation = getattr(scenario, "navigation", None)
+    if navigation is not None and navigation.estimated:  # solve_navigated: RK4 per IMU interval, nothing adaptive
+        how = (f"classical RK4 on each IMU interval ({navigation.sensors.imu.rate:g} Hz: the filter's samples; "
+               "simulation.method, rtol and atol are not used)")
+    elif not scenario.sample_rate:
         how = f"{sim.method} rtol {sim.rtol:g} atol {sim.atol:g}"
     elif hasattr(scenario, "substeps"):  # an autopilot under a zero-order hold: RK4 steps (simulation/held.py)
         m = scenario.substeps()
@@ -73,7 +77,6 @@ def _print_simulation(scenario) -> None:
                f"({scenario.sample_rate:g} Hz)")
     attitude = ", attitude as a unit quaternion (no gimbal lock)" if sim.attitude == "quaternion" else ""
     print(f"simulation: t = 0 .. {sim.t_final:g} s, {how}, samples every {sim.sample:g} s{attitude}")
-    navigation = getattr(scenario, "navigation", None)
     if navigation is not None:
         print(navigation.describe_line())
 

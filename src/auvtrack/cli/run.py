@@ -200,6 +200,7 @@ def _write_targets(folder, targets, writing: list[str] | None = None) -> None:
 def _print_summary(result, out: Path, written: list[str]) -> None:
     from auvtrack.autopilots.manoeuvre import limit_lines, manoeuvre_lines
     from auvtrack.guidance.outcomes import outcome_lines
+    from auvtrack.navigation.outcomes import navigation_lines
     from auvtrack.results.usage import summary_lines
     from auvtrack.signals import format_metric
 
@@ -210,6 +211,7 @@ def _print_summary(result, out: Path, written: list[str]) -> None:
     )
     for key, m in s["metrics"].items():
         print(f"  {format_metric(key, m)}")
-    for label, text in summary_lines(s) + manoeuvre_lines(s.get("manoeuvre", {})) + outcome_lines(s) + limit_lines(s):
+    lines = summary_lines(s) + manoeuvre_lines(s.get("manoeuvre", {})) + outcome_lines(s) + limit_lines(s)
+    for label, text in lines + navigation_lines(s):
         print(f"  {label}: {text}")
     print(f"wrote {out}/: {', '.join(written)}")

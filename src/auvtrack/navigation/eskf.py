@@ -74,13 +74,15 @@ def initial_covariance(sensors: SensorSuite, position_sd: float | None = None, v
                        attitude_sd: ArrayLike | None = None) -> NDArray:
     """A diagonal initial covariance, shape (15, 15), from the sensor specifications.
 
-    Position: the GNSS noise if there is a GNSS, else the USBL's sigma_0, else 1 m; velocity: the
+    Position: the most accurate position aid present (the GNSS's largest noise, the USBL's sigma_0; an aid
+    that never fixes, a GNSS on a deep survey, does not widen it), else 1 m; velocity: the
     DVL noise, else 0.1 m/s; attitude (local axes): 1 deg roll and pitch, the compass noise (else
     2 deg) in heading; biases: the IMU's ``accel_bias_sd`` and ``gyro_bias_sd``. Each overridable.
     """
     if position_sd is None:
-        position_sd = (float(max(sensors.gnss.noise)) if sensors.gnss else
-                       sensors.usbl.sigma_0 if sensors.usbl and sensors.usbl.sigma_0 > 0 else 1.0)
+        fixes = ([float(max(sensors.gnss.noise))] if sensors.gnss else []) + \
+            ([sensors.usbl.sigma_0] if sensors.usbl and sensors.usbl.sigma_0 > 0 else [])
+        position_sd = min(fixes) if fixes else 1.0
     vel = (np.asarray(sensors.dvl.noise) if sensors.dvl and min(sensors.dvl.noise) > 0 else np.full(3, 0.1)) \
         if velocity_sd is None else np.full(3, velocity_sd)
     att = (np.array([DEG, DEG, sensors.compass.noise if sensors.compass and sensors.compass.noise > 0 else 2 * DEG])

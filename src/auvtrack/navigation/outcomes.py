@@ -18,7 +18,7 @@ from auvtrack.navigation.columns import BIAS_NAMES
 from auvtrack.navigation.consistency import chi2_interval, fraction_inside
 from auvtrack.navigation.measure import DIMENSION
 
-__all__ = ["navigation_summary", "sweep_columns", "CONFIDENCE"]
+__all__ = ["navigation_summary", "sweep_columns", "navigation_lines", "CONFIDENCE"]
 
 CONFIDENCE = 0.95  #: of the chi-square intervals
 
@@ -100,3 +100,30 @@ def sweep_columns(navigation: Mapping) -> dict[str, float]:
         if nis.get("mean") is not None:
             out[f"navigation.nis_{name}_mean"] = float(nis["mean"])
     return out
+
+
+def navigation_lines(summary: Mapping) -> list[tuple[str, str]]:
+    """``(label, text)`` lines of a summary's ``navigation`` table, for the command line and the report; none
+    without one. The numbers are the table's (:func:`navigation_summary`)."""
+    nav = summary.get("navigation") or {}
+    if not nav:
+        return []
+    drift = ""
+    if nav.get("horizontal_drift_pct") is not None:
+        drift = (f"; horizontal drift {nav['horizontal_drift_m']:.3g} m, {nav['horizontal_drift_pct']:.2g} % of the "
+                 f"{nav['distance_m']:.3g} m travelled")
+    lines = [("navigation error (truth - estimate)", f"RMS {nav['position_rms_m']:.3g} m, final "
+              f"{nav['position_final_m']:.3g} m, largest {nav['position_max_m']:.3g} m{drift}")]
+    nees = nav["nees"]
+    low, high = nees["interval_95"]
+    lines.append((f"NEES ({nees['dof']} dof)", f"mean {nees['mean']:.3g}, inside its 95 % interval [{low:.3g}, "
+                  f"{high:.3g}] {100 * nees['fraction_inside']:.0f} % of the time"))
+    aids = []
+    for name, nis in (nav.get("nis") or {}).items():
+        rows = nis["rows_with_update"]
+        aids.append(f"{name} never measured" if rows == 0 else
+                    f"{name} on {rows} rows (NIS mean {nis['mean']:.3g}, {nis['dof']} dof)")
+    if aids:
+        lines.append(("aiding sensors", "; ".join(aids)))
+    return lines
+

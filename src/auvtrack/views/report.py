@@ -16,6 +16,7 @@ import numpy as np
 
 from auvtrack.autopilots.manoeuvre import limit_lines, manoeuvre_lines
 from auvtrack.guidance.outcomes import outcome_lines
+from auvtrack.navigation.outcomes import navigation_lines
 from auvtrack.results.result import Result
 from auvtrack.results.usage import summary_lines
 from auvtrack.scenario.toml_text import dumps
@@ -150,7 +151,7 @@ def _summary_rows(result: Result) -> list[tuple[str, str]]:
         rows.append((f"{label} ({unit})", f"final {m['final']:.3g} {unit}, max over the last 90 %: "
                                             f"{m['max_last_90pct']:.3g} {unit}"))
     rows += [(label, text) for label, text in summary_lines(s) + manoeuvre_lines(s.get("manoeuvre", {}))
-             + outcome_lines(s) + limit_lines(s)]
+             + outcome_lines(s) + limit_lines(s) + navigation_lines(s)]
     return rows
 
 
