@@ -100,6 +100,12 @@ def test_away_from_the_vertical_quaternion_and_euler_runs_agree(name):
         assert np.abs(d)[after].max() < 1e-8
     assert "q0" not in a.data and "err_rot" not in a.data
     assert np.abs(np.linalg.norm(np.column_stack([b.data[f"q{i}"] for i in range(4)]), axis=1) - 1).max() < 1e-12
+    # The reference's own Euler angles and the errors, as the Euler run writes them (before, in 34 of exercise3's
+    # 2001 rows, the other branch of R_d: theta_ref = pi for a look-at reference whose pitch is 0).
+    for k in ("phi_ref", "theta_ref", "psi_ref"):
+        np.testing.assert_allclose(b.data[k], a.data[k], rtol=0, atol=1e-9)
+    for k in ("err_phi", "err_theta", "err_psi"):
+        np.testing.assert_allclose(b.data[k][after], a.data[k][after], rtol=0, atol=1e-8)
 
 
 def test_the_euler_run_of_the_loop_stops_at_gimbal_lock_naming_the_quaternion():
@@ -133,3 +139,21 @@ def test_unequal_angle_gains_are_refused_with_quaternions():
     with pytest.raises(ConfigError, match="controller.gain"):
         auvtrack.scenario.kinematic.Scenario(**{**scenario.__dict__, "gain": (1.0, 1.0, 1.0, 1.0, 2.0, 1.0),
                                                 "simulation": SimulationSettings(attitude="quaternion")})
+
+
+@pytest.mark.parametrize("lateral, when", [([1.0, 0.0, 0.0], 0.0), ([0.0, 0.0, 1.0], 9.4)],
+                         ids=["at-the-start", "mid-run"])
+def test_a_lateral_axis_along_the_path_is_refused_naming_it(lateral, when):
+    """exercise1-loop starts along +x and climbs vertically at t = 9.42 s: a lateral axis along either leaves
+    body y no direction (before: NaN at t = 0 and an internal error; a 180 deg flip of the reference and "ok")."""
+    import tomllib
+
+    from auvtrack.scenario.bundled import builtin_text
+    from auvtrack.scenario.reader import from_document
+
+    text = builtin_text("exercise1-loop").replace("lateral = [0.0, 1.0, 0.0]", f"lateral = {lateral}")
+    assert f"lateral = {lateral}" in text
+    with pytest.raises(ConfigError, match=r"^reference\.lateral: .* parallel to the path's direction") as info:
+        from_document(tomllib.loads(text), "loop")
+    assert f"t = {when:.4g} s" in str(info.value)
+

@@ -199,10 +199,12 @@ class QuaternionController(KinematicController):
     def outputs(self, t: NDArray, poses: NDArray) -> dict[str, NDArray]:
         """E, its reference, the errors and ``err_rot`` at samples: ``t`` (n,), ``poses`` (n, 7) -> arrays (n,).
 
-        The reference angles are the Euler triple of R_d nearest the vehicle's own continuous triple
-        (:func:`~auvtrack.attitude.euler.to_euler_near`), the errors ``eta_d - eta_E`` (eq. 22) wrapped to
-        [-pi, pi]; ``err_rot`` is the rotation angle of q_e (rad), with an uncontrolled attitude that of the
-        attitude rule's rotation all the same (how far the free attitude is from it).
+        The reference angles are the rule's own Euler angles when it has them (look-at, fixed, expression, a
+        tangent without ``lateral``: the columns an Euler run writes), else the Euler triple of R_d nearest the
+        vehicle's own continuous triple (:func:`~auvtrack.attitude.euler.to_euler_near`); the errors
+        ``eta_d - eta_E`` (eq. 22) wrapped to [-pi, pi]; ``err_rot`` is the rotation angle of q_e (rad), with an
+        uncontrolled attitude that of the attitude rule's rotation all the same (how far the free attitude is
+        from it).
         """
         t = np.asarray(t, dtype=float)
         q = poses[:, 3:7] / np.linalg.norm(poses[:, 3:7], axis=1)[:, None] if len(t) else np.zeros((0, 4))
@@ -212,7 +214,11 @@ class QuaternionController(KinematicController):
         path_jet = self.reference.path.jet(t, 3)
         r_d = np.broadcast_to(frame.matrix_jet(t, path_jet)[0], (len(t), 3, 3))
         q_d = np.array([from_matrix(*m.ravel().tolist()) for m in r_d]).reshape(len(t), 4)
-        ref_angles = np.array([to_euler_near(*qd, *a) for qd, a in zip(q_d.tolist(), angles.tolist())])
+        if self._euler_rule:  # a rule with Euler angles of its own: those, as an Euler run writes them
+            own = self.reference.attitude.jet(t, path_jet)[0]
+            ref_angles = np.column_stack([np.broadcast_to(np.asarray(a, dtype=float), t.shape) for a in own])
+        else:  # a frame (a tangent with lateral): the triple of R_d nearest the vehicle's
+            ref_angles = np.array([to_euler_near(*qd, *a) for qd, a in zip(q_d.tolist(), angles.tolist())])
         p = np.stack(np.broadcast_arrays(t, *path_jet[0])[1:], axis=-1)
         eta_d = np.column_stack([p, ref_angles.reshape(len(t), 3)])
         eta_e = np.column_stack([head, angles])

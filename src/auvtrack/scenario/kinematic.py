@@ -25,7 +25,13 @@ from auvtrack.references import LectureProgramSpiral, Reference
 from auvtrack.rules import SPEED, check_magnitude, vector
 from auvtrack.scenario.autopilot import DEPTH_HEADING_KEYS
 from auvtrack.scenario.dynamics import Dynamics, check_rate, read_dynamics
-from auvtrack.scenario.quaternion import check_euler_lateral, quaternion_controller, quaternion_loop, quaternion_plant
+from auvtrack.scenario.quaternion import (
+    check_euler_lateral,
+    check_lateral,
+    quaternion_controller,
+    quaternion_loop,
+    quaternion_plant,
+)
 from auvtrack.scenario.schema import Table
 from auvtrack.scenario.sections import (
     read_current,
@@ -148,6 +154,7 @@ class Scenario:
                                   "on the estimate is not wired for simulation.attitude = \"quaternion\" (use "
                                   "attitude = \"euler\", or estimator = 'truth')")
         self.controller()  # the law's own preconditions
+        check_lateral(self)
         check_euler_lateral(self)
         self.check_signals()
         check_below_surface(self.current, self.initial_pose[2], "initial.position[2]", "the vehicle starts")

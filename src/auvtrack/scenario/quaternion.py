@@ -14,7 +14,8 @@ from auvtrack.errors import ConfigError
 from auvtrack.kinematics.quaternion_law import QuaternionController
 from auvtrack.ocean.at_vehicle import known_water
 
-__all__ = ["quaternion_controller", "quaternion_plant", "quaternion_loop", "nominal_loop", "check_euler_lateral"]
+__all__ = ["quaternion_controller", "quaternion_plant", "quaternion_loop", "nominal_loop", "check_euler_lateral",
+           "check_lateral"]
 
 
 def quaternion_controller(scenario: Any) -> QuaternionController:
@@ -83,6 +84,43 @@ def nominal_loop(scenario: Any, law: Any, pose: Any):
     velocity = law.command(0.0, start).nu_water.tolist()
     plant = QuaternionDynamicPlant(scenario.dynamics.model, scenario.current, None, velocity, pose[3:6])
     return ClosedLoop(law, plant, [_velocity_stage(scenario, law)[0], ForceStage()])
+
+
+#: Samples of [0, t_final] at which a tangent's ``lateral`` axis is held against the path's direction.
+LATERAL_SAMPLES = 2001
+#: The least sine of the angle between ``lateral`` and the path's direction (0.57 deg): nearer, body y has no
+#: direction to turn towards, and the reference frame flips (by up to 180 deg) where they cross.
+LATERAL_SINE = 1e-2
+
+
+def check_lateral(scenario: Any) -> None:
+    """Refuse a tangent's ``lateral`` axis that is parallel (within 0.57 deg) to the path's direction somewhere
+    on [0, t_final]: the frame is undefined there (NaN at t = 0; a flip of the reference mid-run).
+
+    Raises
+    ------
+    ConfigError
+        ``reference.lateral``, naming the first such time.
+    """
+    import numpy as np
+
+    from auvtrack.references import Tangent
+
+    attitude = scenario.reference.attitude
+    if not isinstance(attitude, Tangent) or attitude.lateral is None:
+        return
+    a = np.asarray(attitude.lateral, dtype=float)
+    a = a / np.linalg.norm(a)
+    path = scenario.reference.path
+    for t in np.linspace(0.0, scenario.simulation.t_final, LATERAL_SAMPLES):
+        d = np.asarray(path.jet(float(t), 1)[1], dtype=float)
+        speed = np.linalg.norm(d)
+        if speed == 0.0:
+            continue  # no direction: the tangent's own check speaks of it
+        if np.linalg.norm(np.cross(a, d / speed)) < LATERAL_SINE:
+            raise ConfigError("reference.lateral", f"{list(attitude.lateral)} is parallel to the path's direction at "
+                              f"t = {t:.4g} s: body y has no direction to turn towards there (the frame flips); "
+                              "choose an axis the path never points along")
 
 
 def check_euler_lateral(scenario: Any) -> None:

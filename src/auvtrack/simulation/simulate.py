@@ -247,6 +247,10 @@ def _rows_until_failure(loop: ClosedLoop, t: np.ndarray, dense) -> dict:
         if row["t"].size == 0:
             break
         rows.append(row)
-    if not rows:  # not even the first row
-        return _signals(loop, t[:0], dense)
+    if not rows:  # not even the first row: its columns, with no row (the outputs are made for one or more)
+        try:
+            first = _signals(loop, t[:1], dense)
+        except (ArithmeticError, ValueError, TypeError):
+            first = {"t": t[:1], **{s.name: np.zeros(1) for s in loop.signals}}
+        return {k: v[:0] for k, v in first.items()}
     return {k: np.concatenate([r[k] for r in rows]) for k in rows[0]}
