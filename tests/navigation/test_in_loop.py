@@ -280,3 +280,32 @@ def test_a_gnss_that_is_worse_than_the_usbl_does_not_widen_the_start():
     sd = {name: math.sqrt(initial_covariance(suite)[0, 0]) for name, suite in suites.items()}
     assert sd["usbl"] == usbl.sigma_0 and sd["gnss"] == max(gnss.noise)
     assert sd["both"] == min(usbl.sigma_0, max(gnss.noise))
+
+
+def test_with_lever_arms_noise_free_sensors_give_the_truth_to_second_order():
+    """An IMU and a DVL off the body origin, noise-free sensors, an exact start: the estimate's error falls as
+    dt^2 (4 times per halving of the IMU step). Before, omega' was the two-point difference (half a step late)
+    and the DVL's omega x r took the last sample's rate: first order, 8e-5 m/s and 2e-4 m at 100 Hz."""
+    import tomllib
+
+    import auvtrack
+    from auvtrack.scenario.bundled import builtin_text
+    from auvtrack.scenario.reader import from_document
+
+    def worst(rate: float) -> tuple[float, float]:
+        d = tomllib.loads(builtin_text("exercise3-dynamic-ins"))
+        d["sensors"]["imu"].update(rate=rate, accel_noise=0.0, gyro_noise=0.0, accel_bias=0.0, gyro_bias=0.0,
+                                   accel_bias_walk=0.0, gyro_bias_walk=0.0, lever_arm=[0.3, 0.1, 0.05])
+        d["sensors"]["dvl"].update(noise=0.0, lever_arm=[-0.2, 0.0, 0.1])
+        d["sensors"]["depth"]["noise"] = d["sensors"]["compass"]["noise"] = 0.0
+        d["navigation"]["initial"] = "exact"
+        d["simulation"]["t_final"] = 3.0
+        r = auvtrack.simulate(from_document(d, "lever"))
+        assert r.status == "ok"
+        return (max(np.abs(r.data[f"nav_err_{a}"]).max() for a in "xyz"),
+                max(np.abs(r.data[f"nav_err_v{a}"]).max() for a in "xyz"))
+
+    coarse, fine = worst(100.0), worst(200.0)
+    assert coarse[0] < 5e-6 and coarse[1] < 2e-5
+    for c, f in zip(coarse, fine):
+        assert 3.0 < c / f < 5.0  # second order

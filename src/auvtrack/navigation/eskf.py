@@ -14,7 +14,8 @@ Mechanisation over one IMU interval dt with the sample ``(f_m, w_m)`` (the inter
 
 (the rotation at the midpoint makes the scheme second order: the error of a noise-free run
 falls as dt^2). With an IMU lever arm r the lever terms ``omega' x r + omega x (omega x r)`` use
-w and the difference of successive samples' w (an approximation, not in the covariance).
+w and omega' from the last three samples' w (the three-point backward difference, second order; an
+approximation, not in the covariance).
 
 Error dynamics (Solà sec. 5.3.3, local error, gravity known, R = R(q_mid)):
 
@@ -151,6 +152,9 @@ class Eskf:
         self._t = float(t0)
         self._w_m = np.zeros(3)  # the last angular-rate sample (raw)
         self._w_prev = np.zeros(3)  # the sample before it, for omega' at a lever arm
+        self._w_prev2 = np.zeros(3)  # and the one before that
+        self._dw = np.zeros(3)  # omega' at the last sample's instant (three-point backward difference), rad/s^2
+        self._t_sample = float(t0)  # that instant: the middle of its interval, s
         self.process_scale = float(process_scale)
         self.history = (sensors.usbl.delay + 1.0 if sensors.usbl else 0.0) if history is None else float(history)
         self._log: list[_Event] = []
@@ -184,12 +188,13 @@ class Eskf:
 
     def _snapshot(self) -> tuple:
         return (self._t, self._p.copy(), self._v.copy(), self._q, self._ba.copy(), self._bg.copy(), self._P.copy(),
-                self._w_m.copy(), self._w_prev.copy())
+                self._w_m.copy(), self._w_prev.copy(), self._w_prev2.copy(), self._dw.copy(), self._t_sample)
 
     def _restore(self, s: tuple) -> None:
-        self._t, p, v, self._q, ba, bg, P_, w_m, w_prev = s
+        self._t, p, v, self._q, ba, bg, P_, w_m, w_prev, w_prev2, dw, self._t_sample = s
+        self._dw = dw.copy()
         self._p, self._v, self._ba, self._bg, self._P = p.copy(), v.copy(), ba.copy(), bg.copy(), P_.copy()
-        self._w_m, self._w_prev = w_m.copy(), w_prev.copy()
+        self._w_m, self._w_prev, self._w_prev2 = w_m.copy(), w_prev.copy(), w_prev2.copy()
 
     def _record(self, event: _Event) -> None:
         if self.history <= 0.0:
@@ -203,6 +208,7 @@ class Eskf:
         :attr:`angular_rate` gives until the first :meth:`propagate` (zero otherwise)."""
         self._w_m = np.array(w_m, dtype=float)
         self._w_prev = self._w_m.copy()
+        self._w_prev2 = self._w_m.copy()
 
     # ----- propagation -----
     def propagate(self, imu_sample: ArrayLike, dt: float) -> None:
@@ -210,14 +216,16 @@ class Eskf:
         sample = np.asarray(imu_sample, dtype=float)
         if self.history > 0.0:
             self._record(_Event(self._t, self._snapshot(), "imu", sample.copy(), dt))
-        if not np.array_equal(sample[3:], self._w_m):
-            self._w_prev, self._w_m = self._w_m, sample[3:].copy()
+        if not np.array_equal(sample[3:], self._w_m):  # a new sample (not the second part of a split interval)
+            self._w_prev2, self._w_prev, self._w_m = self._w_prev, self._w_m, sample[3:].copy()
+            rate = self.sensors.imu.rate  # omega' at the sample's instant: second order (the two-point
+            self._dw = (1.5 * self._w_m - 2.0 * self._w_prev + 0.5 * self._w_prev2) * rate  # one lags dt / 2)
+            self._t_sample = self._t + 0.5 / rate
         w = sample[3:] - self._bg
         f = sample[:3] - self._ba
         lever = self.sensors.imu.lever_arm
         if any(lever):
-            rate = (self._w_m - self._w_prev) * self.sensors.imu.rate
-            f = f - models.lever_acceleration(w, rate, lever)
+            f = f - models.lever_acceleration(w, self._dw, lever)
         wl = w.tolist()
         half = product(*self._q, *from_rotation_vector(*(0.5 * dt * c for c in wl)))
         R = np.array(rotation_entries(*half))
@@ -274,8 +282,8 @@ class Eskf:
         s = self.sensors
         y = np.asarray(m.value, dtype=float)
         Rq = np.array(rotation_entries(*self._q))
-        if m.sensor == "dvl" and s.dvl is not None:
-            w = self._w_m - self._bg
+        if m.sensor == "dvl" and s.dvl is not None:  # omega at the measurement's time, for omega x r
+            w = self._w_m - self._bg + self._dw * (self._t - self._t_sample)
             pred = models.dvl(Rq, self._v, w, s.dvl.lever_arm)
             return y - pred, models.dvl_jacobian(Rq, self._v, s.dvl.lever_arm), np.diag(np.square(s.dvl.noise))
         if m.sensor == "depth" and s.depth is not None:
