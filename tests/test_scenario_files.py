@@ -214,6 +214,21 @@ def test_path_of_a_scenario_file_is_in_the_message(tmp_path):
     assert Path(f).exists()
 
 
+@pytest.mark.parametrize("table", ["vehicle", "controller", "reference", "current", "initial", "simulation", "waves",
+                                   "sensors", "navigation"])
+@pytest.mark.parametrize("value", [-1, [1.0]], ids=["number", "list"])
+def test_a_top_level_table_that_is_not_a_table_is_a_one_line_error(tmp_path, capsys, table, value):
+    """Found by the fuzzing below: ``simulation = -1`` reached the last-resort handler (the current's record
+    length read simulation.t_final before the table was checked)."""
+    d = tomllib.loads(doc())
+    d[table] = value
+    f = tmp_path / "top.toml"
+    f.write_text(_dump(d))
+    assert main(["run", str(f), "--out", str(tmp_path / "o"), "--no-video"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"error: {f}: {table}: expected a table"), err
+
+
 # ---------------------------------------------------------------- property-based: never a traceback
 from hypothesis import HealthCheck, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402

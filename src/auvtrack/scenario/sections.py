@@ -195,7 +195,8 @@ def run_length(document: dict) -> float:
     """The run's ``simulation.t_final`` as written (s), or its default: how long a random current is realised."""
     from auvtrack.scenario.settings import SimulationSettings
 
-    value = (document.get("simulation") or {}).get("t_final") if isinstance(document, dict) else None
+    table = document.get("simulation") if isinstance(document, dict) else None
+    value = table.get("t_final") if isinstance(table, dict) else None  # a table that is not one: refused later
     if isinstance(value, (int, float)) and not isinstance(value, bool) and 0 < value < float("inf"):
         return float(value)
     return SimulationSettings.t_final
