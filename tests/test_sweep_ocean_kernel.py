@@ -169,9 +169,9 @@ def test_a_sweep_over_gust_seeds_is_compiled_and_gives_simulates_rows():
     """Each seed its own gust, packed per run: the rows of the compiled path are simulate's."""
     gust = "[current]\nkind = \"gauss-markov\"\nmean = [0.1, 0.0, 0.0]\nsigma = 0.03\ntime_constant = 6.0\nseed = 1\n"
     text = _current(PROFILE, gust) + '\n[sweep]\n[sweep.vary]\n"current.seed" = [1, 2, 1]\n'
-    spec = parse_sweep(tomllib.loads(text), "gusts")
-    spec = parse_sweep({**tomllib.loads(text), "simulation": {**tomllib.loads(text)["simulation"], "t_final": 15.0}},
-                       "gusts")
+    doc = tomllib.loads(text)
+    doc["simulation"]["t_final"] = 15.0
+    spec = parse_sweep(doc, "gusts")
     fast = run_chunk(spec, range(spec.total), engine="auto")
     slow = run_chunk(spec, range(spec.total), engine="scipy")
     assert [r["engine"] for r in fast] == ["compiled"] * 3 and [r["engine"] for r in slow] == ["scipy"] * 3
