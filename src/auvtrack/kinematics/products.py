@@ -4,8 +4,8 @@ Each is one statement, written once, as plain arithmetic on floats and tuples of
 the same function serves both paths:
 
 * Python calls it as it is (the right-hand sides the SciPy integrator calls, the law of a single run);
-* the compiled kernels compile it with Numba (:func:`auvtrack.simulation.compiled.statement` applies
-  ``numba.njit(inline="always")``), so the kernel holds the same arithmetic, inlined.
+* the compiled kernels compile it with Numba (:func:`auvtrack.simulation.compiled.statement`), so the
+  kernel holds the same arithmetic (inlined into the vectorised kinematic loop, called elsewhere).
 
 A statement calls no other statement (Numba can only call compiled functions, Python should not pay
 for them): composites such as eta_dot = J(eta) nu (eq. 10) are two calls at the caller,

@@ -131,7 +131,7 @@ def block_law(P, b, s, R, cf, sf, ct, st, x0, x1, x2, x3, x4, x5, eta_d, deta_d,
         u1 = deta_d[1] + P[b + s] * ep1
         u2 = deta_d[2] + P[b + 2 * s] * ep2
         z0, z1, z2 = _rotate_back(R, u0, u1, u2)  # J1^T u_p
-        n = _add_times(P, b, s, LAW, z0, z1, z2, n)
+        n = _add_times(P, b, s, LAW + 0, z0, z1, z2, n)  # + 0: an int64, not a literal (one compile)
         g = 3
     if has_ang:
         ea0, ea1, ea2 = eta_d[3] - x3, eta_d[4] - x4, eta_d[5] - x5

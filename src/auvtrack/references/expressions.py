@@ -200,11 +200,25 @@ def _sign(x):
     return math.copysign(1.0, x) if x != 0 else 0.0
 
 
+def _dirac(x):
+    return 0.0
+
+
+def _heaviside(x, h=0.5):
+    return float(x > 0)
+
+
+def _dirac_array(x):
+    return np.zeros_like(x)
+
+
+def _heaviside_array(x, h=0.5):
+    return np.heaviside(x, h)
+
+
 #: What lambdify may need beyond math/NumPy after differentiation.
-_MATH_EXTRA: dict[str, Callable[..., float]] = {"sign": _sign, "DiracDelta": lambda x: 0.0,
-                                                "Heaviside": lambda x, h=0.5: float(x > 0)}
-_NUMPY_EXTRA: dict[str, Callable[..., Any]] = {"DiracDelta": lambda x: np.zeros_like(x),
-                                               "Heaviside": lambda x, h=0.5: np.heaviside(x, h)}
+_MATH_EXTRA: dict[str, Callable[..., float]] = {"sign": _sign, "DiracDelta": _dirac, "Heaviside": _heaviside}
+_NUMPY_EXTRA: dict[str, Callable[..., Any]] = {"DiracDelta": _dirac_array, "Heaviside": _heaviside_array}
 
 
 class CompiledVector:

@@ -47,6 +47,8 @@ MAX_THRUSTERS = 8
 COMMANDS = 496
 #: fp[HOLD]: the rate of a sampled controller (Hz, ``controller.rate``), 0 for a continuous one.
 HOLD = 19
+#: the plant integrates nu_r (typed bool, not a literal: a literal argument compiles a callee once per value)
+_RELATIVE = np.bool_(True)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
@@ -75,7 +77,7 @@ def law(t, x, ip, fp, w):
     reference(t, ip, fp, w, np.int64(0))  # eta_d [0:6], deta_d [6:12], path acceleration [12:15]
     model_forces(fp, np.int64(CONTROL), x, w, np.int64(20))  # bias of the controller's model (int64: one compilation)
     g0, g1, g2 = rotate(R, x[6], x[7], x[8])
-    wet = water(t, x, ip, fp, np.int64(LAW_WATER), w, np.int64(52), g0, g1, g2, True)  # v_c [52:55], rate [55:58]
+    wet = water(t, x, ip, fp, np.int64(LAW_WATER), w, np.int64(52), g0, g1, g2, _RELATIVE)  # v_c [52:55], rate [55:58]
     return dynamic_law(x, R, cf, sf, ct, st, ip, fp, w) and wet
 
 
@@ -138,7 +140,7 @@ def dynamic_rhs(t, x, ip, fp, out, row, w):
     if ip[PLANT_WATER] == 0:
         out[row, 0], out[row, 1], out[row, 2] = v0 + fp[9], v1 + fp[10], v2 + fp[11]
     else:  # the water at O (DynamicPlant.rhs: the current's value; its rate is not the plant's)
-        if not water(t, x, ip, fp, np.int64(PLANT_WATER), w, np.int64(COMMANDS - 6), v0, v1, v2, True):
+        if not water(t, x, ip, fp, np.int64(PLANT_WATER), w, np.int64(COMMANDS - 6), v0, v1, v2, _RELATIVE):
             w[w.shape[0] - 1] = 1.0  # above the surface: simulate stops the run with its message
         c = COMMANDS - 6
         out[row, 0], out[row, 1], out[row, 2] = v0 + w[c], v1 + w[c + 1], v2 + w[c + 2]

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from auvtrack.dynamics import plant
@@ -41,6 +42,10 @@ N_FP = START + 10
 REL, CMD = 480, 492
 #: Scratch of the plant's water at O and its rate along O's motion [WET:WET + 6] (the law's goes to [52:58]).
 WET = 496
+# typed int64 and bool, not literals: a literal argument compiles a callee once per value
+_PLANT, _LAW, _WET, _AT52, _AT0 = np.int64(PLANT_WATER), np.int64(LAW_WATER), np.int64(WET), np.int64(52), np.int64(0)
+_RELATIVE = np.bool_(False)
+_MODEL = np.int64(MODEL)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
@@ -52,13 +57,13 @@ def control(t, x, ip, fp, w):
     flow, through the lags' lead). Returns False when the law is singular or an actuator was clipped:
     the run leaves what the kernel covers.
     """
-    o = MODEL
+    o = _MODEL
     phi, theta, psi = x[3], x[4], x[5]
     u, v, ww, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
     cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
     R = j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi))
     g0, g1, g2 = rotate(R, u, v, ww)  # O's velocity over ground, where each water's rate is taken along
-    wet = water(t, x, ip, fp, PLANT_WATER, w, WET, g0, g1, g2, False)  # the plant's: nu_r (Remus100Plant.relative)
+    wet = water(t, x, ip, fp, _PLANT, w, _WET, g0, g1, g2, _RELATIVE)  # the plant's: nu_r (Remus100Plant.relative)
     c = torpedo.water(fp, o, phi, theta, psi, p, q, r, w[WET], w[WET + 1], w[WET + 2], 0.0, 0.0, 0.0)
     ur, vr, wr = u - c[0], v - c[1], ww - c[2]
     for i in range(6):
@@ -68,8 +73,8 @@ def control(t, x, ip, fp, w):
     for i in range(6):
         w[20 + i] = -h[i]
     w[23] -= torpedo.propeller_forces(fp, o, x[14], math.sqrt(u * u + v * v + ww * ww))[1]
-    reference(t, ip, fp, w, 0)  # eta_d [0:6], deta_d [6:12], the path's acceleration [12:15]
-    wet = water(t, x, ip, fp, LAW_WATER, w, 52, g0, g1, g2, False) and wet  # FinVelocityStage.water
+    reference(t, ip, fp, w, _AT0)  # eta_d [0:6], deta_d [6:12], the path's acceleration [12:15]
+    wet = water(t, x, ip, fp, _LAW, w, _AT52, g0, g1, g2, _RELATIVE) and wet  # FinVelocityStage.water
     if not dynamic_law(w[REL:REL + 12], R, cf, sf, ct, st, ip, fp, w) or not wet:
         return False
     d_r, d_s, n, sat_r, sat_s, sat_n = torpedo.allocate(fp, o, u, v, ww, ur, vr, wr, w[26], w[30], w[31])
@@ -93,7 +98,7 @@ def fin_rhs(t, x, ip, fp, out, row, w):
     singular, an actuator's command is clipped or its state is past its stop, w[-1] is set: the run is
     re-made by ``simulate``.
     """
-    o = MODEL
+    o = _MODEL
     if fp[HOLD] == 0.0 and not control(t, x, ip, fp, w):  # a sampled controller's commands are held in w
         w[w.shape[0] - 1] = 1.0
     lim = o + torpedo.LIMITS
@@ -105,7 +110,7 @@ def fin_rhs(t, x, ip, fp, out, row, w):
     cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
     R = j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi))
     g0, g1, g2 = rotate(R, u, v, ww)  # eq. (10)
-    if not water(t, x, ip, fp, PLANT_WATER, w, WET, g0, g1, g2, False):  # Remus100Plant.water
+    if not water(t, x, ip, fp, _PLANT, w, _WET, g0, g1, g2, _RELATIVE):  # Remus100Plant.water
         w[w.shape[0] - 1] = 1.0  # above the surface: simulate stops the run with its message
     acc = torpedo.acceleration(fp, o, phi, theta, psi, u, v, ww, p, q, r, a0, a1, a2,
                                w[WET], w[WET + 1], w[WET + 2], w[WET + 3], w[WET + 4], w[WET + 5])
@@ -128,8 +133,8 @@ def start(x0, ip, fp, w):
     ``nu = nu_r(0) + (nu_c1, 0)`` (the model's current in body axes at the initial pose), and the
     actuators where the controller first commands them (from zero), unless given.
     """
-    o = MODEL
-    water(0.0, x0, ip, fp, PLANT_WATER, w, WET, 0.0, 0.0, 0.0, False)  # at t = 0, at O (no rate needed)
+    o = _MODEL
+    water(0.0, x0, ip, fp, _PLANT, w, _WET, 0.0, 0.0, 0.0, _RELATIVE)  # at t = 0, at O (no rate needed)
     c = torpedo.water(fp, o, x0[3], x0[4], x0[5], fp[START + 3], fp[START + 4], fp[START + 5], w[WET], w[WET + 1],
                       w[WET + 2], 0.0, 0.0, 0.0)
     for i in range(6):

@@ -21,8 +21,9 @@ import math
 import numpy as np
 from numba import njit
 
+from auvtrack.sweeps import _kinds_numba as kinds
 from auvtrack.sweeps._dynamic_numba import HOLD
-from auvtrack.sweeps._kernel_numba import BLOCK, kinematic_block
+from auvtrack.sweeps._kernel_numba import BLOCK
 from auvtrack.sweeps._run_numba import (
     _ACC,
     _NEXT,
@@ -36,11 +37,7 @@ from auvtrack.sweeps._run_numba import (
     FLAG,
     KIND,
     W_SIZE,
-    _eval,
     _held_time,
-    _hold,
-    _next_interval,
-    _take_sample,
 )
 from auvtrack.sweeps._steps_numba import (
     _ERR,
@@ -65,7 +62,7 @@ _LIVE, _ACCEPTED = np.int64(-1), np.int64(-2)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
-def _stage(c, Z, K, s, ip, fp, P, sf, si, which, w, xb, kb):
+def _stage(block, run, c, Z, K, s, ip, fp, P, sf, si, which, w, xb, kb):
     """K[s, :, b] = f(t_b + c h_b, Z[:, b]) for the runs still running (which = _LIVE) or accepted (_ACCEPTED).
 
     The kinematic loop evaluates the whole block at once (:func:`._kernel_numba.kinematic_block`; the
@@ -77,17 +74,17 @@ def _stage(c, Z, K, s, ip, fp, P, sf, si, which, w, xb, kb):
         ts[b] = sf[_T, b] + c * sf[_H, b]
     if ip[0, KIND] == 0:
         top = P.shape[0]  # P's last 13 rows: the kinematic block's scratch
-        kinematic_block(ts, Z, ip[0], P, K, s, P[top - 13 * BLOCK:top - 6 * BLOCK], P[top - 6 * BLOCK:], fp)
+        block(ts, Z, ip[0], P, K, s, P[top - 13 * BLOCK:top - 6 * BLOCK], P[top - 6 * BLOCK:], fp)
         return
     for b in range(nb):
         if (si[_STATUS, b] == -1) if which == _LIVE else (si[_ACC, b] != 0):
-            _eval(ts[b], Z, b, ip[b], fp[b], w[b], K, s, xb, kb)
+            run(ts[b], Z, b, ip[b], fp[b], w[b], K, s, xb, kb)
 
 
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
-def _initial(x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P):
+def _initial(block, run, hold, x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P):
     """Each run's start: y0, f(y0) into K[0], SciPy's ``select_initial_step`` into sf[_HABS]."""
     nx, nb = Y.shape
     for b in range(nb):
@@ -102,15 +99,15 @@ def _initial(x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P):
         sf[_TB, b] = fp[b, 59] if rate == 0.0 else min(1.0 / rate, fp[b, 59])
         si[_SEG, b] = 0
         if rate != 0.0:
-            _hold(0.0, Y, b, ip[b], fp[b], w[b], xb, xb[:0])
-    _stage(0.0, Y, K, np.int64(0), ip, fp, P, sf, si, _LIVE, w, xb, kb)  # f(t0, y0)
+            hold(0.0, Y, b, ip[b], fp[b], w[b], xb, xb[:0])
+    _stage(block, run, 0.0, Y, K, np.int64(0), ip, fp, P, sf, si, _LIVE, w, xb, kb)  # f(t0, y0)
     for b in range(nb):
         h0, d1 = first_step(Y, K, b, fp[b, 60], fp[b, 61], sf[_TB, b])  # the interval's length (from t0 = 0)
         sf[_H, b] = h0
         sf[_ERR, b] = d1
         for i in range(nx):
             Z[i, b] = Y[i, b] + h0 * K[0, i, b]
-    _stage(1.0, Z, K, np.int64(1), ip, fp, P, sf, si, _LIVE, w, xb, kb)  # f(t0 + h0, y0 + h0 f0)
+    _stage(block, run, 1.0, Z, K, np.int64(1), ip, fp, P, sf, si, _LIVE, w, xb, kb)  # f(t0 + h0, y0 + h0 f0)
     for b in range(nb):
         t_final, dt = fp[b, 59], fp[b, 63]
         sf[_HABS, b] = second_step(Y, K, b, fp[b, 60], fp[b, 61], sf[_TB, b], fp[b, 62], sf[_H, b], sf[_ERR, b],
@@ -123,143 +120,9 @@ def _initial(x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P):
         si[_NSAMP, b] = int(math.floor(t_final / dt * (1.0 + 1e-12) + 1e-9)) + 1
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
-def integrate_block(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD, pitch_limit, out,
-                    K, Y, YN, Z, Q, F, sf, si, w, acc, xb, kb, ys, P, hist):
-    """``integrate`` (SciPy's RK45 or DOP853 stepping, as solve_ivp) and the metrics of the samples, per run.
-
-    x0 (nb, nx), ip (nb, N_IP), fp (nb, N_FP), out (nb, 19): the block's runs (one ip structure).
-    Work arrays (the caller's: this function makes no array): K (16, nx, nb) stages; Y, YN, Z
-    (nx, nb) state, new state, stage state; Q (nx, 4, nb), F (7, nx, nb) dense output; sf (8, nb),
-    si (8, nb) per-run scalars; w (nb, W_SIZE) scratch; acc (nb, 15) metrics (``_sample``, then the
-    time of a gimbal lock and the limit reached, the thrusts' peak fraction); xb (nx,), kb (1, nx),
-    ys (nx,); P ((N_FP + 13) * BLOCK,) the parameters transposed, for the kinematic block (row k at
-    k * BLOCK), then its scratch rows; hist (nb, n, 4) the errors of the first 10 % of the samples.
-    """
-    nx, nb = Y.shape
-    method = ip[0, 24]
-    if method == 0:
-        ns, err_order = 6, 4
-        A, B, C = rkA, rkB, rkC
-    else:
-        ns, err_order = 12, 7
-        A, B, C = dA, dB, dC
-    exponent = -1.0 / (err_order + 1)
-    for b in range(nb):
-        if ip[0, KIND] == 0:
-            for i in range(fp.shape[1]):
-                P[b + i * BLOCK] = fp[b, i]
-        for i in range(w.shape[1]):
-            w[b, i] = 0.0
-        for i in range(acc.shape[1]):
-            acc[b, i] = -np.inf if i in (1, 3, 5, 7, 14) else np.nan
-    _initial(x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P)
-    live = nb
-    while live > 0:
-        # the attempt's step of each live run (SciPy's _step_impl: clamp once a step, then retry smaller)
-        for b in range(nb):
-            si[_ACC, b] = 0
-            if si[_STATUS, b] != -1:
-                sf[_H, b] = 0.0
-                continue
-            t = sf[_T, b]
-            if si[_REJ, b] == 0:
-                sf[_MIN, b] = 10 * abs(np.nextafter(t, np.inf) - t)
-                if sf[_HABS, b] > fp[b, 62]:
-                    sf[_HABS, b] = fp[b, 62]
-                elif sf[_HABS, b] < sf[_MIN, b]:
-                    sf[_HABS, b] = sf[_MIN, b]
-            if sf[_HABS, b] < sf[_MIN, b]:
-                si[_STATUS, b] = 3
-                sf[_H, b] = 0.0
-                live -= 1
-                continue
-            t_new = min(t + sf[_HABS, b], sf[_TB, b])
-            sf[_TNEW, b] = t_new
-            sf[_H, b] = t_new - t
-            sf[_HABS, b] = abs(t_new - t)
-        if live == 0:
-            break
-        for s in range(1, ns):
-            _combine(Y, K, A, s, sf, Z)
-            _stage(C[s], Z, K, s, ip, fp, P, sf, si, _LIVE, w, xb, kb)
-        for i in range(nx):
-            for b in range(nb):
-                YN[i, b] = 0.0
-            for j in range(ns):
-                bj = B[j]
-                for b in range(nb):
-                    YN[i, b] += K[j, i, b] * bj
-            for b in range(nb):
-                YN[i, b] = Y[i, b] + sf[_H, b] * YN[i, b]
-        _stage(1.0, YN, K, ns, ip, fp, P, sf, si, _LIVE, w, xb, kb)  # f_new
-        for b in range(nb):
-            if si[_STATUS, b] == -1:
-                si[_NFEV, b] += ns
-        _error_norms(method, K, Y, YN, rkE, dE3, dE5, ns, fp, sf, Z)
-        for b in range(nb):
-            if si[_STATUS, b] != -1:
-                continue
-            error_norm = sf[_ERR, b]
-            if not math.isfinite(error_norm):
-                si[_STATUS, b] = 3
-                live -= 1
-            elif error_norm < 1:
-                factor = 10.0 if error_norm == 0 else min(10.0, 0.9 * error_norm ** exponent)
-                if si[_REJ, b]:
-                    factor = min(1.0, factor)
-                sf[_HABS, b] *= factor
-                si[_ACC, b] = 1
-            else:
-                sf[_HABS, b] *= max(0.2, 0.9 * error_norm ** exponent)
-                si[_REJ, b] = 1
-        # dense output of the accepted steps [t, t_new]
-        if method == 0:
-            for i in range(nx):
-                for c in range(4):
-                    for b in range(nb):
-                        Q[i, c, b] = 0.0
-                    for j in range(ns + 1):
-                        pj = rkP[j, c]
-                        for b in range(nb):
-                            Q[i, c, b] += K[j, i, b] * pj
-        else:
-            for s in range(ns + 1, 16):
-                _combine(Y, K, dA, s, sf, Z)
-                _stage(dC[s], Z, K, s, ip, fp, P, sf, si, _ACCEPTED, w, xb, kb)
-            for i in range(nx):
-                for b in range(nb):
-                    h = sf[_H, b]
-                    dly = YN[i, b] - Y[i, b]
-                    F[0, i, b] = dly
-                    F[1, i, b] = h * K[0, i, b] - dly
-                    F[2, i, b] = 2 * dly - h * (K[ns, i, b] + K[0, i, b])
-                for r in range(4):
-                    for b in range(nb):
-                        F[3 + r, i, b] = 0.0
-                    for j in range(16):
-                        d = dD[r, j]
-                        for b in range(nb):
-                            F[3 + r, i, b] += d * K[j, i, b]
-                    for b in range(nb):
-                        F[3 + r, i, b] *= sf[_H, b]
-        for b in range(nb):
-            if si[_ACC, b]:
-                live -= _advance(b, method, ns, ip[b], fp[b], pitch_limit, K, Y, YN, Z, Q, F, sf, si, w[b], acc[b],
-                                 ys, hist[b], xb, kb)
-    for b in range(nb):
-        out[b, 0] = si[_STATUS, b]
-        out[b, 1] = sf[_T, b]
-        out[b, 2] = si[_NFEV, b]
-        out[b, 3] = si[_STEPS, b]
-        for i in range(acc.shape[1]):
-            out[b, 4 + i] = acc[b, i]
-
-
-
-
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
-def _advance(b, method, ns, ip, fp, pitch_limit, K, Y, YN, Z, Q, F, sf, si, w, acc, ys, hist, xb, kb):
+def _advance(block, run, hold, sample, b, method, ns, ip, fp, pitch_limit, K, Y, YN, Z, Q, F, sf, si, w, acc, ys,
+             hist, xb, kb):
     """Run b's accepted step: its samples, then t, y, f <- the step's end; 1 when the run ends there.
 
     At gimbal lock (|theta| >= pitch_limit at the step's end) the run stops where theta reaches the
@@ -300,8 +163,8 @@ def _advance(b, method, ns, ip, fp, pitch_limit, K, Y, YN, Z, Q, F, sf, si, w, a
             break
         _dense(method, (ts - t) / h_dense, Y, b, h_dense, Q, F, ys)
         if rate != 0.0 and ts >= t_final and _held_time(ts, rate) >= ts:  # the values held from t_final itself
-            _hold(ts, Y, b, ip, fp, w, xb, ys)
-        _take_sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb)
+            hold(ts, Y, b, ip, fp, w, xb, ys)
+        sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb)
         si[_NEXT, b] = k + 1
     if method == 1:
         si[_NFEV, b] += 3
@@ -323,18 +186,40 @@ def _advance(b, method, ns, ip, fp, pitch_limit, K, Y, YN, Z, Q, F, sf, si, w, a
     elif si[_STEPS, b] >= ip[25]:
         si[_STATUS, b] = 2
     elif restart:  # the end of a sampled controller's interval: a new sample, a fresh solver
-        _next_interval(b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb)
+        _next_interval(run, hold, b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb)
         while si[_NEXT, b] < n_samples:  # a sample at t_k, with what is held from t_k
             k = si[_NEXT, b]
             ts = min(k * dt, t_final)
             if ts > t_new:
                 break
-            _take_sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb)
+            sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb)
             si[_NEXT, b] = k + 1
     return 0 if si[_STATUS, b] == -1 else 1
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
+def _next_interval(run, hold, b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb):
+    """``solve_sampled``'s next interval for run b at its time t_k, from the state Y[:, b] there: the controller's
+    sample held, a new solver: f(t_k, y_k) and SciPy's ``select_initial_step`` over [t_k, min(t_k + period,
+    t_final)]."""
+    nx = Y.shape[0]
+    t = sf[_T, b]
+    k = si[_SEG, b] + 1
+    si[_SEG, b] = k
+    period, t_final, rtol, atol, max_step = 1.0 / fp[HOLD], fp[59], fp[60], fp[61], fp[62]
+    sf[_TB, b] = min((k + 1) * period, t_final)
+    hold(t, Y, b, ip, fp, w, xb, xb[:0])
+    run(t, Y, b, ip, fp, w, K, np.int64(0), xb, kb)  # f0
+    interval = abs(sf[_TB, b] - t)
+    h0, d1 = first_step(Y, K, b, rtol, atol, interval)
+    for i in range(nx):
+        Z[i, b] = Y[i, b] + h0 * K[0, i, b]
+    run(t + h0, Z, b, ip, fp, w, K, np.int64(1), xb, kb)  # f1
+    sf[_HABS, b] = second_step(Y, K, b, rtol, atol, interval, max_step, h0, d1, 4 if method == 0 else 7)
+    si[_NFEV, b] += 3  # f0, f1 and the controller's sample
+
+
+@njit(cache=True, error_model="numpy")
 def _shorter_tail(acc, hist, dt, n):
     """The maxima over the last 90 % of a run stopped after n samples: with the samples before the full
     run's threshold (kept in hist) that are past the shorter run's, 0.1 (n - 1) dt."""
@@ -347,22 +232,157 @@ def _shorter_tail(acc, hist, dt, n):
                     acc[1 + 2 * j] = v
 
 
-@njit(cache=True, error_model="numpy", nogil=True)
-def integrate_batch(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD, pitch_limit, out):
-    """``integrate_block`` for each block of BLOCK runs (rows) of the batch, one after the other.
+@njit(kinds.INTEGRATE_BLOCK, cache=True, error_model="numpy", nogil=True, _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
+def integrate_block(block, run, hold, sample, x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD,
+                    pitch_limit, out, K, Y, YN, Z, Q, F, sf, si, w, acc, xb, kb, ys, P, hist):
+    """``integrate`` (SciPy's RK45 or DOP853 stepping, as solve_ivp) and the metrics of the samples, per run.
 
-    All runs share one ``ip`` structure (kind, method, controlled outputs). The GIL is released:
-    Python threads share a batch's parts among the cores (a ``prange`` here would cost 20 s more
-    of compilation).
+    x0 (nb, nx), ip (nb, N_IP), fp (nb, N_FP), out (nb, 19): the block's runs (one ip structure).
+    Work arrays (the caller's: this function makes no array): K (16, nx, nb) stages; Y, YN, Z
+    (nx, nb) state, new state, stage state; Q (nx, 4, nb), F (7, nx, nb) dense output; sf (8, nb),
+    si (8, nb) per-run scalars; w (nb, W_SIZE) scratch; acc (nb, 15) metrics (``_sample``, then the
+    time of a gimbal lock and the limit reached, the thrusts' peak fraction); xb (nx,), kb (1, nx),
+    ys (nx,); P ((N_FP + 13) * BLOCK,) the parameters transposed, for the kinematic block (row k at
+    k * BLOCK), then its scratch rows; hist (nb, n, 4) the errors of the first 10 % of the samples.
+    """
+    nx, nb = Y.shape
+    method = ip[0, 24]
+    if method == 0:
+        ns, err_order = 6, 4
+        A, B, C = rkA, rkB, rkC
+    else:
+        ns, err_order = 12, 7
+        A, B, C = dA, dB, dC
+    exponent = -1.0 / (err_order + 1)
+    for b in range(nb):
+        if ip[0, KIND] == 0:
+            for i in range(fp.shape[1]):
+                P[b + i * BLOCK] = fp[b, i]
+        for i in range(w.shape[1]):
+            w[b, i] = 0.0
+        for i in range(acc.shape[1]):
+            acc[b, i] = -np.inf if i in (1, 3, 5, 7, 14) else np.nan
+    _initial(block, run, hold, x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P)
+    live = nb
+    while live > 0:
+        # the attempt's step of each live run (SciPy's _step_impl: clamp once a step, then retry smaller)
+        for b in range(nb):
+            si[_ACC, b] = 0
+            if si[_STATUS, b] != -1:
+                sf[_H, b] = 0.0
+                continue
+            t = sf[_T, b]
+            if si[_REJ, b] == 0:
+                sf[_MIN, b] = 10 * abs(np.nextafter(t, np.inf) - t)
+                if sf[_HABS, b] > fp[b, 62]:
+                    sf[_HABS, b] = fp[b, 62]
+                elif sf[_HABS, b] < sf[_MIN, b]:
+                    sf[_HABS, b] = sf[_MIN, b]
+            if sf[_HABS, b] < sf[_MIN, b]:
+                si[_STATUS, b] = 3
+                sf[_H, b] = 0.0
+                live -= 1
+                continue
+            t_new = min(t + sf[_HABS, b], sf[_TB, b])
+            sf[_TNEW, b] = t_new
+            sf[_H, b] = t_new - t
+            sf[_HABS, b] = abs(t_new - t)
+        if live == 0:
+            break
+        for s in range(1, ns):
+            _combine(Y, K, A, s, sf, Z)
+            _stage(block, run, C[s], Z, K, s, ip, fp, P, sf, si, _LIVE, w, xb, kb)
+        for i in range(nx):
+            for b in range(nb):
+                YN[i, b] = 0.0
+            for j in range(ns):
+                bj = B[j]
+                for b in range(nb):
+                    YN[i, b] += K[j, i, b] * bj
+            for b in range(nb):
+                YN[i, b] = Y[i, b] + sf[_H, b] * YN[i, b]
+        _stage(block, run, 1.0, YN, K, ns, ip, fp, P, sf, si, _LIVE, w, xb, kb)  # f_new
+        for b in range(nb):
+            if si[_STATUS, b] == -1:
+                si[_NFEV, b] += ns
+        _error_norms(method, K, Y, YN, rkE, dE3, dE5, ns, fp, sf, Z)
+        for b in range(nb):
+            if si[_STATUS, b] != -1:
+                continue
+            error_norm = sf[_ERR, b]
+            if not math.isfinite(error_norm):
+                si[_STATUS, b] = 3
+                live -= 1
+            elif error_norm < 1:
+                factor = 10.0 if error_norm == 0 else min(10.0, 0.9 * error_norm ** exponent)
+                if si[_REJ, b]:
+                    factor = min(1.0, factor)
+                sf[_HABS, b] *= factor
+                si[_ACC, b] = 1
+            else:
+                sf[_HABS, b] *= max(0.2, 0.9 * error_norm ** exponent)
+                si[_REJ, b] = 1
+        # dense output of the accepted steps [t, t_new]
+        if method == 0:
+            for i in range(nx):
+                for c in range(4):
+                    for b in range(nb):
+                        Q[i, c, b] = 0.0
+                    for j in range(ns + 1):
+                        pj = rkP[j, c]
+                        for b in range(nb):
+                            Q[i, c, b] += K[j, i, b] * pj
+        else:
+            for s in range(ns + 1, 16):
+                _combine(Y, K, dA, s, sf, Z)
+                _stage(block, run, dC[s], Z, K, s, ip, fp, P, sf, si, _ACCEPTED, w, xb, kb)
+            for i in range(nx):
+                for b in range(nb):
+                    h = sf[_H, b]
+                    dly = YN[i, b] - Y[i, b]
+                    F[0, i, b] = dly
+                    F[1, i, b] = h * K[0, i, b] - dly
+                    F[2, i, b] = 2 * dly - h * (K[ns, i, b] + K[0, i, b])
+                for r in range(4):
+                    for b in range(nb):
+                        F[3 + r, i, b] = 0.0
+                    for j in range(16):
+                        d = dD[r, j]
+                        for b in range(nb):
+                            F[3 + r, i, b] += d * K[j, i, b]
+                    for b in range(nb):
+                        F[3 + r, i, b] *= sf[_H, b]
+        for b in range(nb):
+            if si[_ACC, b]:
+                live -= _advance(block, run, hold, sample, b, method, ns, ip[b], fp[b], pitch_limit, K, Y, YN, Z, Q, F,
+                                 sf, si, w[b], acc[b], ys, hist[b], xb, kb)
+    for b in range(nb):
+        out[b, 0] = si[_STATUS, b]
+        out[b, 1] = sf[_T, b]
+        out[b, 2] = si[_NFEV, b]
+        out[b, 3] = si[_STEPS, b]
+        for i in range(acc.shape[1]):
+            out[b, 4 + i] = acc[b, i]
+
+
+
+
+def integrate_batch(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD, pitch_limit, out):
+    """:func:`integrate_block` for each block of BLOCK runs (rows) of the batch, one after the other.
+
+    Plain Python: the loop over blocks and their work arrays cost microseconds against a block's
+    milliseconds, and a compiled caller would have Numba optimise and emit the whole integrator again.
+    All runs share one ``ip`` structure (kind, method, controlled outputs). :func:`integrate_block`
+    releases the GIL: Python threads share a batch's parts among the cores.
     """
     n, nx = x0.shape
+    fn = kinds.functions(int(ip[0, KIND]))
     for lo in range(0, n, BLOCK):
         hi = min(n, lo + BLOCK)
         nb = hi - lo
-        first = 0  # samples before the threshold of the last 90 %, at most
-        for r in range(lo, hi):
-            first = max(first, int(0.1 * fp[r, 59] / fp[r, 63]) + 2)
-        integrate_block(x0[lo:hi], ip[lo:hi], fp[lo:hi], rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD,
+        # samples before the threshold of the last 90 %, at most
+        first = int(max(int(0.1 * fp[r, 59] / fp[r, 63]) + 2 for r in range(lo, hi)))
+        integrate_block(*fn, x0[lo:hi], ip[lo:hi], fp[lo:hi], rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD,
                         pitch_limit, out[lo:hi], np.zeros((16, nx, nb)), np.empty((nx, nb)), np.empty((nx, nb)),
                         np.empty((nx, nb)), np.empty((nx, 4, nb)), np.empty((7, nx, nb)), np.zeros((8, nb)),
                         np.zeros((8, nb), np.int64), np.empty((nb, W_SIZE)), np.empty((nb, 15)), np.empty(nx),

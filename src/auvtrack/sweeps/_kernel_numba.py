@@ -224,3 +224,9 @@ def _sample(t, y, ip, fp, thr, acc, w, hist, k):
             if before:
                 hist[k, 1 + i] = e
     acc[8], acc[9], acc[10], acc[11] = w[0], w[1], w[2], t
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
+def kinematic_sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb):
+    """The kinematic kind's ``sample`` (:mod:`._kinds_numba`): :func:`_sample` of sample k at ts of the state ys."""
+    _sample(ts, ys, ip, fp, thr, acc, w, hist, k)

@@ -15,12 +15,11 @@ import math
 
 from numba import njit
 
-from auvtrack.sweeps._dynamic_numba import HOLD, dynamic_rhs, thrust_fraction
 from auvtrack.sweeps._dynamic_numba import control as dynamic_control
+from auvtrack.sweeps._dynamic_numba import dynamic_rhs, thrust_fraction
 from auvtrack.sweeps._fin_numba import actuator_fraction, fin_rhs
 from auvtrack.sweeps._fin_numba import control as fin_control
 from auvtrack.sweeps._kernel_numba import _sample
-from auvtrack.sweeps._steps_numba import _HABS, _T, first_step, second_step
 
 #: ip[KIND]: 0 kinematic, 1 dynamic (thrusters), 2 a vehicle steered by fins.
 KIND = 26
@@ -34,68 +33,80 @@ _STATUS, _REJ, _NFEV, _STEPS, _NEXT, _NSAMP, _ACC, _SEG = range(8)
 _TB = 7
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def _eval(t, Z, b, ip, fp, w, K, s, xb, kb):
-    """K[s, :, b] = f(t, Z[:, b]) for the dynamic run b of the block (thrusters or fins: ip[KIND])."""
-    nx = Z.shape[0]
-    for i in range(nx):
-        xb[i] = Z[i, b]
-    if ip[KIND] == 1:
-        dynamic_rhs(t, xb, ip, fp, kb, 0, w)
-    else:
-        fin_rhs(t, xb, ip, fp, kb, 0, w)
-    for i in range(nx):
+@njit(cache=True, error_model="numpy")
+def _column(Z, b, xb, state):
+    """xb = ``state`` (a 1-D array), or Z[:, b] when it is empty: the state a run's function is called with."""
+    for i in range(Z.shape[0]):
+        xb[i] = state[i] if state.shape[0] else Z[i, b]
+
+
+@njit(cache=True, error_model="numpy")
+def _store(kb, K, s, b):
+    """K[s, :, b] = the derivative a right-hand side wrote into kb[0]."""
+    for i in range(kb.shape[1]):
         K[s, i, b] = kb[0, i]
 
 
+@njit(cache=True, error_model="numpy")
+def _peak(acc, f):
+    """acc[14]: the largest fraction of the limits at the samples so far."""
+    if not f <= acc[14]:
+        acc[14] = f
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def _hold(t, Z, b, ip, fp, w, xb, state):
-    """A sampled controller's sample (``ClosedLoop.control``) at t of the state ``state`` (a 1-D array), or of
-    Z[:, b] when it is empty: its commands held in w until the next (the thrusters' or the fins'); w[FLAG]
-    set when they leave what the kernel covers (a limit)."""
-    for i in range(Z.shape[0]):
-        xb[i] = state[i] if state.shape[0] else Z[i, b]
-    ok = dynamic_control(t, xb, ip, fp, w) if ip[KIND] == 1 else fin_control(t, xb, ip, fp, w)
-    if not ok:
+# The functions of the two vehicle kinds (:mod:`._kinds_numba`): ``run`` (K[s, :, b] = f(t, Z[:, b])),
+# ``hold`` (a sampled controller's sample, ``ClosedLoop.control``, at t of ``state`` or of Z[:, b] when it is
+# empty: its commands held in w until the next; w[FLAG] set when they leave what the kernel covers, a limit)
+# and ``sample`` (the errors of E, ``_sample``, and the thrusts' or the actuators' peak fraction of their limits).
+
+
+@njit(cache=True, error_model="numpy")
+def thruster_run(t, Z, b, ip, fp, w, K, s, xb, kb):
+    """``run`` of the thruster cascade (:func:`._dynamic_numba.dynamic_rhs`)."""
+    _column(Z, b, xb, xb[:0])
+    dynamic_rhs(t, xb, ip, fp, kb, 0, w)
+    _store(kb, K, s, b)
+
+
+@njit(cache=True, error_model="numpy")
+def thruster_hold(t, Z, b, ip, fp, w, xb, state):
+    """``hold`` of the thruster cascade (:func:`._dynamic_numba.control`)."""
+    _column(Z, b, xb, state)
+    if not dynamic_control(t, xb, ip, fp, w):
         w[FLAG] = 1.0
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
+def thruster_sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb):
+    """``sample`` of the thruster cascade: with the thrusts' peak fraction of their limits."""
+    _sample(ts, ys, ip, fp, thr, acc, w, hist, k)
+    _peak(acc, thrust_fraction(ts, ys, ip, fp, w, kb))
+
+
+@njit(cache=True, error_model="numpy")
+def fin_run(t, Z, b, ip, fp, w, K, s, xb, kb):
+    """``run`` of the fin cascade (:func:`._fin_numba.fin_rhs`)."""
+    _column(Z, b, xb, xb[:0])
+    fin_rhs(t, xb, ip, fp, kb, 0, w)
+    _store(kb, K, s, b)
+
+
+@njit(cache=True, error_model="numpy")
+def fin_hold(t, Z, b, ip, fp, w, xb, state):
+    """``hold`` of the fin cascade (:func:`._fin_numba.control`)."""
+    _column(Z, b, xb, state)
+    if not fin_control(t, xb, ip, fp, w):
+        w[FLAG] = 1.0
+
+
+@njit(cache=True, error_model="numpy")
+def fin_sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb):
+    """``sample`` of the fin cascade: with the actuators' peak fraction of their limits."""
+    _sample(ts, ys, ip, fp, thr, acc, w, hist, k)
+    _peak(acc, actuator_fraction(ys, fp))
+
+
+@njit(cache=True, error_model="numpy")
 def _held_time(t, rate):
     """``ClosedLoop.held_times``: the sample instant whose output is held at t (s)."""
     return math.floor(t * rate * (1 + 1e-12) + 1e-9) / rate
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _take_sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb):
-    """Sample k at ts of the state ys: the errors of E (``_sample``) and, for a dynamic run, the thrusts' or the
-    actuators' peak fraction of their limits."""
-    _sample(ts, ys, ip, fp, thr, acc, w, hist, k)
-    if ip[KIND] != 0:
-        f = thrust_fraction(ts, ys, ip, fp, w, kb) if ip[KIND] == 1 else actuator_fraction(ys, fp)
-        if not f <= acc[14]:
-            acc[14] = f
-
-
-@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
-def _next_interval(b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb):
-    """``solve_sampled``'s next interval for run b at its time t_k, from the state Y[:, b] there: the controller's
-    sample held, a new solver: f(t_k, y_k) and SciPy's ``select_initial_step`` over [t_k, min(t_k + period,
-    t_final)]."""
-    nx = Y.shape[0]
-    t = sf[_T, b]
-    k = si[_SEG, b] + 1
-    si[_SEG, b] = k
-    period, t_final, rtol, atol, max_step = 1.0 / fp[HOLD], fp[59], fp[60], fp[61], fp[62]
-    sf[_TB, b] = min((k + 1) * period, t_final)
-    _hold(t, Y, b, ip, fp, w, xb, xb[:0])
-    _eval(t, Y, b, ip, fp, w, K, 0, xb, kb)  # f0
-    interval = abs(sf[_TB, b] - t)
-    h0, d1 = first_step(Y, K, b, rtol, atol, interval)
-    for i in range(nx):
-        Z[i, b] = Y[i, b] + h0 * K[0, i, b]
-    _eval(t + h0, Z, b, ip, fp, w, K, 1, xb, kb)  # f1
-    sf[_HABS, b] = second_step(Y, K, b, rtol, atol, interval, max_step, h0, d1, 4 if method == 0 else 7)
-    si[_NFEV, b] += 3  # f0, f1 and the controller's sample

@@ -92,8 +92,13 @@ def forces(P, o, cf, sf, ct, st, u, v, w, p, q, r):
          v * a2 - w * a1 + q * b2 - r * b1, w * a0 - u * a2 + r * b0 - p * b2, u * a1 - v * a0 + p * b1 - q * b0)
     k = o + RESTORING
     g = restoring(P[k], P[k + 1], P[k + 2], P[k + 3], cf, sf, ct, st)
-    return (_row(P, o, 0, n, c[0], g[0]), _row(P, o, 1, n, c[1], g[1]), _row(P, o, 2, n, c[2], g[2]),
-            _row(P, o, 3, n, c[3], g[3]), _row(P, o, 4, n, c[4], g[4]), _row(P, o, 5, n, c[5], g[5]))
+    i0, i1, i2, i3, i4, i5 = _ROWS
+    return (_row(P, o, i0, n, c[0], g[0]), _row(P, o, i1, n, c[1], g[1]), _row(P, o, i2, n, c[2], g[2]),
+            _row(P, o, i3, n, c[3], g[3]), _row(P, o, i4, n, c[4], g[4]), _row(P, o, i5, n, c[5], g[5]))
+
+
+#: the rows 0 to 5 as int64, not literals: Numba compiles a callee once per literal value it is given
+_ROWS = tuple(np.int64(i) for i in range(6))
 
 
 @statement

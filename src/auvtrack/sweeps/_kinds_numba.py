@@ -1,0 +1,69 @@
+"""What a kind of closed loop gives the compiled integrator: four functions, called through their addresses.
+
+The integrator (:mod:`._integrator_numba`) is one for every kind of run; a kind plugs in
+
+* ``block(ts, Z, ip, P, K, s, S, D, fp)``: K[s, :, b] = f(ts[b], Z[:, b]) for the whole block at once (the
+  kinematic loop, :func:`._kernel_numba.kinematic_block`);
+* ``run(t, Z, b, ip, fp, w, K, s, xb, kb)``: K[s, :, b] = f(t, Z[:, b]) for run b (the vehicles', thrusters
+  or fins: :func:`._run_numba.thruster_run`, :func:`._run_numba.fin_run`);
+* ``hold(t, Z, b, ip, fp, w, xb, state)``: a sampled controller's sample, held (``thruster_hold``, ``fin_hold``);
+* ``sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb)``: the metrics of sample k (``_sample``, and a vehicle's
+  peak fraction of its limits: ``thruster_sample``, ``fin_sample``; the kinematic kind's ``kinematic_sample``).
+
+They are Numba first-class functions (:data:`BLOCK_FN` and the others): the integrator calls each through
+its address, so its compiled code holds none of theirs. Numba would otherwise link the whole right-hand
+side into every compiled function above it and optimise and emit it again at each level (the integrator
+has six), which was most of the kernels' cold compile. A kind is compiled when a sweep first needs it:
+a kinematic sweep never compiles a vehicle's right-hand side, a thruster sweep never the fins'. A call
+through an address costs nanoseconds against the microseconds of a right-hand side.
+"""
+
+from __future__ import annotations
+
+from numba import njit, types
+
+__all__ = ["BLOCK_FN", "RUN_FN", "HOLD_FN", "SAMPLE_FN", "INTEGRATE_BLOCK", "functions"]
+
+_f, _i = types.float64, types.int64
+A1, A2, A3 = (types.Array(_f, n, "C") for n in (1, 2, 3))
+I1, I2 = types.Array(_i, 1, "C"), types.Array(_i, 2, "C")
+#: ``block(ts, Z, ip, P, K, s, S, D, fp)``
+BLOCK_FN = types.FunctionType(types.void(A1, A2, I1, A1, A3, _i, A1, A1, A2))
+#: ``run(t, Z, b, ip, fp, w, K, s, xb, kb)``
+RUN_FN = types.FunctionType(types.void(_f, A2, _i, I1, A1, A1, A3, _i, A1, A2))
+#: ``hold(t, Z, b, ip, fp, w, xb, state)``
+HOLD_FN = types.FunctionType(types.void(_f, A2, _i, I1, A1, A1, A1, A1))
+#: ``sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb)``
+SAMPLE_FN = types.FunctionType(types.void(_f, _i, A1, I1, A1, _f, A1, A1, A2, A2))
+#: :func:`._integrator_numba.integrate_block`'s signature: the kind's functions, the runs (x0, ip, fp), the
+#: tableaux of RK45 (A, B, C, E, P) and DOP853 (A, B, C, E3, E5, D), the pitch limit, the outputs, the work arrays
+INTEGRATE_BLOCK = types.void(BLOCK_FN, RUN_FN, HOLD_FN, SAMPLE_FN, A2, I2, A2, A2, A1, A1, A1, A2, A2, A1, A1, A1,
+                             A1, A2, _f, A2, A3, A2, A2, A2, A3, A3, A2, I2, A2, A2, A1, A2, A1, A1, A3)
+
+
+@njit(cache=True)
+def no_block(ts, Z, ip, P, K, s, S, D, fp):  # pragma: no cover - never called: the kind evaluates run by run
+    """The ``block`` of a kind evaluated run by run: never called."""
+
+
+@njit(cache=True)
+def no_run(t, Z, b, ip, fp, w, K, s, xb, kb):  # pragma: no cover - never called: the kind evaluates by blocks
+    """The ``run`` and ``hold`` of the kinematic kind (a whole block at once, no sampled controller): never called."""
+
+
+@njit(cache=True)
+def no_hold(t, Z, b, ip, fp, w, xb, state):  # pragma: no cover - never called: no sampled kinematic controller
+    """The ``hold`` of the kinematic kind: never called."""
+
+
+def functions(kind: int) -> tuple:
+    """``(block, run, hold, sample)`` of ``ip[KIND]`` = ``kind``: 0 kinematic, 1 thrusters, 2 fins."""
+    if kind == 0:
+        from auvtrack.sweeps._kernel_numba import kinematic_block, kinematic_sample
+
+        return kinematic_block, no_run, no_hold, kinematic_sample
+    from auvtrack.sweeps import _run_numba as r
+
+    if kind == 1:
+        return no_block, r.thruster_run, r.thruster_hold, r.thruster_sample
+    return no_block, r.fin_run, r.fin_hold, r.fin_sample
