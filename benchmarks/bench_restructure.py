@@ -2,7 +2,7 @@
 
     python benchmarks/bench_restructure.py [--runs N] [--no-compile]
 
-1. Cold compile of every sweep kernel, in a fresh process with an empty ``NUMBA_CACHE_DIR``.
+1. Cold compile of each sweep kernel alone and of all three, in fresh processes with empty ``NUMBA_CACHE_DIR``.
 2. The cost of one right-hand-side call of each built-in closed loop (best of 5 x 20,000 calls).
 3. ``simulate`` of the lecture program and of the built-ins (best of 3, compiled code warm).
 4. A sweep of N exercise3 runs (default 10,000) as ``benchmarks/bench_sweep.py`` makes it.
@@ -27,10 +27,11 @@ import numpy as np
 import auvtrack
 
 COLD = """
-import time
+import sys, time
 t0 = time.perf_counter()
-from auvtrack.sweeps import dynamic_kernel, kernel
-kernel.warm(); dynamic_kernel.warm()
+from auvtrack.sweeps import dynamic_kernel, fin_kernel, kernel
+for name in sys.argv[1:]:
+    dict(kinematic=kernel, thrusters=dynamic_kernel, fins=fin_kernel)[name].warm()
 print(f"{time.perf_counter() - t0:.1f}")
 """
 
@@ -40,12 +41,16 @@ def load() -> str:
 
 
 def cold_compile() -> None:
-    with tempfile.TemporaryDirectory() as cache:
-        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
-        t0 = time.perf_counter()
-        out = subprocess.run([sys.executable, "-c", COLD], env=env, capture_output=True, text=True, check=True)
-        wall = time.perf_counter() - t0
-    print(f"cold compile of the sweep kernels: {out.stdout.strip()} s (process {wall:.1f} s) [{load()}]", flush=True)
+    """Each kernel alone, then all three, each in a new process with an empty ``NUMBA_CACHE_DIR``."""
+    for kinds in (["kinematic"], ["thrusters"], ["fins"], ["kinematic", "thrusters", "fins"]):
+        with tempfile.TemporaryDirectory() as cache:
+            env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+            t0 = time.perf_counter()
+            out = subprocess.run([sys.executable, "-c", COLD, *kinds], env=env, capture_output=True, text=True,
+                                 check=True)
+            wall = time.perf_counter() - t0
+        print(f"cold compile of the {' + '.join(kinds)} kernel: {out.stdout.strip()} s (process {wall:.1f} s) "
+              f"[{load()}]", flush=True)
 
 
 def rhs_costs(names: list[str]) -> None:

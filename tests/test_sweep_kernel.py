@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 import tomllib
 
 import numpy as np
@@ -217,3 +218,31 @@ def test_the_kernels_say_why_they_cannot_make_an_autopilot_run():
     autopilot = auvtrack.load("remus100-autopilot")
     for module in (kernel, dynamic_kernel):
         assert "not the kinematic law" in module.supports(autopilot)
+
+
+def test_a_second_process_waits_for_the_compile_of_the_first(tmp_path):
+    """compiling() is a lock across processes: a process asking for it while another holds it waits for it."""
+    import subprocess
+    import sys
+    import textwrap
+
+    from auvtrack.simulation.compiled_cache import compiling
+
+    script = textwrap.dedent(f"""
+        import time
+        from pathlib import Path
+        from auvtrack.simulation.compiled_cache import compiling
+        Path({str(tmp_path / "asking")!r}).touch()
+        with compiling("a test's kernel"):
+            Path({str(tmp_path / "got")!r}).write_text(repr(time.time()))
+    """)
+    with compiling("a test's kernel"):
+        other = subprocess.Popen([sys.executable, "-c", script])
+        deadline = time.time() + 60
+        while not (tmp_path / "asking").exists() and time.time() < deadline:
+            time.sleep(0.05)
+        time.sleep(1.0)  # the other has had a second to take the lock
+        assert not (tmp_path / "got").exists()
+        released = time.time()
+    assert other.wait(60) == 0
+    assert float((tmp_path / "got").read_text()) >= released

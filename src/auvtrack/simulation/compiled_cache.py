@@ -16,11 +16,14 @@ the first statement is made.
 from __future__ import annotations
 
 import atexit
+import contextlib
 import hashlib
 import os
+import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 
-__all__ = ["SOURCES", "freshen", "digest", "cache_folders", "mark_new"]
+__all__ = ["SOURCES", "freshen", "digest", "cache_folders", "mark_new", "compiling"]
 
 #: Every module whose functions Numba compiles with cache=True, relative to the package: if any of
 #: them changes, the compiled code of all of them may hold a stale copy of it.
@@ -116,3 +119,33 @@ def mark_new(folders: list[Path], today: str) -> None:
                 mark.write_text(today + "\n")
         except OSError:
             continue
+
+
+@contextlib.contextmanager
+def compiling(name: str, package: Path = PACKAGE) -> Iterator[None]:
+    """Hold a lock, across processes, while compiling ``name``: one process compiles, the others then load it.
+
+    Two processes that need the same kernel at once (the workers of a Dask cluster, pytest's, two
+    ``auvtrack sweep`` commands) would each compile it, about half a minute of CPU each, since Numba
+    writes the cache only at the end. With the lock the second waits, then finds the cache written. The
+    lock file is in the temporary folder, one per checkout and source digest; where ``fcntl`` is missing
+    (Windows) there is no lock.
+    """
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - Windows
+        yield
+        return
+    key = hashlib.sha1(f"{package}:{digest(package)}:{name}".encode()).hexdigest()[:16]
+    path = Path(tempfile.gettempdir()) / f"auvtrack-compile-{key}.lock"
+    try:
+        handle = path.open("a")
+    except OSError:  # pragma: no cover - a temporary folder that cannot be written: compile unlocked
+        yield
+        return
+    with handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)

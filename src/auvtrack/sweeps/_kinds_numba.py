@@ -57,7 +57,28 @@ def no_hold(t, Z, b, ip, fp, w, xb, state):  # pragma: no cover - never called: 
 
 
 def functions(kind: int) -> tuple:
-    """``(block, run, hold, sample)`` of ``ip[KIND]`` = ``kind``: 0 kinematic, 1 thrusters, 2 fins."""
+    """``(block, run, hold, sample)`` of ``ip[KIND]`` = ``kind``: 0 kinematic, 1 thrusters, 2 fins, compiled.
+
+    The first call of a kind in a process compiles its functions, or loads them from the disk cache,
+    holding :func:`~auvtrack.simulation.compiled_cache.compiling`'s lock: a second process needing the
+    kind at the same time waits and loads what the first compiled.
+    """
+    made = _functions(kind)
+    if kind not in _READY:
+        from auvtrack.simulation.compiled_cache import compiling
+
+        with compiling(f"kind {kind}"):
+            for function, of in zip(made, (BLOCK_FN, RUN_FN, HOLD_FN, SAMPLE_FN)):
+                function.compile(of.signature.args)
+        _READY.add(kind)
+    return made
+
+
+_READY: set[int] = set()
+
+
+def _functions(kind: int) -> tuple:
+    """The dispatchers of ``kind``'s four functions (not compiled yet)."""
     if kind == 0:
         from auvtrack.sweeps._kernel_numba import kinematic_block, kinematic_sample
 

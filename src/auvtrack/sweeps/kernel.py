@@ -275,10 +275,15 @@ def _tableaux():
 
 
 def _compiled():
-    """The Numba integrator (compiled, or loaded from the disk cache, on first use)."""
-    from auvtrack.sweeps import _integrator_numba
+    """The Numba integrator (compiled, or loaded from the disk cache, on first use: one process at a time)."""
+    import sys
 
-    return _integrator_numba
+    if "auvtrack.sweeps._integrator_numba" not in sys.modules:
+        from auvtrack.simulation.compiled_cache import compiling
+
+        with compiling("integrator"):
+            from auvtrack.sweeps import _integrator_numba  # noqa: F401  (its import compiles it)
+    return sys.modules["auvtrack.sweeps._integrator_numba"]
 
 
 def warm() -> None:
