@@ -21,7 +21,7 @@ from numba import njit
 
 from auvtrack.simulation.compiled_cache import freshen
 
-__all__ = ["statement", "called", "VECTORISED"]
+__all__ = ["statement", "called", "VECTORISED", "into_vectorised"]
 
 #: The compiled functions whose loops the compiler vectorises over runs: a statement called in one of them is
 #: inlined into it, so that the vectoriser sees its arithmetic (a call stops it). Anywhere else a statement is a
@@ -30,8 +30,8 @@ __all__ = ["statement", "called", "VECTORISED"]
 VECTORISED = frozenset({"kinematic_block"})
 
 
-def _into_vectorised(expr, caller, callee) -> bool:
-    """Numba's inlining policy of a statement: inline it into the functions of :data:`VECTORISED` only."""
+def into_vectorised(expr, caller, callee) -> bool:
+    """Numba's inlining policy (``njit(inline=...)``) of a statement: inline it into :data:`VECTORISED` only."""
     return caller.func_id.func_qualname in VECTORISED
 
 freshen()  # before anything compiled is loaded from the disk cache
@@ -44,7 +44,7 @@ def statement(function: Callable) -> Callable:
     (:func:`auvtrack.simulation.compiled_cache.freshen`).
     """
     freshen()
-    return njit(cache=True, error_model="numpy", inline=_into_vectorised)(function)
+    return njit(cache=True, error_model="numpy", inline=into_vectorised)(function)
 
 
 def called(function: Callable) -> Callable:

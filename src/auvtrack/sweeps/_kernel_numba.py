@@ -20,7 +20,7 @@ from numba import njit
 
 from auvtrack.kinematics import products, rotations, velocities
 from auvtrack.references import attitudes, paths, waypoints
-from auvtrack.simulation.compiled import statement
+from auvtrack.simulation.compiled import into_vectorised, statement
 from auvtrack.sweeps._trig_numba import sincos, sincos_small
 from auvtrack.sweeps._water_numba import PLANT_WATER, water_at
 
@@ -44,13 +44,13 @@ TWO_PI = 2.0 * math.pi
 BLOCK = 32
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", inline=into_vectorised)
 def _sc(x, exact):
     """:func:`~._trig_numba.sincos`, or its branch-free form when ``exact`` is False (|x| < 1e5 known)."""
     return sincos(x) if exact else sincos_small(x)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", inline=into_vectorised)
 def _spiral(t, r, om, cx, cy, cz, c, exact):
     """``Spiral.__call__``: the library's statement :func:`~auvtrack.references.paths.spiral_at` with the
     kernel's sine and cosine; position, velocity and acceleration (m, m/s, m/s^2), three 3-tuples."""
@@ -58,7 +58,7 @@ def _spiral(t, r, om, cx, cy, cz, c, exact):
     return spiral_at(s, co, t, r, om, cx, cy, cz, c)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", inline=into_vectorised)
 def _attitude(kind, p, d, a, g0, g1, g2):
     """The attitude of ``Reference.__call__`` and its rate (rad, rad/s; two 3-tuples) on the path (p, d, a).
 
@@ -100,7 +100,7 @@ def reference(t, ip, fp, w, o):
         w[o + 3 + i], w[o + 9 + i] = ang[i], rate[i]
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", inline=into_vectorised)
 def _j1(phi, theta, psi, exact):
     """``j1_entries`` of the angles (three rows of three) and cos/sin of phi and theta."""
     sf, cf = _sc(phi, exact)
@@ -115,7 +115,7 @@ def _rotation(x):
     return _j1(x[3], x[4], x[5], True)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", inline=into_vectorised)
 def _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, exact, v0, v1, v2):
     """``ClosedLoop.__call__`` of the kinematic plant and ``KinematicController._law`` (block case).
 

@@ -17,6 +17,8 @@ import math
 import numpy as np
 from numba import njit
 
+from auvtrack.simulation.compiled import into_vectorised
+
 _TOINT = 1.5 / 2.220446049250313e-16
 _INVPIO2 = 6.36619772367581382433e-01
 _PIO2_1 = 1.57079632673412561417e+00  # first 33 bits of pi/2
@@ -35,7 +37,7 @@ def sincos(x):
     return sincos_small(x)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", inline=into_vectorised)
 def sincos_small(x):
     """:func:`sincos` for |x| < 1e5 rad, without a branch: loops over it vectorise."""
     fn = x * _INVPIO2 + _TOINT - _TOINT  # nearest integer to x / (pi/2)
