@@ -259,8 +259,9 @@ def row_metrics(v: dict[str, float], he) -> dict[str, float]:
 def _tableaux():
     from scipy.integrate import DOP853, RK45
 
-    rk = (np.ascontiguousarray(RK45.A, dtype=float), RK45.B.astype(float), RK45.C.astype(float),
-          RK45.E.astype(float), np.ascontiguousarray(RK45.P, dtype=float))
+    # copies, C-ordered and writeable: the compiled integrator's signature takes no other arrays
+    rk = (np.array(RK45.A, dtype=float, order="C"), RK45.B.astype(float), RK45.C.astype(float),
+          RK45.E.astype(float), np.array(RK45.P, dtype=float, order="C"))
     d = DOP853
     ns = d.n_stages
     a_full = np.zeros((16, 16))
@@ -270,7 +271,7 @@ def _tableaux():
     c_full[:ns] = d.C
     c_full[ns + 1:] = d.C_EXTRA
     dop = (a_full, d.B.astype(float), c_full, d.E3.astype(float), d.E5.astype(float),
-           np.ascontiguousarray(d.D, dtype=float))
+           np.array(d.D, dtype=float, order="C"))
     return rk, dop
 
 
@@ -349,7 +350,8 @@ def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int
     from concurrent.futures import ThreadPoolExecutor
 
     rk, dop = _tableaux()
-    x0, ip, fp = np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(ip), np.ascontiguousarray(fp)
+    x0, ip = np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(ip, dtype=np.int64)
+    fp = np.ascontiguousarray(fp, dtype=float)
     out = np.full((len(x0), len(OUTPUTS)), np.nan)
     compiled = _compiled()
     # the compiled blocks advance runs of one structure (ip) together: group the runs by theirs, within a
