@@ -9,7 +9,7 @@ did, no longer invalidates anything since Numba hashes the content.)
 
 :func:`freshen` keeps one digest of every file in :data:`SOURCES` beside each cache folder they use;
 when the digest differs, it removes the cache files of all of them there, so everything compiled
-from them is compiled again (about a minute for the sweep kernels). It runs once per process, before
+from them is compiled again (about 50 s for all three sweep kernels). It runs once per process, before
 the first statement is made.
 """
 

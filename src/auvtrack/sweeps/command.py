@@ -132,5 +132,5 @@ def main(args) -> int:
 
 
 def _announce() -> None:
-    print("making the compiled kernel ready: Numba compiles it once after an install (about a minute on this "
-          "project's 2 cores), then loads it from the disk cache ...", flush=True)
+    print("making the compiled kernel ready: Numba compiles it once after an install (20-35 s on this "
+          "project's 2 cores when idle), then loads it from the disk cache ...", flush=True)

@@ -237,7 +237,7 @@ def warm_up(spec: SweepSpec, before: Callable[[], None] | None = None) -> Kernel
 def _heeding_signals(work: Callable[[], object], poll: float = 0.2) -> None:
     """Run ``work`` in a helper thread, acting on Ctrl-C and SIGTERM every ``poll`` seconds meanwhile.
 
-    Compiling the kernel takes about a minute and cannot stop at a safe point
+    Compiling the kernel takes half a minute and cannot stop at a safe point
     of its own; the helper is a daemon thread, so an interrupted command exits
     without waiting for it (Numba writes its cache files whole, or not at all).
     """
