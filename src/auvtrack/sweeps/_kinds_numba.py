@@ -48,7 +48,7 @@ def no_block(ts, Z, ip, P, K, s, S, D, fp):  # pragma: no cover - never called: 
 
 @njit(cache=True)
 def no_run(t, Z, b, ip, fp, w, K, s, xb, kb):  # pragma: no cover - never called: the kind evaluates by blocks
-    """The ``run`` and ``hold`` of the kinematic kind (a whole block at once, no sampled controller): never called."""
+    """The ``run`` of the kinematic kind (it evaluates a whole block at once): never called."""
 
 
 @njit(cache=True)
