@@ -36,6 +36,8 @@ TWO_PI = 2.0 * math.pi
 #: (6, 3) matrices row-major from LAW: from J1^T u_p, from J2^-1 u_a, from the linear drift, from the
 #: angular drift. (Rows 9 to LAW are the sweep kernel's: current, path, attitude, simulation.)
 LAW = 64
+#: LAW as an int64, not a literal: Numba compiles a callee once per literal value it is given
+_AT_LAW = np.int64(LAW)
 SIZE = LAW + 72
 
 _point = statement(products.point)
@@ -131,7 +133,7 @@ def block_law(P, b, s, R, cf, sf, ct, st, x0, x1, x2, x3, x4, x5, eta_d, deta_d,
         u1 = deta_d[1] + P[b + s] * ep1
         u2 = deta_d[2] + P[b + 2 * s] * ep2
         z0, z1, z2 = _rotate_back(R, u0, u1, u2)  # J1^T u_p
-        n = _add_times(P, b, s, LAW + 0, z0, z1, z2, n)  # + 0: an int64, not a literal (one compile)
+        n = _add_times(P, b, s, _AT_LAW, z0, z1, z2, n)
         g = 3
     if has_ang:
         ea0, ea1, ea2 = eta_d[3] - x3, eta_d[4] - x4, eta_d[5] - x5

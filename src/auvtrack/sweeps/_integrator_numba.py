@@ -380,8 +380,7 @@ def integrate_batch(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, d
     for lo in range(0, n, BLOCK):
         hi = min(n, lo + BLOCK)
         nb = hi - lo
-        # samples before the threshold of the last 90 %, at most
-        first = int(max(int(0.1 * fp[r, 59] / fp[r, 63]) + 2 for r in range(lo, hi)))
+        first = int((0.1 * fp[lo:hi, 59] / fp[lo:hi, 63]).astype(np.int64).max()) + 2  # samples before the last 90 %
         integrate_block(*fn, x0[lo:hi], ip[lo:hi], fp[lo:hi], rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD,
                         pitch_limit, out[lo:hi], np.zeros((16, nx, nb)), np.empty((nx, nb)), np.empty((nx, nb)),
                         np.empty((nx, nb)), np.empty((nx, 4, nb)), np.empty((7, nx, nb)), np.zeros((8, nb)),
