@@ -66,7 +66,10 @@ def test_a_whole_survey_run_takes_scipys_steps():
     assert 0.5 < out["thrust_peak_fraction"] < 0.7  # the rudder's peak fraction of its limit, as Result's
 
 
-def test_a_survey_sweep_is_compiled_in_bulk_with_simulates_rows_and_clipped_runs_are_simulated():
+def test_a_survey_sweep_is_compiled_in_bulk_with_simulates_rows_saturated_runs_too():
+    """Runs whose allocation clips the fins (gain 3 asks for more than 15 deg) are compiled too: the clipped
+    commands, the lags held at their stops (a step that ends past one projected, a fresh solver there), the
+    time saturated summed over the samples as ``Result``'s: each row is simulate's, steps and evaluations too."""
     text = SURVEY.replace("t_final = 470.0", "t_final = 60.0") + """
 [sweep]
 runs = 4
@@ -79,18 +82,43 @@ seed = 2
     assert bulk.plan(spec).kernel is fin_kernel
     fast = run_chunk(spec, range(spec.total), engine="auto")
     slow = run_chunk(spec, range(spec.total), engine="scipy")
-    engines = [r["engine"] for r in fast]
-    assert engines[:4] == ["compiled"] * 4  # gain 0.2: the published survey, within every limit
-    assert "scipy" in engines[4:]  # gain 3: the fins are asked for more than 15 deg, re-made by simulate
+    assert [r["engine"] for r in fast] == ["compiled"] * 8
+    assert all(b["actuators.time_saturated_s"] == 0 for b in slow[:4])  # gain 0.2: within every limit
+    assert any(b["actuators.time_saturated_s"] > 0 for b in slow[4:])  # gain 3: clipped at some samples
     for a, b in zip(fast, slow):
-        assert (a["engine"] == "scipy") >= (b["actuators.time_saturated_s"] > 0)  # clipped at a sample: simulated
         assert a["status"] == b["status"] == "ok"
         assert (a["nfev"], a["steps"]) == (b["nfev"], b["steps"])
         for c in ("xe_end", "ye_end", "ze_end"):
             assert a[c] == pytest.approx(b[c], abs=1e-9), c
         for c in ("position_error_m.final", "position_error_m.max_last_90pct", "actuators.peak_fraction",
                   "actuators.time_saturated_s"):
-            assert a[c] == pytest.approx(b[c], rel=1e-6, abs=1e-9), c
+            assert a[c] == pytest.approx(b[c], rel=1e-9, abs=1e-12), c
+
+
+@pytest.mark.parametrize("rate, method, tol, gain", [(None, "RK45", 0.1, 1.0), (5.0, "DOP853", 1e-3, 3.0)],
+                         ids=["continuous", "sampled"])
+def test_actuators_past_their_stops_are_projected_and_restarted_as_integrate_does(monkeypatch, rate, method, tol,
+                                                                                  gain):
+    """Saturated for many seconds in a strong cross current, at tolerances loose enough that RK45 steps end past
+    the fins' stops (55 times in 60 s) or DOP853 ones do (twice): each projected onto its stop and a fresh solver
+    started there (two more evaluations), the samples within the stops. The kernel takes the same steps and
+    evaluations as simulate, ends where it ends and sums the same time saturated."""
+    from auvtrack.simulation import integrate
+
+    text = SURVEY.replace("velocity = [0.0, 0.2, 0.0]", "velocity = [0.2, -0.2, 0.0]").replace("gain = 0.2",
+                                                                                               f"gain = {gain}")
+    if rate:
+        text = text.replace("[controller]\n", f"[controller]\nrate = {rate}\n", 1)
+    sc = scenario(text, t_final=60.0, rtol=tol, atol=tol, method=method)
+    moved = []
+    real = integrate.project
+    monkeypatch.setattr(integrate, "project", lambda y, stops: moved.append(real(y, stops)) or moved[-1])
+    out = assert_compiled_run_is_simulates(sc, fin_kernel.pack, atol=1e-12)
+    assert sum(moved) >= 2  # steps did end past a stop
+    use = auvtrack.simulate(sc).summary()["actuators"]
+    assert out["time_saturated"] == pytest.approx(use["time_saturated_s"]["any"], rel=1e-12)
+    assert out["time_saturated"] > 10
+    assert out["thrust_peak_fraction"] == 1.0
 
 
 def test_a_thruster_vehicle_on_waypoints_is_compiled_too():

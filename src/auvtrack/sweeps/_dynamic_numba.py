@@ -116,9 +116,8 @@ def dynamic_rhs(t, x, ip, fp, out, row, w):
         f = w[COMMANDS + j]
         inv = fp[a + 112 + j]  # 1 / its time constant, or 0: no lag
         if inv > 0.0:  # a lagged thruster: its force is a state that follows the command (DynamicPlant.rhs)
-            s = x[12 + lagged]  # held at its stops: no rate out of the range (plant.stopped)
-            if not fp[a + 96 + j] <= s <= fp[a + 104 + j]:
-                w[w.shape[0] - 1] = 1.0  # past a stop: the single run projects it there and restarts
+            s = x[12 + lagged]  # held at its stops: no rate out of the range (plant.stopped; the integrator
+            # projects a step that ends past one onto it, _stops_numba)
             out[row, 12 + lagged] = stopped(s, (f - s) * inv, fp[a + 96 + j], fp[a + 104 + j])
             f = min(fp[a + 104 + j], max(fp[a + 96 + j], x[12 + lagged]))  # its state, within its stops
             lagged += 1

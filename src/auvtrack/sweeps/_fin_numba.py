@@ -38,10 +38,12 @@ LEAD = MODEL + torpedo.SIZE  #: boost (3), then 1.0 when the actuators are comma
 START = LEAD + 4  #: nu_r at t = 0 (6), then 1.0 when the actuators' start is given, and it (3)
 N_FP = START + 10
 #: Scratch (beside the law's own, :mod:`auvtrack.dynamics.velocity_law`): the state relative to the water
-#: [480:492], the commands [492:495].
-REL, CMD = 480, 492
+#: [480:492], the commands [492:495], whether the allocation clipped them [495].
+REL, CMD, SAT = 480, 492, 495
 #: Scratch of the plant's water at O and its rate along O's motion [WET:WET + 6] (the law's goes to [52:58]).
 WET = 496
+#: The last sample's saturation (0 or 1) and time (s): the time saturated is summed from them.
+LAST = WET + 6
 # typed int64 and bool, not literals: a literal argument compiles a callee once per value
 _PLANT, _LAW, _WET, _AT52, _AT0 = np.int64(PLANT_WATER), np.int64(LAW_WATER), np.int64(WET), np.int64(52), np.int64(0)
 _RELATIVE = np.bool_(False)
@@ -54,8 +56,9 @@ def control(t, x, ip, fp, w):
 
     ``FinVelocityStage`` (the state relative to the water, the bias: the hull forces and the propeller's
     roll moment at its state x[14]) then ``FinAllocationStage`` (the fins and the propeller at the present
-    flow, through the lags' lead). Returns False when the law is singular or an actuator was clipped:
-    the run leaves what the kernel covers.
+    flow, through the lags' lead), and into w[SAT] 1.0 when the allocation clipped one to its limit
+    (``FinCommands.saturated``), else 0.0. Returns False when the law is singular: the run leaves what the
+    kernel covers.
     """
     o = _MODEL
     phi, theta, psi = x[3], x[4], x[5]
@@ -79,11 +82,12 @@ def control(t, x, ip, fp, w):
         return False
     d_r, d_s, n, sat_r, sat_s, sat_n = torpedo.allocate(fp, o, u, v, ww, ur, vr, wr, w[26], w[30], w[31])
     w[CMD], w[CMD + 1], w[CMD + 2] = d_r, d_s, n
+    w[SAT] = 1.0 if sat_r or sat_s or sat_n else 0.0
     if fp[LEAD + 3] != 0.0:  # command through the lags: actual + (T / lead) (wanted - actual), clipped
         for k in range(3):
             lim = fp[o + torpedo.LIMITS + k]
             w[CMD + k] = min(lim, max(-lim, x[12 + k] + fp[LEAD + k] * (w[CMD + k] - x[12 + k])))
-    return not (sat_r or sat_s or sat_n)
+    return True
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
@@ -95,8 +99,8 @@ def fin_rhs(t, x, ip, fp, out, row, w):
 
     ``Remus100Plant.rhs``: eq. (10) with the velocity over ground, the model's acceleration at the actual
     (clipped) actuators, the lags towards the clipped commands held at their stops. When the law is
-    singular, an actuator's command is clipped or its state is past its stop, w[-1] is set: the run is
-    re-made by ``simulate``.
+    singular, w[-1] is set: the run is re-made by ``simulate``. A step that ends past a stop is projected
+    onto it by the integrator (:mod:`._stops_numba`), as ``integrate`` does.
     """
     o = _MODEL
     if fp[HOLD] == 0.0 and not control(t, x, ip, fp, w):  # a sampled controller's commands are held in w
@@ -120,8 +124,6 @@ def fin_rhs(t, x, ip, fp, out, row, w):
         out[row, 6 + i] = acc[i]
     for k in range(3):
         bound = fp[lim + k]
-        if not abs(x[12 + k]) <= bound:
-            w[w.shape[0] - 1] = 1.0  # past a stop: the single run projects it there and restarts
         command = min(bound, max(-bound, w[CMD + k]))
         out[row, 12 + k] = stopped(x[12 + k], (command - x[12 + k]) * fp[o + torpedo.INV_LAG + k], -bound, bound)
 
@@ -148,6 +150,18 @@ def start(x0, ip, fp, w):
     control(0.0, x0, ip, fp, w)
     for k in range(3):
         x0[12 + k] = w[CMD + k]
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
+def saturated_time(t, ip, fp, y, w, acc):
+    """``actuator_use``'s ``time_saturated_s["any"]`` (``time_where`` of the samples the allocation clipped) so
+    far, into acc[15], at the sample t (s) of state y: the allocation at (t, y) for a continuous controller,
+    the one held for a sampled controller (w[SAT]). Each sample's flag holds until the next sample."""
+    if w[LAST]:
+        acc[15] += t - w[LAST + 1]
+    if fp[HOLD] == 0.0 and not control(t, y, ip, fp, w):
+        w[w.shape[0] - 1] = 1.0
+    w[LAST], w[LAST + 1] = w[SAT], t
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array

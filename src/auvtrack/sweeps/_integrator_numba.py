@@ -23,7 +23,7 @@ from numba import njit
 
 from auvtrack.sweeps import _kinds_numba as kinds
 from auvtrack.sweeps._dynamic_numba import HOLD
-from auvtrack.sweeps._kernel_numba import BLOCK
+from auvtrack.sweeps._kernel_numba import BLOCK, _shorter_tail
 from auvtrack.sweeps._run_numba import (
     _ACC,
     _NEXT,
@@ -53,6 +53,7 @@ from auvtrack.sweeps._steps_numba import (
     first_step,
     second_step,
 )
+from auvtrack.sweeps._stops_numba import STOPS, clip, project
 
 __all__ = ["integrate_batch", "integrate_block", "W_SIZE", "FLAG", "KIND"]
 
@@ -128,7 +129,8 @@ def _advance(block, run, hold, sample, b, method, ns, ip, fp, pitch_limit, K, Y,
     At gimbal lock (|theta| >= pitch_limit at the step's end) the run stops where theta reaches the
     limit on the dense output, as ``integrate`` does (acc[12]); its metrics are those of the samples
     up to there, with that shorter run's threshold of the last 90 %. A dynamic run's samples also give
-    its thrusts' peak fraction of their limits (acc[14]).
+    its thrusts' peak fraction of their limits (acc[14]) and a fin vehicle's the time saturated (acc[15]).
+    A step that ends past a stop is projected onto it, and a fresh solver starts there (``integrate``).
     """
     nx = Y.shape[0]
     t, t_new = sf[_T, b], sf[_TNEW, b]
@@ -162,6 +164,7 @@ def _advance(block, run, hold, sample, b, method, ns, ip, fp, pitch_limit, K, Y,
         if restart and ts >= t_new:  # a sample at the interval's end reports the next sample's values: later
             break
         _dense(method, (ts - t) / h_dense, Y, b, h_dense, Q, F, ys)
+        clip(ys, ip, fp)  # the dense output within the stops (integrate's Projected)
         if rate != 0.0 and ts >= t_final and _held_time(ts, rate) >= ts:  # the values held from t_final itself
             hold(ts, Y, b, ip, fp, w, xb, ys)
         sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb)
@@ -172,6 +175,9 @@ def _advance(block, run, hold, sample, b, method, ns, ip, fp, pitch_limit, K, Y,
     si[_REJ, b] = 0
     if restart:  # solve_sampled starts the next interval from solution(t_end): the dense output at the step's end
         _dense(method, (t_new - t) / h_dense, Y, b, h_dense, Q, F, ys)
+        clip(ys, ip, fp)
+    # a step that ends past a stop, its solver still running: projected onto it, a fresh solver from there
+    stopped = ip[STOPS] > 0 and t_new < sf[_TB, b] and project(YN, b, ip, fp)
     sf[_T, b] = t_new
     for i in range(nx):
         Y[i, b] = ys[i] if restart else YN[i, b]
@@ -185,6 +191,8 @@ def _advance(block, run, hold, sample, b, method, ns, ip, fp, pitch_limit, K, Y,
         si[_STATUS, b] = 0
     elif si[_STEPS, b] >= ip[25]:
         si[_STATUS, b] = 2
+    elif stopped:
+        _fresh_solver(run, b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb)
     elif restart:  # the end of a sampled controller's interval: a new sample, a fresh solver
         _next_interval(run, hold, b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb)
         while si[_NEXT, b] < n_samples:  # a sample at t_k, with what is held from t_k
@@ -200,15 +208,23 @@ def _advance(block, run, hold, sample, b, method, ns, ip, fp, pitch_limit, K, Y,
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
 def _next_interval(run, hold, b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb):
     """``solve_sampled``'s next interval for run b at its time t_k, from the state Y[:, b] there: the controller's
-    sample held, a new solver: f(t_k, y_k) and SciPy's ``select_initial_step`` over [t_k, min(t_k + period,
-    t_final)]."""
-    nx = Y.shape[0]
-    t = sf[_T, b]
+    sample held, a new solver over [t_k, min(t_k + period, t_final)]."""
     k = si[_SEG, b] + 1
     si[_SEG, b] = k
-    period, t_final, rtol, atol, max_step = 1.0 / fp[HOLD], fp[59], fp[60], fp[61], fp[62]
-    sf[_TB, b] = min((k + 1) * period, t_final)
-    hold(t, Y, b, ip, fp, w, xb, xb[:0])
+    period = 1.0 / fp[HOLD]
+    sf[_TB, b] = min((k + 1) * period, fp[59])  # as solve_sampled's
+    hold(sf[_T, b], Y, b, ip, fp, w, xb, xb[:0])
+    si[_NFEV, b] += 1  # the controller's sample
+    _fresh_solver(run, b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
+def _fresh_solver(run, b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb):
+    """A new solver for run b at its time t from Y[:, b], up to sf[_TB, b]: f(t, y) and SciPy's
+    ``select_initial_step`` over what is left of the interval (two evaluations)."""
+    nx = Y.shape[0]
+    t = sf[_T, b]
+    rtol, atol, max_step = fp[60], fp[61], fp[62]
     run(t, Y, b, ip, fp, w, K, np.int64(0), xb, kb)  # f0
     interval = abs(sf[_TB, b] - t)
     h0, d1 = first_step(Y, K, b, rtol, atol, interval)
@@ -216,20 +232,7 @@ def _next_interval(run, hold, b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb):
         Z[i, b] = Y[i, b] + h0 * K[0, i, b]
     run(t + h0, Z, b, ip, fp, w, K, np.int64(1), xb, kb)  # f1
     sf[_HABS, b] = second_step(Y, K, b, rtol, atol, interval, max_step, h0, d1, 4 if method == 0 else 7)
-    si[_NFEV, b] += 3  # f0, f1 and the controller's sample
-
-
-@njit(cache=True, error_model="numpy")
-def _shorter_tail(acc, hist, dt, n):
-    """The maxima over the last 90 % of a run stopped after n samples: with the samples before the full
-    run's threshold (kept in hist) that are past the shorter run's, 0.1 (n - 1) dt."""
-    thr = 0.1 * (n - 1) * dt
-    for k in range(min(n, hist.shape[0])):
-        if k * dt >= thr:
-            for j in range(4):
-                v = hist[k, j]
-                if v == v and not v <= acc[1 + 2 * j]:  # NaN: not controlled
-                    acc[1 + 2 * j] = v
+    si[_NFEV, b] += 2
 
 
 @njit(kinds.INTEGRATE_BLOCK, cache=True, error_model="numpy", nogil=True, _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
@@ -237,11 +240,11 @@ def integrate_block(block, run, hold, sample, x0, ip, fp, rkA, rkB, rkC, rkE, rk
                     pitch_limit, out, K, Y, YN, Z, Q, F, sf, si, w, acc, xb, kb, ys, P, hist):
     """``integrate`` (SciPy's RK45 or DOP853 stepping, as solve_ivp) and the metrics of the samples, per run.
 
-    x0 (nb, nx), ip (nb, N_IP), fp (nb, N_FP), out (nb, 19): the block's runs (one ip structure).
+    x0 (nb, nx), ip (nb, N_IP), fp (nb, N_FP), out (nb, 20): the block's runs (one ip structure).
     Work arrays (the caller's: this function makes no array): K (16, nx, nb) stages; Y, YN, Z
     (nx, nb) state, new state, stage state; Q (nx, 4, nb), F (7, nx, nb) dense output; sf (8, nb),
-    si (8, nb) per-run scalars; w (nb, W_SIZE) scratch; acc (nb, 15) metrics (``_sample``, then the
-    time of a gimbal lock and the limit reached, the thrusts' peak fraction); xb (nx,), kb (1, nx),
+    si (8, nb) per-run scalars; w (nb, W_SIZE) scratch; acc (nb, 16) metrics (``_sample``, then the
+    time of a gimbal lock and the limit reached, the thrusts' peak fraction, the time saturated); xb (nx,), kb (1, nx),
     ys (nx,); P ((N_FP + 13) * BLOCK,) the parameters transposed, for the kinematic block (row k at
     k * BLOCK), then its scratch rows; hist (nb, n, 4) the errors of the first 10 % of the samples.
     """
@@ -261,7 +264,7 @@ def integrate_block(block, run, hold, sample, x0, ip, fp, rkA, rkB, rkC, rkE, rk
         for i in range(w.shape[1]):
             w[b, i] = 0.0
         for i in range(acc.shape[1]):
-            acc[b, i] = -np.inf if i in (1, 3, 5, 7, 14) else np.nan
+            acc[b, i] = -np.inf if i in (1, 3, 5, 7, 14) else 0.0 if i == 15 else np.nan
     _initial(block, run, hold, x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P)
     live = nb
     while live > 0:
@@ -384,6 +387,6 @@ def integrate_batch(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, d
         integrate_block(*fn, x0[lo:hi], ip[lo:hi], fp[lo:hi], rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD,
                         pitch_limit, out[lo:hi], np.zeros((16, nx, nb)), np.empty((nx, nb)), np.empty((nx, nb)),
                         np.empty((nx, nb)), np.empty((nx, 4, nb)), np.empty((7, nx, nb)), np.zeros((8, nb)),
-                        np.zeros((8, nb), np.int64), np.empty((nb, W_SIZE)), np.empty((nb, 15)), np.empty(nx),
+                        np.zeros((8, nb), np.int64), np.empty((nb, W_SIZE)), np.empty((nb, 16)), np.empty(nx),
                         np.empty((1, nx)), np.empty(nx), np.zeros((fp.shape[1] + 13) * BLOCK),
                         np.full((nb, first, 4), np.nan))

@@ -230,3 +230,16 @@ def _sample(t, y, ip, fp, thr, acc, w, hist, k):
 def kinematic_sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb):
     """The kinematic kind's ``sample`` (:mod:`._kinds_numba`): :func:`_sample` of sample k at ts of the state ys."""
     _sample(ts, ys, ip, fp, thr, acc, w, hist, k)
+
+
+@njit(cache=True, error_model="numpy")
+def _shorter_tail(acc, hist, dt, n):
+    """The maxima over the last 90 % of a run stopped after n samples: with the samples before the full
+    run's threshold (kept in hist) that are past the shorter run's, 0.1 (n - 1) dt."""
+    thr = 0.1 * (n - 1) * dt
+    for k in range(min(n, hist.shape[0])):
+        if k * dt >= thr:
+            for j in range(4):
+                v = hist[k, j]
+                if v == v and not v <= acc[1 + 2 * j]:  # NaN: not controlled
+                    acc[1 + 2 * j] = v

@@ -17,7 +17,7 @@ from numba import njit
 
 from auvtrack.sweeps._dynamic_numba import control as dynamic_control
 from auvtrack.sweeps._dynamic_numba import dynamic_rhs, thrust_fraction
-from auvtrack.sweeps._fin_numba import actuator_fraction, fin_rhs
+from auvtrack.sweeps._fin_numba import actuator_fraction, fin_rhs, saturated_time
 from auvtrack.sweeps._fin_numba import control as fin_control
 from auvtrack.sweeps._kernel_numba import _sample
 
@@ -101,8 +101,9 @@ def fin_hold(t, Z, b, ip, fp, w, xb, state):
 
 @njit(cache=True, error_model="numpy")
 def fin_sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb):
-    """``sample`` of the fin cascade: with the actuators' peak fraction of their limits."""
+    """``sample`` of the fin cascade: with the actuators' peak fraction of their limits and the time saturated."""
     _sample(ts, ys, ip, fp, thr, acc, w, hist, k)
+    saturated_time(ts, ip, fp, ys, w, acc)
     _peak(acc, actuator_fraction(ys, fp))
 
 

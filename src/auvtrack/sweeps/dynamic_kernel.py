@@ -33,6 +33,7 @@ from auvtrack.sweeps.kernel import (
     integrate_batch,
     pack_path,
     pack_simulation,
+    pack_stops,
     pack_water,
     row_metrics,
     shared_support,
@@ -134,7 +135,7 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     fp[at + 112:at + 112 + n] = [1.0 / T if T > 0 else 0.0 for T in lags]
     pack_simulation(scenario, ip, fp)
     fp[layout.HOLD] = loop.rate or 0.0  # a sampled controller's rate, Hz
-    fp = pack_water(scenario, ip, pack_path(scenario, ip, fp))
+    fp = pack_stops(plant.stops, ip, pack_water(scenario, ip, pack_path(scenario, ip, fp)))
     return np.array(loop.initial_state(scenario.initial_pose), dtype=float), ip, fp
 
 

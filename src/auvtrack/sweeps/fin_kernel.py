@@ -8,8 +8,10 @@ metrics it shares). Tests hold its right-hand side to ``ClosedLoop.__call__`` to
 and whole runs to ``simulate`` (E's final position).
 
 Coverage (:func:`supports`): a continuous controller or one sampled at ``controller.rate``, E's position
-controlled (x, y, z), the spiral or a waypoint path, a constant current, RK45 or DOP853. A run whose
-allocation clips an actuator, or whose actuator passes a stop, stops here with status 4 and is re-made by
+controlled (x, y, z), the spiral or a waypoint path, the packed currents, RK45 or DOP853; saturated runs
+too: the allocation clips a command to its limit, the integrator holds the actuators within their stops
+(the plant's ``stops``, :func:`~auvtrack.sweeps.kernel.pack_stops`) and the samples sum the time saturated.
+A run whose law is singular stops here with status 4 and is re-made by
 :func:`~auvtrack.simulation.simulate.simulate`, as is every run not "ok" here.
 """
 
@@ -31,6 +33,7 @@ from auvtrack.sweeps.kernel import (
     integrate_batch,
     pack_path,
     pack_simulation,
+    pack_stops,
     pack_water,
 )
 from auvtrack.sweeps.kernel import row_metrics as _row_metrics
@@ -79,7 +82,7 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         fp[layout.START + 7:layout.START + 10] = scenario.dynamics.initial_actuators
     pack_simulation(scenario, ip, fp)
     fp[HOLD] = loop.rate or 0.0  # a sampled controller's rate, Hz
-    fp = pack_water(scenario, ip, pack_path(scenario, ip, fp))
+    fp = pack_stops(plant.stops, ip, pack_water(scenario, ip, pack_path(scenario, ip, fp)))
     return np.array(loop.initial_state(scenario.initial_pose), dtype=float), ip, fp
 
 

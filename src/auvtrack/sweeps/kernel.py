@@ -41,9 +41,9 @@ ATTITUDE_CODES = {"LookAt": 0, "Tangent": 1, "Fixed": 2}
 #: Columns of the kernel's output per run.
 OUTPUTS = ("status", "t_end", "nfev", "steps", "pos_final", "pos_max", "phi_final", "phi_max", "theta_final",
            "theta_max", "psi_final", "psi_max", "xe_end", "ye_end", "ze_end", "t_sample", "t_lock", "theta_lock",
-           "thrust_peak_fraction")
+           "thrust_peak_fraction", "time_saturated")
 N_FP = 136  #: :data:`auvtrack.kinematics.velocities.SIZE`
-N_IP = 40
+N_IP = 42
 
 
 def available() -> bool:
@@ -154,6 +154,16 @@ def pack_path(scenario, ip: np.ndarray, fp: np.ndarray) -> np.ndarray:
     return np.concatenate([fp, p.packed])
 
 
+def pack_stops(stops, ip: np.ndarray, fp: np.ndarray) -> np.ndarray:
+    """A plant's ``stops`` (``(index, lower, upper)`` of each bounded state, as ``integrate`` takes them) appended
+    to ``fp``, their number and start in ``ip`` (:data:`~auvtrack.sweeps._stops_numba.STOPS`). Returns ``fp``."""
+    from auvtrack.sweeps._stops_numba import STOPS
+
+    table = np.array([v for stop in stops for v in stop], dtype=float)
+    ip[STOPS], ip[STOPS + 1] = len(table) // 3, len(fp)
+    return np.concatenate([fp, table])
+
+
 def pack_water(scenario, ip: np.ndarray, fp: np.ndarray) -> np.ndarray:
     """The plant's current and what the law knows of it (``controller.water``) into the packed arrays.
 
@@ -251,8 +261,8 @@ def row_metrics(v: dict[str, float], he) -> dict[str, float]:
         if he[3 + i]:
             row.update({f"{name}_error_rad.final": v[f"{name}_final"],
                         f"{name}_error_rad.max_last_90pct": v[f"{name}_max"]})
-    if math.isfinite(v["thrust_peak_fraction"]):  # a dynamic run the kernel made never saturated
-        row.update({"thrust.peak_fraction": v["thrust_peak_fraction"], "thrust.time_saturated_s": 0.0})
+    if math.isfinite(v["thrust_peak_fraction"]):  # a dynamic run (a thruster vehicle's never saturated here)
+        row.update({"thrust.peak_fraction": v["thrust_peak_fraction"], "thrust.time_saturated_s": v["time_saturated"]})
     return row
 
 
