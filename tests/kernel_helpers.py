@@ -14,8 +14,15 @@ from auvtrack.sweeps import kernel
 def assert_compiled_run_is_simulates(sc: auvtrack.Scenario, pack, atol: float = 1e-6) -> dict:
     """One run of ``sc`` packed by ``pack`` in the kernel: SciPy's steps, E's final position and metrics.
 
-    Returns the kernel's outputs (:data:`~auvtrack.sweeps.kernel.OUTPUTS`) and the metrics of simulate.
+    A vehicle's kernel (thrusters or fins) sums as SciPy does, through the same BLAS calls, on a
+    right-hand side that is Python's bit for bit: it takes the same steps to the last digit, and its E
+    ends within 1e-14 m of simulate's, whatever ``atol`` says (the last sample is the dense output's,
+    which ``OdeSolution`` evaluates for a step's samples together, as one matrix product, and the
+    kernel one by one). Returns the kernel's outputs (:data:`~auvtrack.sweeps.kernel.OUTPUTS`) and the
+    metrics of simulate.
     """
+    if pack is not kernel.pack:
+        atol = min(atol, 1e-14)
     alone = auvtrack.simulate(sc)
     x0, ip, fp = pack(sc)
     out = dict(zip(kernel.OUTPUTS, kernel.integrate_batch(x0[None], ip[None], fp[None])[0]))

@@ -59,7 +59,7 @@ def test_a_thrust_beyond_its_limit_is_flagged_where_the_allocator_would_leave_th
         assert within == inside
         seen.add(within)
         if within:
-            np.testing.assert_allclose(got, loop(0.0, x), rtol=1e-10, atol=1e-10)
+            np.testing.assert_array_equal(got, loop(0.0, x))  # the same statements, the same libm: bit for bit
     assert seen == {True, False}
 
 

@@ -42,7 +42,7 @@ def test_compiled_fin_right_hand_side_is_the_python_one_on_random_states(text):
         x = x0 + rng.normal(0.0, spread)
         x[12:15] = np.clip(x[12:15], -loop.plant.model.limits, loop.plant.model.limits)
         got, ok = fin_kernel.rhs(t, x, ip, fp)
-        np.testing.assert_allclose(got, loop(t, x), rtol=1e-12, atol=1e-12)
+        np.testing.assert_array_equal(got, loop(t, x))  # the same statements, the same libm: bit for bit
 
 
 def test_the_start_the_kernel_makes_from_varied_values_is_the_scenarios():

@@ -119,7 +119,7 @@ def test_the_compiled_right_hand_side_in_moving_water_is_the_python_one(case):
         if module is fin_kernel:
             x[12:15] = np.clip(x[12:15], -loop.plant.model.limits, loop.plant.model.limits)
         got, ok = module.rhs(t, x, ip, fp)
-        np.testing.assert_allclose(got, loop(t, x), rtol=1e-12, atol=1e-12)
+        np.testing.assert_array_equal(got, loop(t, x))  # the same statements, the same libm: bit for bit
 
 
 @pytest.mark.parametrize("case", ["thrusters-profile", "thrusters-profile-waves-mean", "thrusters-changes",
@@ -129,23 +129,16 @@ def test_a_whole_run_in_moving_water_takes_scipys_steps(case):
     """At rtol 1e-9 the kernel takes SciPy's steps and ends where simulate does, to 1e-12 m in E.
 
     A Gauss-Markov gust is splined on a grid of T/20: its third derivative jumps at every node, so many
-    steps end near the error test's threshold, and the last-digit difference of the kernel's sine and cosine
-    flips an accept or a reject now and then; E then differs by about the tolerance (2.4e-8 m on 20 s here).
+    steps end near the error test's threshold, where a last-digit difference in a stage sum flips an accept
+    or a reject (E then differs by about the tolerance: 2.4e-8 m on 20 s, when the vehicles' kernels summed
+    the stages in their own order); with SciPy's own BLAS sums (:mod:`auvtrack.sweeps._exact_numba`) they
+    take the same steps.
     """
     text, module = CASES[case]
     sc = scenario(text, t_final=40.0 if module is fin_kernel else 20.0, rtol=1e-9, atol=1e-9)
     if module is kernel:
         assert module.supports(sc) is None
-    gust = "gust" in case
-    if gust:
-        alone = auvtrack.simulate(sc)
-        x0, ip, fp = module.pack(sc)
-        out = dict(zip(kernel.OUTPUTS, kernel.integrate_batch(x0[None], ip[None], fp[None])[0]))
-        assert out["status"] == 0 and abs(out["nfev"] - alone.nfev) < 0.05 * alone.nfev
-        np.testing.assert_allclose([out["xe_end"], out["ye_end"], out["ze_end"]],
-                                   [alone["xe"][-1], alone["ye"][-1], alone["ze"][-1]], rtol=0, atol=1e-7)
-    else:
-        assert_compiled_run_is_simulates(sc, module.pack, atol=1e-12)
+    assert_compiled_run_is_simulates(sc, module.pack, atol=1e-12)
 
 
 def test_the_kinematic_kernel_leaves_a_law_that_knows_less_to_simulate():

@@ -34,6 +34,7 @@ SOURCES = (
     "dynamics/velocity_law.py", "simulation/compiled.py", "simulation/compiled_cache.py",
     "sweeps/_trig_numba.py", "sweeps/_kernel_numba.py", "sweeps/_dynamic_numba.py", "sweeps/_fin_numba.py",
     "sweeps/_run_numba.py", "sweeps/_steps_numba.py", "sweeps/_stops_numba.py",
+    "sweeps/_exact_numba.py", "sweeps/_start_numba.py", "sweeps/_blas_numba.py",
     "sweeps/_integrator_numba.py", "sweeps/_kinds_numba.py",
     "ocean/_ppoly.py", "ocean/changes.py", "ocean/waves.py", "ocean/packed.py",
     "ocean/at_vehicle.py", "sweeps/_water_numba.py",

@@ -31,8 +31,7 @@ from numba import njit
 from auvtrack.dynamics import plant
 from auvtrack.dynamics.velocity_law import dynamic_law
 from auvtrack.simulation.compiled import statement
-from auvtrack.sweeps._kernel_numba import _rotation, euler_rates, reference, rotate
-from auvtrack.sweeps._trig_numba import sincos
+from auvtrack.sweeps._kernel_numba import euler_rates, j1_entries, reference, rotate
 from auvtrack.sweeps._water_numba import LAW_WATER, PLANT_WATER, water
 from auvtrack.vehicles.forces import forces
 
@@ -55,13 +54,21 @@ _RELATIVE = np.bool_(True)
 def model_forces(fp, o, x, out, oo):
     """``VehicleModel.forces_list(eta, nu_r)`` with x = (eta, nu_r, ...): C nu_r + D nu_r + g into out[oo:oo+6].
 
-    The statement :func:`auvtrack.vehicles.forces.forces`, with the kernels' own sine and cosine.
+    The statement :func:`auvtrack.vehicles.forces.forces`, with the C library's sine and cosine (Python's).
     """
-    sf, cf = sincos(x[3])
-    st, ct = sincos(x[4])
+    sf, cf = math.sin(x[3]), math.cos(x[3])
+    st, ct = math.sin(x[4]), math.cos(x[4])
     f = forces(fp, o, cf, sf, ct, st, x[6], x[7], x[8], x[9], x[10], x[11])
     for i in range(6):
         out[oo + i] = f[i]
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
+def _rotation(x):
+    """``j1_entries`` of the pose x and cos/sin of phi and theta, with the C library's sine and cosine: the
+    right-hand side is then the Python one bit for bit, and a run takes SciPy's steps to the last one."""
+    cf, sf, ct, st = math.cos(x[3]), math.sin(x[3]), math.cos(x[4]), math.sin(x[4])
+    return j1_entries(cf, sf, ct, st, math.cos(x[5]), math.sin(x[5])), cf, sf, ct, st
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array

@@ -21,6 +21,7 @@ import math
 import numpy as np
 from numba import njit
 
+from auvtrack.sweeps import _exact_numba as exact
 from auvtrack.sweeps import _kinds_numba as kinds
 from auvtrack.sweeps._dynamic_numba import HOLD
 from auvtrack.sweeps._kernel_numba import BLOCK, _shorter_tail
@@ -30,7 +31,6 @@ from auvtrack.sweeps._run_numba import (
     _NFEV,
     _NSAMP,
     _REJ,
-    _SEG,
     _STATUS,
     _STEPS,
     _TB,
@@ -39,6 +39,7 @@ from auvtrack.sweeps._run_numba import (
     W_SIZE,
     _held_time,
 )
+from auvtrack.sweeps._start_numba import _ACCEPTED, _LIVE, _fresh_solver, _initial, _next_interval, _stage
 from auvtrack.sweeps._steps_numba import (
     _ERR,
     _H,
@@ -46,84 +47,29 @@ from auvtrack.sweeps._steps_numba import (
     _MIN,
     _T,
     _TNEW,
-    _TS,
     _combine,
     _dense,
     _error_norms,
-    first_step,
-    second_step,
 )
 from auvtrack.sweeps._stops_numba import STOPS, clip, project
 
 __all__ = ["integrate_batch", "integrate_block", "W_SIZE", "FLAG", "KIND"]
 
-# which runs a dynamic stage evaluates: those running, or those whose step was accepted (typed int64, not
-# literals: a literal argument makes Numba compile a function once per value)
-_LIVE, _ACCEPTED = np.int64(-1), np.int64(-2)
-
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
-def _stage(block, run, c, Z, K, s, ip, fp, P, sf, si, which, w, xb, kb):
-    """K[s, :, b] = f(t_b + c h_b, Z[:, b]) for the runs still running (which = _LIVE) or accepted (_ACCEPTED).
+def _dense_at(method, x, Y, b, h, Q, F, Qr, ys, V):
+    """Run b's dense output at the fraction x of its step h into ys: a vehicle's RK45 through SciPy's BLAS call
+    (:func:`._exact_numba.dense_rk`, Qr filled), else :func:`._steps_numba._dense`."""
+    if method == 0 and Qr.shape[0]:
+        exact.dense_rk(x, Qr, b, h, Y, ys, V)
+    else:
+        _dense(method, x, Y, b, h, Q, F, ys)
 
-    The kinematic loop evaluates the whole block at once (:func:`._kernel_numba.kinematic_block`; the
-    other runs' columns are scratch); the dynamic one run by run.
-    """
-    nb = Z.shape[1]
-    ts = sf[_TS]
-    for b in range(nb):
-        ts[b] = sf[_T, b] + c * sf[_H, b]
-    if ip[0, KIND] == 0:
-        top = P.shape[0]  # P's last 13 rows: the kinematic block's scratch
-        block(ts, Z, ip[0], P, K, s, P[top - 13 * BLOCK:top - 6 * BLOCK], P[top - 6 * BLOCK:], fp)
-        return
-    for b in range(nb):
-        if (si[_STATUS, b] == -1) if which == _LIVE else (si[_ACC, b] != 0):
-            run(ts[b], Z, b, ip[b], fp[b], w[b], K, s, xb, kb)
-
-
-
-
-@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
-def _initial(block, run, hold, x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P):
-    """Each run's start: y0, f(y0) into K[0], SciPy's ``select_initial_step`` into sf[_HABS]."""
-    nx, nb = Y.shape
-    for b in range(nb):
-        for i in range(nx):
-            Y[i, b] = x0[b, i]
-            for j in range(K.shape[0]):
-                K[j, i, b] = 0.0
-        sf[_T, b] = 0.0
-        sf[_H, b] = 0.0
-        si[_STATUS, b] = -1
-        rate = fp[b, HOLD]  # a sampled controller (Hz): its first interval, its first sample held
-        sf[_TB, b] = fp[b, 59] if rate == 0.0 else min(1.0 / rate, fp[b, 59])
-        si[_SEG, b] = 0
-        if rate != 0.0:
-            hold(0.0, Y, b, ip[b], fp[b], w[b], xb, xb[:0])
-    _stage(block, run, 0.0, Y, K, np.int64(0), ip, fp, P, sf, si, _LIVE, w, xb, kb)  # f(t0, y0)
-    for b in range(nb):
-        h0, d1 = first_step(Y, K, b, fp[b, 60], fp[b, 61], sf[_TB, b])  # the interval's length (from t0 = 0)
-        sf[_H, b] = h0
-        sf[_ERR, b] = d1
-        for i in range(nx):
-            Z[i, b] = Y[i, b] + h0 * K[0, i, b]
-    _stage(block, run, 1.0, Z, K, np.int64(1), ip, fp, P, sf, si, _LIVE, w, xb, kb)  # f(t0 + h0, y0 + h0 f0)
-    for b in range(nb):
-        t_final, dt = fp[b, 59], fp[b, 63]
-        sf[_HABS, b] = second_step(Y, K, b, fp[b, 60], fp[b, 61], sf[_TB, b], fp[b, 62], sf[_H, b], sf[_ERR, b],
-                                   err_order)
-        sf[_H, b] = 0.0
-        si[_REJ, b] = 0
-        si[_NFEV, b] = 2 if fp[b, HOLD] == 0.0 else 3  # and the controller's sample (solve_sampled's count)
-        si[_STEPS, b] = 0
-        si[_NEXT, b] = 0
-        si[_NSAMP, b] = int(math.floor(t_final / dt * (1.0 + 1e-12) + 1e-9)) + 1
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
 def _advance(block, run, hold, sample, b, method, ns, ip, fp, pitch_limit, K, Y, YN, Z, Q, F, sf, si, w, acc, ys,
-             hist, xb, kb):
+             hist, xb, kb, Kr, Qr, V):
     """Run b's accepted step: its samples, then t, y, f <- the step's end; 1 when the run ends there.
 
     At gimbal lock (|theta| >= pitch_limit at the step's end) the run stops where theta reaches the
@@ -147,7 +93,7 @@ def _advance(block, run, hold, sample, b, method, ns, ip, fp, pitch_limit, K, Y,
             mid = 0.5 * (lo + hi)
             if mid <= lo or mid >= hi:
                 break
-            _dense(method, (mid - t) / h_dense, Y, b, h_dense, Q, F, ys)
+            _dense_at(method, (mid - t) / h_dense, Y, b, h_dense, Q, F, Qr, ys, V)
             if (ys[4] - limit) * limit >= 0:
                 hi = mid
             else:
@@ -163,7 +109,7 @@ def _advance(block, run, hold, sample, b, method, ns, ip, fp, pitch_limit, K, Y,
             break
         if restart and ts >= t_new:  # a sample at the interval's end reports the next sample's values: later
             break
-        _dense(method, (ts - t) / h_dense, Y, b, h_dense, Q, F, ys)
+        _dense_at(method, (ts - t) / h_dense, Y, b, h_dense, Q, F, Qr, ys, V)
         clip(ys, ip, fp)  # the dense output within the stops (integrate's Projected)
         if rate != 0.0 and ts >= t_final and _held_time(ts, rate) >= ts:  # the values held from t_final itself
             hold(ts, Y, b, ip, fp, w, xb, ys)
@@ -174,7 +120,7 @@ def _advance(block, run, hold, sample, b, method, ns, ip, fp, pitch_limit, K, Y,
     si[_STEPS, b] += 1
     si[_REJ, b] = 0
     if restart:  # solve_sampled starts the next interval from solution(t_end): the dense output at the step's end
-        _dense(method, (t_new - t) / h_dense, Y, b, h_dense, Q, F, ys)
+        _dense_at(method, (t_new - t) / h_dense, Y, b, h_dense, Q, F, Qr, ys, V)
         clip(ys, ip, fp)
     # a step that ends past a stop, its solver still running: projected onto it, a fresh solver from there
     stopped = ip[STOPS] > 0 and t_new < sf[_TB, b] and project(YN, b, ip, fp)
@@ -182,6 +128,8 @@ def _advance(block, run, hold, sample, b, method, ns, ip, fp, pitch_limit, K, Y,
     for i in range(nx):
         Y[i, b] = ys[i] if restart else YN[i, b]
         K[0, i, b] = K[ns, i, b]
+        if Kr.shape[0]:
+            Kr[b, 0, i] = Kr[b, ns, i]
     if locked:
         si[_STATUS, b] = 1
         _shorter_tail(acc, hist, dt, si[_NEXT, b])
@@ -192,9 +140,9 @@ def _advance(block, run, hold, sample, b, method, ns, ip, fp, pitch_limit, K, Y,
     elif si[_STEPS, b] >= ip[25]:
         si[_STATUS, b] = 2
     elif stopped:
-        _fresh_solver(run, b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb)
+        _fresh_solver(run, b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb, Kr, V)
     elif restart:  # the end of a sampled controller's interval: a new sample, a fresh solver
-        _next_interval(run, hold, b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb)
+        _next_interval(run, hold, b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb, Kr, V)
         while si[_NEXT, b] < n_samples:  # a sample at t_k, with what is held from t_k
             k = si[_NEXT, b]
             ts = min(k * dt, t_final)
@@ -205,39 +153,9 @@ def _advance(block, run, hold, sample, b, method, ns, ip, fp, pitch_limit, K, Y,
     return 0 if si[_STATUS, b] == -1 else 1
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
-def _next_interval(run, hold, b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb):
-    """``solve_sampled``'s next interval for run b at its time t_k, from the state Y[:, b] there: the controller's
-    sample held, a new solver over [t_k, min(t_k + period, t_final)]."""
-    k = si[_SEG, b] + 1
-    si[_SEG, b] = k
-    period = 1.0 / fp[HOLD]
-    sf[_TB, b] = min((k + 1) * period, fp[59])  # as solve_sampled's
-    hold(sf[_T, b], Y, b, ip, fp, w, xb, xb[:0])
-    si[_NFEV, b] += 1  # the controller's sample
-    _fresh_solver(run, b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb)
-
-
-@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
-def _fresh_solver(run, b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb):
-    """A new solver for run b at its time t from Y[:, b], up to sf[_TB, b]: f(t, y) and SciPy's
-    ``select_initial_step`` over what is left of the interval (two evaluations)."""
-    nx = Y.shape[0]
-    t = sf[_T, b]
-    rtol, atol, max_step = fp[60], fp[61], fp[62]
-    run(t, Y, b, ip, fp, w, K, np.int64(0), xb, kb)  # f0
-    interval = abs(sf[_TB, b] - t)
-    h0, d1 = first_step(Y, K, b, rtol, atol, interval)
-    for i in range(nx):
-        Z[i, b] = Y[i, b] + h0 * K[0, i, b]
-    run(t + h0, Z, b, ip, fp, w, K, np.int64(1), xb, kb)  # f1
-    sf[_HABS, b] = second_step(Y, K, b, rtol, atol, interval, max_step, h0, d1, 4 if method == 0 else 7)
-    si[_NFEV, b] += 2
-
-
 @njit(kinds.INTEGRATE_BLOCK, cache=True, error_model="numpy", nogil=True, _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def integrate_block(block, run, hold, sample, x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD,
-                    pitch_limit, out, K, Y, YN, Z, Q, F, sf, si, w, acc, xb, kb, ys, P, hist):
+                    pitch_limit, out, K, Y, YN, Z, Q, F, sf, si, w, acc, xb, kb, ys, P, hist, Kr, Qr, V):
     """``integrate`` (SciPy's RK45 or DOP853 stepping, as solve_ivp) and the metrics of the samples, per run.
 
     x0 (nb, nx), ip (nb, N_IP), fp (nb, N_FP), out (nb, 20): the block's runs (one ip structure).
@@ -246,7 +164,9 @@ def integrate_block(block, run, hold, sample, x0, ip, fp, rkA, rkB, rkC, rkE, rk
     si (8, nb) per-run scalars; w (nb, W_SIZE) scratch; acc (nb, 16) metrics (``_sample``, then the
     time of a gimbal lock and the limit reached, the thrusts' peak fraction, the time saturated); xb (nx,), kb (1, nx),
     ys (nx,); P ((N_FP + 13) * BLOCK,) the parameters transposed, for the kinematic block (row k at
-    k * BLOCK), then its scratch rows; hist (nb, n, 4) the errors of the first 10 % of the samples.
+    k * BLOCK), then its scratch rows; hist (nb, n, 4) the errors of the first 10 % of the samples; for a
+    vehicle kind, Kr (nb, 16, nx) and Qr (nb, nx, 4) each run's stages and RK45 dense output in SciPy's
+    order, V (4, nx) scratch (:mod:`._exact_numba`; the kinematic kind passes Kr and Qr empty).
     """
     nx, nb = Y.shape
     method = ip[0, 24]
@@ -257,6 +177,7 @@ def integrate_block(block, run, hold, sample, x0, ip, fp, rkA, rkB, rkC, rkE, rk
         ns, err_order = 12, 7
         A, B, C = dA, dB, dC
     exponent = -1.0 / (err_order + 1)
+    vehicle = Kr.shape[0] != 0  # SciPy's arithmetic run by run (_exact_numba), not the block's vectorised sums
     for b in range(nb):
         if ip[0, KIND] == 0:
             for i in range(fp.shape[1]):
@@ -265,7 +186,7 @@ def integrate_block(block, run, hold, sample, x0, ip, fp, rkA, rkB, rkC, rkE, rk
             w[b, i] = 0.0
         for i in range(acc.shape[1]):
             acc[b, i] = -np.inf if i in (1, 3, 5, 7, 14) else 0.0 if i == 15 else np.nan
-    _initial(block, run, hold, x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P)
+    _initial(block, run, hold, x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P, Kr, V)
     live = nb
     while live > 0:
         # the attempt's step of each live run (SciPy's _step_impl: clamp once a step, then retry smaller)
@@ -293,22 +214,36 @@ def integrate_block(block, run, hold, sample, x0, ip, fp, rkA, rkB, rkC, rkE, rk
         if live == 0:
             break
         for s in range(1, ns):
-            _combine(Y, K, A, s, sf, Z)
-            _stage(block, run, C[s], Z, K, s, ip, fp, P, sf, si, _LIVE, w, xb, kb)
-        for i in range(nx):
-            for b in range(nb):
-                YN[i, b] = 0.0
-            for j in range(ns):
-                bj = B[j]
+            if vehicle:
                 for b in range(nb):
-                    YN[i, b] += K[j, i, b] * bj
+                    if si[_STATUS, b] == -1:
+                        exact.stage_state(Kr, b, A[s], s, Y, sf[_H, b], Z, V)
+            else:
+                _combine(Y, K, A, s, sf, Z)
+            _stage(block, run, C[s], Z, K, s, ip, fp, P, sf, si, _LIVE, w, xb, kb, Kr)
+        if vehicle:
             for b in range(nb):
-                YN[i, b] = Y[i, b] + sf[_H, b] * YN[i, b]
-        _stage(block, run, 1.0, YN, K, ns, ip, fp, P, sf, si, _LIVE, w, xb, kb)  # f_new
+                if si[_STATUS, b] == -1:
+                    exact.new_state(Kr, b, B, ns, Y, sf[_H, b], YN, V)
+        else:
+            for i in range(nx):
+                for b in range(nb):
+                    YN[i, b] = 0.0
+                for j in range(ns):
+                    bj = B[j]
+                    for b in range(nb):
+                        YN[i, b] += K[j, i, b] * bj
+                for b in range(nb):
+                    YN[i, b] = Y[i, b] + sf[_H, b] * YN[i, b]
+        _stage(block, run, 1.0, YN, K, ns, ip, fp, P, sf, si, _LIVE, w, xb, kb, Kr)  # f_new
         for b in range(nb):
             if si[_STATUS, b] == -1:
                 si[_NFEV, b] += ns
-        _error_norms(method, K, Y, YN, rkE, dE3, dE5, ns, fp, sf, Z)
+                if vehicle:
+                    sf[_ERR, b] = exact.error_norm(method, Kr, b, ns, rkE, dE3, dE5, Y, YN, sf[_H, b], fp[b, 60],
+                                                   fp[b, 61], V)
+        if not vehicle:
+            _error_norms(method, K, Y, YN, rkE, dE3, dE5, ns, fp, sf, Z)
         for b in range(nb):
             if si[_STATUS, b] != -1:
                 continue
@@ -326,7 +261,16 @@ def integrate_block(block, run, hold, sample, x0, ip, fp, rkA, rkB, rkC, rkE, rk
                 sf[_HABS, b] *= max(0.2, 0.9 * error_norm ** exponent)
                 si[_REJ, b] = 1
         # dense output of the accepted steps [t, t_new]
-        if method == 0:
+        if vehicle:
+            for s in range(ns + 1, 16 if method == 1 else ns + 1):  # DOP853's three more stages
+                for b in range(nb):
+                    if si[_ACC, b]:
+                        exact.stage_state(Kr, b, dA[s], s, Y, sf[_H, b], Z, V)
+                _stage(block, run, dC[s], Z, K, s, ip, fp, P, sf, si, _ACCEPTED, w, xb, kb, Kr)
+            for b in range(nb):
+                if si[_ACC, b]:
+                    exact.dense_coefficients(method, Kr, b, ns, rkP, dD, Y, YN, sf[_H, b], Qr, F, V)
+        elif method == 0:
             for i in range(nx):
                 for c in range(4):
                     for b in range(nb):
@@ -338,7 +282,7 @@ def integrate_block(block, run, hold, sample, x0, ip, fp, rkA, rkB, rkC, rkE, rk
         else:
             for s in range(ns + 1, 16):
                 _combine(Y, K, dA, s, sf, Z)
-                _stage(block, run, dC[s], Z, K, s, ip, fp, P, sf, si, _ACCEPTED, w, xb, kb)
+                _stage(block, run, dC[s], Z, K, s, ip, fp, P, sf, si, _ACCEPTED, w, xb, kb, Kr)
             for i in range(nx):
                 for b in range(nb):
                     h = sf[_H, b]
@@ -358,7 +302,7 @@ def integrate_block(block, run, hold, sample, x0, ip, fp, rkA, rkB, rkC, rkE, rk
         for b in range(nb):
             if si[_ACC, b]:
                 live -= _advance(block, run, hold, sample, b, method, ns, ip[b], fp[b], pitch_limit, K, Y, YN, Z, Q, F,
-                                 sf, si, w[b], acc[b], ys, hist[b], xb, kb)
+                                 sf, si, w[b], acc[b], ys, hist[b], xb, kb, Kr, Qr, V)
     for b in range(nb):
         out[b, 0] = si[_STATUS, b]
         out[b, 1] = sf[_T, b]
@@ -380,6 +324,7 @@ def integrate_batch(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, d
     """
     n, nx = x0.shape
     fn = kinds.functions(int(ip[0, KIND]))
+    vehicle = int(ip[0, KIND]) != 0
     for lo in range(0, n, BLOCK):
         hi = min(n, lo + BLOCK)
         nb = hi - lo
@@ -389,4 +334,5 @@ def integrate_batch(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, d
                         np.empty((nx, nb)), np.empty((nx, 4, nb)), np.empty((7, nx, nb)), np.zeros((8, nb)),
                         np.zeros((8, nb), np.int64), np.empty((nb, W_SIZE)), np.empty((nb, 16)), np.empty(nx),
                         np.empty((1, nx)), np.empty(nx), np.zeros((fp.shape[1] + 13) * BLOCK),
-                        np.full((nb, first, 4), np.nan))
+                        np.full((nb, first, 4), np.nan), np.zeros((nb if vehicle else 0, 16, nx)),
+                        np.zeros((nb if vehicle else 0, nx, 4)), np.zeros((4, nx)))

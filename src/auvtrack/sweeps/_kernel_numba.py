@@ -89,8 +89,9 @@ def reference(t, ip, fp, w, o):
     if ip[0] == 1:  # waypoints: the packed spline's jet (Waypoints.jet)
         j = jet_at(fp, ip[SPLINE_AT], ip[PIECES], t)
         p, d, a = (j[0], j[1], j[2]), (j[3], j[4], j[5]), (j[6], j[7], j[8])
-    else:
-        p, d, a = _spiral(t, fp[12], fp[13], fp[14], fp[15], fp[16], fp[17], True)
+    else:  # with the C library's sine and cosine (Python's): the vehicles' right-hand sides are Python's to the bit
+        wt = fp[13] * t
+        p, d, a = spiral_at(math.sin(wt), math.cos(wt), t, fp[12], fp[13], fp[14], fp[15], fp[16], fp[17])
     for i in range(3):
         w[o + i], w[o + 6 + i], w[o + 12 + i] = p[i], d[i], a[i]
     if not ip[5]:  # angles not controlled: the law and the metrics read only the position

@@ -37,8 +37,9 @@ HOLD_FN = types.FunctionType(types.void(_f, A2, _i, I1, A1, A1, A1, A1))
 SAMPLE_FN = types.FunctionType(types.void(_f, _i, A1, I1, A1, _f, A1, A1, A2, A2))
 #: :func:`._integrator_numba.integrate_block`'s signature: the kind's functions, the runs (x0, ip, fp), the
 #: tableaux of RK45 (A, B, C, E, P) and DOP853 (A, B, C, E3, E5, D), the pitch limit, the outputs, the work arrays
+#: (the last three: a vehicle's stages and dense output in SciPy's order, and scratch: :mod:`._exact_numba`)
 INTEGRATE_BLOCK = types.void(BLOCK_FN, RUN_FN, HOLD_FN, SAMPLE_FN, A2, I2, A2, A2, A1, A1, A1, A2, A2, A1, A1, A1,
-                             A1, A2, _f, A2, A3, A2, A2, A2, A3, A3, A2, I2, A2, A2, A1, A2, A1, A1, A3)
+                             A1, A2, _f, A2, A3, A2, A2, A2, A3, A3, A2, I2, A2, A2, A1, A2, A1, A1, A3, A3, A3, A2)
 
 
 @njit(cache=True)
