@@ -8,8 +8,8 @@ of the allocation (:class:`~auvtrack.dynamics.stages.AllocationStage`), for
 E's position controlled (x, y, z) on a spiral or waypoints, in a constant current or the packed
 water (:mod:`auvtrack.sweeps._water_numba`). The model
 terms are the statements of :mod:`auvtrack.vehicles.forces`, compiled here with the
-matrices read from ``fp``. Tests hold it to the Python right-hand side to
-1e-10 on random states.
+matrices read from ``fp``. Tests hold it to the Python right-hand side bit for
+bit on random states.
 
 Packed parameters (:func:`auvtrack.sweeps.dynamic_kernel.pack`): ``fp`` as the
 kinematic kernel's for the law (gains [0:6], r_E [6:9], current [9:12], path

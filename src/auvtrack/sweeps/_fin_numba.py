@@ -5,7 +5,7 @@ velocity over ground, the lagged rudder, stern planes and propeller: 15 states),
 law on the state relative to the water (:func:`~auvtrack.dynamics.velocity_law.dynamic_law`, with the
 model's hull forces and the propeller's roll moment as its bias) and the allocation to fins and
 propeller, all the library's statements (:mod:`auvtrack.vehicles.torpedo`), compiled here. Tests
-hold it to the Python right-hand side to 1e-10 on random states.
+hold it to the Python right-hand side bit for bit on random states.
 
 Packed parameters (:func:`auvtrack.sweeps.fin_kernel.pack`): the law's as the dynamic kernel's (gains
 [0:6], r_E [6:9], current [9:12], spiral [12:19], K_v [23:29], M^-1 at

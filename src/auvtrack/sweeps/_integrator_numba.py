@@ -12,6 +12,9 @@ the dense-output coefficients are loops over runs on contiguous memory, which
 the compiler vectorises. (A run alone spends most of its time in those short
 sums' serial chains.) The runs of a block share their ``ip`` (method, kind,
 structure: :func:`~auvtrack.sweeps.kernel.integrate_batch` groups them so).
+The vehicle kinds sum each run's stages, error norm and dense output through SciPy's own BLAS calls
+instead (:mod:`._exact_numba`), so that they take SciPy's steps to the last digit; a plant's stops
+are held as ``integrate`` holds them (:mod:`._stops_numba`).
 """
 
 from __future__ import annotations

@@ -5,8 +5,9 @@ The closed loop of :class:`~auvtrack.simulation.loop.ClosedLoop`: Fossen's model
 law on the controller's model and the pseudo-inverse thrust allocation, in
 :mod:`._dynamic_numba`, integrated by the same RK45 / DOP853 stepping as the
 kinematic kernel (:mod:`.kernel`, whose outputs and metrics it shares). Tests
-hold its right-hand side to ``ClosedLoop.__call__`` of the dynamic cascade to 1e-10 on random states
-and whole runs to :func:`~auvtrack.simulation.simulate.simulate` to 1e-6 (E's final position).
+hold its right-hand side to ``ClosedLoop.__call__`` of the dynamic cascade bit for bit on random states
+and whole runs to :func:`~auvtrack.simulation.simulate.simulate`: the same steps, E's final position to
+1e-14 m (:mod:`._exact_numba`).
 
 Coverage (:func:`supports`): a continuous controller, or one sampled at ``controller.rate`` (its commands
 held, each interval a fresh solver, as :func:`~auvtrack.simulation.sampled.solve_sampled`), at most 8

@@ -4,8 +4,8 @@ The closed loop of :class:`~auvtrack.simulation.loop.ClosedLoop` of a fin vehicl
 velocity over ground, the lagged rudder, stern planes and propeller), the computed-torque law through
 the fins and the allocation to fins and propeller, in :mod:`._fin_numba` on the library's statements
 (:mod:`auvtrack.vehicles.torpedo`), integrated by the stepping of :mod:`.kernel` (whose outputs and
-metrics it shares). Tests hold its right-hand side to ``ClosedLoop.__call__`` to 1e-10 on random states
-and whole runs to ``simulate`` (E's final position).
+metrics it shares). Tests hold its right-hand side to ``ClosedLoop.__call__`` bit for bit on random states
+and whole runs to ``simulate``: the same steps, E's final position to 1e-14 m (:mod:`._exact_numba`).
 
 Coverage (:func:`supports`): a continuous controller or one sampled at ``controller.rate``, E's position
 controlled (x, y, z), the spiral or a waypoint path, the packed currents, RK45 or DOP853; saturated runs
