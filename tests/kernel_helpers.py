@@ -9,22 +9,25 @@ import pytest
 
 import auvtrack
 from auvtrack.sweeps import kernel
+from auvtrack.sweeps._water_numba import PLANT_WATER
 
 
 def assert_compiled_run_is_simulates(sc: auvtrack.Scenario, pack, atol: float = 1e-6) -> dict:
     """One run of ``sc`` packed by ``pack`` in the kernel: SciPy's steps, E's final position and metrics.
 
-    A vehicle's kernel (thrusters or fins) sums as SciPy does, through the same BLAS calls, on a
-    right-hand side that is Python's bit for bit: it takes the same steps to the last digit, and its E
-    ends within 1e-14 m of simulate's, whatever ``atol`` says (the last sample is the dense output's,
-    which ``OdeSolution`` evaluates for a step's samples together, as one matrix product, and the
-    kernel one by one). Returns the kernel's outputs (:data:`~auvtrack.sweeps.kernel.OUTPUTS`) and the
-    metrics of simulate.
+    A kernel that sums as SciPy does, through the same BLAS calls, on a right-hand side that is Python's
+    bit for bit (the vehicles', and the kinematic law evaluated run by run: angles controlled, waypoints,
+    moving water) takes the same steps to the last digit, and its E ends within 1e-14 m of simulate's,
+    whatever ``atol`` says (the last sample is the dense output's, which ``OdeSolution`` evaluates for a
+    step's samples together, as one matrix product, and the kernel one by one). The vectorised kinematic
+    block (E's position alone on a spiral) keeps ``atol``. Returns the kernel's outputs
+    (:data:`~auvtrack.sweeps.kernel.OUTPUTS`) and the metrics of simulate.
     """
-    if pack is not kernel.pack:
-        atol = min(atol, 1e-14)
     alone = auvtrack.simulate(sc)
     x0, ip, fp = pack(sc)
+    vectorised = pack is kernel.pack and ip[4] and not ip[5] and ip[0] == 0 and ip[PLANT_WATER] == 0
+    if not vectorised:
+        atol = min(atol, 1e-14)
     out = dict(zip(kernel.OUTPUTS, kernel.integrate_batch(x0[None], ip[None], fp[None])[0]))
     assert out["status"] == 0 and out["t_end"] == sc.simulation.t_final
     assert (out["nfev"], out["steps"]) == (alone.nfev, alone.steps)

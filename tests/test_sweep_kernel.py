@@ -17,12 +17,31 @@ from kernel_helpers import assert_compiled_run_is_simulates
 
 FIXED = builtin_text("exercise3").replace('attitude = "look-at"\nlook_at = [0.0, 0.0, 0.0]',
                                           'attitude = "fixed"\nfixed = [0.1, -0.2, 0.3]')
+
+
+def _waypoints(text: str, attitude: str) -> str:
+    """``text`` with its reference replaced by a waypoint path (three legs, 2 m turns) and ``attitude``."""
+    start = text.index("[reference]")
+    end = text.index("\n[", start + 1) + 1
+    return text[:start] + f"""[reference]
+path = "waypoints"
+points = [[0.0, -2.0, -3.0], [4.0, -2.0, -3.5], [4.0, 2.0, -3.0], [0.0, 3.0, -2.0]]
+speed = 0.2
+turn_radius = 2.0
+{attitude}
+
+""" + text[end:]
+
+
 CASES = {
     "exercise1": builtin_text("exercise1"),  # fully actuated, look-at
     "exercise2": builtin_text("exercise2"),  # fully actuated, tangent
     "exercise3": builtin_text("exercise3"),  # u, q, r; E ahead of the CG; current
     "fixed": FIXED.replace('controlled = ["x", "y", "z"]', 'controlled = ["x", "y", "z"]')
                   .replace("gain = 10.0", "gain = [3.0, 4.0, 5.0]"),
+    # a waypoint spline, evaluated run by run (the packed spline's jet): E's position alone, and all six outputs
+    "waypoints": _waypoints(builtin_text("exercise3"), 'attitude = "tangent"'),
+    "waypoints-look-at": _waypoints(builtin_text("exercise1"), 'attitude = "look-at"\nlook_at = [2.0, 0.0, 0.0]'),
 }
 
 # One xdist worker compiles (or loads) the Numba kernel once for all of these.
@@ -59,7 +78,7 @@ def test_compiled_right_hand_side_is_the_python_one_on_random_states(name):
 
 
 @pytest.mark.parametrize("name, method", [("exercise3", "DOP853"), ("exercise3", "RK45"), ("exercise2", "RK45"),
-                                          ("fixed", "DOP853")])
+                                          ("fixed", "DOP853"), ("waypoints", "RK45"), ("waypoints-look-at", "DOP853")])
 def test_whole_compiled_runs_take_scipys_steps_and_give_its_metrics(name, method):
     sc = scenario(name, t_final=12.0, rtol=1e-6, atol=1e-6, method=method)
     out = assert_compiled_run_is_simulates(sc, kernel.pack)

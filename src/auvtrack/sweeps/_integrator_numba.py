@@ -55,6 +55,7 @@ from auvtrack.sweeps._steps_numba import (
     _error_norms,
 )
 from auvtrack.sweeps._stops_numba import STOPS, clip, project
+from auvtrack.sweeps._water_numba import PLANT_WATER
 
 __all__ = ["integrate_batch", "integrate_block", "W_SIZE", "FLAG", "KIND"]
 
@@ -181,6 +182,7 @@ def integrate_block(block, run, hold, sample, x0, ip, fp, rkA, rkB, rkC, rkE, rk
         A, B, C = dA, dB, dC
     exponent = -1.0 / (err_order + 1)
     vehicle = Kr.shape[0] != 0  # SciPy's arithmetic run by run (_exact_numba), not the block's vectorised sums
+    # (the vehicles', and a kinematic block whose law is evaluated run by run)
     for b in range(nb):
         if ip[0, KIND] == 0:
             for i in range(fp.shape[1]):
@@ -327,7 +329,9 @@ def integrate_batch(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, d
     """
     n, nx = x0.shape
     fn = kinds.functions(int(ip[0, KIND]))
-    vehicle = int(ip[0, KIND]) != 0
+    # SciPy's sums, run by run, unless the kinematic block's law is vectorised: E's position alone on a spiral
+    # in a constant current (:func:`._kernel_numba.kinematic_block`), where the block's sums are vectorised too
+    vehicle = not (ip[0, KIND] == 0 and ip[0, 4] != 0 and ip[0, 5] == 0 and ip[0, 0] == 0 and ip[0, PLANT_WATER] == 0)
     for lo in range(0, n, BLOCK):
         hi = min(n, lo + BLOCK)
         nb = hi - lo

@@ -21,7 +21,7 @@ from numba import njit
 from auvtrack.kinematics import products, rotations, velocities
 from auvtrack.references import attitudes, paths, waypoints
 from auvtrack.simulation.compiled import into_vectorised, statement
-from auvtrack.sweeps._trig_numba import sincos, sincos_small
+from auvtrack.sweeps._trig_numba import sincos_small
 from auvtrack.sweeps._water_numba import PLANT_WATER, water_at
 
 j1_entries = statement(rotations.j1_entries)
@@ -46,8 +46,9 @@ BLOCK = 32
 
 @njit(cache=True, error_model="numpy", inline=into_vectorised)
 def _sc(x, exact):
-    """:func:`~._trig_numba.sincos`, or its branch-free form when ``exact`` is False (|x| < 1e5 known)."""
-    return sincos(x) if exact else sincos_small(x)
+    """The C library's sine and cosine (Python's), or the branch-free :func:`~._trig_numba.sincos_small` (within
+    an ulp of them, |x| < 1e5 known) that the vectorised loop takes when ``exact`` is False."""
+    return (math.sin(x), math.cos(x)) if exact else sincos_small(x)
 
 
 @njit(cache=True, error_model="numpy", inline=into_vectorised)
@@ -117,18 +118,16 @@ def _rotation(x):
 
 
 @njit(cache=True, error_model="numpy", inline=into_vectorised)
-def _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, exact, v0, v1, v2):
+def _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, exact, v0, v1, v2, p, d, a):
     """``ClosedLoop.__call__`` of the kinematic plant and ``KinematicController._law`` (block case).
 
     d/dt of the CG pose (a 6-tuple) at time t (s) and pose x (m, rad), for the run whose packed
-    parameters are P[b + (:) * BLOCK]: the spiral reference and its attitude, then the library's
-    statement of eq. (37) (:func:`auvtrack.kinematics.velocities.block_law`) and eq. (10), in the
-    current (v0, v1, v2) (inertial NED, m/s: the constant one, or the water at O) that the plant drifts
-    in and the law knows.
+    parameters are P[b + (:) * BLOCK], on the path's position, velocity and acceleration (p, d, a: three
+    3-tuples, m, m/s, m/s^2): the reference's attitude, then the library's statement of eq. (37)
+    (:func:`auvtrack.kinematics.velocities.block_law`) and eq. (10), in the current (v0, v1, v2)
+    (inertial NED, m/s: the constant one, or the water at O) that the plant drifts in and the law knows.
     """
     R, cf, sf, ct, st = _j1(x3, x4, x5, exact)
-    p, d, a = _spiral(t, P[b + 12 * BLOCK], P[b + 13 * BLOCK], P[b + 14 * BLOCK], P[b + 15 * BLOCK],
-                      P[b + 16 * BLOCK], P[b + 17 * BLOCK], exact)
     ang, rate = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
     if has_ang:
         ang, rate = _attitude(kind, p, d, a, P[b + 20 * BLOCK], P[b + 21 * BLOCK], P[b + 22 * BLOCK])
@@ -161,14 +160,15 @@ def kinematic_block(ts, Z, ip, P, K, s, S, D, fp):
         if not (abs(Z[3, b]) < 1e5 and abs(Z[4, b]) < 1e5 and abs(Z[5, b]) < 1e5 and abs(phase) < 1e5):
             small = False
     wet = ip[PLANT_WATER]
-    if not (small and has_pos and not has_ang) or wet != 0:
+    if not (small and has_pos and not has_ang) or wet != 0 or ip[0] != 0:
         for b in range(nb):
             v0, v1, v2 = P[b + 9 * BLOCK], P[b + 10 * BLOCK], P[b + 11 * BLOCK]
             if wet != 0:
                 e = water_at(fp[b], wet, ts[b], Z[0, b], Z[1, b], Z[2, b])
                 v0, v1, v2 = e[0], e[1], e[2]
             K[s, 0, b], K[s, 1, b], K[s, 2, b], K[s, 3, b], K[s, 4, b], K[s, 5, b] = _law_exact(
-                ts[b], Z[0, b], Z[1, b], Z[2, b], Z[3, b], Z[4, b], Z[5, b], P, b, has_pos, has_ang, kind, v0, v1, v2)
+                ts[b], Z[0, b], Z[1, b], Z[2, b], Z[3, b], Z[4, b], Z[5, b], P, b, has_pos, has_ang, kind, v0, v1, v2,
+                ip, fp[b])
         return
     for i in range(6):
         for b in range(nb):
@@ -176,8 +176,11 @@ def kinematic_block(ts, Z, ip, P, K, s, S, D, fp):
     for b in range(nb):
         S[b + 6 * BLOCK] = ts[b]
     for b in range(nb):  # branch-free: vectorised
-        f = _law(S[b + 6 * BLOCK], S[b], S[b + BLOCK], S[b + 2 * BLOCK], S[b + 3 * BLOCK], S[b + 4 * BLOCK],
-                 S[b + 5 * BLOCK], P, b, True, False, 0, False, P[b + 9 * BLOCK], P[b + 10 * BLOCK], P[b + 11 * BLOCK])
+        t = S[b + 6 * BLOCK]
+        p, d, a = _spiral(t, P[b + 12 * BLOCK], P[b + 13 * BLOCK], P[b + 14 * BLOCK], P[b + 15 * BLOCK],
+                          P[b + 16 * BLOCK], P[b + 17 * BLOCK], False)
+        f = _law(t, S[b], S[b + BLOCK], S[b + 2 * BLOCK], S[b + 3 * BLOCK], S[b + 4 * BLOCK], S[b + 5 * BLOCK], P, b,
+                 True, False, 0, False, P[b + 9 * BLOCK], P[b + 10 * BLOCK], P[b + 11 * BLOCK], p, d, a)
         for i in range(6):
             D[b + i * BLOCK] = f[i]
     for i in range(6):
@@ -186,9 +189,16 @@ def kinematic_block(ts, Z, ip, P, K, s, S, D, fp):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart: one inlined copy
-def _law_exact(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, v0, v1, v2):
-    """:func:`_law` with any controlled outputs and angles (the C library's sine beyond 1e5 rad), or moving water."""
-    return _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, True, v0, v1, v2)
+def _law_exact(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, v0, v1, v2, ip, f):
+    """:func:`_law` with any controlled outputs and angles (the C library's sine beyond 1e5 rad), moving water
+    or a waypoint path (ip[0] = 1: its spline in the run's packed row f, ``Waypoints.jet``)."""
+    if ip[0] == 1:
+        j = jet_at(f, ip[SPLINE_AT], ip[PIECES], t)
+        p, d, a = (j[0], j[1], j[2]), (j[3], j[4], j[5]), (j[6], j[7], j[8])
+    else:
+        p, d, a = _spiral(t, P[b + 12 * BLOCK], P[b + 13 * BLOCK], P[b + 14 * BLOCK], P[b + 15 * BLOCK],
+                          P[b + 16 * BLOCK], P[b + 17 * BLOCK], True)
+    return _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, True, v0, v1, v2, p, d, a)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array

@@ -29,7 +29,8 @@ def _stage(block, run, c, Z, K, s, ip, fp, P, sf, si, which, w, xb, kb, Kr):
     """K[s, :, b] = f(t_b + c h_b, Z[:, b]) for the runs still running (which = _LIVE) or accepted (_ACCEPTED).
 
     The kinematic loop evaluates the whole block at once (:func:`._kernel_numba.kinematic_block`; the
-    other runs' columns are scratch); the vehicles' run by run, each stage also copied into Kr[b, s].
+    other runs' columns are scratch); the vehicles' run by run. With SciPy's sums (Kr not empty) each stage
+    is also copied into Kr[b, s].
     """
     nb = Z.shape[1]
     ts = sf[_TS]
@@ -38,6 +39,8 @@ def _stage(block, run, c, Z, K, s, ip, fp, P, sf, si, which, w, xb, kb, Kr):
     if ip[0, KIND] == 0:
         top = P.shape[0]  # P's last 13 rows: the kinematic block's scratch
         block(ts, Z, ip[0], P, K, s, P[top - 13 * BLOCK:top - 6 * BLOCK], P[top - 6 * BLOCK:], fp)
+        for b in range(nb if Kr.shape[0] else 0):  # a block law evaluated run by run: SciPy's sums (_exact_numba)
+            exact.take(K, s, Kr, b)
         return
     for b in range(nb):
         if (si[_STATUS, b] == -1) if which == _LIVE else (si[_ACC, b] != 0):
@@ -49,7 +52,7 @@ def _stage(block, run, c, Z, K, s, ip, fp, P, sf, si, which, w, xb, kb, Kr):
 def _initial(block, run, hold, x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P, Kr, V):
     """Each run's start: y0, f(y0) into K[0], SciPy's ``select_initial_step`` into sf[_HABS]."""
     nx, nb = Y.shape
-    vehicle = ip[0, KIND] != 0
+    vehicle = Kr.shape[0] != 0  # SciPy's sums (_exact_numba)
     for b in range(nb):
         for i in range(nx):
             Y[i, b] = x0[b, i]

@@ -12,10 +12,12 @@ run (errors of E at the sample times, as :meth:`~auvtrack.results.result.Result.
 are computed on the fly from the dense output.
 
 Tests hold the right-hand side to the Python one to 1e-10 on random states and
-whole runs to :func:`~auvtrack.simulation.simulate.simulate` to 1e-6 (E's final position).
+whole runs to :func:`~auvtrack.simulation.simulate.simulate`: the same steps, E's final position to
+1e-6 m where the block's law is vectorised (about 1e-14 m in fact), to 1e-14 m where it is evaluated run
+by run with SciPy's sums (:mod:`._exact_numba`).
 
 Coverage (:func:`supports`): kinematic model; he taking the position and angle
-blocks whole or not at all; the spiral path; look-at, tangent and fixed
+blocks whole or not at all; the spiral or a waypoint path; look-at, tangent and fixed
 attitudes; a constant current; methods RK45 and DOP853. Anything else, and any
 run that ends here other than "ok" or at gimbal lock (a step limit, a failed
 step: its message is SciPy's), is made by :func:`~auvtrack.simulation.simulate.simulate`.
@@ -65,8 +67,6 @@ def supports(scenario) -> str | None:
         return "dynamics"
     if scenario.as_printed or isinstance(scenario.reference, LectureProgramSpiral):
         return "as_printed"
-    if type(scenario.reference.path).__name__ != "Spiral":  # the vectorised law evaluates the spiral itself
-        return f"path {type(scenario.reference.path).__name__}"
     why = shared_support(scenario)
     if why:
         return why
@@ -108,7 +108,8 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     ip: path, attitude, k, m, has_pos, has_ang, controlled[6], unactuated[6], scatter[6], method,
     max_steps, kind (0: this kinematic loop).
     fp: gains[6], r_E[3], current[3], path[8], attitude[3], sim [59:64], the law's matrices [64:136]
-    (:func:`auvtrack.kinematics.velocities.pack`); moving water appended (:func:`pack_water`).
+    (:func:`auvtrack.kinematics.velocities.pack`); a waypoint spline (:func:`pack_path`) and moving water
+    (:func:`pack_water`) appended.
     """
     a = scenario.actuation
     ctrl, act, unact = a.controlled, a.actuated, a.unactuated
@@ -125,15 +126,14 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     ip[18:24] = [order.index(j) for j in range(6)]
     fp[0:k] = scenario.gain if len(scenario.gain) == k else np.repeat(scenario.gain, k)
     fp[6:9] = a.control_point
-    p = scenario.reference.path
-    fp[12:19] = (p.radius, p.omega, *p.center, p.climb_rate, 0.0)
     if ip[1] == 0:
         fp[20:23] = att.point
     elif ip[1] == 2:
         fp[20:23] = att.angles
     velocities.pack(a, fp[0:k], fp)  # the law's gains, r_E and matrices (eq. 37)
     pack_simulation(scenario, ip, fp)
-    fp = pack_water(scenario, ip, fp)  # a constant current into fp[9:12]; moving water appended
+    # the spiral into fp[12:19] or a waypoint spline appended; a constant current into fp[9:12], moving water appended
+    fp = pack_water(scenario, ip, pack_path(scenario, ip, fp))
     return np.array(scenario.initial_pose, dtype=float), ip, fp
 
 
