@@ -4,7 +4,8 @@
 
 1. The compiled fin kernel made ready (loaded from the disk cache, or compiled).
 2. RUNS runs (default 1,000; issue 17's target: at most 60 s here) through ``run_sweep`` with
-   ``engine="auto"``: wall and CPU time, the engines that made the rows.
+   ``engine="auto"``: wall and CPU time, the engines that made the rows, how many saturated (the
+   current varied by +-0.2 m/s in x and y: most runs clip the rudder at their start, for up to 6 s).
 3. SCIPY_RUNS of the same runs (default 4) with ``engine="scipy"`` (``simulate``, as every run of this
    sweep was made before the kernel covered the REMUS 100): seconds a run, and RUNS of them extrapolated.
 4. The rows of both engines side by side for those runs: E's final position and the metrics.
@@ -30,7 +31,7 @@ SWEEP = """
 runs = {runs}
 seed = 1
 [sweep.vary]
-"current.velocity" = {{ uniform = [[-0.1, 0.1, 0.0], [0.1, 0.3, 0.0]] }}  # m/s, around the survey's 0.2
+"current.velocity" = {{ uniform = [[-0.2, -0.2, 0.0], [0.2, 0.2, 0.0]] }}  # m/s: most runs clip a fin at first
 """
 
 
@@ -46,8 +47,10 @@ def main(runs: int = 1000, scipy_runs: int = 4) -> None:
     result = run_sweep(spec)
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     frame = result.frame
+    saturated = int((frame["actuators.time_saturated_s"] > 0).sum())
     print(f"2. {runs} runs: {wall:.1f} s wall, {cpu:.1f} s CPU, {wall / runs * 1e3:.1f} ms a run; engines "
-          f"{frame['engine'].value_counts().to_dict()}, status {frame['status'].value_counts().to_dict()} ({load()})")
+          f"{frame['engine'].value_counts().to_dict()}, status {frame['status'].value_counts().to_dict()}, "
+          f"{saturated} saturated at some sample ({load()})")
     picked = list(range(scipy_runs))
     start = time.perf_counter()
     slow = run_chunk(spec, picked, engine="scipy")
