@@ -40,7 +40,7 @@ def test_compiled_dynamic_right_hand_side_is_the_python_one_on_random_states(tex
         t = rng.uniform(0, 200)
         got, within = dynamic_kernel.rhs(t, x, ip, fp)
         assert within
-        np.testing.assert_allclose(got, loop(t, x), rtol=1e-10, atol=1e-10)
+        np.testing.assert_array_equal(got, loop(t, x))  # the same statements, the same libm: bit for bit
 
 
 def test_a_thrust_beyond_its_limit_is_flagged_where_the_allocator_would_leave_the_pseudo_inverse():
@@ -118,7 +118,7 @@ def test_thruster_lags_are_states_of_the_compiled_loop_as_of_the_python_one():
         t = rng.uniform(0, 200)
         got, within = dynamic_kernel.rhs(t, x, ip, fp)
         assert within
-        np.testing.assert_allclose(got, loop(t, x), rtol=1e-10, atol=1e-10)
+        np.testing.assert_array_equal(got, loop(t, x))  # the same statements, the same libm: bit for bit
 
 
 def test_a_whole_run_with_lagged_thrusters_takes_scipys_steps():
