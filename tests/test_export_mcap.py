@@ -26,6 +26,8 @@ from auvtrack.export.mcap_writer import export_mcap
 from auvtrack.export.msgdefs import DEFINITIONS, definition
 from auvtrack.export.topics import HULL_DIAMETER, HULL_LENGTH, topics
 from auvtrack.kinematics.rotations import j1
+from auvtrack.navigation.columns import BIAS_NAMES
+from auvtrack.navigation.columns import ERROR_NAMES as NAV_ERRORS
 from auvtrack.results.folder import MARKER
 from auvtrack.results.tables import read_csv, write_csv
 from auvtrack.signals import OCEAN_NAMES
@@ -34,13 +36,15 @@ from clitools import cli
 pytestmark = pytest.mark.xdist_group("export-mcap")
 
 KINDS = {"kinematic": "exercise3", "thrusters": "exercise3-dynamic", "fins": "remus100-survey",
-         "autopilot": "remus100-autopilot", "path": "remus100-alos"}
+         "autopilot": "remus100-autopilot", "path": "remus100-alos", "navigated": "exercise3-dynamic-ins"}
+NAVIGATION = {"/navigation/odom", "/navigation/errors", "/navigation/sd", "/navigation/bias", "/navigation/consistency"}
 EVERY_RUN = {"/tf", "/odom", "/control_point/pose", "/reference/pose", "/current", "/errors", "/reference/path",
              "/markers", "/summary"}
 ADDED = {"kinematic": set(), "thrusters": {"/thrusters", "/wrench", "/velocity_command", "/saturated"},
          "fins": {"/actuators", "/wrench", "/velocity_command", "/ground_velocity", "/saturated"},
          "autopilot": {"/actuators", "/wrench", "/ground_velocity"},
-         "path": {"/actuators", "/wrench", "/ground_velocity", "/guidance", "/water"}}  # remus100-alos: MSS's current
+         "path": {"/actuators", "/wrench", "/ground_velocity", "/guidance", "/water"},  # remus100-alos: MSS's current
+         "navigated": {"/thrusters", "/wrench", "/velocity_command", "/saturated"} | NAVIGATION}
 ONCE = {"/reference/path", "/markers", "/summary"}
 HUMBLE = get_typestore(Stores.ROS2_HUMBLE)
 
@@ -92,10 +96,13 @@ def _quat(q) -> list[float]:
     return [q.x, q.y, q.z, q.w]
 
 
+def _odometry(m) -> list[float]:
+    return _vec(m.pose.pose.position) + _vec(m.twist.twist.linear) + _vec(m.twist.twist.angular)
+
+
 #: topic -> (columns, the values of one message in their order)
 VALUES = {
-    "/odom": (("x", "y", "z", "u", "v", "w", "p", "q", "r"),
-              lambda m: _vec(m.pose.pose.position) + _vec(m.twist.twist.linear) + _vec(m.twist.twist.angular)),
+    "/odom": (("x", "y", "z", "u", "v", "w", "p", "q", "r"), lambda m: _odometry(m)),
     "/control_point/pose": (("xe", "ye", "ze"), lambda m: _vec(m.pose.position)),
     "/reference/pose": (("xe_ref", "ye_ref", "ze_ref"), lambda m: _vec(m.pose.position)),
     "/current": (("u_c", "v_c", "w_c"), lambda m: _vec(m.vector)),
@@ -109,6 +116,11 @@ VALUES = {
     "/guidance": (("y_e", "z_e", "leg", "psi_d", "theta_d", "beta_hat", "alpha_hat", "beta_c", "alpha_c"),
                   lambda m: list(m.data)),
     "/saturated": (("saturated",), lambda m: [float(m.data)]),
+    "/navigation/odom": (("x_hat", "y_hat", "z_hat", "u_hat", "v_hat", "w_hat", "p_hat", "q_hat", "r_hat"),
+                         lambda m: _odometry(m)),
+    "/navigation/errors": (tuple(f"nav_err_{n}" for n in NAV_ERRORS[:9]), lambda m: list(m.data)),
+    "/navigation/sd": (tuple(f"sd_{n}" for n in NAV_ERRORS), lambda m: list(m.data)),
+    "/navigation/bias": (BIAS_NAMES + tuple(f"{n}_hat" for n in BIAS_NAMES), lambda m: list(m.data)),
 }
 #: topic -> (Euler-angle columns, the quaternion of one message)
 ATTITUDES = {
@@ -175,6 +187,24 @@ def test_quaternions_equal_j1_of_the_euler_angles(bags, kind):
             matrices = Rotation.from_quat(q).as_matrix()  # scipy's (x, y, z, w): not the code under test
             want = j1(np.column_stack([data[a] for a in angles]))
             assert np.abs(matrices - want).max() < 1e-12, (reader, topic)
+
+
+def test_a_navigated_run_sends_what_the_filter_estimated_and_how_consistent_it_was(bags):
+    """The estimate's pose is J1 of the estimated angles (not the truth's), its NEES and each sensor's NIS are
+    trajectory.csv's, NaN where a row had no update of that sensor; the columns name the entries."""
+    _, data, _, read = bags["navigated"]
+    nis = [c for c in data if c.startswith("nis_")]
+    assert nis, "the run's sensors give NIS columns"
+    for reader, messages in read.items():
+        q = np.array([_quat(m.pose.pose.orientation) for _, m in messages["/navigation/odom"]])
+        want = j1(np.column_stack([data[a] for a in ("phi_hat", "theta_hat", "psi_hat")]))
+        assert np.abs(Rotation.from_quat(q).as_matrix() - want).max() < 1e-12, reader
+        assert not np.allclose(data["x_hat"], data["x"])  # the estimate, not the truth
+        consistency = messages["/navigation/consistency"]
+        assert consistency[0][1].layout.dim[0].label == ",".join(["nees", *nis])
+        got = np.array([list(m.data) for _, m in consistency])
+        assert np.array_equal(got, np.column_stack([data[c] for c in ["nees", *nis]]), equal_nan=True), reader
+        assert np.isnan(got[:, 1:]).any() and np.isfinite(got[:, 0]).all()
 
 
 def test_the_columns_of_every_kind_are_all_exported(bags):

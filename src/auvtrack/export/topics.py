@@ -27,6 +27,23 @@ topic                  type                                 columns of ``traject
 ``/saturated``         ``std_msgs/Bool``                   saturated
 =====================  ==================================  ======================================================
 
+With navigation in the loop (:mod:`auvtrack.navigation.columns`), the filter's side of the run:
+
+===========================  ==============================  ====================================================
+topic                        type                            columns of ``trajectory.csv``
+===========================  ==============================  ====================================================
+``/navigation/odom``         ``nav_msgs/Odometry``           x_hat .. psi_hat; u_hat .. r_hat (what the controller
+                                                             read; twist relative to the water, ``base_link_frd``)
+``/navigation/errors``       ``std_msgs/Float64MultiArray``  nav_err_x .. nav_err_rz (truth minus estimate)
+``/navigation/sd``           ``std_msgs/Float64MultiArray``  sd_x .. sd_bg_z (the filter's standard deviations)
+``/navigation/bias``         ``std_msgs/Float64MultiArray``  ba_x .. bg_z (true), ba_x_hat .. bg_z_hat (estimated)
+``/navigation/consistency``  ``std_msgs/Float64MultiArray``  nees, nis_<sensor> (NaN in a row without its update)
+===========================  ==============================  ====================================================
+
+The filter's covariance is sent as its standard deviations, not in the Odometry's covariance: its
+attitude error is a rotation vector in the estimated body axes, which ROS's pose covariance (about the
+parent frame's axes) does not express.
+
 Once, at the first sample: ``/reference/path`` (``nav_msgs/Path`` of the reference of E),
 ``/markers`` (``visualization_msgs/MarkerArray``: the hull as a capsule, the reference and the
 travelled path) and ``/summary`` (``std_msgs/String``: summary.json). Frames: :mod:`auvtrack.export.frames`.
@@ -54,6 +71,8 @@ from auvtrack.export.frames import (
     quaternion_from_matrix,
 )
 from auvtrack.kinematics.rotations import j1
+from auvtrack.navigation.columns import BIAS_NAMES, ESTIMATE_NAMES, NIS_NAMES
+from auvtrack.navigation.columns import ERROR_NAMES as NAV_ERRORS
 from auvtrack.signals import ACTUATOR_NAMES, GUIDANCE_NAMES, OUTPUT_NAMES, VELOCITY_NAMES
 
 __all__ = ["Topic", "topics", "stamps", "HULL_LENGTH", "HULL_DIAMETER", "ERROR_NAMES"]
@@ -131,6 +150,26 @@ def _arrays(data: dict[str, NDArray], ns: list[int]) -> list[Topic]:
     return out
 
 
+def _navigation(data: dict[str, NDArray], ns: list[int]) -> list[Topic]:
+    """The filter's topics of a run with navigation in the loop (none without its columns)."""
+    if not all(c in data for c in ESTIMATE_NAMES):
+        return []
+    pose = ESTIMATE_NAMES[:6]
+    q = euler_quaternions(*(data[n] for n in pose[3:])).tolist()
+    out = [_series("/navigation/odom", "nav_msgs/Odometry", ns,
+                   lambda s, p, qi, v: m.odometry(s, MAP_NED, BASE_LINK_FRD, p, qi, v), ESTIMATE_NAMES,
+                   (_rows(data, pose[:3]), q, _rows(data, ESTIMATE_NAMES[6:])))]
+    groups = (("/navigation/errors", tuple(f"nav_err_{n}" for n in NAV_ERRORS[:9])),
+              ("/navigation/sd", tuple(f"sd_{n}" for n in NAV_ERRORS)),
+              ("/navigation/bias", BIAS_NAMES + tuple(f"{n}_hat" for n in BIAS_NAMES)),
+              ("/navigation/consistency", ("nees",) + tuple(n for n in NIS_NAMES if n in data)))
+    for name, columns in groups:
+        if all(c in data for c in columns):
+            out.append(Topic(name, "std_msgs/Float64MultiArray", ns,
+                             [m.float64_array(",".join(columns), row) for row in _rows(data, columns)], columns))
+    return out
+
+
 def _markers(ns: int, reference: list[list[float]], travelled: list[list[float]]) -> m.Message:
     body = HULL_LENGTH - HULL_DIAMETER  # the cylinder between the two half spheres
     hull = (0.95, 0.75, 0.1, 1.0)
@@ -190,7 +229,7 @@ def topics(data: dict[str, NDArray], settings: dict, summary: str) -> list[Topic
         _series("/current", "geometry_msgs/Vector3Stamped", ns, lambda s, v: m.vector3_stamped(s, BASE_LINK_FRD, v),
                 ("u_c", "v_c", "w_c"), (_rows(data, ("u_c", "v_c", "w_c")),)),
     ]
-    out += _arrays(data, ns)
+    out += _arrays(data, ns) + _navigation(data, ns)
     for name, kind, make, columns in (
             ("/wrench", "geometry_msgs/WrenchStamped", m.wrench_stamped, _TAU),
             ("/velocity_command", "geometry_msgs/TwistStamped", m.twist_stamped, _COMMANDS),
