@@ -42,6 +42,8 @@ CASES = {
     # a waypoint spline, evaluated run by run (the packed spline's jet): E's position alone, and all six outputs
     "waypoints": _waypoints(builtin_text("exercise3"), 'attitude = "tangent"'),
     "waypoints-look-at": _waypoints(builtin_text("exercise1"), 'attitude = "look-at"\nlook_at = [2.0, 0.0, 0.0]'),
+    # the lecture's MATLAB program as printed: its ref_traj's wrong derivatives and J2^T for J2^-1
+    "lecture-program": builtin_text("lecture-program"),
 }
 
 # One xdist worker compiles (or loads) the Numba kernel once for all of these.
@@ -78,7 +80,8 @@ def test_compiled_right_hand_side_is_the_python_one_on_random_states(name):
 
 
 @pytest.mark.parametrize("name, method", [("exercise3", "DOP853"), ("exercise3", "RK45"), ("exercise2", "RK45"),
-                                          ("fixed", "DOP853"), ("waypoints", "RK45"), ("waypoints-look-at", "DOP853")])
+                                          ("fixed", "DOP853"), ("waypoints", "RK45"), ("waypoints-look-at", "DOP853"),
+                                          ("lecture-program", "RK45")])
 def test_whole_compiled_runs_take_scipys_steps_and_give_its_metrics(name, method):
     sc = scenario(name, t_final=12.0, rtol=1e-6, atol=1e-6, method=method)
     out = assert_compiled_run_is_simulates(sc, kernel.pack)
@@ -129,11 +132,21 @@ def spec_of_lock():
     return parse_sweep(tomllib.loads(text), "lock")
 
 
+def test_the_lecture_program_as_printed_is_compiled_and_takes_simulates_steps_over_its_200_s():
+    """ode45 at RelTol 1e-3 on the printed program: the kernel's run is simulate's to the last step (3,890
+    evaluations), E and the metrics of the samples alike."""
+    sc = auvtrack.load("lecture-program")
+    assert kernel.supports(sc) is None
+    out = assert_compiled_run_is_simulates(sc, kernel.pack)
+    m = out["metrics"]
+    for a in ("phi", "theta", "psi"):
+        assert out[f"{a}_max"] == pytest.approx(m[f"{a}_error_rad"]["max_last_90pct"], rel=1e-12, abs=1e-15)
+
+
 def test_what_the_kernel_does_not_cover_is_named():
     text = builtin_text("exercise3").replace('path = "spiral"', 'path = "circle"').replace(
         "climb_rate = 0.025\n", "")
     assert kernel.supports(from_document(tomllib.loads(text), "c")) == "path ExpressionPath"
-    assert kernel.supports(auvtrack.load("lecture-program")) == "as_printed"
     assert kernel.supports(scenario("exercise3", method="Radau")) == "method Radau"
 
 

@@ -37,8 +37,11 @@ heading_rate = statement(attitudes.heading_rate)
 jet_at = waypoints.jet_at
 #: ip entries of a waypoint path: where its packed spline starts in fp, and its number of pieces.
 SPLINE_AT, PIECES = 35, 36
+#: ip[1] of the lecture program's reference as printed; ip[PRINTED]: its law's J2^T for J2^-1 (``as_printed``)
+LECTURE_PROGRAM, PRINTED = 3, 34
 
 TWO_PI = 2.0 * math.pi
+_AT0 = np.int64(0)  # typed, not a literal: a literal argument compiles a callee once per value
 #: Runs in a block: the row length of the transposed parameters P (N_FP * BLOCK,), a constant so that
 #: all the law's reads of P are one range for the vectoriser's alias checks.
 BLOCK = 32
@@ -78,6 +81,22 @@ def _attitude(kind, p, d, a, g0, g1, g2):
     return (0.0, math.atan2(-d[2], h), psi), (0.0, tangent_rate(d[0], d[1], d[2], h, a[0], a[1], a[2]), dpsi)
 
 
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
+def _printed_reference(t, fp, w, o):
+    """``LectureProgramSpiral.__call__``: the spiral's position looking at fp[20:23] with psi = omega t, and the
+    printed derivatives (``dxr = r cos(w t)``, ``dphir = 1 / (1 + phir^2)``: wrong, as the lecture prints them)."""
+    r, om, climb = fp[12], fp[13], fp[17]
+    wt = om * t
+    sn, cs = math.sin(wt), math.cos(wt)
+    x, y, z = fp[14] + r * sn, fp[15] - r * cs, fp[16] + climb * t
+    rho = math.sqrt((x - fp[20]) ** 2.0 + (y - fp[21]) ** 2.0)
+    phi = math.atan2(rho, z - fp[22])
+    w[o], w[o + 1], w[o + 2], w[o + 3], w[o + 4], w[o + 5] = x, y, z, phi, 0.0, wt
+    w[o + 6], w[o + 7], w[o + 8] = r * cs, r * sn, climb
+    w[o + 9], w[o + 10], w[o + 11] = 1.0 / (1.0 + phi * phi), 0.0, om
+    w[o + 12], w[o + 13], w[o + 14] = 0.0, 0.0, 0.0
+
+
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart (inlining it tripled the compile time)
 def reference(t, ip, fp, w, o):
     """``Reference.__call__`` for Spiral (ip[0] = 0) or Waypoints (1) with LookAt (0), Tangent (1) or Fixed (2) (ip[1]):
@@ -85,8 +104,12 @@ def reference(t, ip, fp, w, o):
 
     The path's acceleration (``Spiral.__call__``'s third value) goes into w[o+12:o+15].
 
-    The attitude is computed only when the angles are controlled (ip[5]).
+    The attitude is computed only when the angles are controlled (ip[5]). ip[1] = 3: the lecture program's
+    ``ref_traj`` as printed (:class:`~auvtrack.references.lecture.LectureProgramSpiral`, errata bugs 2-3).
     """
+    if ip[1] == LECTURE_PROGRAM:
+        _printed_reference(t, fp, w, o)
+        return
     if ip[0] == 1:  # waypoints: the packed spline's jet (Waypoints.jet)
         j = jet_at(fp, ip[SPLINE_AT], ip[PIECES], t)
         p, d, a = (j[0], j[1], j[2]), (j[3], j[4], j[5]), (j[6], j[7], j[8])
@@ -118,23 +141,19 @@ def _rotation(x):
 
 
 @njit(cache=True, error_model="numpy", inline=into_vectorised)
-def _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, exact, v0, v1, v2, p, d, a):
+def _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, printed, exact, v0, v1, v2, eta_d, deta_d):
     """``ClosedLoop.__call__`` of the kinematic plant and ``KinematicController._law`` (block case).
 
     d/dt of the CG pose (a 6-tuple) at time t (s) and pose x (m, rad), for the run whose packed
-    parameters are P[b + (:) * BLOCK], on the path's position, velocity and acceleration (p, d, a: three
-    3-tuples, m, m/s, m/s^2): the reference's attitude, then the library's statement of eq. (37)
-    (:func:`auvtrack.kinematics.velocities.block_law`) and eq. (10), in the current (v0, v1, v2)
-    (inertial NED, m/s: the constant one, or the water at O) that the plant drifts in and the law knows.
+    parameters are P[b + (:) * BLOCK], on the reference eta_d and its rate deta_d (6-tuples): the
+    library's statement of eq. (37) (:func:`auvtrack.kinematics.velocities.block_law`; ``printed``: the
+    lecture program's J2^T) and eq. (10), in the current (v0, v1, v2) (inertial NED, m/s: the constant
+    one, or the water at O) that the plant drifts in and the law knows.
     """
     R, cf, sf, ct, st = _j1(x3, x4, x5, exact)
-    ang, rate = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
-    if has_ang:
-        ang, rate = _attitude(kind, p, d, a, P[b + 20 * BLOCK], P[b + 21 * BLOCK], P[b + 22 * BLOCK])
     c0, c1, c2 = rotate_back(R, v0, v1, v2)  # the current, J1^T v_c
-    n, _ = block_law(P, b, BLOCK, R, cf, sf, ct, st, x0, x1, x2, x3, x4, x5,
-                     (p[0], p[1], p[2], ang[0], ang[1], ang[2]), (d[0], d[1], d[2], rate[0], rate[1], rate[2]),
-                     c0, c1, c2, 0.0, 0.0, 0.0, has_pos, has_ang, False, False)
+    n, _ = block_law(P, b, BLOCK, R, cf, sf, ct, st, x0, x1, x2, x3, x4, x5, eta_d, deta_d,
+                     c0, c1, c2, 0.0, 0.0, 0.0, has_pos, has_ang, printed, False)
     v0, v1, v2 = rotate(R, n[0], n[1], n[2])  # eq. (10)
     a0, a1, a2 = euler_rates(cf, sf, ct, st, n[3], n[4], n[5])
     return (v0, v1, v2, a0, a1, a2)
@@ -153,7 +172,7 @@ def kinematic_block(ts, Z, ip, P, K, s, S, D, fp):
     arrays, rows a constant apart, so that the compiler's alias checks stay few.
     """
     nb = Z.shape[1]
-    has_pos, has_ang, kind = ip[4] != 0, ip[5] != 0, ip[1]
+    has_pos, has_ang = ip[4] != 0, ip[5] != 0
     small = True
     for b in range(nb):
         phase = P[b + 13 * BLOCK] * ts[b]  # the spiral's omega t
@@ -167,8 +186,8 @@ def kinematic_block(ts, Z, ip, P, K, s, S, D, fp):
                 e = water_at(fp[b], wet, ts[b], Z[0, b], Z[1, b], Z[2, b])
                 v0, v1, v2 = e[0], e[1], e[2]
             K[s, 0, b], K[s, 1, b], K[s, 2, b], K[s, 3, b], K[s, 4, b], K[s, 5, b] = _law_exact(
-                ts[b], Z[0, b], Z[1, b], Z[2, b], Z[3, b], Z[4, b], Z[5, b], P, b, has_pos, has_ang, kind, v0, v1, v2,
-                ip, fp[b])
+                ts[b], Z[0, b], Z[1, b], Z[2, b], Z[3, b], Z[4, b], Z[5, b], P, b, has_pos, has_ang, v0, v1, v2,
+                ip, fp[b], S)
         return
     for i in range(6):
         for b in range(nb):
@@ -180,7 +199,8 @@ def kinematic_block(ts, Z, ip, P, K, s, S, D, fp):
         p, d, a = _spiral(t, P[b + 12 * BLOCK], P[b + 13 * BLOCK], P[b + 14 * BLOCK], P[b + 15 * BLOCK],
                           P[b + 16 * BLOCK], P[b + 17 * BLOCK], False)
         f = _law(t, S[b], S[b + BLOCK], S[b + 2 * BLOCK], S[b + 3 * BLOCK], S[b + 4 * BLOCK], S[b + 5 * BLOCK], P, b,
-                 True, False, 0, False, P[b + 9 * BLOCK], P[b + 10 * BLOCK], P[b + 11 * BLOCK], p, d, a)
+                 True, False, False, False, P[b + 9 * BLOCK], P[b + 10 * BLOCK], P[b + 11 * BLOCK],
+                 (p[0], p[1], p[2], 0.0, 0.0, 0.0), (d[0], d[1], d[2], 0.0, 0.0, 0.0))
         for i in range(6):
             D[b + i * BLOCK] = f[i]
     for i in range(6):
@@ -189,16 +209,14 @@ def kinematic_block(ts, Z, ip, P, K, s, S, D, fp):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart: one inlined copy
-def _law_exact(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, v0, v1, v2, ip, f):
-    """:func:`_law` with any controlled outputs and angles (the C library's sine beyond 1e5 rad), moving water
-    or a waypoint path (ip[0] = 1: its spline in the run's packed row f, ``Waypoints.jet``)."""
-    if ip[0] == 1:
-        j = jet_at(f, ip[SPLINE_AT], ip[PIECES], t)
-        p, d, a = (j[0], j[1], j[2]), (j[3], j[4], j[5]), (j[6], j[7], j[8])
-    else:
-        p, d, a = _spiral(t, P[b + 12 * BLOCK], P[b + 13 * BLOCK], P[b + 14 * BLOCK], P[b + 15 * BLOCK],
-                          P[b + 16 * BLOCK], P[b + 17 * BLOCK], True)
-    return _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, kind, True, v0, v1, v2, p, d, a)
+def _law_exact(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, v0, v1, v2, ip, f, w):
+    """:func:`_law` run by run, with the C library's sine and cosine: any controlled outputs and angles, moving
+    water, a waypoint path, the lecture program as printed; the reference is :func:`reference`'s, of the run's
+    packed row f (w: scratch for it)."""
+    reference(t, ip, f, w, _AT0)
+    eta_d = (w[0], w[1], w[2], w[3], w[4], w[5])
+    deta_d = (w[6], w[7], w[8], w[9], w[10], w[11])
+    return _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, ip[PRINTED] != 0, True, v0, v1, v2, eta_d, deta_d)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array

@@ -58,15 +58,12 @@ def available() -> bool:
 def supports(scenario) -> str | None:
     """Why the compiled path cannot make this scenario, or None when it can."""
     from auvtrack.kinematics.plant import KinematicPlant
-    from auvtrack.references import LectureProgramSpiral
     from auvtrack.scenario.kinematic import Scenario
 
     if not isinstance(scenario, Scenario):
         return f"{type(scenario).__name__}: not the kinematic law (an autopilot)"
     if scenario.dynamics is not None:
         return "dynamics"
-    if scenario.as_printed or isinstance(scenario.reference, LectureProgramSpiral):
-        return "as_printed"
     why = shared_support(scenario)
     if why:
         return why
@@ -105,12 +102,16 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
     x0: the CG pose at t = 0 (m, rad).
 
-    ip: path, attitude, k, m, has_pos, has_ang, controlled[6], unactuated[6], scatter[6], method,
-    max_steps, kind (0: this kinematic loop).
+    ip: path, attitude (3: the lecture program's reference as printed), k, m, has_pos, has_ang,
+    controlled[6], unactuated[6], scatter[6], method, max_steps, kind (0: this kinematic loop), the
+    lecture program's J2^T at ``_kernel_numba.PRINTED``.
     fp: gains[6], r_E[3], current[3], path[8], attitude[3], sim [59:64], the law's matrices [64:136]
     (:func:`auvtrack.kinematics.velocities.pack`); a waypoint spline (:func:`pack_path`) and moving water
     (:func:`pack_water`) appended.
     """
+    from auvtrack.references import LectureProgramSpiral
+    from auvtrack.sweeps._kernel_numba import LECTURE_PROGRAM, PRINTED
+
     a = scenario.actuation
     ctrl, act, unact = a.controlled, a.actuated, a.unactuated
     k, m = len(ctrl), len(unact)
@@ -130,6 +131,9 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         fp[20:23] = att.point
     elif ip[1] == 2:
         fp[20:23] = att.angles
+    if isinstance(scenario.reference, LectureProgramSpiral):  # ref_traj as printed, looking at its point
+        ip[1] = LECTURE_PROGRAM
+    ip[PRINTED] = int(scenario.as_printed)  # J2^T for J2^-1 (errata, bug 1)
     velocities.pack(a, fp[0:k], fp)  # the law's gains, r_E and matrices (eq. 37)
     pack_simulation(scenario, ip, fp)
     # the spiral into fp[12:19] or a waypoint spline appended; a constant current into fp[9:12], moving water appended
