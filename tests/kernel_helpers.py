@@ -9,7 +9,7 @@ import pytest
 
 import auvtrack
 from auvtrack.sweeps import kernel
-from auvtrack.sweeps._water_numba import PLANT_WATER
+from auvtrack.sweeps._kernel_numba import vectorised
 
 
 def assert_compiled_run_is_simulates(sc: auvtrack.Scenario, pack, atol: float = 1e-6) -> dict:
@@ -25,8 +25,7 @@ def assert_compiled_run_is_simulates(sc: auvtrack.Scenario, pack, atol: float = 
     """
     alone = auvtrack.simulate(sc)
     x0, ip, fp = pack(sc)
-    vectorised = pack is kernel.pack and ip[4] and not ip[5] and ip[0] == 0 and ip[PLANT_WATER] == 0
-    if not vectorised:
+    if not vectorised(ip):
         atol = min(atol, 1e-14)
     out = dict(zip(kernel.OUTPUTS, kernel.integrate_batch(x0[None], ip[None], fp[None])[0]))
     assert out["status"] == 0 and out["t_end"] == sc.simulation.t_final

@@ -1,4 +1,4 @@
-"""SciPy's RK45 and DOP853 arithmetic for one run, through the same BLAS calls, for the vehicle kinds.
+"""SciPy's RK45 and DOP853 arithmetic for one run, through the same BLAS calls, where the law runs run by run.
 
 SciPy sums a step's stages with ``np.dot`` (``rk_step``: ``np.dot(K[:s].T, a[:s])``; the error estimate,
 ``np.dot(K.T, E)``; the dense output, ``K.T.dot(P)`` and ``np.dot(D, K)``) and takes its norms with
@@ -11,8 +11,9 @@ Numba's ``np.dot`` on the same views (``K[:s].T`` of a C-ordered (stages, n) arr
 matrix) calls the same BLAS routines with the same arguments, and gives SciPy's results bit for bit;
 :mod:`._blas_numba` makes those calls without reference counting.
 These functions do so for run b of a block, on its stages copied into ``Kr[b]`` (16, nx), C-ordered
-as SciPy's ``K``. The kinematic kind keeps the block's vectorised sums of :mod:`._steps_numba`: its six
-states stay within the sizes where the two orders agree to the last digit or so (1e-13 m in E).
+as SciPy's ``K``: for the vehicles, and for the kinematic law where it is evaluated run by run. A
+kinematic block on the vector lanes (:func:`._kernel_numba.vectorised`) keeps the block's vectorised
+sums of :mod:`._steps_numba`: E then agrees with ``simulate`` to about 1e-14 m.
 
 Scratch: V (4, nx), rows 0-2 vectors, row 3 the powers of the dense output's fraction.
 """
@@ -116,7 +117,7 @@ def second_step(Y, Kr, b, rtol, atol, interval, max_step, h0, d1, err_order, V):
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def dense_coefficients(method, Kr, b, ns, P, D, Y, YN, h, Qr, F, V):
     """The accepted step's dense output: RK45's Q = K.T.dot(P) into Qr[b] (nx, 4), or DOP853's F (7, nx, nb)
-    for run b (``F[3:] = h * np.dot(D, K)`` on the 16 stages, the extra three made)."""
+    for run b (``F[3:] = h * np.dot(D, K)`` on the 16 stages: the caller has made the extra three)."""
     if method == 0:
         gemm(Kr[b, :ns + 1].T, P, Qr[b])
         return 0

@@ -12,9 +12,10 @@ the dense-output coefficients are loops over runs on contiguous memory, which
 the compiler vectorises. (A run alone spends most of its time in those short
 sums' serial chains.) The runs of a block share their ``ip`` (method, kind,
 structure: :func:`~auvtrack.sweeps.kernel.integrate_batch` groups them so).
-The vehicle kinds sum each run's stages, error norm and dense output through SciPy's own BLAS calls
-instead (:mod:`._exact_numba`), so that they take SciPy's steps to the last digit; a plant's stops
-are held as ``integrate`` holds them (:mod:`._stops_numba`).
+Every block whose law is evaluated run by run (the vehicles', and the kinematic law except where it runs
+on the vector lanes: :func:`._kernel_numba.vectorised`) sums each run's stages, error norm and dense output
+through SciPy's own BLAS calls instead (:mod:`._exact_numba`), so that it takes SciPy's steps to the
+last digit; a plant's stops are held as ``integrate`` holds them (:mod:`._stops_numba`).
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ from numba import njit
 from auvtrack.sweeps import _exact_numba as exact
 from auvtrack.sweeps import _kinds_numba as kinds
 from auvtrack.sweeps._dynamic_numba import HOLD
-from auvtrack.sweeps._kernel_numba import BLOCK, _shorter_tail
+from auvtrack.sweeps._kernel_numba import BLOCK, KIND, _shorter_tail, vectorised
 from auvtrack.sweeps._run_numba import (
     _ACC,
     _NEXT,
@@ -38,7 +39,6 @@ from auvtrack.sweeps._run_numba import (
     _STEPS,
     _TB,
     FLAG,
-    KIND,
     W_SIZE,
     _held_time,
 )
@@ -55,14 +55,13 @@ from auvtrack.sweeps._steps_numba import (
     _error_norms,
 )
 from auvtrack.sweeps._stops_numba import STOPS, clip, project
-from auvtrack.sweeps._water_numba import PLANT_WATER
 
 __all__ = ["integrate_batch", "integrate_block", "W_SIZE", "FLAG", "KIND"]
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
 def _dense_at(method, x, Y, b, h, Q, F, Qr, ys, V):
-    """Run b's dense output at the fraction x of its step h into ys: a vehicle's RK45 through SciPy's BLAS call
+    """Run b's dense output at the fraction x of its step h into ys: RK45 with SciPy's sums through its BLAS call
     (:func:`._exact_numba.dense_rk`, Qr filled), else :func:`._steps_numba._dense`."""
     if method == 0 and Qr.shape[0]:
         exact.dense_rk(x, Qr, b, h, Y, ys, V)
@@ -168,9 +167,10 @@ def integrate_block(block, run, hold, sample, x0, ip, fp, rkA, rkB, rkC, rkE, rk
     si (8, nb) per-run scalars; w (nb, W_SIZE) scratch; acc (nb, 16) metrics (``_sample``, then the
     time of a gimbal lock and the limit reached, the thrusts' peak fraction, the time saturated); xb (nx,), kb (1, nx),
     ys (nx,); P ((N_FP + 13) * BLOCK,) the parameters transposed, for the kinematic block (row k at
-    k * BLOCK), then its scratch rows; hist (nb, n, 4) the errors of the first 10 % of the samples; for a
-    vehicle kind, Kr (nb, 16, nx) and Qr (nb, nx, 4) each run's stages and RK45 dense output in SciPy's
-    order, V (4, nx) scratch (:mod:`._exact_numba`; the kinematic kind passes Kr and Qr empty).
+    k * BLOCK), then its scratch rows; hist (nb, n, 4) the errors of the first 10 % of the samples; Kr (nb,
+    16, nx) and Qr (nb, nx, 4) each run's stages and RK45 dense output in SciPy's order, V (4, nx) scratch
+    (:mod:`._exact_numba`), or Kr and Qr empty where the block's sums are vectorised
+    (:func:`._kernel_numba.vectorised`).
     """
     nx, nb = Y.shape
     method = ip[0, 24]
@@ -181,8 +181,7 @@ def integrate_block(block, run, hold, sample, x0, ip, fp, rkA, rkB, rkC, rkE, rk
         ns, err_order = 12, 7
         A, B, C = dA, dB, dC
     exponent = -1.0 / (err_order + 1)
-    vehicle = Kr.shape[0] != 0  # SciPy's arithmetic run by run (_exact_numba), not the block's vectorised sums
-    # (the vehicles', and a kinematic block whose law is evaluated run by run)
+    exact_sums = Kr.shape[0] != 0  # SciPy's arithmetic run by run (_exact_numba), not the block's vectorised sums
     for b in range(nb):
         if ip[0, KIND] == 0:
             for i in range(fp.shape[1]):
@@ -219,14 +218,14 @@ def integrate_block(block, run, hold, sample, x0, ip, fp, rkA, rkB, rkC, rkE, rk
         if live == 0:
             break
         for s in range(1, ns):
-            if vehicle:
+            if exact_sums:
                 for b in range(nb):
                     if si[_STATUS, b] == -1:
                         exact.stage_state(Kr, b, A[s], s, Y, sf[_H, b], Z, V)
             else:
                 _combine(Y, K, A, s, sf, Z)
             _stage(block, run, C[s], Z, K, s, ip, fp, P, sf, si, _LIVE, w, xb, kb, Kr)
-        if vehicle:
+        if exact_sums:
             for b in range(nb):
                 if si[_STATUS, b] == -1:
                     exact.new_state(Kr, b, B, ns, Y, sf[_H, b], YN, V)
@@ -244,10 +243,10 @@ def integrate_block(block, run, hold, sample, x0, ip, fp, rkA, rkB, rkC, rkE, rk
         for b in range(nb):
             if si[_STATUS, b] == -1:
                 si[_NFEV, b] += ns
-                if vehicle:
+                if exact_sums:
                     sf[_ERR, b] = exact.error_norm(method, Kr, b, ns, rkE, dE3, dE5, Y, YN, sf[_H, b], fp[b, 60],
                                                    fp[b, 61], V)
-        if not vehicle:
+        if not exact_sums:
             _error_norms(method, K, Y, YN, rkE, dE3, dE5, ns, fp, sf, Z)
         for b in range(nb):
             if si[_STATUS, b] != -1:
@@ -266,7 +265,7 @@ def integrate_block(block, run, hold, sample, x0, ip, fp, rkA, rkB, rkC, rkE, rk
                 sf[_HABS, b] *= max(0.2, 0.9 * error_norm ** exponent)
                 si[_REJ, b] = 1
         # dense output of the accepted steps [t, t_new]
-        if vehicle:
+        if exact_sums:
             for s in range(ns + 1, 16 if method == 1 else ns + 1):  # DOP853's three more stages
                 for b in range(nb):
                     if si[_ACC, b]:
@@ -329,9 +328,7 @@ def integrate_batch(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, d
     """
     n, nx = x0.shape
     fn = kinds.functions(int(ip[0, KIND]))
-    # SciPy's sums, run by run, unless the kinematic block's law is vectorised: E's position alone on a spiral
-    # in a constant current (:func:`._kernel_numba.kinematic_block`), where the block's sums are vectorised too
-    vehicle = not (ip[0, KIND] == 0 and ip[0, 4] != 0 and ip[0, 5] == 0 and ip[0, 0] == 0 and ip[0, PLANT_WATER] == 0)
+    runs = 0 if vectorised(ip[0]) else BLOCK  # SciPy's sums run by run, unless the block's law is vectorised
     for lo in range(0, n, BLOCK):
         hi = min(n, lo + BLOCK)
         nb = hi - lo
@@ -341,5 +338,5 @@ def integrate_batch(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, d
                         np.empty((nx, nb)), np.empty((nx, 4, nb)), np.empty((7, nx, nb)), np.zeros((8, nb)),
                         np.zeros((8, nb), np.int64), np.empty((nb, W_SIZE)), np.empty((nb, 16)), np.empty(nx),
                         np.empty((1, nx)), np.empty(nx), np.zeros((fp.shape[1] + 13) * BLOCK),
-                        np.full((nb, first, 4), np.nan), np.zeros((nb if vehicle else 0, 16, nx)),
-                        np.zeros((nb if vehicle else 0, nx, 4)), np.zeros((4, nx)))
+                        np.full((nb, first, 4), np.nan), np.zeros((min(nb, runs), 16, nx)),
+                        np.zeros((min(nb, runs), nx, 4)), np.zeros((4, nx)))

@@ -37,6 +37,8 @@ heading_rate = statement(attitudes.heading_rate)
 jet_at = waypoints.jet_at
 #: ip entries of a waypoint path: where its packed spline starts in fp, and its number of pieces.
 SPLINE_AT, PIECES = 35, 36
+#: ip[KIND]: 0 kinematic, 1 dynamic (thrusters), 2 a vehicle steered by fins.
+KIND = 26
 #: ip[1] of the lecture program's reference as printed; ip[PRINTED]: its law's J2^T for J2^-1 (``as_printed``)
 LECTURE_PROGRAM, PRINTED = 3, 34
 
@@ -159,6 +161,13 @@ def _law(t, x0, x1, x2, x3, x4, x5, P, b, has_pos, has_ang, printed, exact, v0, 
     return (v0, v1, v2, a0, a1, a2)
 
 
+@njit(cache=True, error_model="numpy")
+def vectorised(ip):
+    """Whether the kinematic block's law runs on the vector lanes for the structure ip: E's position alone, on
+    a spiral, in a constant current. Otherwise it runs run by run, and the integrator sums as SciPy does."""
+    return ip[KIND] == 0 and ip[4] != 0 and ip[5] == 0 and ip[0] == 0 and ip[PLANT_WATER] == 0
+
+
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def kinematic_block(ts, Z, ip, P, K, s, S, D, fp):
     """K[s, :, b] = the closed loop's d/dt of the pose at (ts[b], Z[:, b]) for every run b of a block.
@@ -173,13 +182,13 @@ def kinematic_block(ts, Z, ip, P, K, s, S, D, fp):
     """
     nb = Z.shape[1]
     has_pos, has_ang = ip[4] != 0, ip[5] != 0
-    small = True
+    small = True  # the branch-free sine's range
     for b in range(nb):
         phase = P[b + 13 * BLOCK] * ts[b]  # the spiral's omega t
         if not (abs(Z[3, b]) < 1e5 and abs(Z[4, b]) < 1e5 and abs(Z[5, b]) < 1e5 and abs(phase) < 1e5):
             small = False
     wet = ip[PLANT_WATER]
-    if not (small and has_pos and not has_ang) or wet != 0 or ip[0] != 0:
+    if not (small and vectorised(ip)):
         for b in range(nb):
             v0, v1, v2 = P[b + 9 * BLOCK], P[b + 10 * BLOCK], P[b + 11 * BLOCK]
             if wet != 0:

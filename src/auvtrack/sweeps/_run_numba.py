@@ -21,8 +21,6 @@ from auvtrack.sweeps._fin_numba import actuator_fraction, fin_rhs, saturated_tim
 from auvtrack.sweeps._fin_numba import control as fin_control
 from auvtrack.sweeps._kernel_numba import _sample
 
-#: ip[KIND]: 0 kinematic, 1 dynamic (thrusters), 2 a vehicle steered by fins.
-KIND = 26
 #: Scratch space per run; w[FLAG] != 0 once the right-hand side has left what the kernel covers.
 W_SIZE = 512
 FLAG = W_SIZE - 1

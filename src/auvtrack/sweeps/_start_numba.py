@@ -2,8 +2,9 @@
 
 A solver starts at t = 0, at each sample of a sampled controller (``solve_sampled``'s fresh solver per
 interval) and where a step ended past a stop (``integrate``'s restart): f(t, y) and SciPy's
-``select_initial_step``. The vehicle kinds take SciPy's arithmetic run by run (:mod:`._exact_numba`,
-their stages copied into Kr), the kinematic kind the block's vectorised sums (:mod:`._steps_numba`).
+``select_initial_step``. A block whose law is evaluated run by run takes SciPy's arithmetic run by run
+(:mod:`._exact_numba`, the stages copied into Kr), a vectorised kinematic block its vectorised sums
+(:mod:`._steps_numba`).
 """
 
 from __future__ import annotations
@@ -15,8 +16,8 @@ from numba import njit
 
 from auvtrack.sweeps import _exact_numba as exact
 from auvtrack.sweeps._dynamic_numba import HOLD
-from auvtrack.sweeps._kernel_numba import BLOCK
-from auvtrack.sweeps._run_numba import _ACC, _NEXT, _NFEV, _NSAMP, _REJ, _SEG, _STATUS, _STEPS, _TB, KIND
+from auvtrack.sweeps._kernel_numba import BLOCK, KIND
+from auvtrack.sweeps._run_numba import _ACC, _NEXT, _NFEV, _NSAMP, _REJ, _SEG, _STATUS, _STEPS, _TB
 from auvtrack.sweeps._steps_numba import _ERR, _H, _HABS, _T, _TS, first_step, second_step
 
 # which runs a dynamic stage evaluates: those running, or those whose step was accepted (typed int64, not
@@ -52,7 +53,7 @@ def _stage(block, run, c, Z, K, s, ip, fp, P, sf, si, which, w, xb, kb, Kr):
 def _initial(block, run, hold, x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb, P, Kr, V):
     """Each run's start: y0, f(y0) into K[0], SciPy's ``select_initial_step`` into sf[_HABS]."""
     nx, nb = Y.shape
-    vehicle = Kr.shape[0] != 0  # SciPy's sums (_exact_numba)
+    exact_sums = Kr.shape[0] != 0  # SciPy's sums (_exact_numba)
     for b in range(nb):
         for i in range(nx):
             Y[i, b] = x0[b, i]
@@ -69,7 +70,7 @@ def _initial(block, run, hold, x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb
     _stage(block, run, 0.0, Y, K, np.int64(0), ip, fp, P, sf, si, _LIVE, w, xb, kb, Kr)  # f(t0, y0)
     for b in range(nb):
         rtol, atol = fp[b, 60], fp[b, 61]  # over the interval's length (from t0 = 0)
-        h0, d1 = (exact.first_step(Y, Kr, b, rtol, atol, sf[_TB, b], V) if vehicle else
+        h0, d1 = (exact.first_step(Y, Kr, b, rtol, atol, sf[_TB, b], V) if exact_sums else
                   first_step(Y, K, b, rtol, atol, sf[_TB, b]))
         sf[_H, b] = h0
         sf[_ERR, b] = d1
@@ -80,7 +81,7 @@ def _initial(block, run, hold, x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb
         t_final, dt, rtol, atol, max_step = fp[b, 59], fp[b, 63], fp[b, 60], fp[b, 61], fp[b, 62]
         h0, d1 = sf[_H, b], sf[_ERR, b]
         sf[_HABS, b] = (exact.second_step(Y, Kr, b, rtol, atol, sf[_TB, b], max_step, h0, d1, err_order, V)
-                        if vehicle else second_step(Y, K, b, rtol, atol, sf[_TB, b], max_step, h0, d1, err_order))
+                        if exact_sums else second_step(Y, K, b, rtol, atol, sf[_TB, b], max_step, h0, d1, err_order))
         sf[_H, b] = 0.0
         si[_REJ, b] = 0
         si[_NFEV, b] = 2 if fp[b, HOLD] == 0.0 else 3  # and the controller's sample (solve_sampled's count)
@@ -104,8 +105,8 @@ def _next_interval(run, hold, b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb, Kr,
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
 def _fresh_solver(run, b, method, ip, fp, K, Y, Z, sf, si, w, xb, kb, Kr, V):
-    """A new solver for vehicle run b at its time t from Y[:, b], up to sf[_TB, b]: f(t, y) and SciPy's
-    ``select_initial_step`` over what is left of the interval (two evaluations)."""
+    """A new solver for run b (a vehicle's, with SciPy's sums) at its time t from Y[:, b], up to sf[_TB, b]:
+    f(t, y) and SciPy's ``select_initial_step`` over what is left of the interval (two evaluations)."""
     nx = Y.shape[0]
     t = sf[_T, b]
     rtol, atol, max_step = fp[60], fp[61], fp[62]

@@ -1,18 +1,16 @@
 """Sine and cosine of one angle together, in straight-line Numba code, for the compiled kernels.
 
-``math.sin`` and ``math.cos`` are calls into the C library (about 20 ns each
-here, and the kernels need four pairs per right-hand side). :func:`sincos`
-computes both from one range reduction and two short polynomials: musl's (and
-FreeBSD's fdlibm) ``__rem_pio2`` medium-size reduction and the kernels
-``__sin`` / ``__cos`` on [-pi/4, pi/4], whose error is below one unit in the
-last place. Arguments of magnitude above 1e5 rad go to the C library.
+``math.sin`` and ``math.cos`` are calls into the C library, which stop the vectoriser.
+:func:`sincos_small` computes both from one range reduction and two short polynomials,
+branch-free, for the kinematic block's vectorised loop: musl's (and FreeBSD's fdlibm)
+``__rem_pio2`` medium-size reduction and the kernels ``__sin`` / ``__cos`` on [-pi/4, pi/4],
+whose error is below one unit in the last place, for |x| < 1e5 rad (the block checks that;
+everything else takes the C library's, as Python does).
 
-Tests hold it to ``math.sin`` / ``math.cos`` to 1e-15 on random angles.
+Tests hold it to ``math.sin`` / ``math.cos`` to 2e-16 on random angles.
 """
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 from numba import njit
@@ -29,17 +27,10 @@ _C1, _C2, _C3 = 4.16666666666666019037e-02, -1.38888888888741095749e-03, 2.48015
 _C4, _C5, _C6 = -2.75573143513906633035e-07, 2.08757232129817482790e-09, -1.13596475577881948265e-11
 
 
-@njit(cache=True, error_model="numpy")
-def sincos(x):
-    """``(sin(x), cos(x))`` of an angle x (rad), each within one unit in the last place."""
-    if not abs(x) < 1e5:  # large or not finite: the C library
-        return math.sin(x), math.cos(x)
-    return sincos_small(x)
-
-
 @njit(cache=True, error_model="numpy", inline=into_vectorised)
 def sincos_small(x):
-    """:func:`sincos` for |x| < 1e5 rad, without a branch: loops over it vectorise."""
+    """``(sin(x), cos(x))`` of an angle x (rad, |x| < 1e5), each within one unit in the last place, without a
+    branch: loops over it vectorise."""
     fn = x * _INVPIO2 + _TOINT - _TOINT  # nearest integer to x / (pi/2)
     r = x - fn * _PIO2_1
     w = fn * _PIO2_1T
