@@ -31,7 +31,7 @@ from numba import njit
 from auvtrack.dynamics import plant
 from auvtrack.dynamics.velocity_law import dynamic_law
 from auvtrack.simulation.compiled import statement
-from auvtrack.sweeps._kernel_numba import euler_rates, j1_entries, reference, rotate
+from auvtrack.sweeps._kernel_numba import column, euler_rates, j1_entries, reference, rotate
 from auvtrack.sweeps._water_numba import LAW_WATER, PLANT_WATER, water
 from auvtrack.vehicles.forces import forces
 
@@ -44,8 +44,6 @@ MAX_THRUSTERS = 8
 #: [46:52], current [52:58]; the law's own (:mod:`auvtrack.dynamics.velocity_law`) from 58 to 480; the plant's
 #: water [COMMANDS - 6:COMMANDS]; the thrust commands [COMMANDS:COMMANDS + 8].
 COMMANDS = 496
-#: fp[HOLD]: the rate of a sampled controller (Hz, ``controller.rate``), 0 for a continuous one.
-HOLD = 19
 #: the plant integrates nu_r (typed bool, not a literal: a literal argument compiles a callee once per value)
 _RELATIVE = np.bool_(True)
 
@@ -72,28 +70,25 @@ def _rotation(x):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
-def law(t, x, ip, fp, w):
-    """``VelocityStage.__call__``: tau (body axes, N, N m) into w[26:32] for the state x (eta, nu_r).
+def control(t, Z, b, ip, fp, w, xb, state):
+    """The thruster kind's ``hold`` (:mod:`._kinds_numba`): the cascade's thrust commands (N) into
+    w[COMMANDS:COMMANDS + n] for the state ``state`` (eta, nu_r, ...), or Z[:, b] when it is empty.
 
-    The library's statement :func:`auvtrack.dynamics.velocity_law.dynamic_law`, fed with the kernel's
-    reference, the water the law knows (at O, its rate along O's motion ``J1 nu_r + v_c``:
-    ``VelocityStage.water``) and the controller model's bias. Returns False when A or L M^-1 G is
-    singular, or O is above the surface in a run with waves.
+    ``VelocityStage.__call__`` (tau, body axes, N, N m, into w[26:32]): the library's statement
+    :func:`auvtrack.dynamics.velocity_law.dynamic_law`, fed with the kernel's reference, the water the law
+    knows (at O, its rate along O's motion ``J1 nu_r + v_c``: ``VelocityStage.water``) and the controller
+    model's bias; then the pseudo-inverse step of ``AllocationStage``. Sets w[-1] when A or L M^-1 G is
+    singular, O is above the surface in a run with waves, or a command leaves its limits (the allocator would
+    then solve a QP): the run leaves what the kernel covers.
     """
+    column(Z, b, xb, state)
+    x = xb
     R, cf, sf, ct, st = _rotation(x)
     reference(t, ip, fp, w, np.int64(0))  # eta_d [0:6], deta_d [6:12], path acceleration [12:15]
     model_forces(fp, np.int64(CONTROL), x, w, np.int64(20))  # bias of the controller's model (int64: one compilation)
     g0, g1, g2 = rotate(R, x[6], x[7], x[8])
     wet = water(t, x, ip, fp, np.int64(LAW_WATER), w, np.int64(52), g0, g1, g2, _RELATIVE)  # v_c [52:55], rate [55:58]
-    return dynamic_law(x, R, cf, sf, ct, st, ip, fp, w) and wet
-
-
-@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
-def control(t, x, ip, fp, w):
-    """The cascade's thrust commands (N) into w[COMMANDS:COMMANDS + n]: the law's tau, then the pseudo-inverse
-    step of the allocation (``VelocityStage``, ``AllocationStage``). Returns False when the law is singular or a
-    command leaves its limits (the allocator would then solve a QP): the run leaves what the kernel covers."""
-    ok = law(t, x, ip, fp, w)
+    ok = dynamic_law(x, R, cf, sf, ct, st, ip, fp, w) and wet
     a = ALLOC
     for j in range(ip[27]):
         f = 0.0
@@ -102,20 +97,19 @@ def control(t, x, ip, fp, w):
         if not (fp[a + 96 + j] <= f <= fp[a + 104 + j]):
             ok = False
         w[COMMANDS + j] = f
-    return ok
+    if not ok:
+        w[w.shape[0] - 1] = 1.0
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def dynamic_rhs(t, x, ip, fp, out, row, w):
-    """``ClosedLoop.__call__`` of the dynamic cascade: d/dt of (eta, nu_r, the lagged thrusters' forces) into out[row].
+    """``DynamicPlant.rhs`` at the thrust commands held in w: d/dt of (eta, nu_r, the lagged thrusters' forces)
+    into out[row].
 
-    The thrust commands are :func:`control`'s now, or, for a sampled controller (fp[HOLD] > 0: its rate,
-    Hz), those it gave at the last sample, held in w. When one leaves its limits or the law is singular,
-    w[-1] is set and the run must be re-made by ``simulate``. A thruster with a time
-    constant applies its state (the force it has reached), the others their command.
+    The commands are :func:`control`'s, evaluated by the integrator at this state before each evaluation for a
+    continuous controller, at the last sample for a sampled one (fp[HOLD] > 0: its rate, Hz). A thruster with a
+    time constant applies its state (the force it has reached), the others their command.
     """
-    if fp[HOLD] == 0.0 and not control(t, x, ip, fp, w):
-        w[w.shape[0] - 1] = 1.0
     nt = ip[27]
     a = ALLOC
     lagged = 0
@@ -158,7 +152,8 @@ def thrust_fraction(t, x, ip, fp, w, out):
     """The largest thrust at (t, x) as a fraction of its limit, ``max(f / max_thrust, f / min_thrust)``
     over the thrusters with finite limits (``Result.thrust``), or NaN when none has; out (1, nx) scratch.
 
-    Through :func:`dynamic_rhs`: a thrust outside its limits sets w[-1], as in the integration.
+    At the commands held in w (:func:`control`'s at this sample, or a sampled controller's), through
+    :func:`dynamic_rhs`.
     """
     dynamic_rhs(t, x, ip, fp, out, 0, w)
     peak = np.nan

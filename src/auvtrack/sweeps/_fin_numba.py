@@ -26,8 +26,7 @@ from numba import njit
 from auvtrack.dynamics import plant
 from auvtrack.dynamics.velocity_law import dynamic_law
 from auvtrack.simulation.compiled import statement
-from auvtrack.sweeps._dynamic_numba import HOLD
-from auvtrack.sweeps._kernel_numba import euler_rates, j1_entries, reference, rotate
+from auvtrack.sweeps._kernel_numba import column, euler_rates, j1_entries, reference, rotate
 from auvtrack.sweeps._water_numba import LAW_WATER, PLANT_WATER, water
 from auvtrack.vehicles import torpedo
 
@@ -51,15 +50,18 @@ _MODEL = np.int64(MODEL)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
-def control(t, x, ip, fp, w):
-    """The cascade's commands (rudder, stern planes rad, propeller rpm) into w[CMD:CMD + 3] for the state x.
+def control(t, Z, b, ip, fp, w, xb, state):
+    """The fin kind's ``hold`` (:mod:`._kinds_numba`): the cascade's commands (rudder, stern planes rad, propeller
+    rpm) into w[CMD:CMD + 3] for the state ``state`` (15), or Z[:, b] when it is empty.
 
     ``FinVelocityStage`` (the state relative to the water, the bias: the hull forces and the propeller's
     roll moment at its state x[14]) then ``FinAllocationStage`` (the fins and the propeller at the present
     flow, through the lags' lead), and into w[SAT] 1.0 when the allocation clipped one to its limit
-    (``FinCommands.saturated``), else 0.0. Returns False when the law is singular: the run leaves what the
+    (``FinCommands.saturated``), else 0.0. Sets w[-1] when the law is singular: the run leaves what the
     kernel covers.
     """
+    column(Z, b, xb, state)
+    x = xb
     o = _MODEL
     phi, theta, psi = x[3], x[4], x[5]
     u, v, ww, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
@@ -79,7 +81,8 @@ def control(t, x, ip, fp, w):
     reference(t, ip, fp, w, _AT0)  # eta_d [0:6], deta_d [6:12], the path's acceleration [12:15]
     wet = water(t, x, ip, fp, _LAW, w, _AT52, g0, g1, g2, _RELATIVE) and wet  # FinVelocityStage.water
     if not dynamic_law(w[REL:REL + 12], R, cf, sf, ct, st, ip, fp, w) or not wet:
-        return False
+        w[w.shape[0] - 1] = 1.0
+        return
     d_r, d_s, n, sat_r, sat_s, sat_n = torpedo.allocate(fp, o, u, v, ww, ur, vr, wr, w[26], w[30], w[31])
     w[CMD], w[CMD + 1], w[CMD + 2] = d_r, d_s, n
     w[SAT] = 1.0 if sat_r or sat_s or sat_n else 0.0
@@ -87,24 +90,20 @@ def control(t, x, ip, fp, w):
         for k in range(3):
             lim = fp[o + torpedo.LIMITS + k]
             w[CMD + k] = min(lim, max(-lim, x[12 + k] + fp[LEAD + k] * (w[CMD + k] - x[12 + k])))
-    return True
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
 def fin_rhs(t, x, ip, fp, out, row, w):
-    """``ClosedLoop.__call__`` of the fin cascade: d/dt of the 15 states into out[row].
+    """``Remus100Plant.rhs`` at the commands held in w: d/dt of the 15 states into out[row].
 
-    The commands are :func:`control`'s now, or, for a sampled controller (fp[HOLD] > 0), those of the last
-    sample, held in w.
+    The commands are :func:`control`'s, evaluated by the integrator at this state before each evaluation for a
+    continuous controller, at the last sample for a sampled one (fp[HOLD] > 0).
 
-    ``Remus100Plant.rhs``: eq. (10) with the velocity over ground, the model's acceleration at the actual
-    (clipped) actuators, the lags towards the clipped commands held at their stops. When the law is
-    singular, w[-1] is set: the run is re-made by ``simulate``. A step that ends past a stop is projected
-    onto it by the integrator (:mod:`._stops_numba`), as ``integrate`` does.
+    Eq. (10) with the velocity over ground, the model's acceleration at the actual (clipped) actuators, the
+    lags towards the clipped commands held at their stops. A step that ends past a stop is projected onto it
+    by the integrator (:mod:`._stops_numba`), as ``integrate`` does.
     """
     o = _MODEL
-    if fp[HOLD] == 0.0 and not control(t, x, ip, fp, w):  # a sampled controller's commands are held in w
-        w[w.shape[0] - 1] = 1.0
     lim = o + torpedo.LIMITS
     a0 = min(fp[lim], max(-fp[lim], x[12]))
     a1 = min(fp[lim + 1], max(-fp[lim + 1], x[13]))
@@ -133,7 +132,8 @@ def start(x0, ip, fp, w):
     """The initial state's velocity over ground and actuators, as the scenario makes them, into x0 (15,).
 
     ``nu = nu_r(0) + (nu_c1, 0)`` (the model's current in body axes at the initial pose), and the
-    actuators where the controller first commands them (from zero), unless given.
+    actuators as given; else at zero, returning True: they start where the controller first commands them
+    (:func:`control` at x0, :func:`auvtrack.sweeps.fin_kernel.finish`).
     """
     o = _MODEL
     water(0.0, x0, ip, fp, _PLANT, w, _WET, 0.0, 0.0, 0.0, _RELATIVE)  # at t = 0, at O (no rate needed)
@@ -144,23 +144,20 @@ def start(x0, ip, fp, w):
     if fp[START + 6] != 0.0:
         for k in range(3):
             x0[12 + k] = fp[START + 7 + k]
-        return
+        return False
     for k in range(3):
         x0[12 + k] = 0.0
-    control(0.0, x0, ip, fp, w)
-    for k in range(3):
-        x0[12 + k] = w[CMD + k]
+    return True
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
-def saturated_time(t, ip, fp, y, w, acc):
+def saturated_time(t, w, acc):
     """``actuator_use``'s ``time_saturated_s["any"]`` (``time_where`` of the samples the allocation clipped) so
-    far, into acc[15], at the sample t (s) of state y: the allocation at (t, y) for a continuous controller,
-    the one held for a sampled controller (w[SAT]). Each sample's flag holds until the next sample."""
+    far, into acc[15], at the sample t (s): whether the allocation held in w clipped (w[SAT]: :func:`control`'s
+    at this sample for a continuous controller, the last sample's for a sampled one). Each sample's flag holds
+    until the next sample."""
     if w[LAST]:
         acc[15] += t - w[LAST + 1]
-    if fp[HOLD] == 0.0 and not control(t, y, ip, fp, w):
-        w[w.shape[0] - 1] = 1.0
     w[LAST], w[LAST + 1] = w[SAT], t
 
 

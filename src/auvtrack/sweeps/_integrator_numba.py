@@ -27,8 +27,7 @@ from numba import njit
 
 from auvtrack.sweeps import _exact_numba as exact
 from auvtrack.sweeps import _kinds_numba as kinds
-from auvtrack.sweeps._dynamic_numba import HOLD
-from auvtrack.sweeps._kernel_numba import BLOCK, KIND, _shorter_tail, vectorised
+from auvtrack.sweeps._kernel_numba import BLOCK, HOLD, KIND, _shorter_tail, vectorised
 from auvtrack.sweeps._run_numba import (
     _ACC,
     _NEXT,

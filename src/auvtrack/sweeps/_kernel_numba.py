@@ -39,6 +39,8 @@ jet_at = waypoints.jet_at
 SPLINE_AT, PIECES = 35, 36
 #: ip[KIND]: 0 kinematic, 1 dynamic (thrusters), 2 a vehicle steered by fins.
 KIND = 26
+#: fp[HOLD]: the rate of a sampled controller (Hz, ``controller.rate``), 0 for a continuous one.
+HOLD = 19
 #: ip[1] of the lecture program's reference as printed; ip[PRINTED]: its law's J2^T for J2^-1 (``as_printed``)
 LECTURE_PROGRAM, PRINTED = 3, 34
 
@@ -268,6 +270,14 @@ def _sample(t, y, ip, fp, thr, acc, w, hist, k):
 def kinematic_sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb):
     """The kinematic kind's ``sample`` (:mod:`._kinds_numba`): :func:`_sample` of sample k at ts of the state ys."""
     _sample(ts, ys, ip, fp, thr, acc, w, hist, k)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
+def column(Z, b, xb, state):
+    """xb (nx,) = ``state`` (nx,), or Z[:, b] when it is empty: the state a vehicle kind's function is evaluated
+    at (:mod:`._kinds_numba`)."""
+    for i in range(xb.shape[0]):
+        xb[i] = state[i] if state.shape[0] else Z[i, b]
 
 
 @njit(cache=True, error_model="numpy")

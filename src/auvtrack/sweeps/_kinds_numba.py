@@ -4,18 +4,27 @@ The integrator (:mod:`._integrator_numba`) is one for every kind of run; a kind 
 
 * ``block(ts, Z, ip, P, K, s, S, D, fp)``: K[s, :, b] = f(ts[b], Z[:, b]) for the whole block at once (the
   kinematic loop, :func:`._kernel_numba.kinematic_block`);
-* ``run(t, Z, b, ip, fp, w, K, s, xb, kb)``: K[s, :, b] = f(t, Z[:, b]) for run b (the vehicles', thrusters
-  or fins: :func:`._run_numba.thruster_run`, :func:`._run_numba.fin_run`);
-* ``hold(t, Z, b, ip, fp, w, xb, state)``: a sampled controller's sample, held (``thruster_hold``, ``fin_hold``);
+* ``run(t, Z, b, ip, fp, w, K, s, xb, kb)``: K[s, :, b] = f(t, Z[:, b]) for run b: the vehicles' closed loops,
+  thrusters or fins (:func:`._run_numba.thruster_run`, :func:`._run_numba.fin_run`): the controller (``hold``),
+  unless it is sampled, then the plant at the commands in w;
+* ``hold(t, Z, b, ip, fp, w, xb, state)``: the controller at ``state`` (or Z[:, b] when it is empty), its
+  commands into w: the cascade (:func:`._dynamic_numba.control`, :func:`._fin_numba.control`); w[-1] set when
+  they leave what the kernel covers. The integrator calls it at each sample instant of a sampled controller
+  (``controller.rate``: a zero-order hold); ``run`` and ``sample`` call it for a continuous one;
 * ``sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb)``: the metrics of sample k (``_sample``, and a vehicle's
   peak fraction of its limits: ``thruster_sample``, ``fin_sample``; the kinematic kind's ``kinematic_sample``).
 
-They are Numba first-class functions (:data:`BLOCK_FN` and the others): the integrator calls each through
-its address, so its compiled code holds none of theirs. Numba would otherwise link the whole right-hand
-side into every compiled function above it and optimise and emit it again at each level (the integrator
-has six), which was most of the kernels' cold compile. A kind is compiled when a sweep first needs it:
-a kinematic sweep never compiles a vehicle's right-hand side, a thruster sweep never the fins'. A call
-through an address costs nanoseconds against the microseconds of a right-hand side.
+They are Numba first-class functions (:data:`BLOCK_FN` and the others): the integrator calls each through its
+address, so its compiled code holds none of theirs. Numba would otherwise link the whole right-hand side into
+every compiled function above it and optimise and emit it again at each level (the integrator has six), which
+was most of the kernels' cold compile. Within a kind the same holds: every function that calls the controller
+holds a copy of it, so only ``hold``, ``run`` and ``sample`` call it, and the plant (``dynamic_rhs``,
+``fin_rhs``) and the metrics (``thrust_fraction``, ``saturated_time``) read its commands from w. (Calling
+``hold`` through its address at each sample instead would save one more copy, about 2 s of the cold compile,
+but costs 2 % of a survey sweep.) A kind is compiled when a sweep first needs it: a
+kinematic sweep never compiles a vehicle's right-hand side, a thruster sweep never the fins'. A call through an
+address costs about 0.1 us (measured: 0.56 ms a survey run over its 4,700 samples), against the 1-2 us of a
+vehicle's right-hand side.
 """
 
 from __future__ import annotations
@@ -87,5 +96,9 @@ def _functions(kind: int) -> tuple:
     from auvtrack.sweeps import _run_numba as r
 
     if kind == 1:
-        return no_block, r.thruster_run, r.thruster_hold, r.thruster_sample
-    return no_block, r.fin_run, r.fin_hold, r.fin_sample
+        from auvtrack.sweeps._dynamic_numba import control
+
+        return no_block, r.thruster_run, control, r.thruster_sample
+    from auvtrack.sweeps._fin_numba import control as fin_control
+
+    return no_block, r.fin_run, fin_control, r.fin_sample

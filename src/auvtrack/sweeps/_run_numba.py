@@ -15,11 +15,11 @@ import math
 
 from numba import njit
 
-from auvtrack.sweeps._dynamic_numba import control as dynamic_control
+from auvtrack.sweeps._dynamic_numba import control as thruster_control
 from auvtrack.sweeps._dynamic_numba import dynamic_rhs, thrust_fraction
 from auvtrack.sweeps._fin_numba import actuator_fraction, fin_rhs, saturated_time
 from auvtrack.sweeps._fin_numba import control as fin_control
-from auvtrack.sweeps._kernel_numba import _sample
+from auvtrack.sweeps._kernel_numba import HOLD, _sample, column
 
 #: Scratch space per run; w[FLAG] != 0 once the right-hand side has left what the kernel covers.
 W_SIZE = 512
@@ -29,13 +29,6 @@ FLAG = W_SIZE - 1
 _STATUS, _REJ, _NFEV, _STEPS, _NEXT, _NSAMP, _ACC, _SEG = range(8)
 #: sf[_TB, b]: where run b's solver ends: t_final, or the end of its controller's interval (a fresh solver each)
 _TB = 7
-
-
-@njit(cache=True, error_model="numpy")
-def _column(Z, b, xb, state):
-    """xb = ``state`` (a 1-D array), or Z[:, b] when it is empty: the state a run's function is called with."""
-    for i in range(Z.shape[0]):
-        xb[i] = state[i] if state.shape[0] else Z[i, b]
 
 
 @njit(cache=True, error_model="numpy")
@@ -52,56 +45,52 @@ def _peak(acc, f):
         acc[14] = f
 
 
-# The functions of the two vehicle kinds (:mod:`._kinds_numba`): ``run`` (K[s, :, b] = f(t, Z[:, b])),
-# ``hold`` (a sampled controller's sample, ``ClosedLoop.control``, at t of ``state`` or of Z[:, b] when it is
-# empty: its commands held in w until the next; w[FLAG] set when they leave what the kernel covers, a limit)
-# and ``sample`` (the errors of E, ``_sample``, and the thrusts' or the actuators' peak fraction of their limits).
+# The functions of the two vehicle kinds (:mod:`._kinds_numba`): ``run`` (K[s, :, b] = f(t, Z[:, b]) at the
+# commands held in w) and ``sample`` (the errors of E, ``_sample``, and the thrusts' or the actuators' peak
+# fraction of their limits); their ``hold`` is the cascade's ``control`` (:func:`._dynamic_numba.control`,
+# :func:`._fin_numba.control`).
 
 
 @njit(cache=True, error_model="numpy")
 def thruster_run(t, Z, b, ip, fp, w, K, s, xb, kb):
-    """``run`` of the thruster cascade (:func:`._dynamic_numba.dynamic_rhs`)."""
-    _column(Z, b, xb, xb[:0])
+    """``run`` of the thruster cascade: its controller (:func:`._dynamic_numba.control`, unless sampled: its
+    commands are then held from the last sample) and its plant (:func:`._dynamic_numba.dynamic_rhs`)."""
+    column(Z, b, xb, xb[:0])
+    if fp[HOLD] == 0.0:
+        thruster_control(t, Z, b, ip, fp, w, xb, xb[:0])
     dynamic_rhs(t, xb, ip, fp, kb, 0, w)
     _store(kb, K, s, b)
 
 
 @njit(cache=True, error_model="numpy")
-def thruster_hold(t, Z, b, ip, fp, w, xb, state):
-    """``hold`` of the thruster cascade (:func:`._dynamic_numba.control`)."""
-    _column(Z, b, xb, state)
-    if not dynamic_control(t, xb, ip, fp, w):
-        w[FLAG] = 1.0
-
-
-@njit(cache=True, error_model="numpy")
 def thruster_sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb):
-    """``sample`` of the thruster cascade: with the thrusts' peak fraction of their limits."""
+    """``sample`` of the thruster cascade: with the thrusts' peak fraction of their limits (at the commands of its
+    controller at this sample, unless sampled: they are then held from its last sample)."""
+    if fp[HOLD] == 0.0:
+        thruster_control(ts, kb, 0, ip, fp, w, kb[0], ys)
     _sample(ts, ys, ip, fp, thr, acc, w, hist, k)
     _peak(acc, thrust_fraction(ts, ys, ip, fp, w, kb))
 
 
 @njit(cache=True, error_model="numpy")
 def fin_run(t, Z, b, ip, fp, w, K, s, xb, kb):
-    """``run`` of the fin cascade (:func:`._fin_numba.fin_rhs`)."""
-    _column(Z, b, xb, xb[:0])
+    """``run`` of the fin cascade: its controller (:func:`._fin_numba.control`, unless sampled: its commands are
+    then held from the last sample) and its plant (:func:`._fin_numba.fin_rhs`)."""
+    column(Z, b, xb, xb[:0])
+    if fp[HOLD] == 0.0:
+        fin_control(t, Z, b, ip, fp, w, xb, xb[:0])
     fin_rhs(t, xb, ip, fp, kb, 0, w)
     _store(kb, K, s, b)
 
 
 @njit(cache=True, error_model="numpy")
-def fin_hold(t, Z, b, ip, fp, w, xb, state):
-    """``hold`` of the fin cascade (:func:`._fin_numba.control`)."""
-    _column(Z, b, xb, state)
-    if not fin_control(t, xb, ip, fp, w):
-        w[FLAG] = 1.0
-
-
-@njit(cache=True, error_model="numpy")
 def fin_sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb):
-    """``sample`` of the fin cascade: with the actuators' peak fraction of their limits and the time saturated."""
+    """``sample`` of the fin cascade: with the actuators' peak fraction of their limits and the time saturated
+    (whether the allocation of its controller clipped at this sample, unless sampled: held from its last sample)."""
+    if fp[HOLD] == 0.0:
+        fin_control(ts, kb, 0, ip, fp, w, kb[0], ys)
     _sample(ts, ys, ip, fp, thr, acc, w, hist, k)
-    saturated_time(ts, ip, fp, ys, w, acc)
+    saturated_time(ts, w, acc)
     _peak(acc, actuator_fraction(ys, fp))
 
 

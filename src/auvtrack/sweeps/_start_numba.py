@@ -15,8 +15,7 @@ import numpy as np
 from numba import njit
 
 from auvtrack.sweeps import _exact_numba as exact
-from auvtrack.sweeps._dynamic_numba import HOLD
-from auvtrack.sweeps._kernel_numba import BLOCK, KIND
+from auvtrack.sweeps._kernel_numba import BLOCK, HOLD, KIND
 from auvtrack.sweeps._run_numba import _ACC, _NEXT, _NFEV, _NSAMP, _REJ, _SEG, _STATUS, _STEPS, _TB
 from auvtrack.sweeps._steps_numba import _ERR, _H, _HABS, _T, _TS, first_step, second_step
 

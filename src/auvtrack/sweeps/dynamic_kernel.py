@@ -26,6 +26,7 @@ import numpy as np
 
 from auvtrack.kinematics.thrusters import time_constants
 from auvtrack.sweeps import _dynamic_numba as layout
+from auvtrack.sweeps._kernel_numba import HOLD
 from auvtrack.sweeps.kernel import (
     ATTITUDE_CODES,
     N_IP,
@@ -135,7 +136,7 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     lags = time_constants(plant.thrusters)
     fp[at + 112:at + 112 + n] = [1.0 / T if T > 0 else 0.0 for T in lags]
     pack_simulation(scenario, ip, fp)
-    fp[layout.HOLD] = loop.rate or 0.0  # a sampled controller's rate, Hz
+    fp[HOLD] = loop.rate or 0.0  # a sampled controller's rate, Hz
     fp = pack_stops(plant.stops, ip, pack_water(scenario, ip, pack_path(scenario, ip, fp)))
     return np.array(loop.initial_state(scenario.initial_pose), dtype=float), ip, fp
 
@@ -148,14 +149,20 @@ def set_gain(scenario, fp: np.ndarray, gain: np.ndarray) -> None:
         fp[:, 62] = 1.0 / np.maximum(gain, max(scenario.dynamics.velocity_gain))
 
 
-def rhs(t: float, x: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> tuple[np.ndarray, bool]:
-    """The compiled right-hand side at one state: (d/dt (eta, nu_r, lagged forces), shape (nx,); within its cover)."""
-    from auvtrack.sweeps._integrator_numba import W_SIZE
+def rhs(t: float, x: np.ndarray, ip: np.ndarray, fp: np.ndarray, kind: int = 1) -> tuple[np.ndarray, bool]:
+    """The compiled closed loop at one state, as the integrator evaluates it (the kind's ``run``: the controller,
+    unless sampled, then the plant): (d/dt (eta, nu_r, lagged forces), shape (nx,); within the kernel's cover).
 
-    out = np.empty((1, len(x)))
-    w = np.zeros(W_SIZE)
-    layout.dynamic_rhs(float(t), np.asarray(x, dtype=float), ip, fp, out, 0, w)
-    return out[0], w[-1] == 0.0
+    ``kind`` 1 the thruster cascade, 2 the fin cascade (:func:`auvtrack.sweeps.fin_kernel.rhs`).
+    """
+    from auvtrack.sweeps._integrator_numba import W_SIZE
+    from auvtrack.sweeps._kinds_numba import functions
+
+    run = functions(kind)[1]
+    x = np.asarray(x, dtype=float)
+    K, w = np.empty((1, len(x), 1)), np.zeros(W_SIZE)
+    run(float(t), np.ascontiguousarray(x[:, None]), 0, ip, fp, w, K, 0, np.empty(len(x)), np.empty((1, len(x))))
+    return K[0, :, 0], w[-1] == 0.0
 
 
 def warm() -> None:

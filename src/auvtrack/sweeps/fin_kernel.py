@@ -23,8 +23,9 @@ import numpy as np
 
 from auvtrack.dynamics import velocity_law
 from auvtrack.sweeps import _fin_numba as layout
-from auvtrack.sweeps._dynamic_numba import HOLD
+from auvtrack.sweeps._kernel_numba import HOLD
 from auvtrack.sweeps.dynamic_kernel import SLOTS, cascade_loop, set_gain
+from auvtrack.sweeps.dynamic_kernel import rhs as dynamic_rhs
 from auvtrack.sweeps.kernel import (
     ATTITUDE_CODES,
     N_IP,
@@ -88,12 +89,17 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def finish(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> None:
     """After :mod:`.bulk` writes the varied values into :data:`SLOTS` (the dynamic kernel's): each run's initial
-    velocity over ground and actuators from its pose, current and law (in place, (n, 15))."""
+    velocity over ground and actuators from its pose, current and law (in place, (n, 15)): the actuators, unless
+    given, where the controller first commands them from zero (the kind's ``hold``, :func:`._fin_numba.control`)."""
     from auvtrack.sweeps._integrator_numba import W_SIZE
+    from auvtrack.sweeps._kinds_numba import functions
 
-    w = np.zeros(W_SIZE)
+    hold = functions(2)[2]
+    w, xb = np.zeros(W_SIZE), np.empty(x0.shape[1])
     for b in range(len(x0)):
-        layout.start(x0[b], ip[b], fp[b], w)
+        if layout.start(x0[b], ip[b], fp[b], w):
+            hold(0.0, x0[b:b + 1].T.copy(), 0, ip[b], fp[b], w, xb, x0[b])
+            x0[b, 12:15] = w[layout.CMD:layout.CMD + 3]
 
 
 def row_metrics(v: dict[str, float], he) -> dict[str, float]:
@@ -102,13 +108,8 @@ def row_metrics(v: dict[str, float], he) -> dict[str, float]:
 
 
 def rhs(t: float, x: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> tuple[np.ndarray, bool]:
-    """The compiled right-hand side at one state: (d/dt of the 15 states, within its cover)."""
-    from auvtrack.sweeps._integrator_numba import W_SIZE
-
-    out = np.empty((1, len(x)))
-    w = np.zeros(W_SIZE)
-    layout.fin_rhs(float(t), np.asarray(x, dtype=float), ip, fp, out, 0, w)
-    return out[0], w[-1] == 0.0
+    """The compiled closed loop at one state: (d/dt of the 15 states, within its cover)."""
+    return dynamic_rhs(t, x, ip, fp, kind=2)
 
 
 def warm() -> None:
