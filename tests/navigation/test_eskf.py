@@ -6,6 +6,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from auvtrack.attitude.quaternion import rotation_entries
 from auvtrack.navigation import models
@@ -13,6 +14,7 @@ from auvtrack.navigation.error_state import NavState, difference, inject
 from auvtrack.navigation.eskf import Eskf
 from auvtrack.navigation.measure import Measurement, SensorData, measure
 from auvtrack.navigation.replay import replay, true_state
+from auvtrack.navigation.second_order import second_order
 from auvtrack.navigation.sensors import CompassSpec, DepthSpec, DvlSpec, GnssSpec, ImuSpec, SensorSuite, UsblSpec
 from navigation.helpers import helix
 
@@ -130,3 +132,26 @@ def test_covariance_stays_symmetric_positive_definite_over_a_long_run():
         assert np.linalg.eigvalsh(P).min() > 0.0
     assert difference(*(np.zeros(3),) * 2, [1, 0, 0, 0], *(np.zeros(3),) * 2, *(np.zeros(3),) * 2, [1, 0, 0, 0],
                       *(np.zeros(3),) * 2).shape == (15,)
+
+
+def test_second_order_term_of_a_level_tilt_error_against_monte_carlo():
+    """Level and unaccelerated (f = -g a), the vertical quadratic term is g |dtheta_perp|^2 / 2: for dtheta
+    ~ N(0, diag(s1^2, s2^2, s3^2)) its mean is g (s1^2 + s2^2) / 2 and its variance g^2 (s1^4 + s2^4) / 2; both
+    against 200,000 draws of the exact ``R_hat (Exp(dtheta) - I - [dtheta]x) f`` (vertical part), and at an
+    attitude with roll and pitch."""
+    g = 9.81
+    sd = np.array([0.02, 0.01, 0.005])
+    P_th = np.diag(sd**2)
+    mean, var = second_order(np.eye(3), np.array([0.0, 0.0, -g]), P_th)
+    assert mean == pytest.approx(g * (sd[0] ** 2 + sd[1] ** 2) / 2, rel=1e-12)
+    assert var == pytest.approx(g**2 * (sd[0] ** 4 + sd[1] ** 4) / 2, rel=1e-12)
+    rng = np.random.default_rng(3)
+    R = Rotation.from_euler("ZYX", [0.7, 0.1, 0.15]).as_matrix()
+    f = R.T @ np.array([0.05, -0.08, -g])  # a small horizontal acceleration
+    dth = rng.normal(0.0, sd, (200_000, 3))
+    exact = np.einsum("nij,j->ni", Rotation.from_rotvec(dth).as_matrix() - np.eye(3), f)
+    exact -= np.cross(dth, f)  # [dtheta]x f, the linear term
+    s = (exact @ R.T)[:, 2]
+    mean, var = second_order(R, f, P_th)
+    assert mean == pytest.approx(s.mean(), rel=0.01)
+    assert var == pytest.approx(s.var(), rel=0.03)

@@ -22,13 +22,20 @@ Error dynamics (Solà sec. 5.3.3, local error, gravity known, R = R(q_mid)):
     dp' = dv,  dv' = -R [f]x dtheta - R db_a - R w_a,  dtheta' = -[w]x dtheta - db_g - w_g,
     db_a' = w_ba,  db_g' = w_bg
 
-discretised as ``Phi = I + A dt + (A dt)^2 / 2`` and ``P <- Phi P Phi^T + Q`` with Q the exact
+Second order in the attitude error: the quadratic part of the tilt error's effect on the vertical
+acceleration is carried as a consider parameter c (Schmidt), ``dv_z' += c``, in a 16th row and
+column of P that no update estimates and that is never injected (:mod:`auvtrack.navigation.second_order`:
+without it a filter aided by depth and compass only is overconfident). :attr:`Eskf.covariance` is
+the 15 states' block.
+
+The linear part is discretised as ``Phi = I + A dt + (A dt)^2 / 2`` and ``P <- Phi P Phi^T + Q`` with Q the exact
 effect of one interval's discrete noise (sample sd = density sqrt(rate)): velocity
 ``R N_a R^T dt`` (position ``dt^2 / 4`` and cross ``dt / 2`` of it), attitude ``N_g dt``,
 biases ``N_walk dt`` (N: the diagonal of the squared densities), times ``process_scale``.
 
 Update (Solà sec. 6.1-6.3): residual nu = y - h(x_hat), ``S = H P H^T + R``, ``K = P H^T S^-1``,
-Joseph form ``P = (I - K H) P (I - K H)^T + K R K^T``, injection ``x_hat (+) K nu``, reset
+Joseph form ``P = (I - K H) P (I - K H)^T + K R K^T`` (exact with the consider row of K zeroed),
+injection ``x_hat (+) K nu``, reset
 ``P <- G P G^T`` (:func:`auvtrack.navigation.error_state.reset_jacobian`), NIS ``nu^T S^-1 nu``.
 
 Delayed fixes (the USBL's): the filter keeps a short history (each event and the state before
@@ -50,13 +57,16 @@ from auvtrack.attitude.quaternion import from_rotation_vector, normalise, produc
 from auvtrack.navigation import models
 from auvtrack.navigation.error_state import BA, BG, TH, N, NavState, P, V, inject, reset_jacobian, skew
 from auvtrack.navigation.measure import Measurement
+from auvtrack.navigation.second_order import hold_variance, second_order
 from auvtrack.navigation.sensors import DEG, SensorSuite
 
 __all__ = ["Eskf", "Innovation", "initial_covariance", "process_noise", "TIME_TOLERANCE", "R_FLOOR"]
 
 TIME_TOLERANCE = 1e-9  #: s: measurement and filter times closer than this are the same time
 R_FLOOR = 1e-12  #: added to every measurement variance (noise-free sensors in tests)
-_I = np.eye(N)
+_C = N  #: the consider parameter's index in the filter's internal P (the vertical acceleration error, m/s^2)
+_NC = N + 1  #: the internal P's dimension
+_I = np.eye(_NC)
 _I3 = np.eye(3)
 
 
@@ -146,9 +156,11 @@ class Eskf:
         self._p, self._v, self._ba, self._bg = (np.array(x, dtype=float) for x in (state.p, state.v, state.b_a,
                                                                                     state.b_g))
         self._q = normalise(*np.asarray(state.q, dtype=float).tolist())
-        self._P = np.array(initial_covariance(sensors) if covariance is None else covariance, dtype=float)
-        if self._P.shape != (N, N):
-            raise ValueError(f"covariance must be of shape (15, 15), got {self._P.shape}")
+        P0 = np.array(initial_covariance(sensors) if covariance is None else covariance, dtype=float)
+        if P0.shape != (N, N):
+            raise ValueError(f"covariance must be of shape (15, 15), got {P0.shape}")
+        self._P = np.zeros((_NC, _NC))  # the 15 states and the consider parameter (set at the first interval)
+        self._P[:N, :N] = P0
         self._t = float(t0)
         self._w_m = np.zeros(3)  # the last angular-rate sample (raw)
         self._w_prev = np.zeros(3)  # the sample before it, for omega' at a lever arm
@@ -159,11 +171,13 @@ class Eskf:
         self.history = (sensors.usbl.delay + 1.0 if sensors.usbl else 0.0) if history is None else float(history)
         self._log: list[_Event] = []
         self.dropped = 0
-        self._A = np.zeros((N, N))
+        self._A = np.zeros((_NC, _NC))
         self._A[P, V] = _I3
         self._A[TH, BG] = -_I3
+        self._A[5, _C] = 1.0  # dv_z' += c
         self._accel_var = np.square(sensors.imu.accel_noise)
-        self._q_diag = self.process_scale * process_noise(sensors, np.zeros((3, 3)), 1.0)  # Q without the velocity part
+        self._q_diag = np.zeros((_NC, _NC))  # Q without the velocity part
+        self._q_diag[:N, :N] = self.process_scale * process_noise(sensors, np.zeros((3, 3)), 1.0)
 
     # ----- the state -----
     @property
@@ -183,8 +197,8 @@ class Eskf:
 
     @property
     def covariance(self) -> NDArray:
-        """P of the error state, shape (15, 15) (a copy)."""
-        return self._P.copy()
+        """P of the error state, shape (15, 15) (a copy; without the consider parameter, see the module)."""
+        return self._P[:N, :N].copy()
 
     def _snapshot(self) -> tuple:
         return (self._t, self._p.copy(), self._v.copy(), self._q, self._ba.copy(), self._bg.copy(), self._P.copy(),
@@ -229,6 +243,8 @@ class Eskf:
         wl = w.tolist()
         half = product(*self._q, *from_rotation_vector(*(0.5 * dt * c for c in wl)))
         R = np.array(rotation_entries(*half))
+        mean, var = second_order(R, f, self._P[TH, TH])
+        hold_variance(self._P, _C, var + mean * mean)  # its second moment: the mean is not in the nominal state
         a = R @ f + models.GRAVITY
         self._p = self._p + self._v * dt + a * (0.5 * dt * dt)
         self._v = self._v + a * dt
@@ -301,20 +317,24 @@ class Eskf:
     def _apply(self, m: Measurement) -> Innovation:
         if self.history > 0.0:
             self._record(_Event(self._t, self._snapshot(), "update", measurement=m))
-        nu, H, Rm = self._model(m)
+        nu, H15, Rm = self._model(m)
         Rm = Rm + R_FLOOR * np.eye(Rm.shape[0])
+        H = np.zeros((H15.shape[0], _NC))
+        H[:, :N] = H15
         PHt = self._P @ H.T
         S = H @ PHt + Rm
         S = 0.5 * (S + S.T)
         S_inv = np.linalg.inv(S)
         K = PHt @ S_inv
-        dx = K @ nu
+        K[_C] = 0.0  # Schmidt: the consider parameter is not estimated
+        dx = K[:N] @ nu
         ikh = _I - K @ H
         P_ = ikh @ self._P @ ikh.T + K @ Rm @ K.T
         st = inject(NavState(self._p, self._v, np.array(self._q), self._ba, self._bg), dx)
         self._p, self._v, self._ba, self._bg = st.p, st.v, st.b_a, st.b_g
         self._q = (float(st.q[0]), float(st.q[1]), float(st.q[2]), float(st.q[3]))
-        G = reset_jacobian(dx)
+        G = np.eye(_NC)
+        G[:N, :N] = reset_jacobian(dx)
         P_ = G @ P_ @ G.T
         self._P = 0.5 * (P_ + P_.T)
         return Innovation(m.sensor, m.time, nu, S, float(nu @ S_inv @ nu))
