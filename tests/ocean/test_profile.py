@@ -162,7 +162,7 @@ def test_a_missing_or_unreadable_file_is_refused(tmp_path):
     assert err.value.key == "current.file" and "does not exist" in err.value.message and "nope.csv" in err.value.message
     with pytest.raises(ConfigError) as err:
         DepthProfile(file=tmp_path)  # a folder
-    assert err.value.key == "current.file" and "cannot be read" in err.value.message
+    assert err.value.key == "current.file" and "it is a folder" in err.value.message
     binary = tmp_path / "b.csv"
     binary.write_bytes(b"\xff\xfe\x00")
     with pytest.raises(ConfigError) as err:
@@ -180,3 +180,22 @@ def test_table_and_file_together_or_neither_or_unknown_ends(tmp_path):
     with pytest.raises(ConfigError) as err:
         DepthProfile([0.0], [[0, 0, 0]], ends="linear")
     assert err.value.key == "current.ends"
+
+
+def test_a_fifo_a_device_or_a_huge_file_is_refused_at_once_without_reading_it(tmp_path):
+    """Bounded work: a FIFO would block the reader for ever and /dev/zero would fill the memory (before, a
+    profile file was read whole, whatever it was); a file past MAX_PROFILE_BYTES is refused by its size."""
+    import os
+
+    from auvtrack.ocean.profile import MAX_PROFILE_BYTES
+
+    fifo = tmp_path / "fifo.csv"
+    os.mkfifo(fifo)
+    big = tmp_path / "big.csv"
+    with open(big, "wb") as fh:
+        fh.truncate(MAX_PROFILE_BYTES + 1)  # sparse: nothing written
+    cases = [(fifo, "not a regular file"), ("/dev/zero", "not a regular file"), (big, f"{MAX_PROFILE_BYTES + 1} bytes")]
+    for path, words in cases:
+        with pytest.raises(ConfigError) as err:
+            DepthProfile(file=path)
+        assert err.value.key == "current.file" and words in err.value.message and str(path) in err.value.message

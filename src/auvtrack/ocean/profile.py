@@ -30,10 +30,13 @@ from auvtrack.errors import ConfigError
 from auvtrack.ocean._ppoly import PiecewiseCubic
 from auvtrack.ocean.currents import check_sea_speed
 from auvtrack.ocean.field import Mat3, Vec3
+from auvtrack.scenario.inputs import read_text
 
 __all__ = ["DepthProfile", "read_profile_csv"]
 
 _COLUMNS = ("z", "vx", "vy", "vz")
+#: A profile is a few hundred depths (a CTD cast, an ADCP profile); 10 MB is some 200,000 rows.
+MAX_PROFILE_BYTES = 10_000_000
 
 
 def read_profile_csv(path: str | Path, key: str = "current.file") -> tuple[np.ndarray, np.ndarray]:
@@ -49,12 +52,12 @@ def read_profile_csv(path: str | Path, key: str = "current.file") -> tuple[np.nd
         is not a number (with its line), or no rows.
     """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ConfigError(key, f"the profile file {str(p)!r} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ConfigError(key, f"the profile file {str(p)!r} cannot be read: {exc}") from None
+    if not p.exists():
+        raise ConfigError(key, f"the profile file {str(p)!r} does not exist")
+    try:  # a regular file of at most MAX_PROFILE_BYTES: never a FIFO (it would block) or a device (/dev/zero)
+        text = read_text(p, MAX_PROFILE_BYTES, what="it")
+    except ConfigError as exc:
+        raise ConfigError(key, f"the profile file {str(p)!r}: {exc.message}") from None
     rows: list[list[float]] = []
     for lineno, row in enumerate(csv.reader(text.splitlines()), start=1):
         cells = [c.strip() for c in row]
