@@ -207,3 +207,17 @@ def test_remus100_alos_converges_on_every_leg():
         assert np.degrees(abs(d["beta_hat"][late][-1] - d["beta_c"][late][-1])) < 0.5
     at_limit = np.abs(d["delta_r_cmd"]) >= np.radians(15.0) - 1e-9
     assert at_limit.mean() * r.t[-1] < 30.0  # rudder at its stop only briefly after the switches
+
+
+@pytest.mark.parametrize(("name", "budget"), [("remus100-los-survey", "1e-6"), ("remus100-turning-circle", "1e-6"),
+                                              ("remus100-zigzag", "0.05")])
+def test_a_guided_run_stopped_early_writes_what_it_has_and_plot_redraws_it(tmp_path, name, budget):
+    """A path-following run stopped at its first sample, a manoeuvre stopped before its measures: before, their own
+    picture raised (an empty reduction, a missing execute time) and the run ended in an internal error."""
+    out = tmp_path / "o"
+    done = cli("run", name, "--max-wall-time", budget, "--no-video", "--out", out)
+    assert done.returncode == 3 and "internal error" not in done.stderr, done.stderr
+    assert json.loads((out / "summary.json").read_text())["status"] == "failed"
+    assert {"trajectory.csv", "trajectory.png", "report.html"} <= {p.name for p in out.iterdir()}
+    again = cli("plot", out)
+    assert again.returncode == 0 and "internal error" not in again.stderr, again.stderr

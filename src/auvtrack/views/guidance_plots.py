@@ -43,7 +43,11 @@ def _switches(result: Result) -> list[tuple[float, int]]:
 
 
 def path_following_figure(result: Result) -> Figure:
-    """Path from above and from the side, track errors with the legs marked, crab angles (module docstring)."""
+    """Path from above and from the side, track errors with the legs marked, crab angles (module docstring).
+
+    Empty (never written: :func:`auvtrack.views.plotting.has_data`) for a run that ended at its first sample."""
+    if len(result.t) < 2:
+        return Figure()
     ctl = result.settings["controller"]
     pts = np.asarray(ctl["waypoints"], dtype=float).reshape(-1, 3)
     radius = float(ctl["switch_radius_m"])
@@ -94,6 +98,9 @@ def path_following_figure(result: Result) -> Figure:
     drawn = ["beta_c", "alpha_c"] + (["beta_hat"] if ctl.get("law") in ("alos", "alos3d") else []) \
         + (["alpha_hat"] if three_d else [])
     values = np.degrees(np.concatenate([result[name][steady] for name in drawn]))  # the estimates too
+    values = values[np.isfinite(values)]
+    if not values.size:  # a short run: nothing after its first 10 %
+        values = np.zeros(1)
     lo, hi = float(values.min()), float(values.max())
     pad = max(1.0, 0.15 * (hi - lo))
     crab.set_ylim(lo - pad, hi + pad)
@@ -212,8 +219,14 @@ def _zigzag(fig: Figure, result: Result, m: dict) -> None:
 
 
 def manoeuvre_figure(result: Result) -> Figure:
-    """A turning circle or a zigzag, annotated with its ITTC measures (module docstring)."""
+    """A turning circle or a zigzag, annotated with its ITTC measures (module docstring).
+
+    Empty (never written) for a run that ended before its manoeuvre began (no execute time, no heading
+    change), or at its first sample."""
     m = result.manoeuvre()
+    needed = ("execute_s", "heading_change_deg") if m.get("kind") == "zigzag" else ("execute_s",)
+    if len(result.t) < 2 or any(m.get(k) is None for k in needed):
+        return Figure()
     fig = Figure(figsize=(11, 7), dpi=100)
     if m.get("kind") == "zigzag":
         _zigzag(fig, result, m)
