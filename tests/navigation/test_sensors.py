@@ -41,6 +41,8 @@ BAD = [
     (DvlSpec, {"noise": -0.01}, "sensors.dvl.noise"),
     (DvlSpec, {"max_altitude": 0.0}, "sensors.dvl.max_altitude"),
     (DvlSpec, {"seabed_depth": math.inf}, "sensors.dvl.seabed_depth"),
+    (DvlSpec, {"seabed_depth": -5.0}, "sensors.dvl.seabed_depth"),  # a seabed above the surface
+    (GnssSpec, {"max_depth": -1.0}, "sensors.gnss.max_depth"),
     (DvlSpec, {"lever_arm": (1.0, 2.0)}, "sensors.dvl.lever_arm"),
     (DepthSpec, {"rate": 0.0}, "sensors.depth.rate"),
     (DepthSpec, {"noise": -0.1}, "sensors.depth.noise"),
@@ -140,6 +142,17 @@ def test_dvl_valid_only_within_max_altitude():
     expected = np.arange(1, 301) / 5.0
     assert np.allclose(times, expected[100.0 - (10.0 + expected) <= 60.0])
     assert times.min() == pytest.approx(30.0)
+
+
+def test_no_dvl_fix_below_the_seabed():
+    """Diving from 90 m to 110 m over a seabed at 100 m: fixes while the altitude is above zero only (before, every
+    sample below the seabed gave one: only the altitude's upper bound was checked)."""
+    truth = helix(z0=90.0, climb=-1.0)  # z = 90 + t
+    suite = SensorSuite(dvl=DvlSpec(rate=5.0, max_altitude=60.0, seabed_depth=100.0), depth=None, compass=None)
+    times = np.array([m.time for m in aiding_measurements(suite, truth, 0.0, 20.0)])
+    expected = np.arange(1, 101) / 5.0
+    assert np.allclose(times, expected[100.0 - (90.0 + expected) > 0.0])
+    assert times.max() == pytest.approx(9.8)
 
 
 def test_usbl_noise_grows_with_range():

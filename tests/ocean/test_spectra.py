@@ -92,6 +92,10 @@ def test_density_shapes_and_zero_frequency():
         (("jonswap", 2.0, 8.0, 9.0), "waves.gamma"),
         (("pierson-moskowitz", 2.0, 8.0, 3.3), "waves.gamma"),
         (("bretschneider", 2.0, 8.0), "waves.spectrum"),
+        (("jonswap", 31.0, 20.0), "waves.hs"),  # above the highest sea states
+        (("jonswap", 2.0, 31.0), "waves.tp"),  # longer than any swell
+        (("jonswap", 2.0, 2.9), "waves.tp"),  # hs / lambda_p = 2 / (9.81 2.9^2 / 2 pi) = 0.153 > 1/7: breaking
+        (("pierson-moskowitz", 2.0, 0.01), "waves.tp"),
     ],
 )
 def test_bad_settings_are_refused(args, key):
@@ -104,3 +108,12 @@ def test_unknown_normalisation_is_refused():
     with pytest.raises(ConfigError) as err:
         Jonswap(2.0, 8.0, normalise="ittc")
     assert err.value.key == "waves.normalise"
+
+
+def test_the_steepest_sea_accepted_is_one_seventh():
+    """hs / (g tp^2 / 2 pi) = 1/7 exactly at tp = sqrt(14 pi hs / g): accepted there, refused just below."""
+    tp = math.sqrt(14.0 * math.pi * 2.0 / 9.81)
+    assert Jonswap(2.0, tp * (1 + 1e-9)).tp == tp * (1 + 1e-9)
+    with pytest.raises(ConfigError) as err:
+        Jonswap(2.0, tp * (1 - 1e-6))
+    assert err.value.key == "waves.tp" and f"tp >= {tp:.3g} s" in err.value.message

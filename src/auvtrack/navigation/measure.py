@@ -130,7 +130,8 @@ def aiding_values(name: str, spec: Any, p: NDArray, v: NDArray, R: NDArray | Non
 
     p, v (n, 3) NED m and m/s, R (n, 3, 3) body to NED (read by the DVL and the compass only), omega (n, 3)
     body rad/s. ``value`` (n, m), ``sd`` broadcastable to it, ``valid`` (n,) bool. DVL: ``R^T v + omega x r``
-    (:func:`auvtrack.navigation.models.dvl`), valid while ``seabed_depth - z <= max_altitude``; depth: z;
+    (:func:`auvtrack.navigation.models.dvl`), valid while the altitude ``0 < seabed_depth - z <= max_altitude``;
+    depth: z;
     compass: psi (:func:`~auvtrack.navigation.models.heading`); USBL: p with per-axis sd
     ``sigma_0 + k_r |p - p_t|``; GNSS: p while z < max_depth.
     """
@@ -139,7 +140,8 @@ def aiding_values(name: str, spec: Any, p: NDArray, v: NDArray, R: NDArray | Non
         raise ValueError(f"the {name} needs the attitude R")
     if name == "dvl":
         value = dvl(R, v, omega, spec.lever_arm)  # type: ignore[arg-type]
-        return value, np.asarray(spec.noise), spec.seabed_depth - p[:, 2] <= spec.max_altitude
+        altitude = spec.seabed_depth - p[:, 2]
+        return value, np.asarray(spec.noise), (altitude > 0.0) & (altitude <= spec.max_altitude)
     if name == "depth":
         return p[:, 2:3], np.array([spec.noise]), np.ones(n, bool)
     if name == "compass":

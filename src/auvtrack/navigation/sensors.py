@@ -146,7 +146,8 @@ class ImuSpec(_Spec):
 class DvlSpec(_Spec):
     """A bottom-tracking DVL at ``lever_arm``: velocity over ground in body axes, ``nu_1 + omega x r``.
 
-    Valid while the altitude ``seabed_depth - z`` (m, flat seabed) is at most ``max_altitude``.
+    Valid while the altitude ``seabed_depth - z`` (m, flat seabed, ``seabed_depth`` > 0) is above zero and at
+    most ``max_altitude``.
     ``noise`` is the standard deviation per axis (m/s) of one measurement.
     """
 
@@ -161,7 +162,7 @@ class DvlSpec(_Spec):
         self._rate()
         self._vector("noise", minimum=0.0)
         self._positive("max_altitude")
-        self._set("seabed_depth", number(self.seabed_depth, f"{self.KEY}.seabed_depth"))
+        self._set("seabed_depth", number(self.seabed_depth, f"{self.KEY}.seabed_depth", positive=True))  # m, down
         self._vector("lever_arm")
 
 
@@ -226,7 +227,7 @@ class GnssSpec(_Spec):
     def __post_init__(self) -> None:
         self._rate()
         self._vector("noise", minimum=0.0)
-        self._set("max_depth", number(self.max_depth, f"{self.KEY}.max_depth"))
+        self._set("max_depth", number(self.max_depth, f"{self.KEY}.max_depth", minimum=0.0))  # m below the surface
 
 
 _SPECS: dict[str, type[_Spec]] = {"imu": ImuSpec, "dvl": DvlSpec, "depth": DepthSpec, "compass": CompassSpec,
