@@ -316,3 +316,16 @@ def test_any_document_runs_or_ends_in_a_one_line_error(tmp_path, capsys, documen
         assert len(lines) == 1 and lines[0].startswith(f"error: {f}: "), err
     else:
         assert json.loads((tmp_path / "o" / "summary.json").read_text())["status"] in ("ok", "failed")
+
+
+def test_a_file_saved_with_a_utf8_byte_order_mark_reads_as_without(tmp_path):
+    """Some Windows editors start a UTF-8 file with U+FEFF: before, TOML refused it at line 1, column 1."""
+    from auvtrack.scenario.document import source_text
+
+    plain, marked = tmp_path / "plain.toml", tmp_path / "marked.toml"
+    plain.write_text(builtin_text("exercise1"), encoding="utf-8")
+    marked.write_text("\ufeff" + builtin_text("exercise1"), encoding="utf-8")
+    assert marked.read_bytes()[:3] == b"\xef\xbb\xbf"
+    done = cli("check", marked)
+    assert done.returncode == 0, done.stderr
+    assert source_text(str(marked)) == (source_text(str(plain))[0], "marked")  # the same text, the mark dropped

@@ -67,11 +67,14 @@ def sweep_text(vary: str, head: str = "") -> str:
     # A misspelt runs beside a distribution: named as such, not as the "runs: missing" it leaves behind.
     ('"controller.gain" = {normal = [5.0, 1.0]}', "rnus = 5", "sweep.rnus", "did you mean 'runs'"),
     ('"controller.gain" = []', "", 'sweep.vary."controller.gain"', "empty grid"),
+    ('"current.velocity[7]" = {uniform = [0.0, 1.0]}', "runs = 2", 'sweep.vary."current.velocity[7]"',
+     "current.velocity[7]: no entry [7] in the scenario"),
 ])
 def test_bad_sweep_tables_are_one_line_errors_naming_the_key(vary, head, key, text):
     with pytest.raises(ConfigError) as info:
         parse_sweep(tomllib.loads(BASE + sweep_text(vary, head)), "ex3")
     assert info.value.key == key and text in info.value.message, str(info.value)
+    assert key not in info.value.message, str(info.value)  # the key once (it was repeated in the message)
 
 
 def test_run_values_follow_the_grid_product_and_one_seed_sequence_child_per_sample():

@@ -32,7 +32,7 @@ def source_text(name_or_path: str) -> tuple[str, str]:
     path = FsPath(name_or_path)
     if path.suffix != ".toml" and not path.exists():
         raise unknown_scenario(name_or_path)
-    return read_text(path), path.stem
+    return read_text(path).removeprefix("\ufeff"), path.stem  # a UTF-8 byte-order mark (some editors write one)
 
 
 MAX_KEY_PARTS = 64  #: dotted parts of one key or table header (Python's TOML parser is quadratic in them)

@@ -228,7 +228,7 @@ class SweepSpec:
             except ConfigError as exc:
                 if exc.key == v.key and exc.message.startswith("unknown key"):
                     raise ConfigError(v.where, exc.message) from None
-                detail = exc.message if exc.key == v.key else str(exc)
+                detail = exc.message if exc.key in (v.key, v.where) else str(exc)
                 raise ConfigError(v.where, f"{detail} (with its {what})") from None
             if progress is not None:
                 progress(i + 1, len(trials))
