@@ -178,3 +178,11 @@ def test_commands_that_compute_nothing_import_nothing_heavy(args):
     out = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip().splitlines()[-1] == "loaded: []"
+
+
+def test_an_error_in_a_built_in_scenarios_key_names_the_scenario():
+    """As a file's errors name the file: ``error: NAME: key: ...`` (before: the key alone)."""
+    done = cli("run", "remus100-zigzag", "--t-final", "5", "--no-video")
+    assert done.returncode == 2
+    assert done.stderr.startswith("error: remus100-zigzag: controller.execute_s: 100 s is not before"), done.stderr
+    assert cli("run", "exercise3", "--rtol", "1").stderr.startswith("error: exercise3: simulation.rtol: ")

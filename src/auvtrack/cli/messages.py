@@ -28,8 +28,14 @@ def one_line(text: str, tail: str = "") -> str:
 
 
 def error_line(source: str | None, exc: ConfigError) -> str:
-    """``error: FILE: key: what is wrong`` on one line (FILE when the scenario is a file)."""
+    """``error: FILE: key: what is wrong`` on one line (FILE when the scenario is a file, or the built-in scenario's
+    name when the error is one of its keys: ``error: remus100-zigzag: controller.execute_s: ...``)."""
     text = str(exc)
     if source and not isinstance(exc, OutputRefused) and (source.endswith(".toml") or Path(source).exists()):
         return one_line(f"error: {source}: {text}")
+    if source and exc.key and not isinstance(exc, OutputRefused):
+        from auvtrack.scenario.bundled import builtin_names
+
+        if source in builtin_names():
+            return one_line(f"error: {source}: {text}")
     return one_line(f"error: {text}")
