@@ -121,6 +121,7 @@ def test_csv_file(tmp_path):
         ([0.0, 1.0], [["x", 0, 0], [0, 0, 0]], "current.velocities", "[vx, vy, vz]"),
         ([], [], "current.depths", "at least one"),
         ([[0.0, 1.0]], [[0, 0, 0]], "current.depths", "flat list"),
+        ([0.0, 1e12], [[0, 0, 0]] * 2, "current.depths[1]", "out of range"),  # every number within 1e9
     ],
 )
 def test_bad_tables_are_refused_naming_the_key(depths, velocities, key, words):

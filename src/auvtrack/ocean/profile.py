@@ -30,6 +30,7 @@ from auvtrack.errors import ConfigError
 from auvtrack.ocean._ppoly import PiecewiseCubic
 from auvtrack.ocean.currents import check_sea_speed
 from auvtrack.ocean.field import Mat3, Vec3
+from auvtrack.rules import check_magnitude
 from auvtrack.scenario.inputs import read_text
 
 __all__ = ["DepthProfile", "read_profile_csv"]
@@ -178,6 +179,8 @@ class DepthProfile:
         bad = np.flatnonzero(~np.isfinite(z))
         if bad.size:
             raise ConfigError(zkey, f"depth {z[bad[0]]!r} (row {bad[0]}){where} is not a finite number")
+        for row, depth in enumerate(z.tolist()):  # every number of a scenario within 1e9 (rules.check_magnitude)
+            check_magnitude(f"{zkey}[{row}]" if not where else zkey, depth)
         if v.shape[0] != z.shape[0]:
             raise ConfigError(vkey, f"{v.shape[0]} velocities for {z.shape[0]} depths{where}: the lengths differ")
         rows, cols = np.nonzero(~np.isfinite(v))
