@@ -43,6 +43,8 @@ BAD = [
     (DvlSpec, {"seabed_depth": math.inf}, "sensors.dvl.seabed_depth"),
     (DvlSpec, {"seabed_depth": -5.0}, "sensors.dvl.seabed_depth"),  # a seabed above the surface
     (GnssSpec, {"max_depth": -1.0}, "sensors.gnss.max_depth"),
+    (ImuSpec, {"lever_arm": [1e6, 0.0, 0.0]}, "sensors.imu.lever_arm"),  # a point of the vehicle: within 1 km
+    (DvlSpec, {"lever_arm": [0.0, 800.0, 800.0]}, "sensors.dvl.lever_arm"),
     (DvlSpec, {"lever_arm": (1.0, 2.0)}, "sensors.dvl.lever_arm"),
     (DepthSpec, {"rate": 0.0}, "sensors.depth.rate"),
     (DepthSpec, {"noise": -0.1}, "sensors.depth.noise"),

@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 from auvtrack.errors import ConfigError
-from auvtrack.rules import is_number, number, vector
+from auvtrack.rules import OFFSET, is_number, number, vector, within_norm
 
 __all__ = ["ImuSpec", "DvlSpec", "DepthSpec", "CompassSpec", "UsblSpec", "GnssSpec", "SensorSuite",
            "AIDING", "SENSOR_INDEX", "G", "DEG", "MG", "DEG_PER_HOUR"]
@@ -90,6 +90,11 @@ class _Spec:
     def _vector(self, name: str, minimum: float | None = None) -> None:
         self._set(name, _three(getattr(self, name), f"{self.KEY}.{name}", minimum=minimum))
 
+    def _point(self, name: str) -> None:
+        """3 numbers (m, body axes): a point on or near the vehicle, within 1 km (as vehicle.control_point)."""
+        self._vector(name)
+        within_norm(getattr(self, name), f"{self.KEY}.{name}", OFFSET)
+
     def _rate(self) -> None:
         self._positive("rate")
         rate = self.rate
@@ -134,8 +139,9 @@ class ImuSpec(_Spec):
         self._rate()
         for name in ("accel_noise", "gyro_noise", "accel_bias_walk", "gyro_bias_walk"):
             self._vector(name, minimum=0.0)
-        for name in ("accel_bias", "gyro_bias", "lever_arm"):
+        for name in ("accel_bias", "gyro_bias"):
             self._vector(name)
+        self._point("lever_arm")
         for name in ("accel_bias_sd", "gyro_bias_sd"):
             self._vector(name, minimum=0.0)
             if min(getattr(self, name)) <= 0.0:
@@ -163,7 +169,7 @@ class DvlSpec(_Spec):
         self._vector("noise", minimum=0.0)
         self._positive("max_altitude")
         self._set("seabed_depth", number(self.seabed_depth, f"{self.KEY}.seabed_depth", positive=True))  # m, down
-        self._vector("lever_arm")
+        self._point("lever_arm")
 
 
 @dataclass(frozen=True)
