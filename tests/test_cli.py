@@ -186,3 +186,10 @@ def test_an_error_in_a_built_in_scenarios_key_names_the_scenario():
     assert done.returncode == 2
     assert done.stderr.startswith("error: remus100-zigzag: controller.execute_s: 100 s is not before"), done.stderr
     assert cli("run", "exercise3", "--rtol", "1").stderr.startswith("error: exercise3: simulation.rtol: ")
+
+
+@pytest.mark.parametrize("command", [["run", "exercise3"], ["sweep", "any.toml"], ["export", "any"]])
+def test_an_empty_out_is_refused_not_taken_for_the_default(command, tmp_path):
+    done = cli(*command, "--out", "", cwd=tmp_path)
+    assert done.returncode == 2 and "argument --out: an empty name" in done.stderr, done.stderr
+    assert not (tmp_path / "out").exists()

@@ -5,6 +5,8 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+from auvtrack.cli.options import path_option
+
 __all__ = ["add_parser", "export"]
 
 FORMATS = ("mcap",)
@@ -15,8 +17,9 @@ def add_parser(sub) -> None:
     cmd = sub.add_parser("export", help="write a saved run as a ROS 2 bag (MCAP: Foxglove, PlotJuggler, ros2 bag)")
     cmd.add_argument("folder", metavar="DIR", help="folder of a run (trajectory.csv, summary.json)")
     cmd.add_argument("--format", choices=FORMATS, default="mcap", help="file format (default mcap: a ROS 2 bag)")
-    cmd.add_argument("--out", metavar="FILE", help="the file to write (default DIR/run.mcap, listed among the "
-                     "run folder's own files); replaced whole if it exists")
+    cmd.add_argument("--out", type=path_option, metavar="FILE",
+                     help="the file to write (default DIR/run.mcap, listed among the run folder's own files); "
+                          "replaced whole if it exists")
 
 
 def export(args) -> int:

@@ -10,7 +10,6 @@ written, status "interrupted").
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import sys
 import tempfile
@@ -21,6 +20,7 @@ from auvtrack.cli import check as check_command
 from auvtrack.cli import export as export_command
 from auvtrack.cli import run as run_command
 from auvtrack.cli.messages import EXIT_BAD_INPUT, EXIT_INTERNAL, error_line, one_line
+from auvtrack.cli.options import path_option, positive
 from auvtrack.errors import ConfigError
 from auvtrack.simulation import interrupts
 
@@ -33,17 +33,6 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message: str):  # one line, exit status 2
         self.exit(EXIT_BAD_INPUT, f"error: {message} (see '{self.prog} --help')\n")
-
-
-def _positive(text: str) -> float:
-    """An option value that must be a finite number > 0 (argparse names the option)."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
-    if not math.isfinite(value) or value <= 0:
-        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
-    return value
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -59,19 +48,20 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("scenario", nargs="?", default=DEFAULT_SCENARIO, metavar="SCENARIO",
                      help=f"a built-in name (see 'auvtrack list') or a scenario file FILE.toml "
                           f"(default {DEFAULT_SCENARIO})")
-    run.add_argument("--out", metavar="DIR", help="output folder (default out/SCENARIO): a new or empty folder, or "
-                     "one auvtrack made; other folders are refused unless --force is given")
+    run.add_argument("--out", type=path_option, metavar="DIR",
+                     help="output folder (default out/SCENARIO): a new or empty folder, or one auvtrack made; "
+                          "other folders are refused unless --force is given")
     run.add_argument("--force", action="store_true",
                      help="write into an existing folder that auvtrack did not make: only auvtrack's own files "
                      "(trajectory.csv, transient.csv, summary.json, *.png, report.html, animation.*, run.mcap) are "
                      "replaced there, nothing else is touched")
-    run.add_argument("--t-final", type=_positive, metavar="S", help="end time, s")
-    run.add_argument("--rtol", type=_positive, metavar="R", help="relative tolerance")
-    run.add_argument("--atol", type=_positive, metavar="A", help="absolute tolerance")
-    run.add_argument("--sample", type=_positive, metavar="DT", help="output interval, s (default 0.1)")
+    run.add_argument("--t-final", type=positive, metavar="S", help="end time, s")
+    run.add_argument("--rtol", type=positive, metavar="R", help="relative tolerance")
+    run.add_argument("--atol", type=positive, metavar="A", help="absolute tolerance")
+    run.add_argument("--sample", type=positive, metavar="DT", help="output interval, s (default 0.1)")
     run.add_argument("--method", metavar="NAME", help="solve_ivp method (RK45, DOP853, Radau, ...)")
     run.add_argument("--sweep-run", type=int, metavar="K", help="make run K of the file's [sweep] in full")
-    run.add_argument("--max-wall-time", type=_positive, metavar="S",
+    run.add_argument("--max-wall-time", type=positive, metavar="S",
                      help="wall-clock budget of the integration and sampling, s (default 30; the run fails when "
                      "it is spent)")
     run.add_argument("--mcap", action="store_true",

@@ -6,6 +6,8 @@ import sys
 import time
 from pathlib import Path
 
+from auvtrack.cli.options import path_option
+
 __all__ = ["add_parser", "main", "BUDGET_WARNING_S", "CHECK_NOTE_TRIALS"]
 
 #: A sweep whose runs could take longer than this in all, each at its ``simulation.max_wall_time``, is warned of.
@@ -30,7 +32,8 @@ def add_parser(sub) -> None:
     """The ``sweep`` sub-command's options."""
     cmd = sub.add_parser("sweep", help="run a scenario's [sweep]: many runs, a table of their metrics")
     cmd.add_argument("scenario", metavar="FILE.toml", help="scenario file with a [sweep] table")
-    cmd.add_argument("--out", metavar="DIR", help="output folder (default out/NAME-sweep); a re-run resumes it")
+    cmd.add_argument("--out", type=path_option, metavar="DIR",
+                     help="output folder (default out/NAME-sweep); a re-run resumes it")
     where = cmd.add_mutually_exclusive_group()
     where.add_argument("--workers", type=_count, metavar="N", help="run on a local Dask cluster of N processes")
     where.add_argument("--scheduler", metavar="ADDRESS", help="run on the Dask cluster at ADDRESS (tcp://HOST:8786)")
