@@ -106,9 +106,11 @@ def outcome_lines(summary: Mapping) -> list[tuple[str, str]]:
                       f"{_fmt(m.get('steady_yaw_rate_deg_s'), 'deg/s', '.4g')}, drift angle "
                       f"{_fmt(m.get('drift_angle_deg'), 'deg', '.3g')}"))
     elif m.get("kind") == "zigzag":
+        first, second = m.get("first_overshoot_deg"), m.get("second_overshoot_deg")
+        overshoots = (f"overshoots {_fmt(first, 'deg')} and {_fmt(second, 'deg')}" if first is not None else
+                      f"overshoots {_fmt(first, 'deg')}")  # "not reached" once, not twice
         lines.append(("zigzag", f"initial turning time {_fmt(m.get('initial_turning_time_s'), 's', '.4g')}, "
-                      f"overshoots {_fmt(m.get('first_overshoot_deg'), 'deg')} and "
-                      f"{_fmt(m.get('second_overshoot_deg'), 'deg')}, time to check yaw "
+                      f"{overshoots}, time to check yaw "
                       f"{_fmt(m.get('time_to_check_yaw_s'), 's', '.4g')}, period "
                       f"{_fmt(m.get('period_s'), 's', '.4g')}"))
     return lines
