@@ -174,7 +174,7 @@ class Eskf:
         self._A = np.zeros((_NC, _NC))
         self._A[P, V] = _I3
         self._A[TH, BG] = -_I3
-        self._A[5, _C] = 1.0  # dv_z' += c
+        self._A[V.stop - 1, _C] = 1.0  # dv_z' += c
         self._accel_var = np.square(sensors.imu.accel_noise)
         self._q_diag = np.zeros((_NC, _NC))  # Q without the velocity part
         self._q_diag[:N, :N] = self.process_scale * process_noise(sensors, np.zeros((3, 3)), 1.0)

@@ -25,7 +25,7 @@ from scipy.integrate import quad
 from auvtrack.errors import ConfigError
 from auvtrack.ocean.field import finite
 
-__all__ = ["Spectrum", "PiersonMoskowitz", "Jonswap", "make_spectrum", "SPECTRA"]
+__all__ = ["Spectrum", "PiersonMoskowitz", "Jonswap", "make_spectrum", "SPECTRA", "G"]
 
 SPECTRA = ("pierson-moskowitz", "jonswap")
 #: Largest significant height accepted, m: the highest sea states measured have hs under 20 m (single waves
@@ -36,7 +36,8 @@ MAX_TP = 30.0
 #: Steepest sea accepted, hs / lambda_p with the deep-water peak wavelength lambda_p = g tp^2 / (2 pi): a wave
 #: steeper than 1/7 breaks (Michell 1893); design sea states stay below 1/15 (DNV-RP-C205, sec. 3.5.5).
 MAX_STEEPNESS = 1.0 / 7.0
-_G = 9.81  # m/s^2, for the steepness bound only
+G = 9.81
+"""Acceleration of gravity, m/s^2 (MSS's value): the deep-water dispersion w^2 = g k, the steepness bound."""
 
 
 class Spectrum:
@@ -57,9 +58,9 @@ class Spectrum:
         if self.tp > MAX_TP:
             raise ConfigError(f"{key}.tp", f"{self.tp:g} s is above {MAX_TP:g} s (the longest swell has peak "
                               "periods of 25-30 s)")
-        steepness = self.hs / (_G * self.tp**2 / (2.0 * math.pi))
+        steepness = self.hs / (G * self.tp**2 / (2.0 * math.pi))
         if steepness > MAX_STEEPNESS:
-            shortest = math.sqrt(2.0 * math.pi * self.hs / (_G * MAX_STEEPNESS))
+            shortest = math.sqrt(2.0 * math.pi * self.hs / (G * MAX_STEEPNESS))
             raise ConfigError(f"{key}.tp", f"{self.tp:g} s with hs = {self.hs:g} m makes a sea steeper than waves can "
                               f"be (hs over the peak wavelength {steepness:.3g}, above 1/7: they break); give tp >= "
                               f"{shortest:.3g} s")

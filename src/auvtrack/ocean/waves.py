@@ -53,12 +53,10 @@ from scipy.integrate import cumulative_trapezoid
 
 from auvtrack.errors import ConfigError
 from auvtrack.ocean.field import Mat3, Vec3, finite
-from auvtrack.ocean.spectra import Spectrum
+from auvtrack.ocean.spectra import G, Spectrum
 
 __all__ = ["SeaState", "G", "encounter_frequency", "spreading_density", "waves_at", "COMPONENT"]
 
-G = 9.81
-"""Acceleration of gravity, m/s^2 (MSS's value)."""
 
 COMPONENT = 8
 """Floats a component takes in :attr:`SeaState.packed`: a w, w, k, k cos chi, k sin chi, eps, cos chi, sin chi."""

@@ -31,7 +31,7 @@ from numba import njit
 from auvtrack.dynamics import plant
 from auvtrack.dynamics.velocity_law import dynamic_law
 from auvtrack.simulation.compiled import statement
-from auvtrack.sweeps._kernel_numba import column, euler_rates, j1_entries, reference, rotate
+from auvtrack.sweeps._kernel_numba import _rotation, column, euler_rates, reference, rotate
 from auvtrack.sweeps._water_numba import LAW_WATER, PLANT_WATER, water
 from auvtrack.vehicles.forces import forces
 
@@ -59,14 +59,6 @@ def model_forces(fp, o, x, out, oo):
     f = forces(fp, o, cf, sf, ct, st, x[6], x[7], x[8], x[9], x[10], x[11])
     for i in range(6):
         out[oo + i] = f[i]
-
-
-@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
-def _rotation(x):
-    """``j1_entries`` of the pose x and cos/sin of phi and theta, with the C library's sine and cosine: the
-    right-hand side is then the Python one bit for bit, and a run takes SciPy's steps to the last one."""
-    cf, sf, ct, st = math.cos(x[3]), math.sin(x[3]), math.cos(x[4]), math.sin(x[4])
-    return j1_entries(cf, sf, ct, st, math.cos(x[5]), math.sin(x[5])), cf, sf, ct, st
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
@@ -106,8 +98,9 @@ def dynamic_rhs(t, x, ip, fp, out, row, w):
     """``DynamicPlant.rhs`` at the thrust commands held in w: d/dt of (eta, nu_r, the lagged thrusters' forces)
     into out[row].
 
-    The commands are :func:`control`'s, evaluated by the integrator at this state before each evaluation for a
-    continuous controller, at the last sample for a sampled one (fp[HOLD] > 0: its rate, Hz). A thruster with a
+    The commands are :func:`control`'s, at this state for a continuous controller (the kind's ``run``,
+    :func:`._run_numba.thruster_run`, evaluates it first), at the last sample for a sampled one (fp[HOLD] > 0:
+    its rate, Hz). A thruster with a
     time constant applies its state (the force it has reached), the others their command.
     """
     nt = ip[27]

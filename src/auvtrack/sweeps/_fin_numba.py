@@ -26,7 +26,7 @@ from numba import njit
 from auvtrack.dynamics import plant
 from auvtrack.dynamics.velocity_law import dynamic_law
 from auvtrack.simulation.compiled import statement
-from auvtrack.sweeps._kernel_numba import column, euler_rates, j1_entries, reference, rotate
+from auvtrack.sweeps._kernel_numba import _rotation, column, euler_rates, reference, rotate
 from auvtrack.sweeps._water_numba import LAW_WATER, PLANT_WATER, water
 from auvtrack.vehicles import torpedo
 
@@ -65,8 +65,7 @@ def control(t, Z, b, ip, fp, w, xb, state):
     o = _MODEL
     phi, theta, psi = x[3], x[4], x[5]
     u, v, ww, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
-    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
-    R = j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi))
+    R, cf, sf, ct, st = _rotation(x)
     g0, g1, g2 = rotate(R, u, v, ww)  # O's velocity over ground, where each water's rate is taken along
     wet = water(t, x, ip, fp, _PLANT, w, _WET, g0, g1, g2, _RELATIVE)  # the plant's: nu_r (Remus100Plant.relative)
     c = torpedo.water(fp, o, phi, theta, psi, p, q, r, w[WET], w[WET + 1], w[WET + 2], 0.0, 0.0, 0.0)
@@ -96,8 +95,8 @@ def control(t, Z, b, ip, fp, w, xb, state):
 def fin_rhs(t, x, ip, fp, out, row, w):
     """``Remus100Plant.rhs`` at the commands held in w: d/dt of the 15 states into out[row].
 
-    The commands are :func:`control`'s, evaluated by the integrator at this state before each evaluation for a
-    continuous controller, at the last sample for a sampled one (fp[HOLD] > 0).
+    The commands are :func:`control`'s, at this state for a continuous controller (the kind's ``run``,
+    :func:`._run_numba.fin_run`, evaluates it first), at the last sample for a sampled one (fp[HOLD] > 0).
 
     Eq. (10) with the velocity over ground, the model's acceleration at the actual (clipped) actuators, the
     lags towards the clipped commands held at their stops. A step that ends past a stop is projected onto it
@@ -110,8 +109,7 @@ def fin_rhs(t, x, ip, fp, out, row, w):
     a2 = min(fp[lim + 2], max(-fp[lim + 2], x[14]))
     phi, theta, psi = x[3], x[4], x[5]
     u, v, ww, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
-    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
-    R = j1_entries(cf, sf, ct, st, math.cos(psi), math.sin(psi))
+    R, cf, sf, ct, st = _rotation(x)
     g0, g1, g2 = rotate(R, u, v, ww)  # eq. (10)
     if not water(t, x, ip, fp, _PLANT, w, _WET, g0, g1, g2, _RELATIVE):  # Remus100Plant.water
         w[w.shape[0] - 1] = 1.0  # above the surface: simulate stops the run with its message

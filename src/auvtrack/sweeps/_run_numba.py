@@ -1,5 +1,5 @@
-"""One run of a block in the compiled integrator (:mod:`._integrator_numba`): its right-hand side, its samples,
-and a sampled controller's hold and intervals.
+"""One run of a block in the compiled integrator (:mod:`._integrator_numba`): the vehicle kinds' ``run`` and
+``sample`` (:mod:`._kinds_numba`), and a sampled controller's intervals.
 
 A run's right-hand side is the kind's (``ip[KIND]``: the thruster cascade of :mod:`._dynamic_numba` or the
 fin cascade of :mod:`._fin_numba`; the kinematic kind is evaluated a whole block at once). A controller
@@ -66,7 +66,7 @@ def thruster_run(t, Z, b, ip, fp, w, K, s, xb, kb):
 def thruster_sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb):
     """``sample`` of the thruster cascade: with the thrusts' peak fraction of their limits (at the commands of its
     controller at this sample, unless sampled: they are then held from its last sample)."""
-    if fp[HOLD] == 0.0:
+    if fp[HOLD] == 0.0:  # the controller at ys (kb: scratch for its copy of the state)
         thruster_control(ts, kb, 0, ip, fp, w, kb[0], ys)
     _sample(ts, ys, ip, fp, thr, acc, w, hist, k)
     _peak(acc, thrust_fraction(ts, ys, ip, fp, w, kb))
@@ -87,7 +87,7 @@ def fin_run(t, Z, b, ip, fp, w, K, s, xb, kb):
 def fin_sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb):
     """``sample`` of the fin cascade: with the actuators' peak fraction of their limits and the time saturated
     (whether the allocation of its controller clipped at this sample, unless sampled: held from its last sample)."""
-    if fp[HOLD] == 0.0:
+    if fp[HOLD] == 0.0:  # the controller at ys (kb: scratch for its copy of the state)
         fin_control(ts, kb, 0, ip, fp, w, kb[0], ys)
     _sample(ts, ys, ip, fp, thr, acc, w, hist, k)
     saturated_time(ts, w, acc)

@@ -98,7 +98,7 @@ def finish(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> None:
     w, xb = np.zeros(W_SIZE), np.empty(x0.shape[1])
     for b in range(len(x0)):
         if layout.start(x0[b], ip[b], fp[b], w):
-            hold(0.0, x0[b:b + 1].T.copy(), 0, ip[b], fp[b], w, xb, x0[b])
+            hold(0.0, x0[b:b + 1], 0, ip[b], fp[b], w, xb, x0[b])  # at the state x0[b] (Z not read)
             x0[b, 12:15] = w[layout.CMD:layout.CMD + 3]
 
 
