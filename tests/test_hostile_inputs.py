@@ -486,7 +486,7 @@ MOMENTS = {  # where to raise the signal: (module, attribute) wrapped so that it
     "writing the csv": ("auvtrack.results.result", "Result.to_csv"),
     "drawing": ("auvtrack.views.plotting", "errors_figure"),  # (in FIGURES)
     "the report": ("auvtrack.views.report", "write_report"),
-    "the video": ("auvtrack.views.animation", "Animation.frame"),
+    "the video": ("auvtrack.views.animation", "Animation._drawn"),  # every frame of a video
 }
 
 

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.stats import chi2
+from scipy.special import gammaincinv
 
 __all__ = ["normalised_square", "nees", "nis", "chi2_interval", "fraction_inside", "ConsistencyCheck", "check_runs"]
 
@@ -42,7 +42,9 @@ def nis(residual: ArrayLike, S: ArrayLike) -> NDArray:
 def chi2_interval(dof: int, runs: int, confidence: float = 0.95) -> tuple[float, float]:
     """The two-sided ``confidence`` interval of a statistic averaged over ``runs`` runs, each chi-square(dof)."""
     a = 1.0 - confidence
-    return (float(chi2.ppf(0.5 * a, runs * dof)) / runs, float(chi2.ppf(1.0 - 0.5 * a, runs * dof)) / runs)
+    # the chi-square quantile, as scipy.stats.chi2.ppf computes it, without importing scipy.stats (0.3 s)
+    return (2.0 * float(gammaincinv(0.5 * runs * dof, 0.5 * a)) / runs,
+            2.0 * float(gammaincinv(0.5 * runs * dof, 1.0 - 0.5 * a)) / runs)
 
 
 def fraction_inside(values: ArrayLike, low: float, high: float) -> float:

@@ -164,12 +164,20 @@ class Animation:
 
     def frame(self, i: int) -> np.ndarray:
         """Frame ``i`` as an RGB image, shape (height, width, 3), uint8."""
+        return self._drawn(i)[..., :3].copy()
+
+    def _drawn(self, i: int) -> np.ndarray:
+        """Frame ``i`` drawn: the canvas's own RGBA buffer, shape (height, width, 4), uint8, until the next frame.
+
+        The video encoder takes it as it is; copying out the RGB channels of a 960 x 720 frame costs about as much
+        as drawing it (6 ms against 10 ms here).
+        """
         self.update(i)
         self.canvas.restore_region(self._background)
         for artist in self._moving:
             self.axes.draw_artist(artist)
         self.figure.draw_artist(self.time_text)
-        return np.asarray(self.canvas.buffer_rgba())[..., :3].copy()
+        return np.asarray(self.canvas.buffer_rgba())
 
     def write(self, path: str | Path, progress: Callable[[int], None] | None = None) -> Path:
         """Encode every frame to ``path``: ``.mp4`` (H.264) or ``.gif``; return the path."""
@@ -185,12 +193,12 @@ class Animation:
 
         w, h = self.size
         writer = imageio_ffmpeg.write_frames(str(path), (w, h), fps=self.fps, codec="libx264", quality=7,
-                                             pix_fmt_out="yuv420p", macro_block_size=2,
+                                             pix_fmt_in="rgba", pix_fmt_out="yuv420p", macro_block_size=2,
                                              output_params=["-preset", "veryfast"])
         writer.send(None)
         try:
             for i in range(len(self)):
-                writer.send(np.ascontiguousarray(self.frame(i)))
+                writer.send(self._drawn(i))
                 if progress is not None:
                     progress(i + 1)
         finally:
