@@ -69,3 +69,38 @@ def no_internal_error(request, monkeypatch):
     yield
     if request.node.get_closest_marker("internal_error_expected") is None:
         assert not calls, f"an input reached the last-resort handler: {calls[0]!r}"
+
+
+@pytest.fixture(scope="module", autouse=True)
+def quick_pictures(request):
+    """In a module marked ``quick_pictures``: every picture is built and drawn, but not laid out nor rendered.
+
+    For the modules whose subject is a run's data, its files and its refusals, not how its pictures look:
+    the figures are made from the run as always and drawn without rendering (every artist's draw code runs,
+    so a picture that cannot be drawn still fails), and each is saved as a small placeholder PNG. Laying out
+    and rendering the text of a panel figure is 0.8-1 s of Matplotlib; the modules that test the pictures
+    themselves (test_pictures, each kind's own run test) render them in full.
+    """
+    if request.node.get_closest_marker("quick_pictures") is None:
+        yield
+        return
+    import io
+
+    from matplotlib.figure import Figure
+    from PIL import Image
+
+    placeholder = io.BytesIO()
+    Image.new("RGB", (8, 8), "white").save(placeholder, format="PNG")
+
+    def savefig(self, fname, *args, **kwargs):
+        self.draw_without_rendering()
+        if hasattr(fname, "write"):
+            fname.write(placeholder.getvalue())
+        else:
+            with open(fname, "wb") as f:
+                f.write(placeholder.getvalue())
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(Figure, "savefig", savefig)
+        patch.setattr(Figure, "tight_layout", lambda self, *args, **kwargs: None)
+        yield

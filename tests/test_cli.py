@@ -13,6 +13,8 @@ import auvtrack
 from auvtrack.results.result import COLUMNS, read_csv
 from clitools import cli, cli_process
 
+pytestmark = pytest.mark.quick_pictures  # their looks: test_pictures
+
 REQUIRED = ("t x y z phi theta psi xe ye ze xe_ref ye_ref ze_ref phi_ref theta_ref psi_ref "
             "u v w p q r u_c v_c w_c").split()
 

@@ -10,7 +10,7 @@ import pytest
 
 from clitools import cli
 
-pytestmark = pytest.mark.xdist_group("saved-dynamic")
+pytestmark = [pytest.mark.xdist_group("saved-dynamic"), pytest.mark.quick_pictures]  # their looks: test_pictures
 
 
 @pytest.fixture(scope="module")

@@ -18,7 +18,7 @@ import pytest
 
 from clitools import cli
 
-pytestmark = pytest.mark.xdist_group("saved-kinds")
+pytestmark = [pytest.mark.xdist_group("saved-kinds"), pytest.mark.quick_pictures]  # their looks: test_pictures
 
 RUNS = {"thrusters": "exercise3-dynamic", "fins": "remus100-helix", "autopilot": "remus100-autopilot",
         "kinematic": "exercise3"}

@@ -18,6 +18,8 @@ from auvtrack.cli.main import main
 from auvtrack.scenario.reader import builtin_text, from_document
 from clitools import cli
 
+pytestmark = pytest.mark.quick_pictures  # their looks: test_pictures
+
 BASE = """
 description = "test"
 [vehicle]

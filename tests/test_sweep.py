@@ -35,7 +35,7 @@ seed = 7
 """
 
 # One xdist worker compiles (or loads) the Numba kernel once for all of these.
-pytestmark = pytest.mark.xdist_group("numba-kernel")
+pytestmark = [pytest.mark.xdist_group("numba-kernel"), pytest.mark.quick_pictures]  # their looks: test_pictures
 
 
 

@@ -26,7 +26,7 @@ from auvtrack.sweeps import parse_sweep
 from auvtrack.sweeps.engine import run_sweep
 from auvtrack.sweeps.store import FINGERPRINT_KEY
 
-pytestmark = pytest.mark.xdist_group("numba-kernel")
+pytestmark = [pytest.mark.xdist_group("numba-kernel"), pytest.mark.quick_pictures]  # their looks: test_pictures
 
 BASE = (builtin_text("exercise3").replace("t_final = 200.0", "t_final = 2.0")
         .replace("rtol = 1e-10", "rtol = 1e-6").replace("atol = 1e-10", "atol = 1e-6"))

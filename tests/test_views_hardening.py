@@ -31,7 +31,7 @@ from auvtrack.views.run_kind import error_story
 from clitools import cli
 
 #: One worker makes the module's saved runs (its fixtures): xdist would otherwise make them on both.
-pytestmark = pytest.mark.xdist_group("views-hardening")
+pytestmark = [pytest.mark.xdist_group("views-hardening"), pytest.mark.quick_pictures]  # their looks: test_pictures
 
 
 def _document(name: str, **tables) -> dict:

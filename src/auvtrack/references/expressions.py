@@ -13,6 +13,7 @@ for arrays.
 from __future__ import annotations
 
 import ast
+import functools
 import math
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any, NoReturn
@@ -221,6 +222,46 @@ _MATH_EXTRA: dict[str, Callable[..., float]] = {"sign": _sign, "DiracDelta": _di
 _NUMPY_EXTRA: dict[str, Callable[..., Any]] = {"DiracDelta": _dirac_array, "Heaviside": _heaviside_array}
 
 
+@functools.lru_cache(maxsize=256)
+def _compiled(exprs: tuple[sp.Expr, ...], order: int, keys: tuple[str, ...]) -> tuple[tuple[sp.Expr, ...], Any, Any]:
+    """``(rows, scalar, array)`` of :class:`CompiledVector`: the expressions and their derivatives up to ``order``
+    (values first), and their functions of a float and of an array.
+
+    Made once per process for the same expressions: SymPy's differentiation and ``lambdify`` cost 10-30 ms an
+    expression, and a scenario, a sweep's cases or a check build the same reference again and again. (What is
+    refused is not kept: ``lru_cache`` keeps no exception.)
+    """
+    rows: list[sp.Expr] = []
+    sizes: list[int] = []
+    total, n = 0, len(exprs)
+    for k in range(order + 1):
+        for i, (expr, key) in enumerate(zip(exprs, keys)):
+            if k >= 2:  # a derivative grows about as much as the one before did: refuse before building it
+                before, last = sizes[i + (k - 2) * n], sizes[i + (k - 1) * n]
+                if total + last * last / max(before, 1) > MAX_COMPILED_NODES:
+                    _too_complex(key, k)
+            d = sp.diff(rows[i + (k - 1) * n], T) if k else expr
+            if d.has(sp.Derivative):
+                raise ConfigError(key, f"cannot differentiate {expr} {k} times in closed form")
+            sizes.append(_tree_size(d, MAX_COMPILED_NODES))
+            total += sizes[-1]
+            if total > MAX_COMPILED_NODES:
+                _too_complex(key, k)
+            rows.append(d)
+    try:
+        scalar = sp.lambdify(T, rows, modules=[_MATH_EXTRA, "math"])
+        array = sp.lambdify(T, rows, modules=[_NUMPY_EXTRA, "numpy"])
+    except Exception as exc:  # a SymPy construct the printers do not support
+        raise ConfigError(keys[0], f"cannot compile the expression: {exc}") from None
+    return tuple(rows), scalar, array
+
+
+def _too_complex(key: str, k: int) -> NoReturn:
+    what = "it" if k == 0 else ("its derivative" if k == 1 else "its second derivative")
+    raise ConfigError(key, f"expression too complex: with {what}, more than {MAX_COMPILED_NODES} terms to "
+                      "compile; simplify it")
+
+
 class CompiledVector:
     """Several expressions of t and their derivatives, compiled once.
 
@@ -239,37 +280,9 @@ class CompiledVector:
     """
 
     def __init__(self, exprs: Sequence[sp.Expr], order: int, keys: Sequence[str]):
-        rows: list[sp.Expr] = []
-        sizes: list[int] = []
-        total, n = 0, len(exprs)
-        for k in range(order + 1):
-            for i, (expr, key) in enumerate(zip(exprs, keys)):
-                if k >= 2:  # a derivative grows about as much as the one before did: refuse before building it
-                    before, last = sizes[i + (k - 2) * n], sizes[i + (k - 1) * n]
-                    if total + last * last / max(before, 1) > MAX_COMPILED_NODES:
-                        self._too_complex(key, k)
-                d = sp.diff(rows[i + (k - 1) * n], T) if k else expr
-                if d.has(sp.Derivative):
-                    raise ConfigError(key, f"cannot differentiate {expr} {k} times in closed form")
-                sizes.append(_tree_size(d, MAX_COMPILED_NODES))
-                total += sizes[-1]
-                if total > MAX_COMPILED_NODES:
-                    self._too_complex(key, k)
-                rows.append(d)
-        self.exprs = tuple(rows)
+        self.exprs, self._scalar, self._array = _compiled(tuple(exprs), order, tuple(keys))
         self.size = len(exprs)
         self._keys = tuple(keys)
-        try:
-            self._scalar = sp.lambdify(T, rows, modules=[_MATH_EXTRA, "math"])
-            self._array = sp.lambdify(T, rows, modules=[_NUMPY_EXTRA, "numpy"])
-        except Exception as exc:  # a SymPy construct the printers do not support
-            raise ConfigError(keys[0], f"cannot compile the expression: {exc}") from None
-
-    @staticmethod
-    def _too_complex(key: str, k: int):
-        what = "it" if k == 0 else ("its derivative" if k == 1 else "its second derivative")
-        raise ConfigError(key, f"expression too complex: with {what}, more than {MAX_COMPILED_NODES} terms to "
-                          "compile; simplify it")
 
     def __call__(self, t):
         if isinstance(t, (float, int)):
