@@ -88,3 +88,23 @@ def test_time_saturated_is_the_time_the_flag_holds_never_more_than_the_run(run):
     assert run.time_where(np.zeros(n, bool)) == 0.0
     first_half = run.t < run.t[-1] / 2
     assert run.time_where(first_half) == pytest.approx(run.t[np.count_nonzero(first_half)] - run.t[0])
+
+
+def test_at_evaluates_the_closed_loop_once_per_time_grid_and_hands_out_copies():
+    """The pictures, the report and transient.csv ask for the same fine samples: at() keeps its answer."""
+    calls = []
+
+    def dense(times):
+        calls.append(times.copy())
+        return {"t": times.copy(), "x": times**2}
+
+    t = np.linspace(0.0, 2.0, 5)
+    result = Result("memo", {"t": t, "x": t**2}, ("x",), dense=dense)
+    grid = np.linspace(0.0, 2.0, 7)
+    first = result.at(grid)
+    first["x"][:] = -1.0  # a caller's change stays its own
+    again = result.at(grid.copy())
+    assert len(calls) == 1 and np.array_equal(again["x"], grid**2)
+    result.at(np.linspace(0.0, 1.0, 7))
+    assert len(calls) == 2
+    assert "_at_memo" not in pickle.loads(pickle.dumps(result)).__dict__

@@ -309,7 +309,7 @@ def test_any_document_runs_or_ends_in_a_one_line_error(tmp_path, capsys, documen
     f.write_text(_dump(document))
     start = time.perf_counter()
     # A generated document may well be a fast-varying reference: bound its wall time (the budget is tested elsewhere).
-    code = main(["run", str(f), "--out", str(tmp_path / "o"), "--no-video", "--max-wall-time", "2"])
+    code = main(["run", str(f), "--out", str(tmp_path / "o"), "--no-video", "--max-wall-time", "0.5"])
     assert time.perf_counter() - start < 60
     err = capsys.readouterr().err
     assert code in (0, 2, 3), err

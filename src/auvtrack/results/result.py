@@ -33,7 +33,8 @@ from auvtrack.signals import Signal, signals_for
 
 __all__ = ["Result", "COLUMNS", "read_csv", "write_csv", "Interpolated", "FINE_FILE"]
 
-
+#: How many answers of :meth:`Result.at` a result keeps (a run's pictures ask for two or three time grids).
+AT_MEMO = 4
 
 
 @dataclass
@@ -97,6 +98,7 @@ class Result:
     def __getstate__(self) -> dict:
         state = dict(self.__dict__)
         state["dense"] = None  # a closure over the integrator's solution: not data, not picklable
+        state.pop("_at_memo", None)  # what at() computed from it
         return state
 
     def __eq__(self, other: object) -> bool:
@@ -142,12 +144,21 @@ class Result:
         samples interpolated.
         """
         times = np.clip(np.asarray(times, dtype=float), self.t[0], self.t[-1])
-        if self.dense is not None:
+        if self.dense is None:
+            return {name: np.interp(times, self.t, values) for name, values in self.data.items()}
+        # The pictures, the report and transient.csv ask for the same fine samples: each evaluates the whole
+        # closed loop at every time, so the last few answers are kept (copies handed out: they stay as computed).
+        memo = self.__dict__.setdefault("_at_memo", {})
+        key = times.tobytes()
+        if key not in memo:
             try:
-                return self.dense(times)
+                memo[key] = self.dense(times)
             except (ArithmeticError, ValueError):  # a time where the signals cannot be computed (a singular
-                pass  # reference between two samples the solver stepped over): the samples, interpolated
-        return {name: np.interp(times, self.t, values) for name, values in self.data.items()}
+                # reference between two samples the solver stepped over): the samples, interpolated
+                memo[key] = {name: np.interp(times, self.t, values) for name, values in self.data.items()}
+            while len(memo) > AT_MEMO:
+                memo.pop(next(iter(memo)))
+        return {name: values.copy() for name, values in memo[key].items()}
 
     def columns(self, names: Iterable[str]) -> NDArray:
         """Stack some columns: shape (n, len(names))."""
