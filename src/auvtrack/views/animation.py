@@ -169,8 +169,8 @@ class Animation:
     def _drawn(self, i: int) -> np.ndarray:
         """Frame ``i`` drawn: the canvas's own RGBA buffer, shape (height, width, 4), uint8, until the next frame.
 
-        The video encoder takes it as it is; copying out the RGB channels of a 960 x 720 frame costs about as much
-        as drawing it (6 ms against 10 ms here).
+        The video encoder takes it as it is, and a GIF frame is converted by Pillow: copying out the RGB channels
+        of a 960 x 720 frame with NumPy costs about as much as drawing it (6 ms against 10 ms here).
         """
         self.update(i)
         self.canvas.restore_region(self._background)
@@ -227,7 +227,7 @@ class Animation:
         palette = self.gif_palette()
         images = []
         for i in range(len(self)):
-            img = Image.fromarray(self.frame(i))
+            img = Image.frombuffer("RGBA", self.size, self._drawn(i), "raw", "RGBA", 0, 1).convert("RGB")
             images.append(img.quantize(palette=palette, dither=Image.Dither.NONE))
             if progress is not None:
                 progress(i + 1)
