@@ -5,7 +5,7 @@
 rate), turn-on biases and initial errors drawn from the filter's own P0 per seed. The averaged
 NEES (15 dof) and each sensor's averaged NIS must lie in their two-sided 95 % chi-square
 intervals for >= 90 % of the samples after the first 10 s; the same filter with its process
-noise scaled down 100 times must fail the NEES test (so the test can fail).
+noise scaled down 100 times must fail the NEES test over 10 of the seeds (so the test can fail).
 
 Depth and compass only (no DVL, no USBL): the tilt is then unobserved and keeps P0's 1 deg, whose
 second-order vertical acceleration ``g |dtheta_perp|^2 / 2`` (1.5e-3 m/s^2 a degree squared) the
@@ -36,6 +36,8 @@ from navigation.helpers import helix
 pytestmark = pytest.mark.xdist_group("nav-monte-carlo")
 
 RUNS, T_FINAL, SKIP = 30, 30.0, 10.0
+#: Seeds of the over-confident filter: its averaged NEES is far above the interval, so 10 show it.
+OVERCONFIDENT_RUNS = 10
 
 
 def _seeded(truth, base: SensorSuite, seed: int, rng: np.random.Generator, t_final: float):
@@ -57,7 +59,7 @@ def monte_carlo():
     out: dict = {}
     for seed in range(RUNS):
         sensors, data, p0, start = _seeded(truth, base, seed, np.random.default_rng(1000 + seed), T_FINAL)
-        for scale in (1.0, 0.01):
+        for scale in (1.0, 0.01) if seed < OVERCONFIDENT_RUNS else (1.0,):
             run = replay(truth, sensors, T_FINAL, initial=start, covariance=p0, data=data, every=2,
                          process_scale=scale)
             times, values, per_sensor = out.setdefault(scale, (run.times, [], {}))
