@@ -197,7 +197,11 @@ def test_animation_places_e_and_its_axes_where_the_trajectory_says(short_run):
         # Hull from the CG to E.
         hx, _, _ = anim.hull_line.get_data_3d()
         assert hx[0] == pytest.approx(np.interp(t, short_run.t, short_run["x"]), abs=1e-9)
-        assert anim.time_text.get_text() == f"t = {t:7.2f} s  (x10)"  # 20 s simulated in 2 s
+        assert anim.time_text.get_text() == f"{t:7.2f}"  # the number drawn each frame; its words are static:
+    # "t = " and " s  (x10)" (20 s simulated in 2 s), in that order along the line, the number between them
+    words = {x.get_text(): x for x in anim.figure.texts if x.get_text() in ("t = ", " s  (x10)")}
+    assert len(words) == 2 and words["t = "].get_position()[0] < anim.time_text.get_position()[0] \
+        < words[" s  (x10)"].get_position()[0]
     assert anim.times[0] == 0.0 and anim.times[-1] == short_run.t[-1]
     frame = anim.frame(0)
     assert frame.shape == (240, 320, 3) and frame.dtype == np.uint8

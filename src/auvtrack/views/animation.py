@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -121,7 +122,19 @@ class Animation:
                                   ax.plot([], [], [], color=CURRENT_COLOR, lw=2.6)[0]]
         self.figure.text(0.5, 0.965, f"{self.result.scenario}: {labels['head']} and its body axes", ha="center",
                          fontsize=12)
-        self.time_text = self.figure.text(0.98, 0.915, "", ha="right", fontsize=12, family="monospace")
+        # "t =  12.34 s  (x1.5)": only the number changes, so only it is drawn each frame (text is most of a frame's
+        # cost: 5.5 of 9 ms for the whole line here); the words are part of the background, each placed once the
+        # one to its right is drawn (monospace: no number of the run is wider than the widest)
+        clock: dict[str, Any] = {"ha": "right", "fontsize": 12, "family": "monospace"}
+        unit = self.figure.text(0.98, 0.915, f" s  (x{self.speed:.3g})", **clock)
+        widest = self.figure.text(0.98, 0.915, max(map(self._clock, range(len(self))), key=len), alpha=0.0, **clock)
+        prefix = self.figure.text(0.98, 0.915, "t = ", **clock)
+        self.time_text = self.figure.text(0.98, 0.915, "", **clock)
+        renderer = self.canvas.get_renderer()
+        for text, right_of in ((widest, unit), (prefix, widest), (self.time_text, unit)):
+            left = right_of.get_window_extent(renderer).x0
+            text.set_x(float(self.figure.transFigure.inverted().transform((left, 0.0))[0]))
+        widest.remove()
         self.figure.legend(loc="upper left", fontsize=9, bbox_to_anchor=(0.01, 0.93), frameon=False)
         self.figure.subplots_adjust(left=0.06, right=0.98, bottom=0.06, top=0.93)
         self._moving = [self.path_line, self.hull_line, *self.current_lines, *self.triad[:0:-1], self.triad[0],
@@ -142,7 +155,11 @@ class Animation:
             line.set_data_3d(*np.column_stack([head, tip]))
         if self.current_lines:
             self._update_current(self.current[i])
-        self.time_text.set_text(f"t = {self.times[i]:7.2f} s  (x{self.speed:.3g})")
+        self.time_text.set_text(self._clock(i))
+
+    def _clock(self, i: int) -> str:
+        """The time of frame ``i`` as the video shows it, s."""
+        return f"{self.times[i]:7.2f}"
 
     def _update_current(self, velocity: np.ndarray) -> None:
         """The current as an arrow from the corner of the view: shaft and head, length proportional to speed."""
