@@ -244,7 +244,7 @@ class Animation:
         palette = self.gif_palette()
         images = []
         for i in range(len(self)):
-            img = Image.frombuffer("RGBA", self.size, self._drawn(i), "raw", "RGBA", 0, 1).convert("RGB")
+            img = Image.fromarray(self._drawn(i)).convert("RGB")  # RGBA, its own shape
             images.append(img.quantize(palette=palette, dither=Image.Dither.NONE))
             if progress is not None:
                 progress(i + 1)
