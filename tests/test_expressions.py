@@ -96,3 +96,20 @@ def test_not_finite_is_refused_before_the_run():
     g = CompiledVector([parse("exp(exp(t))", "reference.y")], 0, ["reference.y"])
     with pytest.raises(ConfigError, match="reference.y"):
         g.check_finite([0.0, 10.0], ["reference.y"])
+
+
+def test_the_same_expressions_are_compiled_once_and_a_refusal_is_not_kept():
+    """A scenario, a sweep's cases and a check build the same reference again: its derivatives and functions are
+    made once per process; what is refused is refused again, naming the key of that call."""
+    from auvtrack.references.expressions import T
+
+    x = parse("2*sin(t) + t**2", "reference.x")
+    first, again = CompiledVector([x], 2, ["reference.x"]), CompiledVector([x], 2, ["reference.x"])
+    assert again._scalar is first._scalar and again(0.5) == first(0.5)
+    assert again(0.5) == pytest.approx((2 * math.sin(0.5) + 0.25, 2 * math.cos(0.5) + 1.0, -2 * math.sin(0.5) + 2.0))
+    import sympy as sp
+
+    huge = sp.Add(*[sp.sin((k + 1) * T) * sp.exp(sp.cos(k * T)) for k in range(400)])  # its derivative: too large
+    for key in ("reference.y", "reference.z"):
+        with pytest.raises(ConfigError, match=rf"^{key}: expression too complex: with its derivative"):
+            CompiledVector([huge], 2, [key])
