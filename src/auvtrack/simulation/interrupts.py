@@ -7,12 +7,19 @@ swallows it ("Exception ignored ... KeyboardInterrupt") and the run goes on. Und
 integrator step, each block of samples, each output file, each video frame) call
 :func:`checkpoint`, which raises :class:`Interrupted` there. A second signal while
 the first is still pending raises at once (a user who insists is not made to wait).
+
+An :class:`Interrupted` raised at once (a second signal, or within :func:`abandonable`) can still land in
+a weakref callback or a finaliser. Python does not propagate it from there: it hands it to
+``sys.unraisablehook``, whose default prints "Exception ignored in ..." with a traceback. While the
+handler is installed, that hook drops :class:`Interrupted` silently (the signal stays pending, so the
+next :func:`checkpoint` acts on it) and passes everything else on to the hook it replaced.
 """
 
 from __future__ import annotations
 
 import contextlib
 import signal
+import sys
 import threading
 from collections.abc import Iterator
 
@@ -46,6 +53,25 @@ def _handler(signum, frame) -> None:
     _pending.append(signum)
     if _abandon:  # work that may be dropped whole (a picture drawn into a temporary file): stop it now
         raise Interrupted(signum)
+
+
+_previous_unraisable = [sys.__unraisablehook__]  # the hook _quiet_unraisable replaced
+
+
+def _quiet_unraisable(unraisable) -> None:
+    """``sys.unraisablehook``: an :class:`Interrupted` swallowed by a callback is not news; the rest is passed on."""
+    if isinstance(unraisable.exc_value, Interrupted):
+        if not _pending:  # keep it for the next checkpoint
+            _pending.append(unraisable.exc_value.signum)
+        return
+    _previous_unraisable[0](unraisable)
+
+
+def _quieten_unraisable() -> None:
+    """Install :func:`_quiet_unraisable`, remembering the hook it replaces."""
+    if sys.unraisablehook is not _quiet_unraisable:
+        _previous_unraisable[0] = sys.unraisablehook
+        sys.unraisablehook = _quiet_unraisable
 
 
 def checkpoint() -> None:
@@ -84,6 +110,7 @@ def install_early() -> None:
     """
     for s in _SIGNALS:
         signal.signal(s, _handler)
+    _quieten_unraisable()
 
 
 @contextlib.contextmanager
@@ -96,14 +123,18 @@ def deferred_signals() -> Iterator[None]:
         yield
         return
     previous = {s: signal.signal(s, _handler) for s in _SIGNALS}
+    previous_hook = sys.unraisablehook
     if any(h is not _handler for h in previous.values()):  # not installed early: start afresh
         _pending.clear()
         _received.clear()
+    _quieten_unraisable()
     try:
         yield
     finally:
         for s, handler in previous.items():
             signal.signal(s, handler)
+        if previous_hook is not _quiet_unraisable:
+            sys.unraisablehook = previous_hook
         _pending.clear()
         _received.clear()
 
