@@ -395,8 +395,11 @@ def test_absurd_magnitudes_are_refused_up_front_and_check_refuses_what_run_refus
 
 def test_the_wall_budget_ends_runs_that_need_far_more_steps_than_planned(sandbox, sketches, capsys):
     cases = {
-        # 50 m/s at 1000 rad/s: within what a vehicle reaches (a faster reference is refused before the run)
-        "fast": document(expression_reference("0.05*sin(1000*t)"), "max_step = inf\n"),
+        # 50 m/s at 1000 rad/s: within what a vehicle reaches (a faster reference is refused before the run).
+        # 20 s of it need about 5 s of integration here, ten times the budget (2 s took 0.46 s: the budget
+        # was met on a quick machine once the expression was compiled by an earlier test)
+        "fast": document(expression_reference("0.05*sin(1000*t)"), "max_step = inf\n",
+                         **{"t_final = 2.0": "t_final = 20.0"}),
         "stiff": document(**{"gain = 5.0": "gain = 1e6"}) + "max_step = inf\n",
     }
     for name, text in cases.items():
@@ -405,7 +408,8 @@ def test_the_wall_budget_ends_runs_that_need_far_more_steps_than_planned(sandbox
             name, expect=3)
         s = json.loads((sandbox / name / "summary.json").read_text())
         assert s["status"] == "failed" and "time budget" in s["message"], s["message"]
-        assert s["t_end"] < 2.0 and (sandbox / name / "trajectory.csv").is_file()
+        t_final = 20.0 if name == "fast" else 2.0
+        assert s["t_end"] < t_final / 2 and (sandbox / name / "trajectory.csv").is_file()
     (sandbox / "faster.toml").write_text(document(expression_reference("sin(1000000*t)"), "max_step = inf\n"))
     run(sandbox, capsys, ["run", "faster.toml", "--out", "faster", "--no-video"], "faster", expect=2)
 
