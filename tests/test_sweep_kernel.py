@@ -210,25 +210,35 @@ def test_an_edited_statement_clears_the_caches_that_may_hold_its_code(tmp_path):
 
 
 def test_a_cache_folder_numba_makes_during_the_run_is_kept_by_the_next_process(tmp_path, monkeypatch):
-    """A cold compile into an empty NUMBA_CACHE_DIR: the folder Numba makes gets the digest at exit, so the next
-    process loads what was compiled instead of clearing it (it did before: every cold compile ran twice)."""
+    """A cold compile into an empty NUMBA_CACHE_DIR: the folder Numba writes to first is made with the digest at
+    once, so a process started meanwhile loads what was compiled instead of clearing it (before, the mark came at
+    exit: a test's subprocess cleared and compiled again what its worker had compiled). A folder Numba may make
+    later (the user-wide cache) gets the digest at exit (before that, every cold compile ran twice)."""
     from auvtrack.simulation import compiled_cache
 
     for name in compiled_cache.SOURCES:
         (tmp_path / "pkg" / name).parent.mkdir(parents=True, exist_ok=True)
         (tmp_path / "pkg" / name).write_text(f"# {name}\n")
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "numba"))
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "user"))
     registered = []
     monkeypatch.setattr(compiled_cache.atexit, "register", lambda f, *args: registered.append((f, args)))
     assert compiled_cache.freshen(tmp_path / "pkg", force=True) == 0
-    folder = compiled_cache.cache_folders(tmp_path / "pkg" / "sweeps" / "_kernel_numba.py", existing=False)[1]
-    assert not folder.exists() and registered
-    folder.mkdir(parents=True)  # Numba compiles and writes its cache
-    compiled = folder / "_kernel_numba.reference-80.py311.nbi"
+    first, in_tree, user = compiled_cache.cache_folders(tmp_path / "pkg" / "sweeps" / "_kernel_numba.py",
+                                                        existing=False)
+    assert first.parent == tmp_path / "numba" and in_tree.name == "__pycache__"
+    assert (first / compiled_cache.DIGEST_FILE).is_file() and not user.exists()
+    compiled = first / "_kernel_numba.reference-80.py311.nbi"  # Numba compiles and writes its cache
     compiled.write_text("")
-    for function, args in registered:  # the process ends
-        function(*args)
-    assert compiled_cache.freshen(tmp_path / "pkg", force=True) == 0 and compiled.exists()
+    assert compiled_cache.freshen(tmp_path / "pkg", force=True) == 0 and compiled.exists()  # another process
+    user.mkdir(parents=True)  # Numba falls back to the user-wide cache
+    (user / "_kernel_numba.reference-80.py311.nbi").write_text("")
+    [(function, args)] = registered[:1]
+    function(*args)  # the first process ends
+    assert compiled_cache.freshen(tmp_path / "pkg", force=True) == 0
+    assert compiled.exists() and (user / "_kernel_numba.reference-80.py311.nbi").exists()
+    (tmp_path / "pkg" / "sweeps" / "_kernel_numba.py").write_text("# edited\n")
+    assert compiled_cache.freshen(tmp_path / "pkg", force=True) == 2 and not compiled.exists()
 
 
 def test_every_compiled_file_is_one_whose_edits_clear_the_caches():

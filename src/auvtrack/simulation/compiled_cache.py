@@ -56,16 +56,17 @@ def digest(package: Path) -> str:
 
 
 def cache_folders(source: Path, existing: bool = True) -> list[Path]:
-    """Where Numba may keep the cache of functions defined in ``source``: as its locators choose them.
+    """Where Numba may keep the cache of functions defined in ``source``, in the order its locators try them.
 
     ``NUMBA_CACHE_DIR`` (with Numba's sub-folder for the source's folder), the ``__pycache__`` beside
     the source, and the user-wide cache; only those that exist, unless ``existing`` is False.
     """
     folder = source.resolve().parent
     sub = f"{folder.name}_{hashlib.sha1(str(folder).encode()).hexdigest()}"  # Numba's get_suitable_cache_subpath
-    candidates = [folder / "__pycache__"]
+    candidates = []
     if os.environ.get("NUMBA_CACHE_DIR"):
         candidates.append(Path(os.environ["NUMBA_CACHE_DIR"]) / sub)
+    candidates.append(folder / "__pycache__")
     candidates.append(Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "numba" / sub)
     return [c for c in candidates if c.is_dir() or not existing]
 
@@ -77,8 +78,11 @@ def freshen(package: Path = PACKAGE, force: bool = False) -> int:
     """Remove the cache files of :data:`SOURCES` wherever their digest is not today's; returns how many.
 
     Once per process unless ``force``. A folder that cannot be written is left as it is. A folder that does
-    not exist yet gets today's digest when the process ends, if Numba made it meanwhile: what it holds was
-    compiled from today's sources (without the mark, the next process would clear it and compile again).
+    not exist yet holds only what is compiled from today's sources, so it is marked with today's digest: the
+    one Numba writes to first is made and marked now, so that a process started while this one runs (a
+    test's subprocess, another worker) loads what this one compiled instead of clearing it; the others when
+    the process ends, if Numba made them meanwhile (without the mark, the next process would clear them
+    and compile again).
     """
     global _done
     if _done and not force:
@@ -87,12 +91,16 @@ def freshen(package: Path = PACKAGE, force: bool = False) -> int:
     today = digest(package)
     removed = 0
     folders: dict[Path, list[str]] = {}
+    first = set()
     for name in SOURCES:
-        for folder in cache_folders(package / name, existing=False):
+        candidates = cache_folders(package / name, existing=False)
+        first.add(candidates[0])
+        for folder in candidates:
             folders.setdefault(folder, []).append(Path(name).stem)
     new = [folder for folder in folders if not folder.is_dir()]
-    if new:
-        atexit.register(mark_new, new, today)
+    later = [folder for folder in new if folder not in first or not _made_marked(folder, today)]
+    if later:
+        atexit.register(mark_new, later, today)
     for folder, stems in folders.items():
         if folder in new:
             continue
@@ -109,6 +117,16 @@ def freshen(package: Path = PACKAGE, force: bool = False) -> int:
         except OSError:
             continue
     return removed
+
+
+def _made_marked(folder: Path, today: str) -> bool:
+    """Make ``folder`` with the digest ``today`` in it; False where it cannot be made or written."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        (folder / DIGEST_FILE).write_text(today + "\n")
+    except OSError:
+        return False
+    return True
 
 
 def mark_new(folders: list[Path], today: str) -> None:
