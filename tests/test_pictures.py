@@ -261,7 +261,11 @@ def test_gif_from_the_saved_files(saved):
     assert out.returncode == 0, out.stderr
     with Image.open(saved / "animation.gif") as gif:
         assert gif.size == (640, 480)
-        assert sum(1 for _ in ImageSequence.Iterator(gif)) == 600
+        durations = [frame.info["duration"] for frame in ImageSequence.Iterator(gif)]
+    # 600 frames in 20 s, as the MP4: a GIF holds centiseconds, so 30 and 40 ms that add up to 30 fps (all at
+    # 30 ms, before, it played 18 s: 11 % fast against the speed its frames state)
+    assert len(durations) == 600 and sum(durations) == 20_000 and set(durations) == {30, 40}
+    assert all(abs(sum(durations[:k]) - k * 100 / 3) < 10 for k in range(601))
 
 
 def test_plot_and_report_remade_from_a_saved_run(saved):

@@ -105,7 +105,7 @@ def _write_views(result, folder, video: str | None) -> str | None:
     if result.t.size == 0:  # not even the first row could be computed: nothing to draw
         targets = []
     if video and result.t.size > 1 and result.status != "interrupted":
-        targets.append((f"animation.{video}", lambda p: _animate(result, p)))
+        targets.append((f"animation.{video}", lambda p: _animate(result, p, f"animation.{video}")))
     writing: list[str] = []
     try:
         _write_targets(folder, targets, writing)
@@ -115,12 +115,13 @@ def _write_views(result, folder, video: str | None) -> str | None:
     return None
 
 
-def _animate(result, path: Path) -> Path:
+def _animate(result, path: Path, name: str) -> Path:
+    """Write the video of ``result`` to ``path`` (a temporary file renamed to ``name`` when whole), with progress."""
     from auvtrack.cli.progress import progress_bar
     from auvtrack.views.animation import animation_for
 
     animation = animation_for(result, path.suffix.lstrip("."))
-    with progress_bar(len(animation), f"rendering {path.name}", unit="frames") as update:
+    with progress_bar(len(animation), f"rendering {name}", unit="frames") as update:
         return animation.write(path, progress=_checked(update))
 
 
@@ -149,7 +150,7 @@ def remake(args) -> int:
     else:
         if result.t.size < 2:
             raise ConfigError("", f"{folder_path}/trajectory.csv: one row only, nothing to animate")
-        targets = [(f"animation.{args.video}", lambda p: _animate(result, p))]
+        targets = [(f"animation.{args.video}", lambda p: _animate(result, p, f"animation.{args.video}"))]
     with RunFolder(folder_path, create=False) as folder:
         _write_targets(folder, targets)
         if args.command == "plot":  # a picture this run has no data for: one an earlier auvtrack left goes

@@ -248,8 +248,18 @@ class Animation:
             images.append(img.quantize(palette=palette, dither=Image.Dither.NONE))
             if progress is not None:
                 progress(i + 1)
-        images[0].save(path, save_all=True, append_images=images[1:], duration=round(1000 / self.fps), loop=0,
-                       optimize=False)
+        images[0].save(path, save_all=True, append_images=images[1:], duration=gif_durations(len(images), self.fps),
+                       loop=0, optimize=False)
+
+
+def gif_durations(n: int, fps: float) -> list[int]:
+    """How long each of ``n`` GIF frames shows, ms: whole centiseconds (GIF's unit) that add up to ``n / fps`` s.
+
+    A GIF cannot hold 33.3 ms: every frame at 30 ms played 30 frames a second 11 % fast. Frame k ends at
+    k / fps rounded to the centisecond, so at 30 fps the frames take 30, 40, 30, 30, 40, 30, ... ms.
+    """
+    ends = [10 * round(100 * (k + 1) / fps) for k in range(n)]
+    return [ends[0], *(b - a for a, b in zip(ends, ends[1:]))]
 
 
 def animation_for(result: Result, fmt: str = "mp4", **options) -> Animation:

@@ -10,6 +10,7 @@ scenario as TOML.
 from __future__ import annotations
 
 import html
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -54,9 +55,11 @@ def _paths_figure(result: Result):
 
     fig = go.Figure()
     labels = path_labels(result)
-    paths = [(("xe_ref", "ye_ref", "ze_ref"), labels["reference"], dict(color=PATH_COLORS["reference"], width=3,
+    # The reference wider than E's path: where E tracks it, its dashes show on both sides of E's line (the
+    # lines meet at the same depth, so neither is drawn over the other; narrower, it was hidden under E's)
+    paths = [(("xe_ref", "ye_ref", "ze_ref"), labels["reference"], dict(color=PATH_COLORS["reference"], width=7,
                                                                        dash="dash")),
-             (("xe", "ye", "ze"), labels["head"], dict(color=PATH_COLORS["head"], width=5)),
+             (("xe", "ye", "ze"), labels["head"], dict(color=PATH_COLORS["head"], width=4)),
              (("x", "y", "z"), labels["cg"], dict(color=PATH_COLORS["cg"], width=3))]
     for cols, name, style in paths[:2] if labels["cg"] == labels["head"] else paths:
         x, y, z = (result[c] for c in cols)
@@ -78,7 +81,7 @@ def _paths_figure(result: Result):
     stretched = f", ×{stretch:.2g} vertical: nearly flat motion" if stretch > 1.0 else ""
     fig.update_layout(
         title="paths in the inertial frame (NED: z down is drawn down); drag to rotate, scroll to zoom",
-        height=640, margin=dict(l=0, r=0, t=50, b=0),
+        height=660, margin=dict(l=0, r=0, t=50, b=20),
         scene=dict(xaxis_title="x north (m)", yaxis_title="y east (m)",
                    zaxis=dict(title=f"z down (m){stretched}", autorange="reversed"), **aspect),
     )
@@ -114,7 +117,9 @@ def _panels_figure(panels: list[Panel], title: str):
                           annotation_text=level.label.replace("\n", " "), annotation_position="top right",
                           annotation_font_size=10)
         fig.update_xaxes(title_text="t (s)", row=row, col=1)
-    fig.update_layout(title=title, height=300 * rows + 80, margin=dict(l=70, r=20, t=70, b=40),
+    lines = textwrap.wrap(title, 110)  # Plotly does not wrap a title: a long one ran off the page
+    fig.update_layout(title=dict(text="<br>".join(lines), yref="container", y=1.0, yanchor="top", pad=dict(t=12)),
+                      height=300 * rows + 60 + 22 * len(lines), margin=dict(l=70, r=20, t=50 + 22 * len(lines), b=40),
                       legend=dict(groupclick="toggleitem", tracegroupgap=18))
     return fig
 
