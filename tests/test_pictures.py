@@ -410,3 +410,20 @@ def test_progress_bar_only_on_a_terminal(monkeypatch):
         for i in range(11):
             update(i)
     assert "rendering" in term.getvalue() and "frames" in term.getvalue()
+
+
+def test_the_waypoints_marked_are_the_references_or_the_guidances():
+    """trajectory.png and the report mark a waypoint reference's points and a path-following run's waypoints (the
+    guided runs had none marked: their waypoints are the guidance's, not the reference's)."""
+    from types import SimpleNamespace
+
+    from auvtrack.views.panels import waypoints
+
+    points = [[0.0, 0.0, 0.0], [-20.0, 200.0, 10.0], [-100.0, 600.0, 100.0]]
+    guided = SimpleNamespace(settings={"controller": {"type": "path-following", "waypoints": points}})
+    reference = SimpleNamespace(settings={"document": {"reference": {"path": "waypoints", "points": points}}})
+    for result in (guided, reference):
+        assert waypoints(result).tolist() == points
+    for settings in ({}, {"controller": {"type": "setpoint", "waypoints": points}},
+                     {"controller": {"type": "path-following", "waypoints": "broken"}}):
+        assert waypoints(SimpleNamespace(settings=settings)).shape == (0, 3)

@@ -165,11 +165,17 @@ def velocity_panels(result: Result) -> list[Panel]:
 
 
 def waypoints(result: Result) -> NDArray:
-    """The waypoints of E of a ``path = "waypoints"`` reference, inertial, m, shape (k, 3) (k = 0 otherwise)."""
+    """The waypoints of a run, inertial, m, shape (k, 3) (k = 0 without): E's of a ``path = "waypoints"``
+    reference, or those a path-following run's guidance flies O through (``[guidance] waypoints``)."""
     ref = result.settings.get("document", {}).get("reference", {})
+    controller = result.settings.get("controller", {})
     if isinstance(ref, dict) and ref.get("path") == "waypoints":
-        try:
-            return np.asarray(ref.get("points"), dtype=float).reshape(-1, 3)
-        except (TypeError, ValueError):
-            pass
-    return np.zeros((0, 3))
+        points = ref.get("points")
+    elif isinstance(controller, dict) and controller.get("type") == "path-following":
+        points = controller.get("waypoints")
+    else:
+        return np.zeros((0, 3))
+    try:
+        return np.asarray(points, dtype=float).reshape(-1, 3)
+    except (TypeError, ValueError):
+        return np.zeros((0, 3))

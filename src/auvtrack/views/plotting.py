@@ -97,7 +97,8 @@ def trajectory_figure(result: Result) -> Figure:
 
     Equal scale on all axes where the motion is 3-D, the box fitted to the
     motion; a nearly flat motion (a survey at one depth) gets a vertical axis
-    fitted to its depths, exaggerated and said so in the title and the z label
+    fitted to its depths (at least 1 % of the horizontal extent), exaggerated,
+    and its depths and the range drawn said in the title and the z label
     (:func:`flat_box`). NED made visible: z (down) is drawn downwards.
 
     Returns
@@ -126,9 +127,10 @@ def trajectory_figure(result: Result) -> Figure:
     status = "" if result.ok else f" [{result.status}]"
     depths = np.concatenate([ref[:, 2], head[:, 2], cg[:, 2]])
     lo, hi = (round(float(v), 2) + 0.0 for v in (depths.min(), depths.max()))
+    z_lo, z_hi = (round(float(v), 2) + 0.0 for v in (centre[2] - half[2], centre[2] + half[2]))
     scale = ("true proportions, one scale on all axes" if stretch == 1.0 else
-             f"nearly flat motion: depth exaggerated ×{stretch:.2g}, the vertical axis fitted to its depths "
-             f"({lo:g} to {hi:g} m)")
+             f"nearly flat motion: depth exaggerated ×{stretch:.2g}; its depths {lo:g} to {hi:g} m, drawn on "
+             f"{z_lo:g} to {z_hi:g} m")
     title = f"{result.scenario}{status}: paths, inertial frame (NED, z down)\n" + textwrap.fill(scale, 80)
     ax.set_title(title)
     ax.legend(loc="upper left", fontsize=9)
