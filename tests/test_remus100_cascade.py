@@ -203,6 +203,6 @@ def test_time_at_the_limits_is_said_beside_the_status():
                "thrust": {"peak_fraction_of_limit": {"thrust_1": 0.3, "thrust_2": 1.0}, "time_saturated_s": 2.5}}
     lines = dict(limit_lines(summary))
     assert lines["actuators"] == ("peaks rudder 100 %, stern planes 40 %, propeller 60 % of their limits; at a limit: "
-                                  "rudder 300 s (saturated 300 s of 300 s)")
+                                  "rudder 300 s (any one 300 s of 300 s)")
     assert lines["thrusters"] == "peak 100 % of a limit (thrust_2); saturated 2.5 s of 300 s"
     assert limit_lines({"t_end": 10.0}) == []

@@ -180,7 +180,7 @@ def test_a_command_asked_for_exactly_at_its_limit_is_not_saturation(run_scenario
     assert use["time_saturated_s"]["n_rpm"] == 0.0 and use["time_saturated_s"]["any"] == 0.0
     assert use["time_at_limit_s"]["n_rpm"] == pytest.approx(result.t[-1] - result.t[0])
     line = dict(limit_lines(result.summary()))["actuators"]
-    assert "not saturated" in line and "(saturated" not in line
+    assert "not saturated" in line and "(any one" not in line
     fig = actuators_figure(result)
     propeller = [ax for ax in fig.axes if ax.get_ylabel().startswith("propeller")][0]
     assert not propeller.collections  # nothing shaded

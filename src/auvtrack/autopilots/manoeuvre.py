@@ -196,6 +196,7 @@ def limit_lines(summary: Mapping) -> list[tuple[str, str]]:
             tail = (f"{at + '; ' if at else 'no command at a limit'} (the allocation was short of the force asked "
                     f"for {any_time:.3g} s of {duration:g} s)")
         else:
-            tail = (at or "never") + (f" (saturated {any_time:.3g} s of {duration:g} s)" if any_time else "")
+            # the time any one of them was at its limit: not the sum of theirs, which overlap
+            tail = (at or "never") + (f" (any one {any_time:.3g} s of {duration:g} s)" if any_time else "")
         lines.append(("actuators", f"peaks {peaks} of their limits; at a limit: {tail}"))
     return lines

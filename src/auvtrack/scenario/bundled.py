@@ -39,4 +39,6 @@ def unknown_scenario(name: str) -> ConfigError:
     names = builtin_names()
     close = difflib.get_close_matches(name.lower(), names, n=1, cutoff=0.6)
     hint = f"did you mean {close[0]!r}? " if close else ""
-    return ConfigError("", f"unknown scenario {name!r} ({hint}built-in: {', '.join(names)}; or a FILE.toml)")
+    # the names themselves are not listed: all 20 made the line too long to be read (and it was cut)
+    return ConfigError("", f"unknown scenario {name!r}: neither a file nor one of the {len(names)} built-ins "
+                           f"({hint}auvtrack list shows them)")

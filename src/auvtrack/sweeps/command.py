@@ -135,5 +135,5 @@ def main(args) -> int:
 
 
 def _announce() -> None:
-    print("making the compiled kernel ready: Numba compiles it once after an install (20-35 s on this "
-          "project's 2 cores when idle), then loads it from the disk cache ...", flush=True)
+    print("making the compiled kernel ready: from the disk cache, or compiled by Numba where there is none (once "
+          "after an install: 20-35 s on this project's 2 cores when idle) ...", flush=True)
