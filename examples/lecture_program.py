@@ -13,5 +13,5 @@ import auvtrack
 for name in ("lecture-program", "exercise1"):
     result = auvtrack.simulate(auvtrack.load(name))
     lag = np.hypot(result["err_x"], result["err_y"])[-1]
-    print(f"{name:16s} lag of E at t = 200 s: {lag:.4f} m, roll error: {result['err_phi'][-1]:+.4f} rad, "
+    print(f"{name:16s} lag of E at t = 200 s: {lag:.3g} m, roll error: {result['err_phi'][-1]:+.3g} rad, "
           f"{result.nfev} evaluations")

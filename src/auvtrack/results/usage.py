@@ -210,6 +210,6 @@ def summary_lines(summary: Mapping) -> list[tuple[str, str]]:
     for name, f in (summary.get("free") or {}).items():
         lines.append((f"free {names.get(name, name)} (not controlled)",
                       f"final {f['final_rad']:.3g} rad ({math.degrees(f['final_rad']):.4g} deg), largest "
-                      f"|{name}| {f['max_abs_rad']:.2g} rad at t = {f['max_abs_at_s']:.3g} s, over the last 90 %: "
+                      f"|{name}| {f['max_abs_rad']:.3g} rad at t = {f['max_abs_at_s']:.3g} s, over the last 90 %: "
                       f"{f['min_last_90pct_rad']:.3g} .. {f['max_last_90pct_rad']:.3g} rad"))
     return lines
