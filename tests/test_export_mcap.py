@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import stat
 from pathlib import Path
 
 import numpy as np
@@ -345,6 +346,33 @@ def test_bad_input_is_one_line_and_writes_nothing(bags, tmp_path):
     _one_line_error(cli("export", source, "--out", tmp_path), str(tmp_path), "is a folder")
     assert sorted(os.listdir(tmp_path)) == ["foreign", "truncated"]
     assert sorted(os.listdir(truncated)) == ["summary.json", "trajectory.csv"]
+
+
+def test_out_never_replaces_a_runs_files_a_device_a_link_or_a_file_that_is_no_bag(tmp_path):
+    """--out replaced whatever it named: a run's own trajectory.csv (the run was lost), /dev/null (as root, a
+    regular file took the device's place), a link, the user's scenario. Only a bag, or a new file, is written."""
+    folder = tmp_path / "run"
+    assert cli("run", "exercise3", "--t-final", "2", "--no-video", "--out", folder).returncode == 0
+    before = {p.name: p.read_bytes() for p in folder.iterdir()}
+    scenario = tmp_path / "mine.toml"
+    scenario.write_text("description = 'mine'\n")
+    fifo = tmp_path / "fifo.mcap"
+    os.mkfifo(fifo)
+    old = tmp_path / "old.mcap"
+    old.write_bytes(b"an older bag")
+    link = tmp_path / "link.mcap"
+    link.symlink_to(old)
+    for name in ("trajectory.csv", "summary.json", MARKER, "new.mcap"):
+        _one_line_error(cli("export", folder, "--out", folder / name), str(folder / name), "run folder")
+    _one_line_error(cli("export", folder, "--out", scenario), str(scenario), "not a bag")
+    _one_line_error(cli("export", folder, "--out", fifo), str(fifo), "not a regular file")
+    _one_line_error(cli("export", folder, "--out", link), str(link), "symbolic link")
+    _one_line_error(cli("export", folder, "--out", "/dev/null"), "/dev/null", "not a regular file")
+    assert {p.name: p.read_bytes() for p in folder.iterdir()} == before
+    assert scenario.read_text() == "description = 'mine'\n" and old.read_bytes() == b"an older bag"
+    assert stat.S_ISFIFO(fifo.lstat().st_mode) and link.is_symlink() and stat.S_ISCHR(os.stat("/dev/null").st_mode)
+    assert cli("export", folder, "--out", old).returncode == 0 and _mcap(old)  # a bag is replaced whole
+    assert cli("export", folder, "--out", folder / "run.mcap").returncode == 0  # the run's own bag
 
 
 def test_a_failure_while_writing_leaves_the_old_file_and_no_temporary_one(bags, tmp_path, monkeypatch):

@@ -18,8 +18,8 @@ def add_parser(sub) -> None:
     cmd.add_argument("folder", metavar="DIR", help="folder of a run (trajectory.csv, summary.json)")
     cmd.add_argument("--format", choices=FORMATS, default="mcap", help="file format (default mcap: a ROS 2 bag)")
     cmd.add_argument("--out", type=path_option, metavar="FILE",
-                     help="the file to write (default DIR/run.mcap, listed among the run folder's own files); "
-                          "replaced whole if it exists")
+                     help="the file to write (default DIR/run.mcap, listed among the run folder's own files): a "
+                          "new file, or a .mcap bag replaced whole; nothing else is replaced")
 
 
 def export(args) -> int:

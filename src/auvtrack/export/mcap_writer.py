@@ -21,7 +21,7 @@ from mcap_ros2.writer import Writer
 from auvtrack.errors import ConfigError
 from auvtrack.export.msgdefs import definition, schema_name
 from auvtrack.export.topics import Topic, topics
-from auvtrack.results.folder import replaced_file
+from auvtrack.results.folder import MARKER, replaced_file
 from auvtrack.results.saved import MAX_SUMMARY_BYTES, read_saved
 from auvtrack.scenario.inputs import read_text
 from auvtrack.simulation.interrupts import checkpoint
@@ -76,7 +76,12 @@ def write_mcap(path: str | Path, run: list[Topic]) -> dict[str, int]:
 
 
 def check_target(path: str | Path) -> Path:
-    """``path`` if a bag can be written there (its folder exists and is writable, it is no folder itself).
+    """``path`` if a bag can be written there: its folder exists and is writable, and what is there, if
+    anything, is a bag (``.mcap``) that may be replaced whole.
+
+    Nothing else is replaced: not a folder, a device, a FIFO or a link (``/dev/null`` was replaced by a
+    file), not a file of another kind (a scenario, a CSV), and nothing in a run folder (its files are
+    the run's: ``--out RUN/trajectory.csv`` replaced the run's data with the bag).
 
     Raises
     ------
@@ -87,6 +92,14 @@ def check_target(path: str | Path) -> Path:
     parent = path.parent
     if path.is_dir():
         raise ConfigError("", f"{path}: is a folder; give a file name, e.g. {path / FILE}")
+    if path.is_symlink() or (path.exists() and not path.is_file()):
+        kind = "a symbolic link" if path.is_symlink() else "not a regular file (a device, a FIFO or a socket)"
+        raise ConfigError("", f"{path}: is {kind}; not replaced: give the name of a new file or of a .mcap bag")
+    if (parent / MARKER).is_file():
+        raise ConfigError("", f"{path}: is in the run folder {parent}, whose files are the run's; give a file "
+                              f"outside it (without --out, the bag goes to {parent / FILE})")
+    if path.exists() and path.suffix.lower() != ".mcap":
+        raise ConfigError("", f"{path}: exists and is not a bag (.mcap); not replaced: give another name")
     if not parent.is_dir():
         what = f"{parent} is not a folder" if parent.exists() else f"folder {parent} does not exist"
         raise ConfigError("", f"{path}: cannot write: {what}")
