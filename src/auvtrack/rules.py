@@ -17,7 +17,7 @@ import numpy as np
 
 from auvtrack.errors import ConfigError
 
-__all__ = ["is_number", "number", "vector", "finite_floats", "check_magnitude", "check_dissipative",
+__all__ = ["plain_values", "is_number", "number", "vector", "finite_floats", "check_magnitude", "check_dissipative",
            "check_dissipative_quadratic", "MAX_MAGNITUDE", "MIN_MAGNITUDE", "Bound", "within", "within_norm",
            "MASS", "GYRATION", "OFFSET", "GRAVITY", "DENSITY", "BUOYANCY_RATIO", "GAIN", "MODEL_FACTOR",
            "T_FINAL", "RTOL", "ATOL", "SPEED", "TURN_RATE", "LOOK_AHEAD", "SWITCH_RADIUS", "THRUST", "SHORTEST_LAG",
@@ -144,6 +144,40 @@ def velocity6(value: Any, key: str) -> tuple[float, ...]:
         if abs(v) > bound.high:
             raise ConfigError(f"{key}[{i}]", f"{v:g} {bound.unit} is beyond +-{bound.high:g} {bound.unit}: {bound.why}")
     return nu
+
+
+def plain_values(document: Any, key: str = "") -> Any:
+    """``document`` (a parsed TOML or JSON value) if every number in it is a float's and every text is text.
+
+    TOML and JSON allow integers of any length: 10**400 is no float (``float()`` raised OverflowError, which
+    ended in an internal error); JSON allows lone surrogates (``"\\ud800"``), which are no text
+    (writing them raised UnicodeEncodeError).
+
+    Raises
+    ------
+    ConfigError
+        Naming the full dotted key (``sweep.vary."controller.gain"[1]``) and what is wrong.
+    """
+    if isinstance(document, dict):
+        for name, value in document.items():
+            part = f'"{name}"' if "." in name or not name else name
+            plain_values(value, f"{key}.{part}" if key else part)
+    elif isinstance(document, list):
+        for i, value in enumerate(document):
+            plain_values(value, f"{key}[{i}]")
+    elif isinstance(document, int) and not isinstance(document, bool):
+        try:
+            float(document)
+        except OverflowError:
+            raise ConfigError(key, f"an integer of {len(str(abs(document)))} digits is beyond any number this "
+                                   "tool computes with (a float: at most 1.8e308)") from None
+    elif isinstance(document, str):
+        try:
+            document.encode("utf-8")
+        except UnicodeEncodeError as exc:
+            raise ConfigError(key, f"not text: a lone surrogate {document[exc.start]!a} at character "
+                                   f"{exc.start}") from None
+    return document
 
 
 def is_number(value: Any) -> bool:

@@ -178,7 +178,7 @@ class DepthProfile:
             raise ConfigError(zkey, f"a profile needs at least one depth{where}")
         bad = np.flatnonzero(~np.isfinite(z))
         if bad.size:
-            raise ConfigError(zkey, f"depth {z[bad[0]]!r} (row {bad[0]}){where} is not a finite number")
+            raise ConfigError(zkey, f"depth {float(z[bad[0]])!r} (row {bad[0]}){where} is not a finite number")
         for row, depth in enumerate(z.tolist()):  # every number of a scenario within 1e9 (rules.check_magnitude)
             check_magnitude(f"{zkey}[{row}]" if not where else zkey, depth)
         if v.shape[0] != z.shape[0]:
@@ -186,7 +186,7 @@ class DepthProfile:
         rows, cols = np.nonzero(~np.isfinite(v))
         if rows.size:
             raise ConfigError(
-                vkey, f"velocity {v[rows[0], cols[0]]!r} (row {rows[0]}, column {cols[0]}){where} is not finite"
+                vkey, f"velocity {float(v[rows[0], cols[0]])!r} (row {rows[0]}, column {cols[0]}){where} is not finite"
             )
         for row, speed in enumerate(np.linalg.norm(v, axis=1).tolist()):  # the sea's speed, as every current kind
             check_sea_speed(speed, f"{vkey}[{row}]", where)

@@ -22,6 +22,7 @@ from auvtrack.kinematics.actuation import OUTPUT_NAMES, VELOCITY_NAMES
 from auvtrack.navigation.columns import NAMES as NAVIGATION_NAMES
 from auvtrack.navigation.columns import NIS_NAMES
 from auvtrack.results.tables import COLUMNS, FINE_FILE, Interpolated
+from auvtrack.rules import plain_values
 from auvtrack.scenario.inputs import read_text
 from auvtrack.signals import ACTUATOR_NAMES, GUIDANCE_NAMES, OCEAN_NAMES, QUATERNION_SIGNALS
 from auvtrack.simulation.budget import MAX_ROWS
@@ -329,6 +330,10 @@ def read_saved(folder: str | Path) -> dict[str, Any]:
         summary = json.loads(text)
     except (ValueError, RecursionError) as exc:
         raise _bad(summary_path, f"cannot read the saved run: not JSON ({_clip(str(exc), 80)})") from None
+    try:
+        plain_values(summary)
+    except ConfigError as exc:
+        raise _bad(summary_path, f"cannot read the saved run: {exc}") from None
     _check_summary(summary_path, summary)
     settings = summary.get("settings", {})
     data = _check_csv(folder / "trajectory.csv", _read(folder / "trajectory.csv", MAX_CSV_BYTES), settings)

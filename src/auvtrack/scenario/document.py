@@ -7,6 +7,7 @@ import tomllib
 from pathlib import Path as FsPath
 
 from auvtrack.errors import ConfigError
+from auvtrack.rules import plain_values
 from auvtrack.scenario.bundled import builtin_names, builtin_text, unknown_scenario
 from auvtrack.scenario.inputs import read_text
 
@@ -45,7 +46,7 @@ def parse_toml(text: str) -> dict:
         if len(_KEY_DOT.findall(row)) >= MAX_KEY_PARTS:  # a dot between key characters, not in a number
             raise ConfigError("", f"malformed TOML: line {lineno}: a key of more than {MAX_KEY_PARTS} dotted parts")
     try:
-        return tomllib.loads(text)
+        return plain_values(tomllib.loads(text))
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError("", f"malformed TOML: {exc}") from None
     except RecursionError:

@@ -17,6 +17,8 @@ from typing import Any
 
 import numpy as np
 
+from auvtrack.views.panel_types import literal
+
 __all__ = ["sweep_figure", "metric_title", "parameter_label", "chosen_metrics", "MAX_METRIC_ROWS",
            "MAX_PARAMETER_COLUMNS"]
 
@@ -189,7 +191,7 @@ def sweep_figure(frame, spec, metrics: list[str], params: list[str]):
             handles.append(Line2D([], [], ls="", marker=marker, color=color, markersize=8,
                                   label=f"{s} ({counts[s]}: {what}; no metrics, drawn at the bottom)"))
     fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=10, frameon=False)
-    head = f"sweep of {spec.name}: {len(frame):,} of {spec.total:,} runs"
+    head = f"sweep of {literal(spec.name)}: {len(frame):,} of {spec.total:,} runs"
     names = list(dict.fromkeys(metric_title(c)[0].split(",")[0] for c in constant))
     note = "\n" + textwrap.fill(f"not drawn, one value in every ok run: {', '.join(names)}", 110) if names else ""
     fig.suptitle(head + note, fontsize=12)

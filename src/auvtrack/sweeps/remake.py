@@ -14,6 +14,7 @@ from pathlib import Path
 
 from auvtrack.errors import ConfigError
 from auvtrack.results.folder import OutputRefused, holds_sweep
+from auvtrack.rules import plain_values
 
 __all__ = ["is_sweep_folder", "remake"]
 
@@ -48,8 +49,8 @@ def remake(folder: str | Path, command: str = "report") -> list[str]:
     if not marker.is_file() or marker.is_symlink():
         raise OutputRefused(folder, "not a sweep's folder (no sweep.json)")
     try:
-        held = json.loads(marker.read_text(encoding="utf-8"))
-    except (OSError, ValueError) as exc:
+        held = plain_values(json.loads(marker.read_text(encoding="utf-8")))
+    except (OSError, ValueError) as exc:  # a ConfigError of plain_values too
         raise OutputRefused(marker, f"unreadable ({exc})") from None
     name = str(held["scenario"]) if isinstance(held, dict) and isinstance(held.get("scenario"), str) else "sweep"
     try:

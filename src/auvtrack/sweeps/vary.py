@@ -155,7 +155,8 @@ class Vary:
     def draw(self, rng: np.random.Generator):
         """A sample of the distribution: float, or tuple of floats for a vector key."""
         a, b = (np.asarray(p, dtype=float) for p in self.params)
-        value = rng.uniform(a, b) if self.kind == "uniform" else rng.normal(a, b)
+        # sd = -0.0 is a spread of nought (NumPy refused it as 'scale < 0': an internal error)
+        value = rng.uniform(a, b) if self.kind == "uniform" else rng.normal(a, np.abs(b))
         return float(value) if self.size is None else tuple(float(v) for v in value)
 
 

@@ -22,6 +22,7 @@ from auvtrack.attitude.quaternion import rotation_matrix
 from auvtrack.kinematics.rotations import j1
 from auvtrack.results.result import Result
 from auvtrack.signals import QUATERNION_NAMES
+from auvtrack.views.panel_types import literal
 from auvtrack.views.panels import PATH_COLORS, path_labels
 from auvtrack.views.plotting import set_ned_axes, view_box
 
@@ -120,8 +121,8 @@ class Animation:
             label = f"current ({'max ' if varying else ''}{peak:.2g} m/s)"
             self.current_lines = [ax.plot([], [], [], color=CURRENT_COLOR, lw=2.6, label=label)[0],
                                   ax.plot([], [], [], color=CURRENT_COLOR, lw=2.6)[0]]
-        self.figure.text(0.5, 0.965, f"{self.result.scenario}: {labels['head']} and its body axes", ha="center",
-                         fontsize=12)
+        self.figure.text(0.5, 0.965, f"{literal(self.result.scenario)}: {labels['head']} and its body axes",
+                         ha="center", fontsize=12)
         # "t =  12.34 s  (x1.5)": only the number changes, so only it is drawn each frame (text is most of a frame's
         # cost: 5.5 of 9 ms for the whole line here); the words are part of the background, each placed once the
         # one to its right is drawn (monospace: no number of the run is wider than the widest)

@@ -11,6 +11,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from auvtrack.results.result import Result
+from auvtrack.views.panel_types import literal
 
 __all__ = ["thrusters_figure", "velocity_tracking_figure", "actuators_figure", "FIGURES", "is_dynamic", "figures_of"]
 
@@ -79,7 +80,7 @@ def actuators_figure(result: Result) -> Figure:
     said = ("shaded: saturated (asked for more than a limit)" if shaded
             else "never saturated")
     return _finish(fig, axes, f"actual (wide, pale), command dashed on top; red dashed: limits; {said}",
-                   f"{result.scenario}: fins and propeller")
+                   f"{literal(result.scenario)}: fins and propeller")
 
 
 def _no_magnified_noise(ax, *curves, floor: float = 0.0) -> None:
@@ -133,7 +134,8 @@ def thrusters_figure(result: Result) -> Figure:
         ax.grid(alpha=0.3)
     shaded = saturated is not None and bool(np.any(saturated > 0))
     said = "shaded: allocation saturated" if shaded else "the allocation never saturated"
-    return _finish(fig, axes, f"thrust of each thruster; dashed: its limits; {said}", f"{result.scenario}: thrusters")
+    return _finish(fig, axes, f"thrust of each thruster; dashed: its limits; {said}",
+                   f"{literal(result.scenario)}: thrusters")
 
 
 def velocity_tracking_figure(result: Result) -> Figure:
@@ -154,7 +156,7 @@ def velocity_tracking_figure(result: Result) -> Figure:
         ax.grid(alpha=0.3)
     return _finish(fig, axes, "velocity loop, relative to the water: achieved (wide, pale) under the command V_adr "
                    "(dashed)",
-                   f"{result.scenario}: velocities commanded and achieved")
+                   f"{literal(result.scenario)}: velocities commanded and achieved")
 
 
 #: File name -> figure function, for dynamic runs (each drawn when the run has its columns: :func:`figures_of`).

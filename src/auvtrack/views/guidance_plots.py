@@ -25,6 +25,7 @@ from matplotlib.patches import Circle
 
 from auvtrack.guidance.manoeuvres import fit_circle
 from auvtrack.results.result import Result
+from auvtrack.views.panel_types import literal
 
 __all__ = ["path_following_figure", "manoeuvre_figure", "guided_kind"]
 
@@ -110,8 +111,8 @@ def path_following_figure(result: Result) -> Figure:
                    "90 %", fontsize=10, loc="left")
     crab.grid(alpha=0.3)
     crab.legend(fontsize=8, loc="upper right", ncol=4)
-    fig.suptitle(f"{result.scenario}: path following, {ctl.get('law')} (look-ahead {ctl['look_ahead_h_m']:g} m)",
-                 fontsize=12)
+    fig.suptitle(f"{literal(result.scenario)}: path following, {ctl.get('law')} "
+                 f"(look-ahead {ctl['look_ahead_h_m']:g} m)", fontsize=12)
     fig.tight_layout()
     return fig
 
@@ -232,6 +233,6 @@ def manoeuvre_figure(result: Result) -> Figure:
         _zigzag(fig, result, m)
     else:
         _turning_circle(fig, result, m)
-    fig.suptitle(f"{result.scenario}: {m.get('kind', 'manoeuvre')} (ITTC measures)", fontsize=12)
+    fig.suptitle(f"{literal(result.scenario)}: {m.get('kind', 'manoeuvre')} (ITTC measures)", fontsize=12)
     fig.tight_layout()
     return fig

@@ -15,6 +15,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from auvtrack.results.result import Result
+from auvtrack.views.panel_types import literal
 
 __all__ = ["navigation_figure", "has_navigation"]
 
@@ -93,7 +94,8 @@ def navigation_figure(result: Result) -> Figure:
     _nees(fig.add_subplot(grid[2, 0]), result)
     _aids(fig.add_subplot(grid[2, 1]), result)
     summary = result.navigation()
-    fig.suptitle(f"{result.scenario}: navigation in the loop; position error RMS {summary['position_rms_m']:.3g} m, "
+    fig.suptitle(f"{literal(result.scenario)}: navigation in the loop; position error RMS "
+                 f"{summary['position_rms_m']:.3g} m, "
                  f"final {summary['position_final_m']:.3g} m after {summary['distance_m']:.0f} m travelled",
                  fontsize=11)
     fig.tight_layout()

@@ -22,6 +22,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from auvtrack.results.result import Result
+from auvtrack.views.panel_types import literal
 
 __all__ = ["ocean_figure", "has_ocean", "ocean_parts", "rebuild_sea", "welch"]
 
@@ -161,6 +162,6 @@ def ocean_figure(result: Result) -> Figure:
     if seas and "eta_w" in result.data:
         _elevation_panel(fig.add_subplot(grid[rows - 1, :]), result)
     kind = description.get("kind") if isinstance(description, dict) else "current"
-    fig.suptitle(f"{result.scenario}: the ocean at the vehicle ({kind})", fontsize=12)
+    fig.suptitle(f"{literal(result.scenario)}: the ocean at the vehicle ({kind})", fontsize=12)
     fig.tight_layout()
     return fig

@@ -16,7 +16,8 @@ from numpy.typing import NDArray
 
 from auvtrack.signals import describe
 
-__all__ = ["Series", "Peak", "Level", "Panel", "COLORS", "PATH_COLORS", "symbol", "steady_range", "clip_to_steady"]
+__all__ = ["literal", "Series", "Peak", "Level", "Panel", "COLORS", "PATH_COLORS", "symbol", "steady_range",
+           "clip_to_steady"]
 
 #: Matplotlib's tab10, as hex so that Plotly reads them too.
 COLORS = {"x": "#1f77b4", "y": "#ff7f0e", "z": "#2ca02c", "phi": "#9467bd", "theta": "#8c564b",
@@ -29,6 +30,15 @@ PATH_COLORS = {"reference": "#d62728", "head": "#1f77b4", "cg": "#ff7f0e"}
 def symbol(name: str) -> str:
     """The display name of a signal (:mod:`auvtrack.signals`): Greek letters for the angles, else the name."""
     return describe(name).display
+
+
+def literal(text: str) -> str:
+    """``text`` (a scenario's name: the user's) as Matplotlib draws it literally: a ``$`` is a dollar sign.
+
+    Matplotlib reads text between two ``$`` as maths: a file ``m$$.toml`` made every title fail to parse,
+    an internal error after the data were written.
+    """
+    return text.replace("$", r"\$")
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from auvtrack.results.result import Result
+from auvtrack.views.panel_types import literal
 from auvtrack.views.panels import PATH_COLORS, Panel, error_panels, is_setpoint, path_labels, velocity_panels, waypoints
 from auvtrack.views.run_kind import error_story
 
@@ -131,7 +132,7 @@ def trajectory_figure(result: Result) -> Figure:
     scale = ("true proportions, one scale on all axes" if stretch == 1.0 else
              f"nearly flat motion: depth exaggerated ×{stretch:.2g}; its depths {lo:g} to {hi:g} m, drawn on "
              f"{z_lo:g} to {z_hi:g} m")
-    title = f"{result.scenario}{status}: paths, inertial frame (NED, z down)\n" + textwrap.fill(scale, 80)
+    title = f"{literal(result.scenario)}{status}: paths, inertial frame (NED, z down)\n" + textwrap.fill(scale, 80)
     ax.set_title(title)
     ax.legend(loc="upper left", fontsize=9)
     # room for the title by its line count (two lines fit under 0.92; a flat run's wrapped scale takes three)
@@ -252,7 +253,7 @@ def errors_figure(result: Result) -> Figure:
     """
     story = error_story(result)
     caption = textwrap.fill(story.caption(), 125) if story is not None else ""
-    return _panel_figure(error_panels(result), f"{result.scenario}: tracking error of E", caption)
+    return _panel_figure(error_panels(result), f"{literal(result.scenario)}: tracking error of E", caption)
 
 
 def velocities_figure(result: Result) -> Figure:
@@ -266,14 +267,14 @@ def velocities_figure(result: Result) -> Figure:
         note = "V_adr is what the kinematic law asks of the velocity loop; velocity_tracking.png shows what it achieved"
     else:
         note = "the kinematic law has no velocity or thrust limits: its start-up commands are unbounded"
-    return _panel_figure(velocity_panels(result), f"{result.scenario}: commands and free states", note)
+    return _panel_figure(velocity_panels(result), f"{literal(result.scenario)}: commands and free states", note)
 
 
 def depth_heading_figure(result: Result) -> Figure:
     """A setpoint run: depth, heading and pitch against their reference models, the setpoints marked."""
     from auvtrack.views.setpoint_panels import setpoint_panels
 
-    return _panel_figure(setpoint_panels(result), f"{result.scenario}: depth and heading autopilots")
+    return _panel_figure(setpoint_panels(result), f"{literal(result.scenario)}: depth and heading autopilots")
 
 
 FIGURES = {
