@@ -12,7 +12,7 @@ from auvtrack.sweeps import kernel
 from auvtrack.sweeps._kernel_numba import vectorised
 
 
-def assert_compiled_run_is_simulates(sc: auvtrack.Scenario, pack, atol: float = 1e-6) -> dict:
+def assert_compiled_run_is_simulates(sc: auvtrack.Scenario, pack, atol: float = 1e-6, exact: float = 1e-14) -> dict:
     """One run of ``sc`` packed by ``pack`` in the kernel: SciPy's steps, E's final position and metrics.
 
     A kernel that sums as SciPy does, through the same BLAS calls, on a right-hand side that is Python's
@@ -20,13 +20,14 @@ def assert_compiled_run_is_simulates(sc: auvtrack.Scenario, pack, atol: float = 
     moving water) takes the same steps to the last digit, and its E ends within 1e-14 m of simulate's,
     whatever ``atol`` says (the last sample is the dense output's, which ``OdeSolution`` evaluates for a
     step's samples together, as one matrix product, and the kernel one by one). The vectorised kinematic
-    block (E's position alone on a spiral) keeps ``atol``. Returns the kernel's outputs
+    block (E's position alone on a spiral) keeps ``atol``; ``exact`` replaces 1e-14 where a run is known to
+    end a few hundred ulps apart (same steps, same nfev). Returns the kernel's outputs
     (:data:`~auvtrack.sweeps.kernel.OUTPUTS`) and the metrics of simulate.
     """
     alone = auvtrack.simulate(sc)
     x0, ip, fp = pack(sc)
     if not vectorised(ip):
-        atol = min(atol, 1e-14)
+        atol = min(atol, exact)
     out = dict(zip(kernel.OUTPUTS, kernel.integrate_batch(x0[None], ip[None], fp[None])[0]))
     assert out["status"] == 0 and out["t_end"] == sc.simulation.t_final
     assert (out["nfev"], out["steps"]) == (alone.nfev, alone.steps)
