@@ -21,7 +21,8 @@ def assert_compiled_run_is_simulates(sc: auvtrack.Scenario, pack, atol: float = 
     whatever ``atol`` says (the last sample is the dense output's, which ``OdeSolution`` evaluates for a
     step's samples together, as one matrix product, and the kernel one by one). The vectorised kinematic
     block (E's position alone on a spiral) keeps ``atol``; ``exact`` replaces 1e-14 where a run is known to
-    end a few hundred ulps apart (same steps, same nfev). Returns the kernel's outputs
+    end a few hundred ulps apart (same steps, same nfev) when NumPy's and SciPy's OpenBLAS builds choose
+    different kernels. Returns the kernel's outputs
     (:data:`~auvtrack.sweeps.kernel.OUTPUTS`) and the metrics of simulate.
     """
     alone = auvtrack.simulate(sc)

@@ -140,13 +140,15 @@ def test_the_lecture_program_as_printed_is_compiled_and_takes_simulates_steps_ov
     evaluations), E and the metrics of the samples alike."""
     sc = auvtrack.load("lecture-program")
     assert kernel.supports(sc) is None
-    # Same steps and nfev always; E once ended 3.3e-13 m from simulate's (1.9005769472664538 against
-    # ...7053), in the first, cold, run of the suite from a fresh clone, and never alone or warm: the cause
-    # is not found yet (stop 32), so E is held to 1e-12 m here, not to 1e-14
+    # The kernel's sums go through SciPy's OpenBLAS (Numba's np.dot), simulate's through NumPy's: 0.3.30 and
+    # 0.3.31 here. With the same kernels (OPENBLAS_CORETYPE=Haswell, as this machine's shell sets) they agree
+    # to the last digit; left to choose (SkylakeX on this AVX-512 machine) their dot products differ in the
+    # last digit, and this run's E ends 3.3e-13 m from simulate's, the same steps and nfev. Its angle errors
+    # are about 1e-13 rad: noise of that order, so held to 1e-12 rad absolute.
     out = assert_compiled_run_is_simulates(sc, kernel.pack, exact=1e-12)
     m = out["metrics"]
     for a in ("phi", "theta", "psi"):
-        assert out[f"{a}_max"] == pytest.approx(m[f"{a}_error_rad"]["max_last_90pct"], rel=1e-12, abs=1e-15)
+        assert out[f"{a}_max"] == pytest.approx(m[f"{a}_error_rad"]["max_last_90pct"], rel=1e-12, abs=1e-12)
 
 
 def test_what_the_kernel_does_not_cover_is_named():
