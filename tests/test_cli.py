@@ -78,6 +78,9 @@ def test_lecture_program_run(tmp_path):
 @pytest.mark.parametrize("args, text", [
     (["run", "exercise9"], "unknown scenario 'exercise9'"),
     (["run", "--rtol", "-1"], "argument --rtol: must be a finite number > 0, got '-1'"),
+    # argparse took -1e-6 for an option ("expected one argument"); the value's own check names what is wrong
+    (["run", "--rtol", "-1e-6"], "argument --rtol: must be a finite number > 0, got '-1e-6'"),
+    (["run", "--atol", "-2.5E+3"], "argument --atol: must be a finite number > 0, got '-2.5E+3'"),
     (["run", "--t-final", "abc"], "argument --t-final: must be a number, got 'abc'"),
     (["run", "--t-final", "nan"], "argument --t-final: must be a finite number > 0, got 'nan'"),
     (["run", "--sample", "500"], "simulation.sample: must not exceed t_final"),

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 import tempfile
 import traceback
@@ -30,6 +31,12 @@ DEFAULT_SCENARIO = "exercise3"
 class _Parser(argparse.ArgumentParser):
     #: The parser of each command (set on the top-level parser only).
     commands: dict[str, argparse.ArgumentParser] = {}
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        # A negative number in exponent form (--rtol -1e-6) is a value, so that its own check says what is wrong
+        # with it; argparse's own pattern knows only -1 and -0.5, and took -1e-6 for an option
+        self._negative_number_matcher = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
     def error(self, message: str):  # one line, exit status 2
         self.exit(EXIT_BAD_INPUT, f"error: {message} (see '{self.prog} --help')\n")
