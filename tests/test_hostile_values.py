@@ -113,3 +113,27 @@ def test_a_normal_spread_of_minus_nought_is_a_spread_of_nought():
             assert value == 5.0
         else:
             assert value[1] == 0.0 and value[0] != -0.5
+
+
+def test_the_oceans_constructors_refuse_what_a_file_refuses():
+    """ChangingCurrent(speed_rate=1e300) built in Python was accepted and its run's sub-steps never ended; a
+    file's gauss-markov time_constant = 1e300 made check end in an internal error (a spline of non-finite rates)."""
+    from auvtrack.ocean.changes import ChangingCurrent
+    from auvtrack.ocean.gauss_markov import GaussMarkovCurrent
+
+    for kwargs, key in ((dict(speed_target=0.65, speed_rate=1e300, speed_time=0.0), "current.speed_rate"),
+                        (dict(direction_target=160.0, direction_rate=0.1, direction_time=1e300),
+                         "current.direction_time")):
+        with pytest.raises(ConfigError, match=rf"^{key}: 1e\+300 is out of range"):
+            ChangingCurrent(0.5, 150.0, **kwargs)
+    with pytest.raises(ConfigError, match=r"^current\.speed: 1e-20 is out of range"):
+        ChangingCurrent(1e-20, 150.0)
+    with pytest.raises(ConfigError, match=r"^current\.time_constant: 1e\+300 is out of range"):
+        GaussMarkovCurrent([0.1, 0.0, 0.0], 0.05, 1e300, 100.0, seed=1)
+
+
+def test_a_gauss_markov_time_constant_beyond_any_scenario_is_one_line(tmp_path):
+    path = tmp_path / "gm.toml"
+    path.write_text(SMALL.format(radius=2.0) + '[current]\nkind = "gauss-markov"\nmean = [0.1, 0.0, 0.0]\n'
+                    "sigma = 0.05\ntime_constant = 1e300\nseed = 1\n")
+    _one_line(cli("check", path), f"error: {path}: current.time_constant: 1e+300 is out of range")

@@ -33,6 +33,7 @@ import numpy as np
 
 from auvtrack.errors import ConfigError
 from auvtrack.ocean.currents import check_sea_speed
+from auvtrack.rules import check_magnitude
 
 __all__ = ["WaterField", "Sum", "Uniform", "TimeCurrent", "Vec3", "Mat3", "ZERO3", "ZERO33", "vector3", "finite"]
 
@@ -93,11 +94,16 @@ def vector3(value: Any, key: str, what: str = "m/s") -> Vec3:
         raise ConfigError(key, f"expected 3 finite numbers ({what}), got {value!r}") from None
     if v.shape != (3,) or not np.all(np.isfinite(v)):
         raise ConfigError(key, f"expected 3 finite numbers ({what}), got {value!r}")
-    return (float(v[0]), float(v[1]), float(v[2]))
+    return tuple(check_magnitude(f"{key}[{i}]", float(x)) for i, x in enumerate(v))  # type: ignore[return-value]
 
 
 def finite(value: Any, key: str, *, positive: bool = False, nonnegative: bool = False) -> float:
-    """One finite float (optionally > 0 or >= 0), or a ConfigError naming ``key``."""
+    """One finite float of a sane magnitude (optionally > 0 or >= 0), or a ConfigError naming ``key``.
+
+    The magnitude rule is the scenario reader's (:func:`auvtrack.rules.check_magnitude`), so that a constructor
+    refuses what a file does: a ``ChangingCurrent(speed_rate=1e300)`` built in Python was accepted, then its
+    sub-steps never ended.
+    """
     if isinstance(value, bool):
         raise ConfigError(key, f"expected a number, got {value!r}")
     try:
@@ -110,7 +116,7 @@ def finite(value: Any, key: str, *, positive: bool = False, nonnegative: bool = 
         raise ConfigError(key, f"must be positive, got {value!r}")
     if nonnegative and not x >= 0.0:
         raise ConfigError(key, f"must not be negative, got {value!r}")
-    return x
+    return check_magnitude(key, x)
 
 
 class Uniform:
