@@ -122,7 +122,7 @@ def test_autopilot_refuses_bad_settings(kwargs, key):
     assert err.value.key == key
     with pytest.raises(ConfigError) as err:
         DepthHeadingGains(lam=-0.1)
-    assert err.value.key == "gains.lam"
+    assert err.value.key == "controller.gains.lam"  # the file's key, as a file's gains say it
 
 
 def test_default_run_reaches_depth_and_heading_and_both_integrations_agree():

@@ -99,8 +99,8 @@ class DepthHeadingGains:
         for f in fields(self):
             value = getattr(self, f.name)
             if not (is_number(value) and math.isfinite(value) and value > 0):
-                raise ConfigError(f"gains.{f.name}", f"must be a positive number, got {value!r}")
-            object.__setattr__(self, f.name, number(value, f"gains.{f.name}", positive=True))
+                raise ConfigError(f"controller.gains.{f.name}", f"must be a positive number, got {value!r}")
+            object.__setattr__(self, f.name, number(value, f"controller.gains.{f.name}", positive=True))
 
 
 class DepthHeadingAutopilot:

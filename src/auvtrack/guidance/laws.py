@@ -209,7 +209,7 @@ class GuidanceSettings:
     look_ahead : float or None
         Look-ahead distance in both planes, m (> 0); or give ``look_ahead_h`` and/or
         ``look_ahead_v`` (not both forms). Default 20 m in each plane (MSS's
-        ``SIMremus100.m`` ALOS case).
+        ``SIMremus100.m`` ALOS case). Once built, None: the object holds the two it stands for.
     look_ahead_h, look_ahead_v : float or None
         Horizontal and vertical look-ahead distances, m, within 0.1 m and 10 km
         (:data:`auvtrack.rules.LOOK_AHEAD`).
@@ -261,6 +261,9 @@ class GuidanceSettings:
                                                          "not both")
             default = within(number("guidance.look_ahead", self.look_ahead, "metres", positive=True),
                              "guidance.look_ahead", LOOK_AHEAD)
+            # held as the two it stands for, so that dataclasses.replace of a built object (which passes every
+            # field) does not give both forms: replace(settings) raised 'not both' with nothing changed
+            object.__setattr__(self, "look_ahead", None)
         for key in ("look_ahead_h", "look_ahead_v"):
             value = getattr(self, key)
             if value is not None:

@@ -89,7 +89,10 @@ def _gives_float_tuples(reference) -> bool:
 
 
 def _gains(gain: float | Sequence[float], k: int) -> tuple[float, ...]:
-    values = np.atleast_1d(np.asarray(gain, dtype=float)).ravel()
+    try:
+        values = np.atleast_1d(np.asarray(gain, dtype=float)).ravel()
+    except (TypeError, ValueError):  # a text or a ragged list: said as the file's reader says it
+        raise ConfigError("controller.gain", f"each gain must be a finite number > 0, got {gain!r}") from None
     if values.size == 1:
         values = np.repeat(values, k)
     if values.size != k:

@@ -140,7 +140,4 @@ def read_gains(ctl: Table) -> DepthHeadingGains:
     for key in table.data:
         if key not in names:
             raise ConfigError(table.key(key), f"unknown gain (valid: {', '.join(names)})")
-    try:
-        return replace(DepthHeadingGains(), **overrides)
-    except ConfigError as exc:
-        raise ConfigError(f"controller.{exc.key}", exc.message) from None
+    return replace(DepthHeadingGains(), **overrides)  # its errors name controller.gains.NAME

@@ -1,0 +1,49 @@
+"""dataclasses.replace and constructor calls refused as a file is, naming the file's dotted key.
+
+Found by a review that replaced every field of every built-in scenario's value objects with bad values.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+
+import auvtrack
+from auvtrack.autopilots.depth_heading import DepthHeadingGains
+from auvtrack.errors import ConfigError
+
+
+@pytest.mark.parametrize("name", ["remus100-alos", "remus100-los-survey"])
+def test_guidance_settings_survive_a_replace_that_changes_nothing_or_one_look_ahead(name):
+    """replace(settings) raised 'give look_ahead, or look_ahead_h and look_ahead_v, not both' with nothing
+    changed (the built object held both forms), so every replace of a guided run's settings was refused."""
+    guidance = auvtrack.load(name).controller.guidance
+    assert dataclasses.replace(guidance) == guidance and guidance.look_ahead is None
+    wider = dataclasses.replace(guidance, look_ahead_h=2 * guidance.delta_h)
+    assert (wider.delta_h, wider.delta_v) == (2 * guidance.delta_h, guidance.delta_v)
+    with pytest.raises(ConfigError, match=r"^guidance\.look_ahead_h: must be a finite number"):
+        dataclasses.replace(guidance, look_ahead_h=float("nan"))
+
+
+def test_a_control_point_beyond_any_scenario_is_refused_by_its_key_not_an_overflow():
+    actuation = auvtrack.load("exercise3").actuation
+    for value, said in ((1e300, r"1e\+300"), (1e-20, "1e-20")):
+        with pytest.raises(ConfigError, match=rf"^vehicle\.control_point\[0\]: {said} is out of range"):
+            dataclasses.replace(actuation, control_point=(value, 0.5, 0.0))
+
+
+def test_a_gain_that_is_no_number_is_a_config_error_naming_controller_gain():
+    scenario = auvtrack.load("exercise3")
+    for gain in (("x", 10.0, 10.0), [[1.0], [2.0, 3.0]]):
+        with pytest.raises(ConfigError, match=r"^controller\.gain: each gain must be a finite number > 0"):
+            dataclasses.replace(scenario, gain=gain)
+
+
+def test_an_autopilot_gain_is_named_by_its_key_in_the_file():
+    gains = auvtrack.load("remus100-autopilot").controller.gains
+    for bad in (float("nan"), -1.0, "x"):
+        with pytest.raises(ConfigError) as err:
+            dataclasses.replace(gains, k_d=bad)
+        assert err.value.key == "controller.gains.k_d"
+    assert dataclasses.replace(gains) == gains == DepthHeadingGains()
