@@ -47,3 +47,22 @@ def test_an_autopilot_gain_is_named_by_its_key_in_the_file():
             dataclasses.replace(gains, k_d=bad)
         assert err.value.key == "controller.gains.k_d"
     assert dataclasses.replace(gains) == gains == DepthHeadingGains()
+
+
+def test_guidance_numbers_keep_the_readers_magnitude_rule(tmp_path):
+    """kappa = 1e300 ran an ILOS survey to 'ok' with the rudder at its stop; a waypoint at 1e300 m was valid to
+    check, then overflowed in the leg lengths."""
+    from auvtrack.scenario.reader import builtin_text
+    from clitools import cli
+
+    guidance = auvtrack.load("remus100-alos").controller.guidance
+    for key in ("kappa", "gamma_h", "gamma_v"):
+        with pytest.raises(ConfigError, match=rf"^guidance\.{key}: 1e\+300 is out of range"):
+            dataclasses.replace(guidance, **{key: 1e300})
+    text = builtin_text("remus100-alos")
+    assert "[-20.0, 200.0, 10.0]" in text
+    path = tmp_path / "far.toml"
+    path.write_text(text.replace("[-20.0, 200.0, 10.0]", "[-20.0, 1e300, 10.0]"))
+    done = cli("check", path)
+    assert done.returncode == 2 and done.stderr.strip() == (
+        f"error: {path}: guidance.waypoints[1][1]: 1e+300 is out of range (0, or 1e-15 <= |x| <= 1e9)"), done.stderr

@@ -6,10 +6,12 @@ import math
 import numbers
 
 from auvtrack.errors import ConfigError
+from auvtrack.rules import check_magnitude
 
 
 def number(key: str, value: object, unit: str, *, positive: bool = False, nonnegative: bool = False) -> float:
-    """``value`` as a finite float, or a ConfigError naming ``key``.
+    """``value`` as a finite float of a sane magnitude (:func:`auvtrack.rules.check_magnitude`), or a ConfigError
+    naming ``key``.
 
     Parameters
     ----------
@@ -31,4 +33,4 @@ def number(key: str, value: object, unit: str, *, positive: bool = False, nonneg
         raise ConfigError(key, f"must be > 0 ({unit}), not {v:g}")
     if nonnegative and v < 0.0:
         raise ConfigError(key, f"must be >= 0 ({unit}), not {v:g}")
-    return v
+    return check_magnitude(key, v)  # every number of a scenario (kappa = 1e300 ran, a waypoint at 1e300 overflowed)
