@@ -66,3 +66,18 @@ def test_guidance_numbers_keep_the_readers_magnitude_rule(tmp_path):
     done = cli("check", path)
     assert done.returncode == 2 and done.stderr.strip() == (
         f"error: {path}: guidance.waypoints[1][1]: 1e+300 is out of range (0, or 1e-15 <= |x| <= 1e9)"), done.stderr
+
+
+def test_a_vehicle_model_refuses_what_a_file_refuses_by_the_entry():
+    """VehicleModel(linear_damping=[0, 1e300, ...]) was accepted (its run then failed on a non-finite rate),
+    r_g = [1e300, 0, 0] raised OverflowError, a text or a ragged inertia NumPy's ValueError."""
+    from auvtrack.vehicles.model import VehicleModel
+
+    base = dict(mass=30.0, inertia=[1.0, 1.0, 1.0])
+    for kwargs, said in ((dict(linear_damping=[0, 1e300, 0, 0, 0, 0]), r"linear_damping\[1\]: 1e\+300 is out of range"),
+                         (dict(r_g=[1e300, 0, 0]), r"r_g\[0\]: 1e\+300 is out of range"),
+                         (dict(r_b=[1e-20, 0, 0]), r"r_b\[0\]: 1e-20 is out of range"),
+                         (dict(r_g=["x", 0, 0]), r"r_g: expected numbers"),
+                         (dict(inertia=[[1, 0], [0, 1, 2]]), r"inertia: expected numbers")):
+        with pytest.raises(ConfigError, match=rf"^{said}"):
+            VehicleModel(**(base | kwargs))
