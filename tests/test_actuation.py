@@ -41,7 +41,11 @@ def test_sh_and_shu_are_s_sliced_by_the_masks(case):
     assert a.verdict().startswith("realizable")
 
 
-@given(masks, masks, st.tuples(*[st.floats(-2, 2, allow_nan=False)] * 3))
+#: a coordinate of E a scenario may give: 0, or 1e-15 <= |x| (the reader's and the constructor's magnitude rule)
+COORDINATE = st.one_of(st.just(0.0), st.floats(-2, 2, allow_nan=False).filter(lambda v: abs(v) >= 1e-15))
+
+
+@given(masks, masks, st.tuples(*[COORDINATE] * 3))
 def test_refused_exactly_when_counts_differ_or_sh_is_singular(ha, he, r_e):
     """Independent truth: the rank of S sliced by the masks, computed here."""
     s = point_velocity_matrix(r_e)
