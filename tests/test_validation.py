@@ -61,9 +61,11 @@ EX3 = auvtrack.load("exercise3")
 
 
 @pytest.mark.parametrize("changes, key, text", [
-    ({"initial_pose": (0, 0, 0, 0, 1.6, 0)}, "initial_pose[4]", "89.9 deg"),
-    ({"initial_pose": (0, 0, 0, 0, 0)}, "initial_pose", "6 finite numbers"),
-    ({"initial_pose": (0, 0, nan, 0, 0, 0)}, "initial_pose", "6 finite numbers"),
+    # the pose's entries named by their keys in a file (initial_pose[4] was named, not initial.attitude[1])
+    ({"initial_pose": (0, 0, 0, 0, 1.6, 0)}, "initial.attitude[1]", "89.9 deg"),
+    ({"initial_pose": (0, 0, 0, 0, 0)}, "initial", "6 finite numbers"),
+    ({"initial_pose": (0, 0, nan, 0, 0, 0)}, "initial.position", "3 finite numbers"),
+    ({"initial_pose": (0, 0, 0, 0, 0, 1e300)}, "initial.attitude[2]", "out of range"),
     ({"gain": (1.0, 2.0)}, "controller.gain", "expected one number or 3"),
     ({"gain": (1.0, -2.0, 3.0)}, "controller.gain", "> 0"),
     ({"simulation": "fast"}, "simulation", "SimulationSettings"),

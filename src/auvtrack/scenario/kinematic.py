@@ -49,7 +49,6 @@ from auvtrack.simulation.loop import ClosedLoop
 __all__ = ["Scenario", "from_document"]
 
 #: Arguments of Scenario that a file writes under another key.
-_FILE_KEYS = {"initial_pose[4]": "initial.attitude[1]", "initial_pose": "initial"}
 
 
 def _sized(value, n: int) -> bool:
@@ -116,12 +115,14 @@ class Scenario:
                 raise ConfigError(name, f"expected {what}, got {type(value).__name__}")
         self.actuation.check()
         object.__setattr__(self, "gain", _gains(self.gain, len(self.actuation.controlled)))
-        pose = vector(self.initial_pose, 6, "initial_pose") if _sized(self.initial_pose, 6) else None
-        if pose is None:
-            raise ConfigError("initial_pose", f"expected 6 finite numbers (x, y, z m; phi, theta, psi rad), got "
+        if not _sized(self.initial_pose, 6):
+            raise ConfigError("initial", f"expected 6 finite numbers (x, y, z m; phi, theta, psi rad), got "
                               f"{self.initial_pose!r}")
+        # each entry named by its key in a file, whether the pose came from one, a constructor or replace
+        pose = (vector(self.initial_pose[:3], 3, "initial.position")
+                + vector(self.initial_pose[3:], 3, "initial.attitude"))
         if abs(pose[4]) >= math.radians(89.9) and self.simulation.attitude == "euler":
-            raise ConfigError("initial_pose[4]", f"theta must be within +-89.9 deg (J2 is singular at +-90 deg), "
+            raise ConfigError("initial.attitude[1]", f"theta must be within +-89.9 deg (J2 is singular at +-90 deg), "
                               f"got {math.degrees(pose[4]):.4g} deg; simulation.attitude = \"quaternion\" has no "
                               "such limit")
         object.__setattr__(self, "initial_pose", pose)
@@ -333,27 +334,22 @@ def from_document(document: dict, name: str = "scenario") -> Scenario:
 
     simulation = read_simulation(top.table("simulation"), SimulationSettings())
 
-    try:
-        scenario = Scenario(
-            name=name,
-            description=description,
-            actuation=actuation,
-            gain=tuple(float(g) for g in gains),
-            reference=reference,
-            current=current,
-            initial_pose=pose,
-            simulation=simulation,
-            as_printed=as_printed,
-            document=document,
-            thrusters=thrust,
-            dynamics=dynamics,
-            water=water,
-            navigation=Navigation.from_document(document),
-        )
-    except ConfigError as exc:
-        if exc.key not in _FILE_KEYS:
-            raise
-        raise type(exc)(_FILE_KEYS[exc.key], exc.message) from None
+    scenario = Scenario(
+        name=name,
+        description=description,
+        actuation=actuation,
+        gain=tuple(float(g) for g in gains),
+        reference=reference,
+        current=current,
+        initial_pose=pose,
+        simulation=simulation,
+        as_printed=as_printed,
+        document=document,
+        thrusters=thrust,
+        dynamics=dynamics,
+        water=water,
+        navigation=Navigation.from_document(document),
+    )
     if dynamics is not None:
         scenario.closed_loop()  # checks K_v counts and that the thrusters can steer the actuated velocities
     return scenario
