@@ -137,3 +137,23 @@ def test_a_gauss_markov_time_constant_beyond_any_scenario_is_one_line(tmp_path):
     path.write_text(SMALL.format(radius=2.0) + '[current]\nkind = "gauss-markov"\nmean = [0.1, 0.0, 0.0]\n'
                     "sigma = 0.05\ntime_constant = 1e300\nseed = 1\n")
     _one_line(cli("check", path), f"error: {path}: current.time_constant: 1e+300 is out of range")
+
+
+def test_an_integer_of_more_digits_than_python_converts_is_malformed_toml_not_an_internal_error(tmp_path):
+    """tomllib raised Python's ValueError for over 4300 digits ('Exceeds the limit'), not TOMLDecodeError."""
+    path = tmp_path / "huge.toml"
+    path.write_text(SMALL.format(radius="1" + "0" * 5000))
+    _one_line(cli("check", path), f"error: {path}: malformed TOML: Exceeds the limit (4300 digits)")
+
+
+def test_plain_values_walks_a_deep_document_and_names_the_first_value_at_fault():
+    deep: list = []
+    inner = deep
+    for _ in range(5000):  # deeper than Python's recursion limit
+        inner.append([])
+        inner = inner[0]
+    assert plain_values(deep) is deep
+    with pytest.raises(ConfigError, match=r"^a\[1\]: an integer of 401 digits"):
+        plain_values({"a": [1, BIG, "\ud800"], "b": BIG})
+    with pytest.raises(ConfigError, match=r"^x: an integer of about 6001 digits"):
+        plain_values({"x": 10**6000})

@@ -146,38 +146,53 @@ def velocity6(value: Any, key: str) -> tuple[float, ...]:
     return nu
 
 
-def plain_values(document: Any, key: str = "") -> Any:
+def plain_values(document: Any) -> Any:
     """``document`` (a parsed TOML or JSON value) if every number in it is a float's and every text is text.
 
     TOML and JSON allow integers of any length: 10**400 is no float (``float()`` raised OverflowError, which
     ended in an internal error); JSON allows lone surrogates (``"\\ud800"``), which are no text
-    (writing them raised UnicodeEncodeError).
+    (writing them raised UnicodeEncodeError). Walked with a stack, so a deeply nested document the parser
+    accepted is no RecursionError here.
 
     Raises
     ------
     ConfigError
         Naming the full dotted key (``sweep.vary."controller.gain"[1]``) and what is wrong.
     """
-    if isinstance(document, dict):
-        for name, value in document.items():
-            part = f'"{name}"' if "." in name or not name else name
-            plain_values(value, f"{key}.{part}" if key else part)
-    elif isinstance(document, list):
-        for i, value in enumerate(document):
-            plain_values(value, f"{key}[{i}]")
-    elif isinstance(document, int) and not isinstance(document, bool):
-        try:
-            float(document)
-        except OverflowError:
-            raise ConfigError(key, f"an integer of {len(str(abs(document)))} digits is beyond any number this "
-                                   "tool computes with (a float: at most 1.8e308)") from None
-    elif isinstance(document, str):
-        try:
-            document.encode("utf-8")
-        except UnicodeEncodeError as exc:
-            raise ConfigError(key, f"not text: a lone surrogate {document[exc.start]!a} at character "
-                                   f"{exc.start}") from None
+    stack: list[tuple[str, Any]] = [("", document)]
+    while stack:
+        key, value = stack.pop()
+        if isinstance(value, dict):
+            # reversed onto the stack, so that the first value at fault in the document's order is the one named
+            stack.extend(reversed([(f"{key}.{_part(name)}" if key else _part(name), v) for name, v in value.items()]))
+        elif isinstance(value, list):
+            stack.extend(reversed([(f"{key}[{i}]", v) for i, v in enumerate(value)]))
+        elif isinstance(value, int) and not isinstance(value, bool):
+            try:
+                float(value)
+            except OverflowError:
+                raise ConfigError(key, f"an integer of {_digits(value)} digits is beyond any number this tool "
+                                       "computes with (a float: at most 1.8e308)") from None
+        elif isinstance(value, str):
+            try:
+                value.encode("utf-8")
+            except UnicodeEncodeError as exc:
+                raise ConfigError(key, f"not text: a lone surrogate {value[exc.start]!a} at character "
+                                       f"{exc.start}") from None
     return document
+
+
+def _digits(n: int) -> str:
+    """How many decimal digits ``n`` has (about, beyond the 4300 digits Python converts to text)."""
+    try:
+        return str(len(str(abs(n))))
+    except ValueError:
+        return f"about {int(n.bit_length() * math.log10(2)) + 1}"
+
+
+def _part(name: str) -> str:
+    """A table's key as one part of a dotted key: quoted where it holds a dot or is empty."""
+    return f'"{name}"' if "." in name or not name else name
 
 
 def is_number(value: Any) -> bool:

@@ -46,8 +46,11 @@ def parse_toml(text: str) -> dict:
         if len(_KEY_DOT.findall(row)) >= MAX_KEY_PARTS:  # a dot between key characters, not in a number
             raise ConfigError("", f"malformed TOML: line {lineno}: a key of more than {MAX_KEY_PARTS} dotted parts")
     try:
-        return plain_values(tomllib.loads(text))
+        document = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError("", f"malformed TOML: {exc}") from None
+    except ValueError as exc:  # Python's own limit on converting digits: an integer of over 4300 was an internal error
+        raise ConfigError("", f"malformed TOML: {str(exc).split(';')[0]}") from None
     except RecursionError:
         raise ConfigError("", "malformed TOML: nested too deeply") from None
+    return plain_values(document)

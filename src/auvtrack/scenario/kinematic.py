@@ -48,9 +48,6 @@ from auvtrack.simulation.loop import ClosedLoop
 
 __all__ = ["Scenario", "from_document"]
 
-#: Arguments of Scenario that a file writes under another key.
-
-
 def _sized(value, n: int) -> bool:
     return hasattr(value, "__len__") and not isinstance(value, (str, bytes)) and len(value) == n
 
