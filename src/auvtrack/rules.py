@@ -17,7 +17,8 @@ import numpy as np
 
 from auvtrack.errors import ConfigError
 
-__all__ = ["plain_values", "is_number", "number", "vector", "finite_floats", "check_magnitude", "check_dissipative",
+__all__ = ["plain_values", "is_number", "number", "vector", "finite_floats", "check_magnitude", "check_magnitudes",
+           "check_dissipative",
            "check_dissipative_quadratic", "MAX_MAGNITUDE", "MIN_MAGNITUDE", "Bound", "within", "within_norm",
            "MASS", "GYRATION", "OFFSET", "GRAVITY", "DENSITY", "BUOYANCY_RATIO", "GAIN", "MODEL_FACTOR",
            "T_FINAL", "RTOL", "ATOL", "SPEED", "TURN_RATE", "LOOK_AHEAD", "SWITCH_RADIUS", "THRUST", "SHORTEST_LAG",
@@ -39,6 +40,20 @@ def check_magnitude(key: str, v: float) -> float:
     if abs(v) > MAX_MAGNITUDE or (v != 0 and abs(v) < MIN_MAGNITUDE):
         raise ConfigError(key, f"{v:g} is out of range (0, or 1e-15 <= |x| <= 1e9)")
     return v
+
+
+def check_magnitudes(key: str, values: Any) -> np.ndarray:
+    """:func:`check_magnitude` on every finite entry of ``values`` (an array of any shape, as floats), each named
+    ``key[i]`` or ``key[i][j]``; returns the array. Non-finite entries are left to the caller's own message;
+    what is no array of numbers (a text, a ragged list) is a ConfigError naming ``key``."""
+    try:
+        array = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise ConfigError(key, f"expected numbers, got {values!r}") from None
+    for index, v in np.ndenumerate(array):
+        if math.isfinite(v):
+            check_magnitude(key + "".join(f"[{i}]" for i in index), float(v))
+    return array
 
 
 @dataclass(frozen=True)

@@ -40,7 +40,7 @@ from numpy.typing import NDArray
 
 from auvtrack.errors import ConfigError
 from auvtrack.guidance._checks import number
-from auvtrack.rules import SWITCH_RADIUS, check_magnitude, within
+from auvtrack.rules import SWITCH_RADIUS, check_magnitudes, within
 
 __all__ = ["SWITCHING_RULES", "Waypoints", "path_angles", "leg_errors", "leg_errors_array", "advance_leg"]
 
@@ -233,8 +233,7 @@ class Waypoints:
         if not np.all(np.isfinite(pts)):
             row = int(np.nonzero(~np.all(np.isfinite(pts), axis=1))[0][0])
             raise ConfigError("guidance.waypoints", f"waypoint {row} is not finite: {pts[row].tolist()}")
-        for (row, col), value in np.ndenumerate(pts):  # the reader's rule: a waypoint at 1e300 m overflowed
-            check_magnitude(f"guidance.waypoints[{row}][{col}]", float(value))
+        check_magnitudes("guidance.waypoints", pts)  # the reader's rule: a waypoint at 1e300 m overflowed
         length, length_h = _leg_lengths(pts)
         for k in range(len(length)):
             if length[k] == 0.0:

@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from auvtrack.errors import ConfigError, NotRealizableError
 from auvtrack.kinematics.rotations import point_velocity_matrix
-from auvtrack.rules import OFFSET, check_magnitude, is_number, within_norm
+from auvtrack.rules import OFFSET, check_magnitudes, is_number, within_norm
 
 __all__ = ["VELOCITY_NAMES", "OUTPUT_NAMES", "Actuation", "parse_mask"]
 
@@ -118,8 +118,7 @@ class Actuation:
             r = np.array([np.nan])
         if r.shape != (3,) or not np.all(np.isfinite(r)):
             raise ConfigError("vehicle.control_point", f"expected 3 finite numbers, got {self.control_point!r}")
-        for i, c in enumerate(r.tolist()):  # the reader's rule (1e300 overflowed the norm below)
-            check_magnitude(f"vehicle.control_point[{i}]", c)
+        check_magnitudes("vehicle.control_point", r)  # the reader's rule (1e300 overflowed the norm below)
         within_norm(r.tolist(), "vehicle.control_point", OFFSET)  # E: a point of the vehicle (eq. 37's r_E)
         object.__setattr__(self, "control_point", tuple(float(c) for c in r))
         object.__setattr__(self, "ha", _flags(self.ha, "vehicle.actuated", VELOCITY_NAMES))

@@ -33,7 +33,7 @@ import numpy as np
 
 from auvtrack.errors import ConfigError
 from auvtrack.ocean.currents import check_sea_speed
-from auvtrack.rules import check_magnitude
+from auvtrack.rules import check_magnitude, check_magnitudes
 
 __all__ = ["WaterField", "Sum", "Uniform", "TimeCurrent", "Vec3", "Mat3", "ZERO3", "ZERO33", "vector3", "finite"]
 
@@ -94,7 +94,8 @@ def vector3(value: Any, key: str, what: str = "m/s") -> Vec3:
         raise ConfigError(key, f"expected 3 finite numbers ({what}), got {value!r}") from None
     if v.shape != (3,) or not np.all(np.isfinite(v)):
         raise ConfigError(key, f"expected 3 finite numbers ({what}), got {value!r}")
-    return tuple(check_magnitude(f"{key}[{i}]", float(x)) for i, x in enumerate(v))  # type: ignore[return-value]
+    check_magnitudes(key, v)
+    return (float(v[0]), float(v[1]), float(v[2]))
 
 
 def finite(value: Any, key: str, *, positive: bool = False, nonnegative: bool = False) -> float:

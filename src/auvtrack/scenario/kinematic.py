@@ -48,6 +48,7 @@ from auvtrack.simulation.loop import ClosedLoop
 
 __all__ = ["Scenario", "from_document"]
 
+
 def _sized(value, n: int) -> bool:
     return hasattr(value, "__len__") and not isinstance(value, (str, bytes)) and len(value) == n
 

@@ -42,32 +42,26 @@ from numpy.typing import ArrayLike, NDArray
 from auvtrack.errors import ConfigError
 from auvtrack.kinematics.products import body_current_rate, rotate_back
 from auvtrack.kinematics.rotations import j1_entries
-from auvtrack.rules import DENSITY, GRAVITY, GYRATION, MASS, OFFSET, check_magnitude, finite_floats, within, within_norm
+from auvtrack.rules import (
+    DENSITY,
+    GRAVITY,
+    GYRATION,
+    MASS,
+    OFFSET,
+    check_magnitudes,
+    finite_floats,
+    within,
+    within_norm,
+)
 from auvtrack.vehicles import forces
 from auvtrack.vehicles.rigid_body import coriolis_from_mass, restoring_forces, rigid_body_mass
 
 __all__ = ["VehicleModel"]
 
 
-def _floats(value, name: str) -> NDArray:
-    """``value`` as a float array whose entries keep the reader's magnitude rule, or a ConfigError naming ``name``.
-
-    A text or a ragged list raised NumPy's ValueError, and 1e300 overflowed later (the model's constructor
-    accepted what a file refuses).
-    """
-    try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ConfigError(name, f"expected numbers, got {value!r}") from None
-    for index, x in np.ndenumerate(a):
-        if math.isfinite(x):
-            check_magnitude(name + "".join(f"[{i}]" for i in index), float(x))
-    return a
-
-
 def _matrix6(value, name: str, *, nonnegative_diagonal: bool = True) -> NDArray:
     """A 6x6 matrix from a 6-vector (diagonal) or a 6x6 array; finite."""
-    a = _floats(value, name)
+    a = check_magnitudes(name, value)
     if a.shape == (6,):
         a = np.diag(a)
     if a.shape != (6, 6):
@@ -80,7 +74,7 @@ def _matrix6(value, name: str, *, nonnegative_diagonal: bool = True) -> NDArray:
 
 
 def _vector3(value, name: str) -> NDArray:
-    a = _floats(value, name)
+    a = check_magnitudes(name, value)
     if a.shape != (3,) or not np.all(np.isfinite(a)):
         raise ConfigError(name, f"expected 3 finite numbers, got {value!r}")
     within_norm(a.tolist(), name, OFFSET)  # r_g, r_b: points of this vehicle, not kilometres away
@@ -178,7 +172,7 @@ class VehicleModel:
         self.mass = within(_positive(mass, "mass"), "mass", MASS)
         self.gravity = within(_positive(gravity, "gravity"), "gravity", GRAVITY)
         self.rho = within(_positive(rho, "rho"), "rho", DENSITY)
-        inertia = _floats(inertia, "inertia")
+        inertia = check_magnitudes("inertia", inertia)
         if inertia.shape == (3,):
             inertia = np.diag(inertia)
         if inertia.shape != (3, 3) or not np.all(np.isfinite(inertia)):
