@@ -40,16 +40,98 @@ from numpy.typing import ArrayLike, NDArray
 
 from auvtrack.errors import ConfigError
 from auvtrack.rules import is_number, number
+from auvtrack.simulation.compiled import statement
 
-__all__ = ["DepthHeadingGains", "DepthHeadingAutopilot", "ssa"]
+__all__ = ["DepthHeadingGains", "DepthHeadingAutopilot", "ssa", "law", "rates", "jerk", "wanted_pitch", "SIZE"]
 
 #: Order of the controller's states.
 STATE_NAMES = ("z_d", "z_int", "theta_int", "psi_int", "psi_d", "r_d", "a_d")
+
+#: The packed autopilot (:attr:`DepthHeadingAutopilot.packed`), as the statements below read it from P[o:]:
+#: the setpoints (depth m, heading rad, propeller rpm), then the gains in :class:`DepthHeadingGains`' order.
+DEPTH, HEADING, RPM = 0, 1, 2
+(WN_DEPTH, KP_Z, T_Z, KP_THETA, KD_THETA, KI_THETA, K_W, WN_HEADING, ZETA_HEADING, R_MAX, LAM, PHI_B, K_D,
+ K_SIGMA, K_NOMOTO, T_NOMOTO) = range(3, 19)
+SIZE = 19
 
 
 def ssa(angle: float) -> float:
     """Smallest signed angle, in [-pi, pi)."""
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+_ssa = statement(ssa)
+
+
+def wanted_pitch(P, o, z, z_d, z_int):
+    """The pitch the PI depth loop asks of the pitch loop, ``theta_d = Kp_z ((z - z_d) + z_int / T_z)`` (rad).
+
+    Floats (compiled, in :func:`law`), or arrays of samples (the outputs, :meth:`DepthHeadingAutopilot.references`).
+    """
+    return P[o + KP_Z] * ((z - z_d) + z_int / P[o + T_Z])
+
+
+_wanted_pitch = statement(wanted_pitch)
+
+
+@statement
+def law(P, o, z, theta, psi, w, q, r, z_d, z_int, theta_int, psi_int, psi_d, r_d, a_d, pitched, theta_c, q_c):
+    """The autopilots' outputs at the controller's states, and the errors those states integrate.
+
+    Parameters
+    ----------
+    P : array of float
+        The packed autopilot at ``P[o:o + SIZE]`` (:attr:`DepthHeadingAutopilot.packed`).
+    z, theta, psi : float
+        Depth (m, NED), pitch and heading (rad) of O.
+    w, q, r : float
+        Heave velocity (m/s, body axes over ground), pitch and yaw rates (rad/s).
+    z_d, ..., a_d : float
+        The seven states (:data:`STATE_NAMES`).
+    pitched : bool
+        ``(theta_c, q_c)`` (rad, rad/s) replaces the depth loop's wanted pitch and its zero rate: a 3-D
+        guidance law steering the pitch loop directly (MSS ``SIMremus100.m``, ALOS 3-D).
+
+    Returns
+    -------
+    tuple of float
+        ``(delta_r, delta_s, z - z_d, e_theta, e_psi)``: rudder and stern-plane commands (rad, unclipped), and
+        the depth, pitch and heading errors (m, rad, rad).
+    """
+    if pitched:
+        theta_d, q_d = theta_c, q_c
+    else:
+        theta_d, q_d = _wanted_pitch(P, o, z, z_d, z_int), 0.0
+    lam = P[o + LAM]
+    e_theta = _ssa(theta - theta_d)
+    delta_s = -P[o + KP_THETA] * e_theta - P[o + KD_THETA] * (q - q_d) - P[o + KI_THETA] * theta_int - P[o + K_W] * w
+    e_psi, e_r = _ssa(psi - psi_d), r - r_d
+    r_r_dot = a_d - 2.0 * lam * e_r - lam * lam * e_psi
+    r_r = r_d - 2.0 * lam * e_psi - lam * lam * psi_int
+    sigma = e_r + 2.0 * lam * e_psi + lam * lam * psi_int
+    switch = min(1.0, max(-1.0, sigma / P[o + PHI_B]))
+    delta_r = (P[o + T_NOMOTO] * r_r_dot + r_r - P[o + K_D] * sigma - P[o + K_SIGMA] * switch) / P[o + K_NOMOTO]
+    return delta_r, -delta_s, z - z_d, e_theta, e_psi
+
+
+@statement
+def jerk(P, o, psi_d, r_d, a_d):
+    """The third-order heading reference model's jerk, rad/s^3:
+    ``wn^3 (psi_ref - psi_d) - (2 zeta + 1) wn^2 r_d - (2 zeta + 1) wn a_d``."""
+    wn, zeta = P[o + WN_HEADING], P[o + ZETA_HEADING]
+    return wn * wn * wn * (P[o + HEADING] - psi_d) - (2 * zeta + 1) * wn * wn * r_d - (2 * zeta + 1) * wn * a_d
+
+
+@statement
+def rates(P, o, z_d, psi_d, r_d, a_d, e_z, e_theta, e_psi):
+    """The rates of the continuous controller's seven states (:data:`STATE_NAMES`), from :func:`law`'s errors.
+
+    The reference yaw rate ``r_d`` stops at ``+-r_max``: its rate is zero while at the limit and pushed outwards.
+    """
+    r_max = P[o + R_MAX]
+    at_limit = (r_d >= r_max and a_d > 0.0) or (r_d <= -r_max and a_d < 0.0)
+    return (P[o + WN_DEPTH] * (P[o + DEPTH] - z_d), e_z, e_theta, e_psi, r_d, 0.0 if at_limit else a_d,
+            jerk(P, o, psi_d, r_d, a_d))
 
 
 @dataclass(frozen=True)
@@ -144,45 +226,35 @@ class DepthHeadingAutopilot:
         self.depth, self.heading = float(depth), number(heading, "heading")
         self.rpm, self.sample_time = float(rpm), float(sample_time)
         self.gains = gains or DepthHeadingGains()
+        #: The setpoints and gains as the statements read them (:data:`SIZE`: depth, heading, rpm, the gains).
+        self.packed = np.array([self.depth, self.heading, self.rpm, *(getattr(self.gains, f.name)
+                                                                      for f in fields(self.gains))])
         self.reset()
 
     # ------------------------------------------------------------------ the law
     def _law(self, eta, nu, s, pitch: tuple[float, float] | None = None) -> tuple[float, float, float, float, float]:
-        """Outputs and the errors the states integrate, from the present states s.
+        """:func:`law` at the pose ``eta`` (6), velocity ``nu`` (6) and the present states s (7).
 
-        ``pitch = (theta_d, q_d)`` (rad, rad/s) replaces the depth loop's wanted pitch (and its zero rate) by
-        a commanded one: a 3-D guidance law steering the pitch loop directly (MSS ``SIMremus100.m``, ALOS 3-D).
+        ``pitch = (theta_d, q_d)`` (rad, rad/s) replaces the depth loop's wanted pitch (and its zero rate).
         """
-        g = self.gains
-        z, theta, psi = eta[2], eta[4], eta[5]
-        w, q, r = nu[2], nu[4], nu[5]
-        z_d, z_int, theta_int, psi_int, psi_d, r_d, a_d = s
-        theta_d, q_d = (g.kp_z * ((z - z_d) + z_int / g.t_z), 0.0) if pitch is None else pitch
-        e_theta = ssa(theta - theta_d)
-        delta_s = -g.kp_theta * e_theta - g.kd_theta * (q - q_d) - g.ki_theta * theta_int - g.k_w * w
-        e_psi, e_r = ssa(psi - psi_d), r - r_d
-        r_r_dot = a_d - 2.0 * g.lam * e_r - g.lam**2 * e_psi
-        r_r = r_d - 2.0 * g.lam * e_psi - g.lam**2 * psi_int
-        sigma = e_r + 2.0 * g.lam * e_psi + g.lam**2 * psi_int
-        switch = min(1.0, max(-1.0, sigma / g.phi_b))
-        delta_r = (g.t_nomoto * r_r_dot + r_r - g.k_d * sigma - g.k_sigma * switch) / g.k_nomoto
-        return delta_r, -delta_s, z - z_d, e_theta, e_psi
+        theta_c, q_c = (0.0, 0.0) if pitch is None else pitch
+        return law(self.packed, 0, float(eta[2]), float(eta[4]), float(eta[5]), float(nu[2]), float(nu[4]),
+                   float(nu[5]), float(s[0]), float(s[1]), float(s[2]), float(s[3]), float(s[4]), float(s[5]),
+                   float(s[6]), pitch is not None, float(theta_c), float(q_c))
 
     def references(self, eta: ArrayLike, state: ArrayLike) -> tuple:
         """What the loops track at the states ``state``: ``(z_d, theta_d, psi_d)``.
 
         ``z_d`` (m, NED) and ``psi_d`` (rad) are the reference models' outputs;
         ``theta_d`` (rad) is the pitch the PI depth loop asks of the pitch loop
-        at the pose ``eta``. ``eta`` (6, ...) and ``state`` (7, ...) may hold
+        at the pose ``eta`` (:func:`wanted_pitch`). ``eta`` (6, ...) and ``state`` (7, ...) may hold
         many samples along their last axis; the results then are arrays (...).
         """
-        g, e, s = self.gains, np.asarray(eta, dtype=float), np.asarray(state, dtype=float)
-        return s[0], g.kp_z * ((e[2] - s[0]) + s[1] / g.t_z), s[4]
+        e, s = np.asarray(eta, dtype=float), np.asarray(state, dtype=float)
+        return s[0], wanted_pitch(self.packed, 0, e[2], s[0], s[1]), s[4]
 
     def _jerk(self, s) -> float:
-        g = self.gains
-        wn, zeta = g.wn_heading, g.zeta_heading
-        return wn**3 * (self.heading - s[4]) - (2 * zeta + 1) * wn**2 * s[5] - (2 * zeta + 1) * wn * s[6]
+        return jerk(self.packed, 0, float(s[4]), float(s[5]), float(s[6]))
 
     # ------------------------------------------------------------------ discrete
     def reset(self) -> None:
@@ -288,11 +360,7 @@ class DepthHeadingAutopilot:
         rates : ndarray, shape (7,)
             Time derivatives of the states.
         """
-        g = self.gains
         s = np.asarray(state, dtype=float)
         delta_r, delta_s, e_z, e_theta, e_psi = self._law(eta, nu, s)
-        r_d, a_d = s[5], s[6]
-        at_limit = (r_d >= g.r_max and a_d > 0.0) or (r_d <= -g.r_max and a_d < 0.0)
-        rates = np.array([g.wn_depth * (self.depth - s[0]), e_z, e_theta, e_psi, r_d,
-                          0.0 if at_limit else a_d, self._jerk(s)])
-        return np.array([delta_r, delta_s, self.rpm]), rates
+        made = rates(self.packed, 0, float(s[0]), float(s[4]), float(s[5]), float(s[6]), e_z, e_theta, e_psi)
+        return np.array([delta_r, delta_s, self.rpm]), np.array(made)

@@ -9,7 +9,7 @@ did, no longer invalidates anything since Numba hashes the content.)
 
 :func:`freshen` keeps one digest of every file in :data:`SOURCES` beside each cache folder they use;
 when the digest differs, it removes the cache files of all of them there, so everything compiled
-from them is compiled again (about 50 s for all three sweep kernels). It runs once per process, before
+from them is compiled again (about a minute for all four sweep kernels). It runs once per process, before
 the first statement is made.
 """
 
@@ -37,7 +37,7 @@ SOURCES = (
     "sweeps/_exact_numba.py", "sweeps/_start_numba.py", "sweeps/_blas_numba.py",
     "sweeps/_integrator_numba.py", "sweeps/_kinds_numba.py",
     "ocean/_ppoly.py", "ocean/changes.py", "ocean/waves.py", "ocean/packed.py",
-    "ocean/at_vehicle.py", "sweeps/_water_numba.py",
+    "ocean/at_vehicle.py", "sweeps/_water_numba.py", "autopilots/depth_heading.py", "sweeps/_autopilot_numba.py",
 )
 DIGEST_FILE = "auvtrack-compiled.sha256"
 _done = False

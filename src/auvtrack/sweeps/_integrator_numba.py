@@ -317,8 +317,12 @@ def integrate_block(block, run, hold, sample, x0, ip, fp, rkA, rkB, rkC, rkE, rk
 
 
 
-def integrate_batch(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD, pitch_limit, out):
+def integrate_batch(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, dD, pitch_limit, out, record=None):
     """:func:`integrate_block` for each block of BLOCK runs (rows) of the batch, one after the other.
+
+    ``record`` (n, samples, columns), C-ordered: where a kind whose metrics are made from its samples after the
+    run writes them (the autopilot kind, :func:`._autopilot_numba.autopilot_sample`); the errors of the first
+    10 % of the samples go to a work array of their own otherwise.
 
     Plain Python: the loop over blocks and their work arrays cost microseconds against a block's
     milliseconds, and a compiled caller would have Numba optimise and emit the whole integrator again.
@@ -337,5 +341,6 @@ def integrate_batch(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, d
                         np.empty((nx, nb)), np.empty((nx, 4, nb)), np.empty((7, nx, nb)), np.zeros((8, nb)),
                         np.zeros((8, nb), np.int64), np.empty((nb, W_SIZE)), np.empty((nb, 16)), np.empty(nx),
                         np.empty((1, nx)), np.empty(nx), np.zeros((fp.shape[1] + 13) * BLOCK),
-                        np.full((nb, first, 4), np.nan), np.zeros((min(nb, runs), 16, nx)),
+                        np.full((nb, first, 4), np.nan) if record is None else record[lo:hi],
+                        np.zeros((min(nb, runs), 16, nx)),
                         np.zeros((min(nb, runs), nx, 4)), np.zeros((4, nx)))

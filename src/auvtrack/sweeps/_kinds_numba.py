@@ -67,7 +67,8 @@ def no_hold(t, Z, b, ip, fp, w, xb, state):  # pragma: no cover - never called: 
 
 
 def functions(kind: int) -> tuple:
-    """``(block, run, hold, sample)`` of ``ip[KIND]`` = ``kind``: 0 kinematic, 1 thrusters, 2 fins, compiled.
+    """``(block, run, hold, sample)`` of ``ip[KIND]`` = ``kind``: 0 kinematic, 1 thrusters, 2 fins, 3 the fin
+    vehicle under the depth and heading autopilots, compiled.
 
     The first call of a kind in a process compiles its functions, or loads them from the disk cache,
     holding :func:`~auvtrack.simulation.compiled_cache.compiling`'s lock: a second process needing the
@@ -99,6 +100,10 @@ def _functions(kind: int) -> tuple:
         from auvtrack.sweeps._dynamic_numba import control
 
         return no_block, r.thruster_run, control, r.thruster_sample
-    from auvtrack.sweeps._fin_numba import control as fin_control
+    if kind == 2:
+        from auvtrack.sweeps._fin_numba import control as fin_control
 
-    return no_block, r.fin_run, fin_control, r.fin_sample
+        return no_block, r.fin_run, fin_control, r.fin_sample
+    from auvtrack.sweeps import _autopilot_numba as a
+
+    return no_block, a.autopilot_run, a.control, a.autopilot_sample

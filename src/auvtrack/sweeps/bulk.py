@@ -58,9 +58,9 @@ class Plan:
 
 def kernels() -> tuple:
     """The compiled kernels, in the order they are tried: modules with ``supports``, ``pack``, ..."""
-    from auvtrack.sweeps import dynamic_kernel, fin_kernel, kernel
+    from auvtrack.sweeps import autopilot_kernel, dynamic_kernel, fin_kernel, kernel
 
-    return (kernel, dynamic_kernel, fin_kernel)
+    return (kernel, dynamic_kernel, fin_kernel, autopilot_kernel)
 
 
 def kernel_for(scenario) -> Any:
@@ -83,6 +83,9 @@ def plan(spec: SweepSpec) -> Plan | None:
     module = kernel_for(scenario)
     if module is None:
         return None
+    if any(v.key not in module.SLOTS and not (v.key == "controller.gain" and hasattr(module, "set_gain"))
+           for v in spec.vary):
+        return None  # a key this kernel does not write in bulk (none of the autopilot's): each run packed alone
     x0, ip, fp = module.pack(scenario)
     from auvtrack.sweeps._water_numba import PLANT_WATER
 

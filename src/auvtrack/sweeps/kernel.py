@@ -339,7 +339,8 @@ def rhs(t, x: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> np.ndarray:
     return out[0].T.reshape(x.shape)
 
 
-def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int | None = None) -> np.ndarray:
+def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int | None = None,
+                    record: np.ndarray | None = None) -> np.ndarray:
     """Integrate runs together, each with its own adaptive step (kinematic or dynamic: ``ip``'s kind).
 
     Parameters
@@ -350,6 +351,9 @@ def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int
         :func:`pack` (or :func:`~auvtrack.sweeps.dynamic_kernel.pack`) of each run.
     threads : int, optional
         Threads sharing the runs (default: one per core). The compiled code releases the GIL.
+    record : ndarray, shape (n, samples, columns), optional
+        Filled with each run's samples by a kind that records them (the autopilot kind's columns:
+        :data:`auvtrack.sweeps._autopilot_numba.RECORD`; NaN past a run's last sample).
 
     Returns
     -------
@@ -380,8 +384,11 @@ def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int
 
     def integrate(rows: np.ndarray) -> None:
         part = np.empty((len(rows), len(OUTPUTS)))
-        compiled.integrate_batch(x0[rows], ip[rows], fp[rows], *rk, *dop, math.radians(89.9), part)
+        samples = None if record is None else np.full((len(rows), *record.shape[1:]), np.nan)
+        compiled.integrate_batch(x0[rows], ip[rows], fp[rows], *rk, *dop, math.radians(89.9), part, samples)
         out[rows] = part
+        if record is not None:
+            record[rows] = samples
 
     workers = max(1, min(threads or cores(), len(parts)))
     if workers == 1:

@@ -9,7 +9,6 @@ and any run that does not end "ok" there, by :func:`~auvtrack.simulation.simulat
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -20,6 +19,7 @@ import numpy as np
 from auvtrack.errors import ConfigError
 from auvtrack.simulation import interrupts
 from auvtrack.simulation.guard import gimbal_lock_message
+from auvtrack.sweeps.columns import flatten_metrics, guided_metrics, limit_metrics, navigation_metrics
 from auvtrack.sweeps.spec import SweepSpec
 
 __all__ = ["run_one", "run_chunk", "warm_up", "KernelReady", "flatten_metrics", "STATUSES", "END_COLUMNS", "ENGINES"]
@@ -34,23 +34,6 @@ SLICE_RUNS = 64
 SLICE_SECONDS = 0.6
 #: ``auto``: the compiled kernel where it applies, else simulate; ``scipy``: simulate for every run.
 ENGINES = ("auto", "scipy")
-
-
-def flatten_metrics(metrics: dict) -> dict[str, float]:
-    """Numeric entries of a result's ``summary()["metrics"]`` as ``"name.entry"`` columns.
-
-    ``{"position_error_m": {"final": 1e-9, ...}}`` gives ``{"position_error_m.final": 1e-9, ...}``;
-    non-numeric entries (the names of components) are left out.
-    """
-    out: dict[str, float] = {}
-    for name, value in metrics.items():
-        if isinstance(value, dict):
-            for entry, v in value.items():
-                if isinstance(v, (int, float)) and not isinstance(v, bool):
-                    out[f"{name}.{entry}"] = float(v)
-        elif isinstance(value, (int, float)) and not isinstance(value, bool):
-            out[name] = float(value)
-    return out
 
 
 def _row(spec: SweepSpec, k: int, values: dict[str, Any] | None = None) -> dict[str, Any]:
@@ -76,47 +59,6 @@ def _simulated(row: dict[str, Any], scenario) -> dict[str, Any]:
     row.update(guided_metrics(summary))
     row.update(navigation_metrics(summary))
     return row
-
-
-def navigation_metrics(summary: dict) -> dict[str, float]:
-    """A run with navigation in the loop: its summary's ``navigation`` numbers as ``navigation.*`` columns
-    (:func:`auvtrack.navigation.outcomes.sweep_columns`); none otherwise."""
-    from auvtrack.navigation.outcomes import sweep_columns
-
-    return sweep_columns(summary.get("navigation") or {})
-
-
-def guided_metrics(summary: dict) -> dict[str, float]:
-    """An autopilot run's own numbers, from its summary: a path-following run's track errors (the largest
-    |y_e| and |z_e| over its legs after each leg's first look-ahead distance, and their values at the end
-    of the run, m), a manoeuvre's ITTC measures (``advance_m`` ...) or a setpoint run's step responses."""
-    out: dict[str, float] = {}
-    legs = (summary.get("path_following") or {}).get("legs") or []
-    for axis in ("y", "z"):
-        peaks = [leg[f"max_abs_{axis}_e_after_look_ahead_m"] for leg in legs]
-        peaks = [v for v in peaks if v is not None and math.isfinite(v)]
-        name = "cross_track_error_m" if axis == "y" else "vertical_track_error_m"
-        if peaks:
-            out[f"{name}.max"] = float(max(peaks))
-        if legs and legs[-1].get(f"{axis}_e_at_end_m") is not None:
-            out[f"{name}.final"] = abs(float(legs[-1][f"{axis}_e_at_end_m"]))
-    out.update(flatten_metrics(summary.get("manoeuvre") or {}))
-    return out
-
-
-def limit_metrics(summary: dict) -> dict[str, float]:
-    """A dynamic run's use of its limits, from its summary: the largest peak fraction of a thruster's or
-    actuator's limit (1 = at it), and the time saturated (s), as ``thrust.*`` or ``actuators.*`` columns."""
-    out: dict[str, float] = {}
-    for table, any_key in (("thrust", None), ("actuators", "any")):
-        use = summary.get(table) or {}
-        fractions = [v for v in (use.get("peak_fraction_of_limit") or {}).values() if v is not None]
-        if not fractions:
-            continue
-        held = use.get("time_saturated_s", 0.0)
-        out[f"{table}.peak_fraction"] = float(max(fractions))
-        out[f"{table}.time_saturated_s"] = float(held[any_key] if any_key else held)
-    return out
 
 
 def _invalid(row: dict[str, Any], exc: ConfigError) -> dict[str, Any]:
@@ -213,14 +155,14 @@ def warm_up(spec: SweepSpec, before: Callable[[], None] | None = None) -> Kernel
 
     ``before`` is called just before, when there is a kernel to make ready (to tell the user what the wait is).
     """
-    from auvtrack.scenario.reader import Scenario, from_document
+    from auvtrack.scenario.reader import from_document
     from auvtrack.sweeps import bulk
 
     try:
         scenario = from_document(spec.base, spec.name)
     except ConfigError:
         return None
-    module = bulk.kernel_for(scenario) if isinstance(scenario, Scenario) else None
+    module = bulk.kernel_for(scenario)
     if module is None:
         return None
     if before is not None:
@@ -284,7 +226,13 @@ def _per_run(spec: SweepSpec, rows: list[dict[str, Any]], engine: str, threads: 
 
     for module, batch in batches.items():
         x0, ip, fp = (stack([b[2][i] for b in batch]) for i in range(3))
-        _kernel_rows(module, spec, [b[0] for b in batch], [b[1].actuation.he for b in batch], x0, ip, fp, threads)
+        _kernel_rows(module, spec, [b[0] for b in batch], [_mask(b[1]) for b in batch], x0, ip, fp, threads)
+
+
+def _mask(scenario) -> Any:
+    """The outputs a run's row reports errors of (``actuation.he``); None for an autopilot's (it has no E)."""
+    actuation = getattr(scenario, "actuation", None)
+    return None if actuation is None else actuation.he
 
 
 def _kernel_rows(module, spec: SweepSpec, rows: list[dict[str, Any]], he: list, x0, ip, fp,

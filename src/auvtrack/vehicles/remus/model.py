@@ -29,6 +29,7 @@ constant inertial current at any attitude.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -60,6 +61,25 @@ FIN_LIMIT = math.radians(15.0)
 RPM_LIMIT = 1525.0
 FIN_TIME_CONSTANT = 0.1  # s
 RPM_TIME_CONSTANT = 1.0  # s
+
+
+@functools.lru_cache(maxsize=8)
+def _unit_coriolis(rigid_body_mass: bytes, added_mass: bytes) -> NDArray:
+    """C(e_j) for the six unit vectors e_j (C(nu) is linear in nu), C_A masked: (6, 6, 6), read-only.
+
+    Keyed on the two mass matrices' bytes (float64, 6 x 6): the same masses, the same basis, made once a
+    process (it is most of a model's construction, which every run of a sweep repeats).
+    """
+    m_rb = np.frombuffer(rigid_body_mass).reshape(6, 6)
+    m_a = np.frombuffer(added_mass).reshape(6, 6)
+    basis = np.empty((6, 6, 6))
+    for j, e in enumerate(np.eye(6)):
+        c_a = coriolis_from_mass(m_a, e)
+        for i, k in CA_ZEROED:
+            c_a[i, k] = 0.0
+        basis[j] = coriolis_from_mass(m_rb, e) + c_a
+    basis.setflags(write=False)
+    return basis
 
 
 class Remus100:
@@ -119,13 +139,7 @@ class Remus100:
         self.mass_inverse = np.linalg.inv(self.mass_matrix)
         self.mass_matrix_inv = self.mass_inverse  # the name VehicleModel uses (a computed-torque law reads either)
 
-        # C(nu) is linear in nu: keep C(e_j) for the six unit vectors, C_A masked.
-        basis = np.empty((6, 6, 6))
-        for j, e in enumerate(np.eye(6)):
-            c_a = coriolis_from_mass(self.added_mass, e)
-            for i, k in CA_ZEROED:
-                c_a[i, k] = 0.0
-            basis[j] = coriolis_from_mass(self.rigid_body_mass, e) + c_a
+        basis = _unit_coriolis(self.rigid_body_mass.tobytes(), self.added_mass.tobytes())
         # shape (36, 6): C(nu) = (basis @ nu).reshape(6, 6)
         self._coriolis_basis = np.ascontiguousarray(basis.reshape(6, 36).T)
         # Q[i, j, k] = C(e_j)[i, k], row-major: C(nu) nu for the compiled quadratic form (vehicles.forces)

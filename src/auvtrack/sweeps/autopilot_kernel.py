@@ -1,0 +1,141 @@
+"""Compiled batch integration of a fin vehicle under the depth and heading autopilots (``remus100-autopilot``).
+
+The closed loop of a :class:`~auvtrack.scenario.setpoint.SetpointScenario` in continuous time (the plant's 15
+states and the autopilot's seven), in :mod:`._autopilot_numba` on the library's statements (the fin plant of
+:mod:`._fin_numba`, the law of :mod:`auvtrack.autopilots.depth_heading`), integrated by the stepping of
+:mod:`.kernel`. Its metrics are the library's own: each run records its samples of the columns they read
+(:data:`~auvtrack.sweeps._autopilot_numba.RECORD`), and :meth:`Result.manoeuvre
+<auvtrack.results.result.Result.manoeuvre>` and :meth:`~auvtrack.results.result.Result.actuators` make them from
+those columns after the run, as they do for ``simulate``'s. Tests hold its right-hand side to
+``ClosedLoop.__call__`` bit for bit on random states and whole runs to ``simulate``: the same steps, the same
+row.
+
+Coverage (:func:`supports`): the continuous autopilot, the packed currents, RK45 or DOP853, no navigation in
+the loop. A sampled one (``controller.rate``: the published controller with RK4 sub-steps per sample) and
+LSODA, the scenario's default, are made by :func:`~auvtrack.simulation.simulate.simulate`; so is every run not
+"ok" here.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from auvtrack.sweeps import _autopilot_numba as layout
+from auvtrack.sweeps._kernel_numba import HOLD
+from auvtrack.sweeps.columns import guided_metrics, limit_metrics
+from auvtrack.sweeps.kernel import METHOD_CODES, N_IP, available, pack_simulation, pack_stops, pack_water, water_support
+from auvtrack.sweeps.kernel import OUTPUTS as KERNEL_OUTPUTS
+from auvtrack.sweeps.kernel import integrate_batch as _integrate
+
+__all__ = ["supports", "pack", "integrate_batch", "row_metrics", "rhs", "warm", "available", "OUTPUTS", "SLOTS",
+           "COLUMNS", "KIND_AUTOPILOT"]
+
+KIND_AUTOPILOT = 3
+#: No varied key is written into the packed arrays in bulk: each run is packed from its own scenario.
+SLOTS: dict[str, tuple[str, int]] = {}
+#: The row's columns made from the recorded samples: those ``simulate``'s row has for a setpoint run (its
+#: ``manoeuvre`` table's one-level entries, its ``actuators`` use). A settling time the run never reaches is
+#: NaN here and left out of the row, as ``simulate``'s row leaves out its None.
+COLUMNS = ("band_pct", *(f"{output}.{entry}" for output in ("depth_m", "heading_deg")
+                         for entry in ("settling_time_s", "overshoot_pct", "final_error", "final", "band")),
+           "actuators.peak_fraction", "actuators.time_saturated_s")
+#: Per run: the kernel's outputs, then :data:`COLUMNS`.
+OUTPUTS = KERNEL_OUTPUTS + COLUMNS
+
+
+def supports(scenario) -> str | None:
+    """Why the compiled autopilot path cannot make this scenario, or None when it can."""
+    from auvtrack.autopilots.loop import DepthHeadingStage
+    from auvtrack.scenario.setpoint import SetpointScenario
+    from auvtrack.vehicles import torpedo
+
+    if not isinstance(scenario, SetpointScenario):
+        return f"{type(scenario).__name__}: not the depth and heading autopilots"
+    if scenario.controller.rate is not None:
+        return "a sampled autopilot (controller.rate: RK4 sub-steps per sample)"
+    if scenario.navigation is not None:
+        return "navigation in the loop"
+    if scenario.simulation.method not in METHOD_CODES:
+        return f"method {scenario.simulation.method}"
+    why = water_support(scenario)
+    if why:
+        return why
+    loop = scenario.closed_loop()
+    if loop.driver != "continuous" or [type(s) for s in loop.stages] != [DepthHeadingStage]:
+        return f"loop of {type(loop.plant).__name__}, {loop.driver}"
+    packed = getattr(getattr(loop.plant, "model", None), "packed", None)
+    if packed is None or len(packed) != torpedo.SIZE:
+        return f"model {type(loop.plant.model).__name__} without the torpedo statements' numbers"
+    return None
+
+
+def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(x0, ip, fp)`` of a run: float64 (22,), int64 (N_IP,), float64 (N_FP_AUTOPILOT + the water and stops,)."""
+    loop = scenario.closed_loop()
+    plant, stage = loop.plant, loop.stages[0]
+    ip = np.zeros(N_IP, np.int64)
+    fp = np.zeros(layout.N_FP_AUTOPILOT)
+    ip[26] = KIND_AUTOPILOT
+    fp[layout.MODEL:layout.MODEL + len(plant.model.packed)] = plant.model.packed
+    fp[layout.AUTOPILOT:layout.N_FP_AUTOPILOT] = stage.autopilot.packed
+    pack_simulation(scenario, ip, fp)
+    fp[HOLD] = 0.0
+    fp = pack_stops(plant.stops, ip, pack_water(scenario, ip, fp))
+    return np.array(loop.initial_state(scenario.initial_pose), dtype=float), ip, fp
+
+
+def samples(fp: np.ndarray) -> int:
+    """The most samples a run of the packed rows ``fp`` (n, width) takes (``integrate``'s sample times)."""
+    return int(np.max(np.floor(fp[:, 59] / fp[:, 63] * (1.0 + 1e-12) + 1e-9))) + 1
+
+
+def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int | None = None) -> np.ndarray:
+    """Integrate runs together (:func:`auvtrack.sweeps.kernel.integrate_batch`), then make each run's
+    :data:`COLUMNS` from its samples as ``simulate``'s summary does. Returns (n, len(OUTPUTS))."""
+    record = np.full((len(x0), samples(fp), len(layout.RECORD)), np.nan)
+    out = _integrate(x0, ip, fp, threads=threads, record=record)
+    made = np.full((len(x0), len(COLUMNS)), np.nan)
+    for b in range(len(x0)):
+        if out[b, 0] == 0:  # the others are re-made by simulate
+            made[b] = _columns(record[b], fp[b])
+    return np.concatenate([out, made], axis=1)
+
+
+def _columns(record: np.ndarray, fp: np.ndarray) -> list[float]:
+    """:data:`COLUMNS` of one run from its recorded samples (NaN rows past its last sample left out)."""
+    from auvtrack.autopilots import depth_heading as ap
+    from auvtrack.results.result import Result
+
+    taken = record[~np.isnan(record[:, 0])]
+    data = {name: taken[:, j].copy() for j, name in enumerate(layout.RECORD)}
+    autopilot = fp[layout.AUTOPILOT:layout.N_FP_AUTOPILOT]
+    controller = {"type": "depth-heading", "depth_m": float(autopilot[ap.DEPTH]),
+                  "heading_deg": math.degrees(float(autopilot[ap.HEADING])), "rpm": float(autopilot[ap.RPM])}
+    result = Result("sweep", data, ("z", "psi"), settings={"vehicle": "remus100", "controller": controller})
+    row = {**guided_metrics({"manoeuvre": result.manoeuvre()}), **limit_metrics({"actuators": result.actuators()})}
+    return [row.get(name, math.nan) for name in COLUMNS]
+
+
+def row_metrics(v: dict[str, float], he=None) -> dict[str, float]:
+    """A run's columns from its :data:`OUTPUTS` ``v``, as ``simulate``'s row of a setpoint run."""
+    row = {"t_end": v["t_end"], "nfev": int(v["nfev"]), "steps": int(v["steps"]), "xe_end": v["xe_end"],
+           "ye_end": v["ye_end"], "ze_end": v["ze_end"]}
+    row.update({name: v[name] for name in COLUMNS if not math.isnan(v[name])})
+    return row
+
+
+def rhs(t: float, x: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> tuple[np.ndarray, bool]:
+    """The compiled closed loop at one state: (d/dt of the 22 states, within its cover)."""
+    from auvtrack.sweeps.dynamic_kernel import rhs as dynamic_rhs
+
+    return dynamic_rhs(t, x, ip, fp, kind=KIND_AUTOPILOT)
+
+
+def warm() -> None:
+    """Load the compiled kernel (from the disk cache, or compile it): one short run of remus100-autopilot."""
+    from auvtrack.scenario.reader import load
+
+    x0, ip, fp = pack(load("remus100-autopilot").with_simulation(t_final=0.5, method="RK45"))
+    integrate_batch(x0[None], ip[None], fp[None])
