@@ -2,7 +2,8 @@
 
     python benchmarks/bench_restructure.py [--runs N] [--no-compile]
 
-1. Cold compile of each sweep kernel alone and of all three, in fresh processes with empty ``NUMBA_CACHE_DIR``.
+1. Cold compile of each sweep kernel alone and of all of them, in fresh processes with empty ``NUMBA_CACHE_DIR``
+   (the autopilot's where the checkout has it).
 2. The cost of one right-hand-side call of each built-in closed loop (best of 5 x 20,000 calls).
 3. ``simulate`` of the lecture program and of the built-ins (best of 3, compiled code warm).
 4. A sweep of N exercise3 runs (default 10,000) as ``benchmarks/bench_sweep.py`` makes it.
@@ -30,8 +31,15 @@ COLD = """
 import sys, time
 t0 = time.perf_counter()
 from auvtrack.sweeps import dynamic_kernel, fin_kernel, kernel
+kinds = dict(kinematic=kernel, thrusters=dynamic_kernel, fins=fin_kernel)
+try:
+    from auvtrack.sweeps import autopilot_kernel
+    kinds["autopilot"] = autopilot_kernel
+except ImportError:  # an older checkout
+    pass
 for name in sys.argv[1:]:
-    dict(kinematic=kernel, thrusters=dynamic_kernel, fins=fin_kernel)[name].warm()
+    if name in kinds:
+        kinds[name].warm()
 print(f"{time.perf_counter() - t0:.1f}")
 """
 
@@ -41,8 +49,9 @@ def load() -> str:
 
 
 def cold_compile() -> None:
-    """Each kernel alone, then all three, each in a new process with an empty ``NUMBA_CACHE_DIR``."""
-    for kinds in (["kinematic"], ["thrusters"], ["fins"], ["kinematic", "thrusters", "fins"]):
+    """Each kernel alone, then all of them, each in a new process with an empty ``NUMBA_CACHE_DIR``."""
+    every = ["kinematic", "thrusters", "fins", "autopilot"]
+    for kinds in [[k] for k in every] + [every]:
         with tempfile.TemporaryDirectory() as cache:
             env = dict(os.environ, NUMBA_CACHE_DIR=cache)
             t0 = time.perf_counter()

@@ -18,7 +18,7 @@ from auvtrack.sweeps.spec import parse_sweep
 # One xdist worker compiles (or loads) the Numba kernels once for all of these.
 pytestmark = pytest.mark.xdist_group("numba-kernel")
 
-AUTOPILOT = builtin_text("remus100-autopilot").replace('method = "LSODA"', 'method = "RK45"')
+AUTOPILOT = builtin_text("remus100-autopilot")
 #: Sent down to 60 m and round to -120 deg through a strong cross current: the stern planes and the rudder
 #: sit at their stops for seconds, the reference yaw rate at its limit.
 HARD = (AUTOPILOT.replace("depth = 30.0", "depth = 60.0").replace("heading = 50.0", "heading = -120.0")
@@ -111,11 +111,12 @@ seed = 4
 def test_what_the_autopilot_kernel_leaves_to_simulate_says_why():
     base = scenario()
     assert autopilot_kernel.supports(base.with_simulation(method="LSODA")) == "method LSODA"
+    assert bulk.kernel_for(base) is autopilot_kernel  # the built-in scenario as shipped
     sampled = dataclasses.replace(base, controller=dataclasses.replace(base.controller, rate=50.0))
     assert "sampled" in autopilot_kernel.supports(sampled)
     assert bulk.kernel_for(sampled) is None
     assert "not the depth and heading autopilots" in autopilot_kernel.supports(auvtrack.load("remus100-survey"))
-    for name in ("remus100-los-survey", "remus100-zigzag", "remus100-autopilot"):  # guided, manoeuvre, LSODA
+    for name in ("remus100-los-survey", "remus100-zigzag", "remus100-helix"):  # guided, manoeuvre, LSODA
         assert bulk.kernel_for(auvtrack.load(name)) is None, name
 
 
