@@ -14,15 +14,15 @@ Every line gives the load average: the 2 cores are shared, so wall times are of 
 
 from __future__ import annotations
 
-import os
 import sys
 import time
 import tomllib
 
+from bench_survey_sweep import load, timed_sweep
+
 from auvtrack.scenario.reader import builtin_text
 from auvtrack.sweeps import parse_sweep
-from auvtrack.sweeps.engine import run_sweep
-from auvtrack.sweeps.runs import run_chunk, warm_up
+from auvtrack.sweeps.runs import run_chunk
 
 SWEEP = """
 [sweep]
@@ -33,10 +33,6 @@ seed = 1
 """
 
 
-def load() -> str:
-    return f"load {os.getloadavg()[0]:.2f}"
-
-
 def spec_of(runs: int, method: str = "RK45"):
     text = builtin_text("remus100-autopilot").replace('method = "RK45"', f'method = "{method}"')
     return parse_sweep(tomllib.loads(text + SWEEP.format(runs=runs)), "remus100-autopilot")
@@ -44,16 +40,7 @@ def spec_of(runs: int, method: str = "RK45"):
 
 def main(runs: int = 1000, scipy_runs: int = 10) -> None:
     spec = spec_of(runs)
-    ready = warm_up(spec)
-    print(f"1. {ready.describe() if ready else 'no compiled kernel'} ({load()})")
-    wall, cpu = time.perf_counter(), time.process_time()
-    result = run_sweep(spec)
-    wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
-    frame = result.frame
-    saturated = int((frame["actuators.time_saturated_s"] > 0).sum())
-    print(f"2. {runs} runs: {wall:.1f} s wall, {cpu:.1f} s CPU, {wall / runs * 1e3:.1f} ms a run; engines "
-          f"{frame['engine'].value_counts().to_dict()}, status {frame['status'].value_counts().to_dict()}, "
-          f"{saturated} saturated a fin at some sample ({load()})")
+    timed_sweep(spec, runs)
     picked = list(range(scipy_runs))
     for method in ("RK45", "LSODA"):
         start = time.perf_counter()

@@ -39,8 +39,8 @@ def load() -> str:
     return f"load {os.getloadavg()[0]:.2f}"
 
 
-def main(runs: int = 1000, scipy_runs: int = 4) -> None:
-    spec = parse_sweep(tomllib.loads(builtin_text("remus100-survey") + SWEEP.format(runs=runs)), "remus100-survey")
+def timed_sweep(spec, runs: int) -> None:
+    """Steps 1 and 2: the kernel made ready, then the sweep in this process, timed."""
     ready = warm_up(spec)
     print(f"1. {ready.describe() if ready else 'no compiled kernel'} ({load()})")
     wall, cpu = time.perf_counter(), time.process_time()
@@ -51,6 +51,11 @@ def main(runs: int = 1000, scipy_runs: int = 4) -> None:
     print(f"2. {runs} runs: {wall:.1f} s wall, {cpu:.1f} s CPU, {wall / runs * 1e3:.1f} ms a run; engines "
           f"{frame['engine'].value_counts().to_dict()}, status {frame['status'].value_counts().to_dict()}, "
           f"{saturated} saturated at some sample ({load()})")
+
+
+def main(runs: int = 1000, scipy_runs: int = 4) -> None:
+    spec = parse_sweep(tomllib.loads(builtin_text("remus100-survey") + SWEEP.format(runs=runs)), "remus100-survey")
+    timed_sweep(spec, runs)
     picked = list(range(scipy_runs))
     start = time.perf_counter()
     slow = run_chunk(spec, picked, engine="scipy")
