@@ -22,7 +22,7 @@ from numba import njit
 from auvtrack.autopilots import depth_heading as ap
 from auvtrack.sweeps._fin_numba import CMD, MODEL, N_FP, fin_rhs
 from auvtrack.sweeps._kernel_numba import HOLD, column
-from auvtrack.sweeps._run_numba import FLAG, _store
+from auvtrack.sweeps._run_numba import FIRST, FLAG, _store
 from auvtrack.vehicles import torpedo
 
 #: Where the packed autopilot starts in fp.
@@ -76,7 +76,7 @@ def autopilot_sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb):
     The metrics (the step responses, the fins' activity, the use of the limits) are the library's, made from
     these columns after the run (:func:`auvtrack.sweeps.autopilot_kernel.integrate_batch`).
     """
-    control(ts, kb, 0, ip, fp, w, kb[0], ys)  # the commands at ys (kb: scratch for its copy of the state)
+    control(ts, kb, FIRST, ip, fp, w, kb[0], ys)  # the commands at ys (kb: scratch for its copy of the state)
     if k < hist.shape[0]:
         hist[k, 0], hist[k, 1], hist[k, 2] = ts, ys[2], ys[5]
         for j in range(3):

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from auvtrack.sweeps._dynamic_numba import control as thruster_control
@@ -27,6 +28,9 @@ FLAG = W_SIZE - 1
 # per-run integers, si[., b]: status (-1 running), rejected, nfev, steps, next sample, samples, accepted, the
 # sampled controller's interval
 _STATUS, _REJ, _NFEV, _STEPS, _NEXT, _NSAMP, _ACC, _SEG = range(8)
+#: The column a sample's copy of the state is in (kb[0]): typed int64, not a literal, so that the controller is
+#: compiled once for the samples and the right-hand side alike (a literal argument compiles a callee per value).
+FIRST = np.int64(0)
 #: sf[_TB, b]: where run b's solver ends: t_final, or the end of its controller's interval (a fresh solver each)
 _TB = 7
 
@@ -67,7 +71,7 @@ def thruster_sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb):
     """``sample`` of the thruster cascade: with the thrusts' peak fraction of their limits (at the commands of its
     controller at this sample, unless sampled: they are then held from its last sample)."""
     if fp[HOLD] == 0.0:  # the controller at ys (kb: scratch for its copy of the state)
-        thruster_control(ts, kb, 0, ip, fp, w, kb[0], ys)
+        thruster_control(ts, kb, FIRST, ip, fp, w, kb[0], ys)
     _sample(ts, ys, ip, fp, thr, acc, w, hist, k)
     _peak(acc, thrust_fraction(ts, ys, ip, fp, w, kb))
 
@@ -88,7 +92,7 @@ def fin_sample(ts, k, ys, ip, fp, thr, acc, w, hist, kb):
     """``sample`` of the fin cascade: with the actuators' peak fraction of their limits and the time saturated
     (whether the allocation of its controller clipped at this sample, unless sampled: held from its last sample)."""
     if fp[HOLD] == 0.0:  # the controller at ys (kb: scratch for its copy of the state)
-        fin_control(ts, kb, 0, ip, fp, w, kb[0], ys)
+        fin_control(ts, kb, FIRST, ip, fp, w, kb[0], ys)
     _sample(ts, ys, ip, fp, thr, acc, w, hist, k)
     saturated_time(ts, w, acc)
     _peak(acc, actuator_fraction(ys, fp))
