@@ -112,9 +112,12 @@ def test_what_the_autopilot_kernel_leaves_to_simulate_says_why():
     base = scenario()
     assert autopilot_kernel.supports(base.with_simulation(method="LSODA")) == "method LSODA"
     assert bulk.kernel_for(base) is autopilot_kernel  # the built-in scenario as shipped
-    sampled = dataclasses.replace(base, controller=dataclasses.replace(base.controller, rate=50.0))
-    assert "sampled" in autopilot_kernel.supports(sampled)
-    assert bulk.kernel_for(sampled) is None
+    usbl, doc = tomllib.loads(builtin_text("remus100-survey-usbl")), tomllib.loads(AUTOPILOT)
+    doc["controller"]["rate"] = 50.0  # the filter's estimate in the loop needs a sampled autopilot
+    doc["sensors"], doc["navigation"] = usbl["sensors"], usbl["navigation"]
+    navigated = from_document(doc, "navigated")
+    assert autopilot_kernel.supports(navigated) == "navigation in the loop"
+    assert bulk.kernel_for(navigated) is None
     assert "not the depth and heading autopilots" in autopilot_kernel.supports(auvtrack.load("remus100-survey"))
     for name in ("remus100-los-survey", "remus100-zigzag", "remus100-helix"):  # guided, manoeuvre, LSODA
         assert bulk.kernel_for(auvtrack.load(name)) is None, name
@@ -142,3 +145,27 @@ def test_the_statement_of_the_law_is_the_published_controller():
         delta_r = (g.t_nomoto * r_r_dot + r_r - g.k_d * sigma - g.k_sigma * sat) / g.k_nomoto
         got = law(ap.packed, 0, z, theta, psi, w, q, r, *s, False, 0.0, 0.0)
         np.testing.assert_allclose(got, (delta_r, delta_s, z - s[0], e_theta, e_psi), rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("rate, t_final, sample", [(50.0, 200.0, 0.1), (9.0, 60.0, 0.1), (20.0, 37.33, 0.07)],
+                         ids=["published-50Hz", "9Hz-two-RK4-steps", "interval-not-dividing"])
+def test_a_sampled_autopilot_is_compiled_as_solve_held_makes_it(rate, t_final, sample):
+    """The published controller sampled at ``rate``, its output held while RK4 steps advance the plant (two a
+    sample at 9 Hz, where one step would be unstable on the 0.1-s fin lag), the outputs interpolated between the
+    sample instants: the kernel's row is simulate's, key for key, its nfev and steps too, O to the last digit;
+    where the output interval does not divide t_final, t_end is the last output sample's time, as simulate's."""
+    base = scenario(t_final=t_final, sample=sample)
+    sc = dataclasses.replace(base, controller=dataclasses.replace(base.controller, rate=rate))
+    assert bulk.kernel_for(sc) is autopilot_kernel
+    x0, ip, fp = autopilot_kernel.pack(sc)
+    assert fp[autopilot_kernel.layout.SUBSTEPS] == (2 if rate == 9.0 else 1)  # solve_held's choice
+    v = dict(zip(autopilot_kernel.OUTPUTS, autopilot_kernel.integrate_batch(x0[None], ip[None], fp[None])[0]))
+    alone = auvtrack.simulate(sc)
+    assert v["status"] == 0
+    row = autopilot_kernel.row_metrics(v)
+    assert (row["nfev"], row["steps"], row["t_end"]) == (alone.nfev, alone.steps, alone.t[-1])
+    for c in ("xe", "ye", "ze"):
+        assert row[f"{c}_end"] == pytest.approx(alone[c][-1], abs=1e-12)
+    summary = alone.summary()
+    assert row["actuators.peak_fraction"] == max(summary["actuators"]["peak_fraction_of_limit"].values())
+    assert row["heading_deg.final"] == pytest.approx(summary["manoeuvre"]["heading_deg"]["final"], rel=1e-12)

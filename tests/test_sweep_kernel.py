@@ -296,3 +296,17 @@ def test_a_second_process_waits_for_the_compile_of_the_first(tmp_path):
         released = time.time()
     assert other.wait(60) == 0
     assert float((tmp_path / "got").read_text()) >= released
+
+
+@pytest.mark.parametrize("name", ["exercise3", "exercise3-dynamic", "remus100-survey"])
+def test_a_compiled_rows_t_end_is_its_last_samples_as_simulates(name):
+    """Where the output interval does not divide t_final, simulate's row ends at its last sample (20.3 s of a
+    20.33-s run sampled every 0.07 s); the compiled row said t_final."""
+    doc = tomllib.loads(builtin_text(name))
+    doc["simulation"].update(t_final=20.33, sample=0.07)
+    doc["sweep"] = {"runs": 2, "seed": 1, "vary": {"current.velocity": {"uniform": [[-0.1, -0.1, 0.0],
+                                                                                    [0.1, 0.1, 0.0]]}}}
+    spec = parse_sweep(doc, name)
+    fast, slow = run_chunk(spec, [0, 1]), run_chunk(spec, [0, 1], engine="scipy")
+    assert [r["engine"] for r in fast] == ["compiled"] * 2
+    assert [r["t_end"] for r in fast] == [r["t_end"] for r in slow] == [pytest.approx(20.3, abs=1e-12)] * 2

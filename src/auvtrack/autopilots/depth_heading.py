@@ -42,7 +42,9 @@ from auvtrack.errors import ConfigError
 from auvtrack.rules import is_number, number
 from auvtrack.simulation.compiled import statement
 
-__all__ = ["DepthHeadingGains", "DepthHeadingAutopilot", "ssa", "law", "rates", "jerk", "wanted_pitch", "SIZE"]
+__all__ = ["DepthHeadingGains", "DepthHeadingAutopilot", "ssa", "law", "rates", "jerk", "wanted_pitch", "sample_step",
+           "depth_filter",
+           "SIZE"]
 
 #: Order of the controller's states.
 STATE_NAMES = ("z_d", "z_int", "theta_int", "psi_int", "psi_d", "r_d", "a_d")
@@ -120,6 +122,37 @@ def jerk(P, o, psi_d, r_d, a_d):
     ``wn^3 (psi_ref - psi_d) - (2 zeta + 1) wn^2 r_d - (2 zeta + 1) wn a_d``."""
     wn, zeta = P[o + WN_HEADING], P[o + ZETA_HEADING]
     return wn * wn * wn * (P[o + HEADING] - psi_d) - (2 * zeta + 1) * wn * wn * r_d - (2 * zeta + 1) * wn * a_d
+
+
+@statement
+def depth_filter(P, o, h, z_d):
+    """The depth reference model ``z_d' = wn (depth - z_d)`` advanced exactly over ``h`` s: m."""
+    decay = math.exp(-h * P[o + WN_DEPTH])
+    return decay * z_d + (1.0 - decay) * P[o + DEPTH]
+
+
+@statement
+def sample_step(P, o, h, z, theta, psi, w, q, r, z_d, z_int, theta_int, psi_int, psi_d, r_d, a_d):
+    """One sample of the published discrete controller (PythonVehicleSimulator's ``depthHeadingAutopilot``).
+
+    The depth filter is advanced first, exactly (:func:`depth_filter`); the
+    outputs come from the measured state and those states (:func:`law`); then the other states are advanced
+    by forward Euler over the sample time ``h`` (s), in the published order, the reference yaw rate held within
+    ``+-r_max``.
+
+    Returns
+    -------
+    tuple of float
+        ``(delta_r, delta_s, z_d, z_int, theta_int, psi_int, psi_d, r_d, a_d)``: the commands (rad, unclipped)
+        and the seven states after the sample.
+    """
+    z_d = depth_filter(P, o, h, z_d)
+    delta_r, delta_s, e_z, e_theta, e_psi = law(P, o, z, theta, psi, w, q, r, z_d, z_int, theta_int, psi_int,
+                                                psi_d, r_d, a_d, False, 0.0, 0.0)
+    j = jerk(P, o, psi_d, r_d, a_d)
+    r_max = P[o + R_MAX]
+    return (delta_r, delta_s, z_d, z_int + h * e_z, theta_int + h * e_theta, psi_int + h * e_psi, psi_d + h * r_d,
+            min(r_max, max(-r_max, r_d + h * a_d)), a_d + h * j)
 
 
 @statement
@@ -253,9 +286,6 @@ class DepthHeadingAutopilot:
         e, s = np.asarray(eta, dtype=float), np.asarray(state, dtype=float)
         return s[0], wanted_pitch(self.packed, 0, e[2], s[0], s[1]), s[4]
 
-    def _jerk(self, s) -> float:
-        return jerk(self.packed, 0, float(s[4]), float(s[5]), float(s[6]))
-
     # ------------------------------------------------------------------ discrete
     def reset(self) -> None:
         """Back to rest: every state zero, no sample taken yet."""
@@ -279,19 +309,14 @@ class DepthHeadingAutopilot:
         ndarray, shape (3,)
             Commanded rudder angle (rad), stern-plane angle (rad), propeller speed (rpm), unclipped.
         """
-        g, h, s = self.gains, self.sample_time, self.state
-        # the depth filter is advanced first (exactly), the other states after the outputs
-        s[0] = math.exp(-h * g.wn_depth) * s[0] + (1.0 - math.exp(-h * g.wn_depth)) * self.depth
-        delta_r, delta_s, e_z, e_theta, e_psi = self._law(eta, nu, s)
-        self.sample_state = s.copy()  # the states this sample's outputs came from
-        jerk = self._jerk(s)
-        s[1] += h * e_z
-        s[2] += h * e_theta
-        s[3] += h * e_psi
-        s[4] += h * s[5]
-        s[5] = min(g.r_max, max(-g.r_max, s[5] + h * s[6]))
-        s[6] += h * jerk
-        self._held = np.array([delta_r, delta_s, self.rpm])
+        s = self.state
+        e, v = np.asarray(eta, dtype=float), np.asarray(nu, dtype=float)
+        out = sample_step(self.packed, 0, self.sample_time, float(e[2]), float(e[4]), float(e[5]),
+                          float(v[2]), float(v[4]), float(v[5]), float(s[0]), float(s[1]), float(s[2]),
+                          float(s[3]), float(s[4]), float(s[5]), float(s[6]))
+        self.sample_state = np.array([out[2], *s[1:]])  # the states this sample's outputs came from
+        s[:] = out[2:]
+        self._held = np.array([out[0], out[1], self.rpm])
         return self._held.copy()
 
     def guided_step(self, eta: ArrayLike, nu: ArrayLike, heading: tuple[float, float],
@@ -312,9 +337,9 @@ class DepthHeadingAutopilot:
         ndarray, shape (3,)
             Commanded rudder (rad), stern planes (rad), propeller (rpm), unclipped.
         """
-        g, h, s = self.gains, self.sample_time, self.state
+        h, s = self.sample_time, self.state
         if pitch is None:
-            s[0] = math.exp(-h * g.wn_depth) * s[0] + (1.0 - math.exp(-h * g.wn_depth)) * self.depth
+            s[0] = depth_filter(self.packed, 0, h, float(s[0]))
         s[4], s[5], s[6] = heading[0], heading[1], 0.0
         delta_r, delta_s, e_z, e_theta, e_psi = self._law(eta, nu, s, pitch)
         self.sample_state = s.copy()

@@ -55,7 +55,7 @@ from auvtrack.sweeps._steps_numba import (
 )
 from auvtrack.sweeps._stops_numba import STOPS, clip, project
 
-__all__ = ["integrate_batch", "integrate_block", "W_SIZE", "FLAG", "KIND"]
+__all__ = ["integrate_batch", "integrate_block", "tableaux", "W_SIZE", "FLAG", "KIND"]
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart
@@ -344,3 +344,23 @@ def integrate_batch(x0, ip, fp, rkA, rkB, rkC, rkE, rkP, dA, dB, dC, dE3, dE5, d
                         np.full((nb, first, 4), np.nan) if record is None else record[lo:hi],
                         np.zeros((min(nb, runs), 16, nx)),
                         np.zeros((min(nb, runs), nx, 4)), np.zeros((4, nx)))
+
+
+def tableaux() -> tuple:
+    """SciPy's tableaux as :func:`integrate_block` takes them: RK45's (A, B, C, E, P), DOP853's (A, B, C, E3, E5, D)."""
+    from scipy.integrate import DOP853, RK45
+
+    # copies, C-ordered and writeable: the compiled integrator's signature takes no other arrays
+    rk = (np.array(RK45.A, dtype=float, order="C"), RK45.B.astype(float), RK45.C.astype(float),
+          RK45.E.astype(float), np.array(RK45.P, dtype=float, order="C"))
+    d = DOP853
+    ns = d.n_stages
+    a_full = np.zeros((16, 16))
+    a_full[:ns, :ns] = d.A
+    a_full[ns + 1:, :] = d.A_EXTRA
+    c_full = np.zeros(16)
+    c_full[:ns] = d.C
+    c_full[ns + 1:] = d.C_EXTRA
+    dop = (a_full, d.B.astype(float), c_full, d.E3.astype(float), d.E5.astype(float),
+           np.array(d.D, dtype=float, order="C"))
+    return rk, dop

@@ -53,17 +53,16 @@ def supports(scenario) -> str | None:
 
     if not isinstance(scenario, SetpointScenario):
         return f"{type(scenario).__name__}: not the depth and heading autopilots"
-    if scenario.controller.rate is not None:
-        return "a sampled autopilot (controller.rate: RK4 sub-steps per sample)"
     if scenario.navigation is not None:
         return "navigation in the loop"
-    if scenario.simulation.method not in METHOD_CODES:
+    if scenario.controller.rate is None and scenario.simulation.method not in METHOD_CODES:
         return f"method {scenario.simulation.method}"
     why = water_support(scenario)
     if why:
         return why
     loop = scenario.closed_loop()
-    if loop.driver != "continuous" or [type(s) for s in loop.stages] != [DepthHeadingStage]:
+    if loop.driver != ("continuous" if scenario.controller.rate is None else "held") \
+            or [type(s) for s in loop.stages] != [DepthHeadingStage]:
         return f"loop of {type(loop.plant).__name__}, {loop.driver}"
     packed = getattr(getattr(loop.plant, "model", None), "packed", None)
     if packed is None or len(packed) != torpedo.SIZE:
@@ -79,11 +78,19 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     fp = np.zeros(layout.N_FP_AUTOPILOT)
     ip[26] = KIND_AUTOPILOT
     fp[layout.MODEL:layout.MODEL + len(plant.model.packed)] = plant.model.packed
-    fp[layout.AUTOPILOT:layout.N_FP_AUTOPILOT] = stage.autopilot.packed
+    fp[layout.AUTOPILOT:layout.SAMPLE_TIME] = stage.autopilot.packed
     pack_simulation(scenario, ip, fp)
+    x0 = np.array(loop.initial_state(scenario.initial_pose), dtype=float)
     fp[HOLD] = 0.0
+    if loop.driver == "held":  # solve_held's rate, the controller's sample time, the RK4 steps it chooses
+        from auvtrack.simulation.held import fastest_rate, substeps
+
+        fp[HOLD], fp[layout.SAMPLE_TIME] = loop.hold_rate, stage.autopilot.sample_time
+        state = x0.tolist()
+        fp[layout.SUBSTEPS] = substeps(1.0 / loop.hold_rate, fastest_rate(plant.rhs, 0.0, state,
+                                                                         loop.control(0.0, state)))
     fp = pack_stops(plant.stops, ip, pack_water(scenario, ip, fp))
-    return np.array(loop.initial_state(scenario.initial_pose), dtype=float), ip, fp
+    return x0, ip, fp
 
 
 def samples(fp: np.ndarray) -> int:
@@ -95,12 +102,41 @@ def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int
     """Integrate runs together (:func:`auvtrack.sweeps.kernel.integrate_batch`), then make each run's
     :data:`COLUMNS` from its samples as ``simulate``'s summary does. Returns (n, len(OUTPUTS))."""
     record = np.full((len(x0), samples(fp), len(layout.RECORD)), np.nan)
-    out = _integrate(x0, ip, fp, threads=threads, record=record)
+    held = fp[:, HOLD] != 0.0
+    out = np.full((len(x0), len(KERNEL_OUTPUTS)), np.nan)
+    if not held.all():
+        rows = np.flatnonzero(~held)
+        part = record[rows]
+        out[rows] = _integrate(x0[rows], ip[rows], fp[rows], threads=threads, record=part)
+        record[rows] = part
+    if held.any():
+        out[held], record[held] = _held(x0[held], ip[held], fp[held], record[held], threads)
     made = np.full((len(x0), len(COLUMNS)), np.nan)
     for b in range(len(x0)):
         if out[b, 0] == 0:  # the others are re-made by simulate
             made[b] = _columns(record[b], fp[b])
     return np.concatenate([out, made], axis=1)
+
+
+def _held(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, record: np.ndarray, threads: int | None):
+    """Runs of a sampled autopilot (:func:`._autopilot_numba.integrate_held`), shared among threads: their outputs
+    and recorded samples."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from auvtrack.sweeps.kernel import cores
+
+    out = np.full((len(x0), len(KERNEL_OUTPUTS)), np.nan)
+    x0, ip, fp = (np.ascontiguousarray(a) for a in (x0[:, :layout.PLANT], ip, fp))
+    parts = np.array_split(np.arange(len(x0)), max(1, min(threads or cores(), len(x0))))
+
+    def integrate(rows: np.ndarray) -> None:
+        o, r = out[rows], record[rows]
+        layout.integrate_held(x0[rows], ip[rows], fp[rows], o, r, math.radians(89.9))
+        out[rows], record[rows] = o, r
+
+    with ThreadPoolExecutor(len(parts)) as pool:
+        list(pool.map(integrate, parts))
+    return out, record
 
 
 def _columns(record: np.ndarray, fp: np.ndarray) -> list[float]:
@@ -110,7 +146,7 @@ def _columns(record: np.ndarray, fp: np.ndarray) -> list[float]:
 
     taken = record[~np.isnan(record[:, 0])]
     data = {name: taken[:, j].copy() for j, name in enumerate(layout.RECORD)}
-    autopilot = fp[layout.AUTOPILOT:layout.N_FP_AUTOPILOT]
+    autopilot = fp[layout.AUTOPILOT:layout.SAMPLE_TIME]
     controller = {"type": "depth-heading", "depth_m": float(autopilot[ap.DEPTH]),
                   "heading_deg": math.degrees(float(autopilot[ap.HEADING])), "rpm": float(autopilot[ap.RPM])}
     result = Result("sweep", data, ("z", "psi"), settings={"vehicle": "remus100", "controller": controller})
@@ -120,7 +156,7 @@ def _columns(record: np.ndarray, fp: np.ndarray) -> list[float]:
 
 def row_metrics(v: dict[str, float], he=None) -> dict[str, float]:
     """A run's columns from its :data:`OUTPUTS` ``v``, as ``simulate``'s row of a setpoint run."""
-    row = {"t_end": v["t_end"], "nfev": int(v["nfev"]), "steps": int(v["steps"]), "xe_end": v["xe_end"],
+    row = {"t_end": v["t_sample"], "nfev": int(v["nfev"]), "steps": int(v["steps"]), "xe_end": v["xe_end"],
            "ye_end": v["ye_end"], "ze_end": v["ze_end"]}
     row.update({name: v[name] for name in COLUMNS if not math.isnan(v[name])})
     return row

@@ -256,8 +256,9 @@ def set_gain(scenario, fp: np.ndarray, gain: np.ndarray) -> None:
 
 
 def row_metrics(v: dict[str, float], he) -> dict[str, float]:
-    """A run's columns from its :data:`OUTPUTS` ``v`` (those of ``simulate``'s row), for the outputs ``he`` controls."""
-    row = {"t_end": v["t_end"], "nfev": int(v["nfev"]), "steps": int(v["steps"]), "xe_end": v["xe_end"],
+    """A run's columns from its :data:`OUTPUTS` ``v`` (those of ``simulate``'s row: ``t_end`` its last sample's time,
+    below t_final when the interval does not divide it), for the outputs ``he`` controls."""
+    row = {"t_end": v["t_sample"], "nfev": int(v["nfev"]), "steps": int(v["steps"]), "xe_end": v["xe_end"],
            "ye_end": v["ye_end"], "ze_end": v["ze_end"]}
     if any(he[:3]):
         row.update({"position_error_m.final": v["pos_final"], "position_error_m.max_last_90pct": v["pos_max"]})
@@ -268,25 +269,6 @@ def row_metrics(v: dict[str, float], he) -> dict[str, float]:
     if math.isfinite(v["thrust_peak_fraction"]):  # a dynamic run (a thruster vehicle's never saturated here)
         row.update({"thrust.peak_fraction": v["thrust_peak_fraction"], "thrust.time_saturated_s": v["time_saturated"]})
     return row
-
-
-def _tableaux():
-    from scipy.integrate import DOP853, RK45
-
-    # copies, C-ordered and writeable: the compiled integrator's signature takes no other arrays
-    rk = (np.array(RK45.A, dtype=float, order="C"), RK45.B.astype(float), RK45.C.astype(float),
-          RK45.E.astype(float), np.array(RK45.P, dtype=float, order="C"))
-    d = DOP853
-    ns = d.n_stages
-    a_full = np.zeros((16, 16))
-    a_full[:ns, :ns] = d.A
-    a_full[ns + 1:, :] = d.A_EXTRA
-    c_full = np.zeros(16)
-    c_full[:ns] = d.C
-    c_full[ns + 1:] = d.C_EXTRA
-    dop = (a_full, d.B.astype(float), c_full, d.E3.astype(float), d.E5.astype(float),
-           np.array(d.D, dtype=float, order="C"))
-    return rk, dop
 
 
 def _compiled():
@@ -367,11 +349,11 @@ def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int
     """
     from concurrent.futures import ThreadPoolExecutor
 
-    rk, dop = _tableaux()
     x0, ip = np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(ip, dtype=np.int64)
     fp = np.ascontiguousarray(fp, dtype=float)
     out = np.full((len(x0), len(OUTPUTS)), np.nan)
     compiled = _compiled()
+    rk, dop = compiled.tableaux()
     # the compiled blocks advance runs of one structure (ip) together: group the runs by theirs, within a
     # group put runs of like length (t_final / max_step steps at least) side by side, as a block lasts as
     # long as its longest run, and hand the parts of PART_BLOCKS blocks to the threads as they come free

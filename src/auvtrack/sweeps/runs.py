@@ -272,7 +272,6 @@ def _fill(module, spec: SweepSpec, rows: list[dict[str, Any]], he: list, out, ea
             row.update(status="ok", message="completed")
         elif v["status"] == 1:  # stopped at gimbal lock, as integrate stops it: the samples up to there
             row.update(status="failed", message=gimbal_lock_message(v["theta_lock"], v["t_lock"]))
-            v["t_end"] = v["t_sample"]
         else:  # step limit, step too small, a thrust limit: SciPy's run gives the exact time and message
             _simulated(row, spec.scenario(row["run"]))
             continue
