@@ -19,6 +19,7 @@ LSODA, the scenario's default, are made by :func:`~auvtrack.simulation.simulate.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -127,6 +128,7 @@ def _held(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, record: np.ndarray, th
 
     out = np.full((len(x0), len(KERNEL_OUTPUTS)), np.nan)
     x0, ip, fp = (np.ascontiguousarray(a) for a in (x0[:, :layout.PLANT], ip, fp))
+    _ready_held()
     parts = np.array_split(np.arange(len(x0)), max(1, min(threads or cores(), len(x0))))
 
     def integrate(rows: np.ndarray) -> None:
@@ -137,6 +139,20 @@ def _held(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, record: np.ndarray, th
     with ThreadPoolExecutor(len(parts)) as pool:
         list(pool.map(integrate, parts))
     return out, record
+
+
+def _ready_held() -> None:
+    """Compile :func:`._autopilot_numba.integrate_held` (or load it from the disk cache) once a process, holding
+    :func:`~auvtrack.simulation.compiled_cache.compiling`'s lock: a second process waits and loads it."""
+    function = layout.integrate_held
+    if not function.signatures:
+        from numba import types
+
+        from auvtrack.simulation.compiled_cache import compiling
+
+        f2, i2 = types.Array(types.float64, 2, "C"), types.Array(types.int64, 2, "C")
+        with compiling("the sampled autopilot"):
+            function.compile((f2, i2, f2, f2, types.Array(types.float64, 3, "C"), types.float64))
 
 
 def _columns(record: np.ndarray, fp: np.ndarray) -> list[float]:
@@ -170,8 +186,13 @@ def rhs(t: float, x: np.ndarray, ip: np.ndarray, fp: np.ndarray) -> tuple[np.nda
 
 
 def warm() -> None:
-    """Load the compiled kernel (from the disk cache, or compile it): one short run of remus100-autopilot."""
+    """Load the compiled kernel (from the disk cache, or compile it): one short run of remus100-autopilot, in
+    continuous time and sampled."""
+    from dataclasses import replace
+
     from auvtrack.scenario.reader import load
 
-    x0, ip, fp = pack(load("remus100-autopilot").with_simulation(t_final=0.5, method="RK45"))
-    integrate_batch(x0[None], ip[None], fp[None])
+    base: Any = load("remus100-autopilot").with_simulation(t_final=0.5, method="RK45")
+    for scenario in (base, replace(base, controller=replace(base.controller, rate=50.0))):
+        x0, ip, fp = pack(scenario)
+        integrate_batch(x0[None], ip[None], fp[None])
