@@ -9,8 +9,9 @@ PythonVehicleSimulator's default REMUS 100 run (30 m, 50 deg, 1525 rpm, a
 summary step), against Fossen's own discretisation of the same model,
 forward Euler at 50 Hz (:func:`auvtrack.vehicles.remus.runs.euler_run`):
 
-- the scenario as shipped: continuous-time autopilot, LSODA at rtol 1e-6;
-- the same with RK45 (held back by the 0.1-s fin lag: stability, not accuracy);
+- the scenario as shipped: continuous-time autopilot, RK45 at rtol 1e-6 (held back by the 0.1-s fin lag:
+  stability, not accuracy; shipped because a sweep's compiled kernel takes RK45's steps);
+- the same with LSODA (the fin scenarios' default: it switches to its stiff method);
 - the scenario sampled at 50 Hz with a zero-order hold, as published
   (``controller.rate = 50``: one RK4 step per sample, :mod:`auvtrack.simulation.held`);
 - Fossen's forward Euler at 50 Hz.
@@ -56,11 +57,11 @@ def per_call(fn, n=20000) -> float:
 
 
 def variants():
-    """``{label: scenario}``: the shipped scenario, RK45, and sampled at 50 Hz."""
+    """``{label: scenario}``: the shipped scenario (RK45), LSODA, and sampled at 50 Hz."""
     shipped = auvtrack.load("remus100-autopilot")
     sampled = dataclasses.replace(shipped, controller=dataclasses.replace(shipped.controller, rate=50.0))
-    return {"continuous, LSODA rtol 1e-6 (shipped)": shipped,
-            "continuous, RK45 rtol 1e-6": shipped.with_simulation(method="RK45"),
+    return {"continuous, RK45 rtol 1e-6 (shipped)": shipped,
+            "continuous, LSODA rtol 1e-6": shipped.with_simulation(method="LSODA"),
             "sampled 50 Hz, RK4 per sample": sampled}
 
 

@@ -169,3 +169,26 @@ def test_a_sampled_autopilot_is_compiled_as_solve_held_makes_it(rate, t_final, s
     summary = alone.summary()
     assert row["actuators.peak_fraction"] == max(summary["actuators"]["peak_fraction_of_limit"].values())
     assert row["heading_deg.final"] == pytest.approx(summary["manoeuvre"]["heading_deg"]["final"], rel=1e-12)
+
+
+def test_a_run_stopped_at_gimbal_lock_has_simulates_row_and_the_pieces_change_nothing(monkeypatch):
+    """Started 34 m deep the vehicle pitches through 89.9 deg at 8.59 s: the kernel stops there as integrate does,
+    and the row's step responses and fin use are made from the samples up to there, as simulate's. Integrated in
+    pieces of two runs (the recorded samples' memory bound), the outputs are the same to the last digit."""
+    doc = tomllib.loads(AUTOPILOT.replace("t_final = 200.0", "t_final = 20.0"))
+    doc["sweep"] = {"vary": {"initial.position": [[0.0, 0.0, 34.0], [0.0, 0.0, 0.05]],
+                             "simulation.method": ["RK45", "DOP853"]}}
+    spec = parse_sweep(doc, "lock")
+    fast, slow = run_chunk(spec, range(spec.total)), run_chunk(spec, range(spec.total), engine="scipy")
+    assert [r["status"] for r in slow] == ["failed", "failed", "ok", "ok"]
+    assert "gimbal lock" in slow[0]["message"]
+    skip = {"engine", "wall_time_s"}
+    for a, b in zip(fast, slow):
+        assert a["engine"] == "compiled" and set(a) - skip == set(b) - skip
+        for key in set(b) - skip:
+            assert a[key] == (pytest.approx(b[key], rel=1e-12, abs=1e-12) if isinstance(b[key], float) else b[key]), key
+    packed = [autopilot_kernel.pack(spec.scenario(k)) for k in range(spec.total)]
+    x0, ip, fp = (np.array([p[i] for p in packed]) for i in range(3))
+    whole = autopilot_kernel.integrate_batch(x0, ip, fp, threads=2)
+    monkeypatch.setattr(autopilot_kernel, "RECORD_BYTES", 1)  # pieces of one run a thread
+    np.testing.assert_array_equal(autopilot_kernel.integrate_batch(x0, ip, fp, threads=2), whole)

@@ -10,10 +10,11 @@ those columns after the run, as they do for ``simulate``'s. Tests hold its right
 ``ClosedLoop.__call__`` bit for bit on random states and whole runs to ``simulate``: the same steps, the same
 row.
 
-Coverage (:func:`supports`): the continuous autopilot, the packed currents, RK45 or DOP853, no navigation in
-the loop. A sampled one (``controller.rate``: the published controller with RK4 sub-steps per sample) and
-LSODA, the scenario's default, are made by :func:`~auvtrack.simulation.simulate.simulate`; so is every run not
-"ok" here.
+Coverage (:func:`supports`): the continuous autopilot with RK45 or DOP853, the sampled one
+(``controller.rate``: the published controller, RK4 sub-steps of the plant per sample, as ``solve_held``), the
+packed currents, no navigation in the loop. LSODA, the fin scenarios' default, is made by
+:func:`~auvtrack.simulation.simulate.simulate`; so is every run that ends here other than "ok" or at gimbal
+lock (and every sampled run that does not end "ok").
 """
 
 from __future__ import annotations
@@ -99,9 +100,29 @@ def samples(fp: np.ndarray) -> int:
     return int(np.max(np.floor(fp[:, 59] / fp[:, 63] * (1.0 + 1e-12) + 1e-9))) + 1
 
 
+#: Most bytes of recorded samples held at once: a batch is integrated in pieces that fit (a 200-s run sampled
+#: every 0.1 s records 0.14 MB; one sampled every 2 ms, 7 MB).
+RECORD_BYTES = 64 * 2**20
+
+
 def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int | None = None) -> np.ndarray:
-    """Integrate runs together (:func:`auvtrack.sweeps.kernel.integrate_batch`), then make each run's
-    :data:`COLUMNS` from its samples as ``simulate``'s summary does. Returns (n, len(OUTPUTS))."""
+    """Integrate runs together (:func:`auvtrack.sweeps.kernel.integrate_batch`, or the sampled autopilot's
+    :func:`._autopilot_numba.integrate_held`), then make each run's :data:`COLUMNS` from its samples as
+    ``simulate``'s summary does, a run stopped at gimbal lock from its samples up to there. The runs go in pieces
+    whose recorded samples fit in :data:`RECORD_BYTES`. Returns (n, len(OUTPUTS))."""
+    from auvtrack.sweeps.kernel import cores
+
+    out = np.full((len(x0), len(OUTPUTS)), np.nan)
+    per_run = samples(fp) * len(layout.RECORD) * 8
+    size = max(threads or cores(), RECORD_BYTES // per_run)
+    for lo in range(0, len(x0), size):
+        rows = slice(lo, min(len(x0), lo + size))
+        out[rows] = _piece(x0[rows], ip[rows], fp[rows], threads)
+    return out
+
+
+def _piece(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int | None) -> np.ndarray:
+    """:func:`integrate_batch` of runs whose recorded samples are held at once."""
     record = np.full((len(x0), samples(fp), len(layout.RECORD)), np.nan)
     held = fp[:, HOLD] != 0.0
     out = np.full((len(x0), len(KERNEL_OUTPUTS)), np.nan)
@@ -114,7 +135,7 @@ def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int
         out[held], record[held] = _held(x0[held], ip[held], fp[held], record[held], threads)
     made = np.full((len(x0), len(COLUMNS)), np.nan)
     for b in range(len(x0)):
-        if out[b, 0] == 0:  # the others are re-made by simulate
+        if out[b, 0] in (0, 1):  # ok, or stopped at gimbal lock; the others are re-made by simulate
             made[b] = _columns(record[b], fp[b])
     return np.concatenate([out, made], axis=1)
 
@@ -159,13 +180,17 @@ def _columns(record: np.ndarray, fp: np.ndarray) -> list[float]:
     """:data:`COLUMNS` of one run from its recorded samples (NaN rows past its last sample left out)."""
     from auvtrack.autopilots import depth_heading as ap
     from auvtrack.results.result import Result
+    from auvtrack.vehicles import torpedo
 
     taken = record[~np.isnan(record[:, 0])]
     data = {name: taken[:, j].copy() for j, name in enumerate(layout.RECORD)}
     autopilot = fp[layout.AUTOPILOT:layout.SAMPLE_TIME]
     controller = {"type": "depth-heading", "depth_m": float(autopilot[ap.DEPTH]),
                   "heading_deg": math.degrees(float(autopilot[ap.HEADING])), "rpm": float(autopilot[ap.RPM])}
-    result = Result("sweep", data, ("z", "psi"), settings={"vehicle": "remus100", "controller": controller})
+    limits = fp[layout.MODEL + torpedo.LIMITS:layout.MODEL + torpedo.LIMITS + 3]  # the packed model's own
+    given = {"actuator_limits": dict(zip(("delta_r", "delta_s", "n_rpm"), limits.tolist()))}
+    result = Result("sweep", data, ("z", "psi"), settings={"vehicle": "remus100", "controller": controller,
+                                                           "dynamics": given})
     row = {**guided_metrics({"manoeuvre": result.manoeuvre()}), **limit_metrics({"actuators": result.actuators()})}
     return [row.get(name, math.nan) for name in COLUMNS]
 

@@ -361,7 +361,8 @@ def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int
     group = group.ravel()
     order = np.lexsort((fp[:, 59] / fp[:, 62], group))
     bounds = np.flatnonzero(np.diff(group[order])) + 1
-    size = PART_BLOCKS * compiled.BLOCK
+    workers = threads or cores()
+    size = min(PART_BLOCKS * compiled.BLOCK, -(-len(x0) // workers))  # a few runs: at least one part a thread
     parts = [rows[i:i + size] for rows in np.split(order, bounds) for i in range(0, len(rows), size)]
 
     def integrate(rows: np.ndarray) -> None:
@@ -372,7 +373,7 @@ def integrate_batch(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int
         if record is not None:
             record[rows] = samples
 
-    workers = max(1, min(threads or cores(), len(parts)))
+    workers = max(1, min(workers, len(parts)))
     if workers == 1:
         for rows in parts:
             integrate(rows)

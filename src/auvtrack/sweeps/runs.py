@@ -28,8 +28,9 @@ __all__ = ["run_one", "run_chunk", "warm_up", "KernelReady", "flatten_metrics", 
 STATUSES = ("ok", "failed", "invalid")
 #: Position of E (inertial, m) at the end of the run, kept as ``xe_end``, ``ye_end``, ``ze_end``.
 END_COLUMNS = ("xe", "ye", "ze")
-#: Runs of one thread's part of a kernel batch (two lockstep blocks): a slice is a whole number of them for
-#: every thread, the first one part each, later ones lasting about SLICE_SECONDS.
+#: Runs of one thread's part of a kernel batch (two lockstep blocks): a slice lasting about SLICE_SECONDS is a
+#: whole number of them for every thread, or fewer runs a thread where that many would last longer (the first
+#: slice is one run a thread, to measure a run's cost).
 SLICE_RUNS = 64
 SLICE_SECONDS = 0.6
 #: ``auto``: the compiled kernel where it applies, else simulate; ``scipy``: simulate for every run.
@@ -252,16 +253,19 @@ def _kernel_rows(module, spec: SweepSpec, rows: list[dict[str, Any]], he: list, 
     x0, ip, fp = x0[order], ip[order], fp[order]
     from auvtrack.sweeps.kernel import cores as kernel_cores
 
-    # a whole number of every thread's parts, so that no core idles while another ends a slice
-    whole = SLICE_RUNS * max(1, threads or kernel_cores())
-    done, size = 0, whole
-    while done < len(rows):  # slices of about SLICE_SECONDS: Ctrl-C and SIGTERM are acted on between two
+    # the first slice one run a thread (what a run costs here), then about SLICE_SECONDS: a whole number of every
+    # thread's parts, so that no core idles while another ends a slice, or fewer runs a thread where runs are long
+    workers = max(1, threads or kernel_cores())
+    whole = SLICE_RUNS * workers
+    done, size = 0, workers
+    while done < len(rows):  # Ctrl-C and SIGTERM are acted on between two slices
         interrupts.checkpoint()
         began, end = time.perf_counter(), min(len(rows), done + size)
         _fill(module, spec, rows[done:end], he[done:end], module.integrate_batch(
             x0[done:end], ip[done:end], fp[done:end], threads=threads), (time.perf_counter() - began) / (end - done))
         per_run = (time.perf_counter() - began) / (end - done)  # the rows simulate re-made included
-        size = max(whole, int(SLICE_SECONDS / max(per_run, 1e-9)) // whole * whole)
+        fit = int(SLICE_SECONDS / max(per_run, 1e-9))
+        size = fit // whole * whole if fit >= whole else max(workers, fit // workers * workers)
         done = end
 
 
