@@ -489,9 +489,10 @@ def test_a_sweep_over_a_text_key_writes_its_tables_and_figure(tmp_path, capsys):
 
 
 def test_a_compiled_batch_is_sliced_by_what_a_run_costs(monkeypatch):
-    """Signals are acted on between slices: the first slice is one run a thread (what a run costs), the next ones
-    last about SLICE_SECONDS: a whole number of each thread's parts for short runs, fewer runs where runs are long
-    (0.05 s each: 12 runs of 0.6 s on two threads, not the 128 of two parts a thread)."""
+    """Signals are acted on between slices: a process's first slice of a kernel is one run a thread (what a run
+    costs), the next ones, in this chunk and the next, last about SLICE_SECONDS: a whole number of each thread's
+    parts for short runs, fewer runs where runs are long (0.05 s each: 12 runs of 0.6 s on two threads, not the
+    128 of two parts a thread)."""
     import types
 
     from auvtrack.sweeps import runs
@@ -503,11 +504,17 @@ def test_a_compiled_batch_is_sliced_by_what_a_run_costs(monkeypatch):
         time.sleep(0.05 * len(x0))  # one thread: each run 0.05 s
         return np.zeros((len(x0), 1))
 
-    module = types.SimpleNamespace(OUTPUTS=("status",), integrate_batch=integrate_batch, row_metrics=lambda v, he: {})
+    module = types.SimpleNamespace(OUTPUTS=("status",), integrate_batch=integrate_batch, row_metrics=lambda v, he: {},
+                                   __name__="a long kernel")
     monkeypatch.setattr(runs, "SLICE_SECONDS", 0.6)
+    monkeypatch.setattr(runs, "_RUN_COST", {})
     rows = [{"run": k} for k in range(40)]
     n = len(rows)
     runs._kernel_rows(module, None, rows, [None] * n, np.zeros((n, 1)), np.zeros((n, 2), np.int64), np.ones((n, 64)),
                       threads=2)
     assert sizes[0] == 2 and all(10 <= s <= 12 and s % 2 == 0 for s in sizes[1:-1]) and sum(sizes) == n
     assert all(r["status"] == "ok" for r in rows)
+    sizes.clear()  # the next chunk of the same kernel in this process: at the cost its last slice measured
+    runs._kernel_rows(module, None, rows, [None] * n, np.zeros((n, 1)), np.zeros((n, 2), np.int64), np.ones((n, 64)),
+                      threads=2)
+    assert all(10 <= s <= 12 and s % 2 == 0 for s in sizes[:-1])

@@ -33,6 +33,8 @@ END_COLUMNS = ("xe", "ye", "ze")
 #: slice is one run a thread, to measure a run's cost).
 SLICE_RUNS = 64
 SLICE_SECONDS = 0.6
+#: Seconds a run of each kernel (by module name) cost in its last slice in this process: the next slice's size.
+_RUN_COST: dict[str, float] = {}
 #: ``auto``: the compiled kernel where it applies, else simulate; ``scipy``: simulate for every run.
 ENGINES = ("auto", "scipy")
 
@@ -253,19 +255,26 @@ def _kernel_rows(module, spec: SweepSpec, rows: list[dict[str, Any]], he: list, 
     x0, ip, fp = x0[order], ip[order], fp[order]
     from auvtrack.sweeps.kernel import cores as kernel_cores
 
-    # the first slice one run a thread (what a run costs here), then about SLICE_SECONDS: a whole number of every
-    # thread's parts, so that no core idles while another ends a slice, or fewer runs a thread where runs are long
+    # slices of about SLICE_SECONDS at what a run of this kernel last cost in this process: a whole number of every
+    # thread's parts, so that no core idles while another ends a slice, or fewer runs a thread where runs are long;
+    # the process's first slice is one run a thread, to measure that cost
     workers = max(1, threads or kernel_cores())
     whole = SLICE_RUNS * workers
-    done, size = 0, workers
+
+    def slice_for(per_run: float) -> int:
+        fit = int(SLICE_SECONDS / max(per_run, 1e-9))
+        return fit // whole * whole if fit >= whole else max(workers, fit // workers * workers)
+
+    cost = _RUN_COST.get(module.__name__)
+    done, size = 0, workers if cost is None else slice_for(cost)
     while done < len(rows):  # Ctrl-C and SIGTERM are acted on between two slices
         interrupts.checkpoint()
         began, end = time.perf_counter(), min(len(rows), done + size)
         _fill(module, spec, rows[done:end], he[done:end], module.integrate_batch(
             x0[done:end], ip[done:end], fp[done:end], threads=threads), (time.perf_counter() - began) / (end - done))
         per_run = (time.perf_counter() - began) / (end - done)  # the rows simulate re-made included
-        fit = int(SLICE_SECONDS / max(per_run, 1e-9))
-        size = fit // whole * whole if fit >= whole else max(workers, fit // workers * workers)
+        _RUN_COST[module.__name__] = per_run
+        size = slice_for(per_run)
         done = end
 
 
