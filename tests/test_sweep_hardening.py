@@ -491,8 +491,8 @@ def test_a_sweep_over_a_text_key_writes_its_tables_and_figure(tmp_path, capsys):
 def test_a_compiled_batch_is_sliced_by_what_a_run_costs(monkeypatch):
     """Signals are acted on between slices: a process's first slice of a kernel is one run a thread (what a run
     costs), the next ones, in this chunk and the next, last about SLICE_SECONDS: a whole number of each thread's
-    parts for short runs, fewer runs where runs are long (0.05 s each: 12 runs of 0.6 s on two threads, not the
-    128 of two parts a thread)."""
+    parts for short runs, fewer runs where runs are long (0.01 s each against 0.12 s: 12 runs on two threads, not
+    the 128 of two parts a thread)."""
     import types
 
     from auvtrack.sweeps import runs
@@ -501,12 +501,12 @@ def test_a_compiled_batch_is_sliced_by_what_a_run_costs(monkeypatch):
 
     def integrate_batch(x0, ip, fp, threads=None):
         sizes.append(len(x0))
-        time.sleep(0.05 * len(x0))  # one thread: each run 0.05 s
+        time.sleep(0.01 * len(x0))  # one thread: each run 0.01 s
         return np.zeros((len(x0), 1))
 
     module = types.SimpleNamespace(OUTPUTS=("status",), integrate_batch=integrate_batch, row_metrics=lambda v, he: {},
                                    __name__="a long kernel")
-    monkeypatch.setattr(runs, "SLICE_SECONDS", 0.6)
+    monkeypatch.setattr(runs, "SLICE_SECONDS", 0.12)
     monkeypatch.setattr(runs, "_RUN_COST", {})
     rows = [{"run": k} for k in range(40)]
     n = len(rows)
