@@ -338,6 +338,11 @@ def test_sweep_png_draws_few_titled_panels_and_explains_the_crosses():
     failed = int((frame["status"] == "failed").sum())
     assert any(label.startswith(f"failed ({failed}") for label in labels) and labels[0].startswith("ok (")
     assert metric_title("theta_error_rad.final") == ("pitch error, at the end (deg)", pytest.approx(np.degrees(1)))
+    # an entry's own unit wins over its output's: a depth's settling time is in s, its overshoot in %
+    assert metric_title("depth_m.settling_time_s") == ("depth, settling time (s)", 1.0)
+    assert metric_title("depth_m.overshoot_pct") == ("depth, overshoot (%)", 1.0)
+    assert metric_title("heading_deg.final") == ("heading, at the end (deg)", 1.0)
+    assert metric_title("navigation.position_rms_m") == ("navigation, position rms (m)", 1.0)
 
 
 @pytest.mark.e2e

@@ -29,6 +29,7 @@ MAX_PARAMETER_COLUMNS = 3
 MAX_POINTS = 20_000
 
 _ANGLES = {"phi": "roll", "theta": "pitch", "psi": "yaw"}
+_SUFFIX_UNITS = (("_m", "m"), ("_rad", "rad"), ("_s", "s"), ("_deg", "deg"), ("_pct", "%"))
 _ENTRIES = {"final": "at the end", "max_last_90pct": "largest over the last 90%", "max": "largest",
             "rms": "RMS", "mean": "mean"}
 _KEY_UNITS = {"controller.gain": "1/s", "controller.velocity_gain": "1/s", "controller.rate": "Hz",
@@ -57,9 +58,19 @@ def metric_title(column: str) -> tuple[str, float]:
             return f"time at {'a thrust' if name == 'thrust' else 'an actuator'} limit (s)", 1.0
     if column == "nfev":
         return "right-hand-side evaluations", 1.0
-    unit = next((u for suffix, u in (("_m", "m"), ("_rad", "rad"), ("_s", "s")) if name.endswith(suffix)), "")
-    words = name[: -len(unit) - 1] if unit else name
-    return f"{words.replace('_', ' ')}{', ' + when if when else ''}" + (f" ({unit})" if unit else ""), 1.0
+    name, unit = _unit_of(name)
+    entry, own = _unit_of(entry)  # an entry's own unit: a depth's (m) settling time (s) or overshoot (%)
+    if own:
+        when, unit = _ENTRIES.get(entry, entry.replace("_", " ")), own
+    return f"{name.replace('_', ' ')}{', ' + when if when else ''}" + (f" ({unit})" if unit else ""), 1.0
+
+
+def _unit_of(name: str) -> tuple[str, str]:
+    """``(words, unit)`` of a column's part by its suffix (``depth_m``: ``("depth", "m")``); no unit: ``(name, "")``."""
+    for suffix, unit in _SUFFIX_UNITS:
+        if name.endswith(suffix):
+            return name[: -len(suffix)], unit
+    return name, ""
 
 
 def parameter_label(column: str) -> str:
@@ -156,7 +167,7 @@ def sweep_figure(frame, spec, metrics: list[str], params: list[str]):
             ax.hist(good, bins=bins, color="tab:blue")
         ax.set_xlabel(unit or "value")
         ax.set_ylabel("ok runs")
-        ax.set_title(textwrap.fill(f"{title} ({good.size:,} ok runs)", 40), fontsize=10, fontweight="bold")
+        ax.set_title(textwrap.fill(f"{title} ({good.size:,} ok runs)", 30), fontsize=10, fontweight="bold")
         for j, p in enumerate(params):
             ax = fig.add_subplot(rows, cols, i * cols + 2 + j)
             x, names = _positions(frame[p])
