@@ -92,10 +92,18 @@ def chosen_metrics(frame, metrics: list[str], ok: np.ndarray) -> tuple[list[str]
     angles = [m for m in varying if re.fullmatch(r"(phi|theta|psi)_error_rad\.max_last_90pct", m)]
     worst_angle = max(angles, key=lambda m: float(np.nanmedian(frame[m].to_numpy(dtype=float)[ok])), default=None)
     order: list[str | None] = ["position_error_m.final", "position_error_m.max_last_90pct", worst_angle,
+                               # a setpoint autopilot's step responses
+                               "depth_m.final_error", "heading_deg.final_error", "depth_m.settling_time_s",
+                               "heading_deg.settling_time_s",
                                "thrust.peak_fraction", "actuators.peak_fraction", "thrust.time_saturated_s",
                                "actuators.time_saturated_s"]
     chosen = [m for m in order if m is not None and m in varying]
-    chosen += [m for m in varying if m not in chosen and m != "nfev" and not m.startswith(("phi", "theta", "psi"))]
+
+    def redundant(m: str) -> bool:  # a step's band (its size) and its end value beside the final error
+        return m.endswith(".band") or (m.endswith(".final") and m[:-len("final")] + "final_error" in varying)
+
+    chosen += [m for m in varying if m not in chosen and m != "nfev" and not m.startswith(("phi", "theta", "psi"))
+               and not redundant(m)]
     if not chosen and "nfev" in varying:
         chosen = ["nfev"]
     return chosen[:MAX_METRIC_ROWS], [m for m in constant if m != "nfev"]
@@ -203,7 +211,7 @@ def sweep_figure(frame, spec, metrics: list[str], params: list[str]):
                                   label=f"{s} ({counts[s]}: {what}; no metrics, drawn at the bottom)"))
     fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=10, frameon=False)
     head = f"sweep of {literal(spec.name)}: {len(frame):,} of {spec.total:,} runs"
-    names = list(dict.fromkeys(metric_title(c)[0].split(",")[0] for c in constant))
+    names = list(dict.fromkeys(metric_title(c)[0] for c in constant))
     note = "\n" + textwrap.fill(f"not drawn, one value in every ok run: {', '.join(names)}", 110) if names else ""
     fig.suptitle(head + note, fontsize=12)
     return fig
