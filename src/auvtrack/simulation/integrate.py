@@ -143,7 +143,8 @@ def integrate(
     pieces = []
     solver = None
     guard = Guard(max_wall_time, max_steps, pitch_limit, progress,
-                  budget_hint="raise simulation.max_wall_time, or try a smaller gain or a smoother reference",
+                  budget_hint="raise simulation.max_wall_time, or try another simulation.method, a smaller gain or "
+                              "a smoother reference",
                   steps_hint="a stiff problem? try a smaller gain, looser tolerances or method = 'Radau'")
     guard.t_end = t0
     stops = tuple(stops)
