@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -42,9 +43,8 @@ from auvtrack.errors import ConfigError
 from auvtrack.rules import is_number, number
 from auvtrack.simulation.compiled import statement
 
-__all__ = ["DepthHeadingGains", "DepthHeadingAutopilot", "ssa", "law", "rates", "jerk", "wanted_pitch", "sample_step",
-           "depth_filter",
-           "SIZE"]
+__all__ = ["DepthHeadingGains", "DepthHeadingAutopilot", "ssa", "law", "rates", "jerk", "wanted_pitch", "depth_filter",
+           "sample_step", "SIZE"]
 
 #: Order of the controller's states.
 STATE_NAMES = ("z_d", "z_int", "theta_int", "psi_int", "psi_d", "r_d", "a_d")
@@ -310,7 +310,7 @@ class DepthHeadingAutopilot:
             Commanded rudder angle (rad), stern-plane angle (rad), propeller speed (rpm), unclipped.
         """
         s = self.state
-        e, v = np.asarray(eta, dtype=float), np.asarray(nu, dtype=float)
+        e, v = cast(Any, eta), cast(Any, nu)  # indexed as they come (lists from the loop): no copy a sample
         out = sample_step(self.packed, 0, self.sample_time, float(e[2]), float(e[4]), float(e[5]),
                           float(v[2]), float(v[4]), float(v[5]), float(s[0]), float(s[1]), float(s[2]),
                           float(s[3]), float(s[4]), float(s[5]), float(s[6]))

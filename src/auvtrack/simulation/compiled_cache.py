@@ -38,6 +38,7 @@ SOURCES = (
     "sweeps/_integrator_numba.py", "sweeps/_kinds_numba.py",
     "ocean/_ppoly.py", "ocean/changes.py", "ocean/waves.py", "ocean/packed.py",
     "ocean/at_vehicle.py", "sweeps/_water_numba.py", "autopilots/depth_heading.py", "sweeps/_autopilot_numba.py",
+    "simulation/sampling.py",
 )
 DIGEST_FILE = "auvtrack-compiled.sha256"
 _done = False

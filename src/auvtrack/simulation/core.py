@@ -17,14 +17,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from auvtrack.simulation.integrate import integrate
+from auvtrack.simulation.sampling import sample_count
 
 __all__ = ["Trajectory", "solve", "sample_times"]
 
 
 def sample_times(t_end: float, dt: float) -> NDArray:
     """``0, dt, 2 dt, ...`` up to ``t_end`` (inclusive within rounding), shape (n,)."""
-    n = int(math.floor(t_end / dt * (1.0 + 1e-12) + 1e-9))
-    t = np.arange(n + 1) * dt
+    t = np.arange(sample_count(t_end, dt)) * dt
     return np.minimum(t, t_end)
 
 

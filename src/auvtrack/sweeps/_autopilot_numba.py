@@ -22,6 +22,8 @@ import numpy as np
 from numba import njit
 
 from auvtrack.autopilots import depth_heading as ap
+from auvtrack.simulation.compiled import statement
+from auvtrack.simulation.sampling import sample_count
 from auvtrack.sweeps._fin_numba import CMD, MODEL, N_FP, fin_rhs
 from auvtrack.sweeps._kernel_numba import HOLD, column
 from auvtrack.sweeps._run_numba import FIRST, FLAG, _store
@@ -41,6 +43,7 @@ PLANT = 15
 # typed, not literals: a literal argument compiles a callee once per value
 _AP = np.int64(AUTOPILOT)
 _FREE = np.bool_(False)
+_sample_count = statement(sample_count)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
@@ -99,7 +102,7 @@ def integrate_held(x0, ip, fp, out, record, pitch_limit):
     (:func:`auvtrack.autopilots.depth_heading.sample_step`) on the state, its output held while
     ``fp[SUBSTEPS]`` classical RK4 steps advance the plant (:func:`._fin_numba.fin_rhs`) to ``t_(k+1)``, the
     actuators then held within their stops; the samples of :data:`RECORD` at the output times interpolate the
-    states at the sample instants linearly, as ``np.interp`` does (``Nodes``), and take the command held there
+    states at the sample instants linearly (``np.interp``, as ``Nodes``), and take the command held there
     (``DepthHeadingStage.held``). x0 (n, 15), out (n, len(OUTPUTS)): status (0 ok; 4 a state not finite or
     theta at ``pitch_limit``, which ``simulate`` re-makes with its message), t_end, nfev, steps and O's
     position at the last sample (out[12:15]); record (n, samples, len(RECORD)).
@@ -174,42 +177,23 @@ def _rk4(a, b, m, x, y, k1, k2, k3, kb, ip, fp, w):
             x[i] = x[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + kb[0, i])
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
-def _interp(t, times, nodes, last, i):
-    """``np.interp(t, times[:last + 1], nodes[:last + 1, i])`` for t within [0, times[last]]."""
-    lo, hi = 0, last
-    if t >= times[last]:
-        return nodes[last, i]
-    while hi - lo > 1:  # times[lo] <= t < times[hi]
-        mid = (lo + hi) // 2
-        if times[mid] <= t:
-            lo = mid
-        else:
-            hi = mid
-    if times[lo] == t:
-        return nodes[lo, i]
-    slope = (nodes[lo + 1, i] - nodes[lo, i]) / (times[lo + 1] - times[lo])
-    return slope * (t - times[lo]) + nodes[lo, i]
-
-
-@njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # no reference counting: it makes no array
+@njit(cache=True, error_model="numpy")
 def _held_samples(times, nodes, commands, taken, period, dt, fp, record, out):
     """The output samples (``sample_times(t_end, dt)``) of a held run: :data:`RECORD` into record, O's last
     position into out[12:15] and its time into out[15] (``t_sample``)."""
     t_end = times[taken]
-    count = int(math.floor(t_end / dt * (1.0 + 1e-12) + 1e-9)) + 1
+    at, states = times[:taken + 1], nodes[:taken + 1]
     held = 0
-    for k in range(min(count, record.shape[0])):
+    for k in range(min(_sample_count(t_end, dt), record.shape[0])):
         t = min(k * dt, t_end)
         edge = t * (1.0 + 1e-12) + 1e-9  # DepthHeadingStage._index: the last sample at or before t
         while held + 1 < taken and (held + 1) * period <= edge:
             held += 1
-        record[k, 0], record[k, 1], record[k, 2] = t, _interp(t, times, nodes, taken, 2), _interp(t, times, nodes,
-                                                                                                    taken, 5)
+        record[k, 0], record[k, 1], record[k, 2] = t, np.interp(t, at, states[:, 2]), np.interp(t, at, states[:, 5])
         for j in range(3):
             bound = fp[MODEL + torpedo.LIMITS + j]
-            record[k, 3 + j] = min(bound, max(-bound, _interp(t, times, nodes, taken, 12 + j)))
+            record[k, 3 + j] = min(bound, max(-bound, np.interp(t, at, states[:, 12 + j])))
             record[k, 6 + j] = min(bound, max(-bound, commands[held, j]))
         for j in range(3):
-            out[12 + j] = _interp(t, times, nodes, taken, j)
+            out[12 + j] = np.interp(t, at, states[:, j])
         out[15] = t

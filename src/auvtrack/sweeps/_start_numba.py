@@ -9,15 +9,17 @@ interval) and where a step ended past a stop (``integrate``'s restart): f(t, y) 
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit
 
+from auvtrack.simulation.compiled import statement
+from auvtrack.simulation.sampling import sample_count
 from auvtrack.sweeps import _exact_numba as exact
 from auvtrack.sweeps._kernel_numba import BLOCK, HOLD, KIND
 from auvtrack.sweeps._run_numba import _ACC, _NEXT, _NFEV, _NSAMP, _REJ, _SEG, _STATUS, _STEPS, _TB
 from auvtrack.sweeps._steps_numba import _ERR, _H, _HABS, _T, _TS, first_step, second_step
+
+_sample_count = statement(sample_count)
 
 # which runs a dynamic stage evaluates: those running, or those whose step was accepted (typed int64, not
 # literals: a literal argument makes Numba compile a function once per value)
@@ -86,7 +88,7 @@ def _initial(block, run, hold, x0, ip, fp, err_order, K, Y, Z, sf, si, w, xb, kb
         si[_NFEV, b] = 2 if fp[b, HOLD] == 0.0 else 3  # and the controller's sample (solve_sampled's count)
         si[_STEPS, b] = 0
         si[_NEXT, b] = 0
-        si[_NSAMP, b] = int(math.floor(t_final / dt * (1.0 + 1e-12) + 1e-9)) + 1
+        si[_NSAMP, b] = _sample_count(t_final, dt)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload]  # compiled apart

@@ -30,6 +30,7 @@ from auvtrack.sweeps.columns import guided_metrics, limit_metrics
 from auvtrack.sweeps.kernel import METHOD_CODES, N_IP, available, pack_simulation, pack_stops, pack_water, water_support
 from auvtrack.sweeps.kernel import OUTPUTS as KERNEL_OUTPUTS
 from auvtrack.sweeps.kernel import integrate_batch as _integrate
+from auvtrack.sweeps.kernel import row_metrics as kernel_row_metrics
 
 __all__ = ["supports", "pack", "integrate_batch", "row_metrics", "rhs", "warm", "available", "OUTPUTS", "SLOTS",
            "COLUMNS", "KIND_AUTOPILOT"]
@@ -97,7 +98,9 @@ def pack(scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def samples(fp: np.ndarray) -> int:
     """The most samples a run of the packed rows ``fp`` (n, width) takes (``integrate``'s sample times)."""
-    return int(np.max(np.floor(fp[:, 59] / fp[:, 63] * (1.0 + 1e-12) + 1e-9))) + 1
+    from auvtrack.simulation.sampling import sample_count
+
+    return max(sample_count(t, dt) for t, dt in zip(fp[:, 59].tolist(), fp[:, 63].tolist()))
 
 
 #: Most bytes of recorded samples held at once: a batch is integrated in pieces that fit (a 200-s run sampled
@@ -126,7 +129,9 @@ def _piece(x0: np.ndarray, ip: np.ndarray, fp: np.ndarray, threads: int | None) 
     record = np.full((len(x0), samples(fp), len(layout.RECORD)), np.nan)
     held = fp[:, HOLD] != 0.0
     out = np.full((len(x0), len(KERNEL_OUTPUTS)), np.nan)
-    if not held.all():
+    if not held.any():  # continuous only (a sweep that does not vary controller.rate): no copies
+        out = _integrate(x0, ip, fp, threads=threads, record=record)
+    elif not held.all():
         rows = np.flatnonzero(~held)
         part = record[rows]
         out[rows] = _integrate(x0[rows], ip[rows], fp[rows], threads=threads, record=part)
@@ -196,9 +201,9 @@ def _columns(record: np.ndarray, fp: np.ndarray) -> list[float]:
 
 
 def row_metrics(v: dict[str, float], he=None) -> dict[str, float]:
-    """A run's columns from its :data:`OUTPUTS` ``v``, as ``simulate``'s row of a setpoint run."""
-    row = {"t_end": v["t_sample"], "nfev": int(v["nfev"]), "steps": int(v["steps"]), "xe_end": v["xe_end"],
-           "ye_end": v["ye_end"], "ze_end": v["ze_end"]}
+    """A run's columns from its :data:`OUTPUTS` ``v``, as ``simulate``'s row of a setpoint run: the kernel's
+    (:func:`auvtrack.sweeps.kernel.row_metrics`, no output of E controlled) and :data:`COLUMNS`."""
+    row = kernel_row_metrics(v, (False,) * 6)
     row.update({name: v[name] for name in COLUMNS if not math.isnan(v[name])})
     return row
 
