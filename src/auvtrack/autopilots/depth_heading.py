@@ -262,6 +262,9 @@ class DepthHeadingAutopilot:
         #: The setpoints and gains as the statements read them (:data:`SIZE`: depth, heading, rpm, the gains).
         self.packed = np.array([self.depth, self.heading, self.rpm, *(getattr(self.gains, f.name)
                                                                       for f in fields(self.gains))])
+        # the statements loaded (or compiled) now, not in a run's budget: 0.4 s from the disk cache, once a process
+        sample_step(self.packed, 0, self.sample_time, *(0.0,) * 13)
+        rates(self.packed, 0, *(0.0,) * 7)
         self.reset()
 
     # ------------------------------------------------------------------ the law
